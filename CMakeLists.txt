@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.20)
+project(flemc VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Feedback-linearized quadrotor planning, EMC tuning and identification")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(FLEMC_WERROR "Treat compiler warnings as errors" OFF)
+option(FLEMC_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(FLEMC_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(FLEMC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+# Warnings apply to flemc's own targets only (not to the packages it finds).
+add_library(flemc_warnings INTERFACE)
+target_compile_options(flemc_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${FLEMC_WERROR}>:-Werror>)
+if(FLEMC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/FlemcLibrary.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(Ceres 2.1 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+
+add_subdirectory(lib)
+add_subdirectory(planners)
+add_subdirectory(optim)
+add_subdirectory(apps)
+
+if(FLEMC_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(FLEMC_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,21 @@
+include(GoogleTest)
+# One test program per library folder; each file there is a suite.
+function(flemc_add_test_suite folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  set(target flemc_${folder}_tests)
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest_main flemc_warnings)
+  target_compile_definitions(${target} PRIVATE
+    FLEMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FLEMC_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    FLEMC_BINARY="$<TARGET_FILE:flemc>")
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)
+endfunction()
+flemc_add_test_suite(core flemc::core)
+flemc_add_test_suite(planners flemc::planners NLopt::nlopt PkgConfig::IPOPT)
+flemc_add_test_suite(optim flemc::optim Ceres::ceres NLopt::nlopt)
+flemc_add_test_suite(apps flemc::core)
