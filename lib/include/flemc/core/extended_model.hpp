@@ -1,0 +1,57 @@
+#pragma once
+// The report's extended model (eq. extended_quad): 14 states x = [r_W, v_W, euler_xyz, w_B, zeta,
+// chi], input u_bar = [u1_ddot, u_B] with u_B = J^-1 tau the body angular-acceleration command,
+// and explicit disturbance inputs d_B (angular acceleration) and a_d_W (linear acceleration):
+//   x_dot = f(x) + G(x) u_bar + G_d(x) d_B + G_a a_d_W.
+
+#include "flemc/core/types.hpp"
+
+namespace flemc {
+
+using Vec14 = Eigen::Matrix<double, 14, 1>;
+
+struct ExtendedState {
+  Vec3 r_W = Vec3::Zero();        ///< CoM position [m]
+  Vec3 v_W = Vec3::Zero();        ///< CoM velocity [m/s]
+  Vec3 euler_xyz = Vec3::Zero();  ///< [phi, theta, psi], R_WB = Rx Ry Rz [rad]
+  Vec3 w_B = Vec3::Zero();        ///< body angular rate [rad/s]
+  double zeta = kGravity;         ///< collective thrust / mass [m/s^2]
+  double chi = 0.0;               ///< d zeta / dt [m/s^3]
+
+  Vec14 pack() const;
+  static ExtendedState unpack(const Vec14& x);
+};
+
+struct ExtendedInput {
+  double u1_ddot = 0.0;     ///< second derivative of zeta [m/s^4]
+  Vec3 u_B = Vec3::Zero();  ///< angular-acceleration command J^-1 tau [rad/s^2]
+};
+
+struct ExtendedDisturbance {
+  Vec3 d_B = Vec3::Zero();    ///< angular-acceleration disturbance [rad/s^2]
+  Vec3 a_d_W = Vec3::Zero();  ///< linear-acceleration disturbance [m/s^2]
+};
+
+class ExtendedModel {
+ public:
+  explicit ExtendedModel(const Mat3& inertia_kgm2);
+
+  /// f(x): the drift.
+  Vec14 drift(const ExtendedState& x) const;
+  /// G(x): 14 x 4 input matrix for u_bar = [u1_ddot, u_x, u_y, u_z].
+  Eigen::Matrix<double, 14, 4> inputMatrix(const ExtendedState& x) const;
+  /// f(x) + G(x) u_bar + disturbances.
+  Vec14 derivative(const ExtendedState& x, const ExtendedInput& u,
+                   const ExtendedDisturbance& d = {}) const;
+  /// h_g = J^-1 (w x J w) [rad/s^2].
+  Vec3 gyroscopicTerm(const Vec3& w_B) const;
+
+  const Mat3& inertia() const { return J_; }
+  const Mat3& inertiaInverse() const { return J_inv_; }
+
+ private:
+  Mat3 J_;
+  Mat3 J_inv_;
+};
+
+}  // namespace flemc

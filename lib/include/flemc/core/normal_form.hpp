@@ -1,0 +1,57 @@
+#pragma once
+// The FL normal form (report eqs. fl_heading, fl_com, fl_final):
+//   [r^(4); psi''] = E(theta, zeta) u_bar + [h_r; h_psi] + [d_r; d_psi],
+// and the state transform z = T(x) = [r, v, a, s, psi, eta] with its inverse.
+
+#include "flemc/core/extended_model.hpp"
+#include "flemc/core/fl_domain.hpp"
+#include "flemc/core/types.hpp"
+
+namespace flemc {
+
+/// z = T(x): the flat state (integrator chains of the FL model).
+struct FlatState {
+  Vec3 r_W = Vec3::Zero();     ///< [m]
+  Vec3 v_W = Vec3::Zero();     ///< [m/s]
+  Vec3 a_W = Vec3::Zero();     ///< [m/s^2]
+  Vec3 jerk_W = Vec3::Zero();  ///< s [m/s^3]
+  double psi = 0.0;            ///< [rad]
+  double eta = 0.0;            ///< psi rate [rad/s]
+
+  Vec14 pack() const;
+  static FlatState unpack(const Vec14& z);
+};
+
+/// Terms of the normal form at one state.
+struct NormalFormTerms {
+  Mat3 B_r = Mat3::Zero();         ///< R [[0,0,zeta],[0,-zeta,0],[1,0,0]]
+  Vec3 h_r = Vec3::Zero();         ///< known position nonlinearity [m/s^4]
+  RowVec3 b_psi = RowVec3::Zero(); ///< [-t_theta c_psi, t_theta s_psi, 1]
+  double h_psi = 0.0;              ///< known heading nonlinearity [rad/s^2]
+  Mat4 E = Mat4::Zero();           ///< decoupling matrix, det E = zeta^2
+};
+
+/// Where x stands with respect to D (NaN/inf are reported first).
+DomainStatus checkDomain(const ExtendedState& x);
+
+struct NormalFormResult {
+  DomainStatus status = DomainStatus::kInside;  ///< terms valid only when kInside
+  NormalFormTerms terms;
+};
+NormalFormResult normalForm(const ExtendedModel& model, const ExtendedState& x);
+
+struct FlatStateResult {
+  DomainStatus status = DomainStatus::kInside;
+  FlatState z;
+};
+/// z = T(x) (disturbance-free: a = R zeta e3 + g_W).
+FlatStateResult toFlatState(const ExtendedState& x);
+
+struct ExtendedStateResult {
+  DomainStatus status = DomainStatus::kInside;
+  ExtendedState x;
+};
+/// x = T^-1(z); zeta > 0 is the branch taken (thrust along +z_B).
+ExtendedStateResult fromFlatState(const FlatState& z);
+
+}  // namespace flemc
