@@ -32,11 +32,31 @@ struct ExtendedDisturbance {
   Vec3 a_d_W = Vec3::Zero();  ///< linear-acceleration disturbance [m/s^2]
 };
 
+/// h_g = J^-1 (w x J w) [rad/s^2], the gyroscopic angular acceleration (any scalar type).
+template <typename Scalar>
+Vec3T<Scalar> gyroscopicAcceleration(const Mat3T<Scalar>& J, const Mat3T<Scalar>& J_inv,
+                                     const Vec3T<Scalar>& w_B) {
+  const Vec3T<Scalar> Jw = J * w_B;
+  return J_inv * w_B.cross(Jw);
+}
+
+/// Indices of the blocks of the packed 14-vector x = [r_W, v_W, euler_xyz, w_B, zeta, chi].
+struct ExtendedIndex {
+  static constexpr int kR = 0;
+  static constexpr int kV = 3;
+  static constexpr int kEuler = 6;
+  static constexpr int kW = 9;
+  static constexpr int kZeta = 12;
+  static constexpr int kChi = 13;
+};
+
 class ExtendedModel {
  public:
+  /// Throws std::invalid_argument unless the inertia is finite, symmetric and positive definite.
   explicit ExtendedModel(const Mat3& inertia_kgm2);
 
-  /// f(x): the drift.
+  /// f(x): the drift. Uses A(theta), so it needs cos(theta) != 0 (check the state with
+  /// checkDomain first; at |theta| = pi/2 the Euler-rate rows are not finite).
   Vec14 drift(const ExtendedState& x) const;
   /// G(x): 14 x 4 input matrix for u_bar = [u1_ddot, u_x, u_y, u_z].
   Eigen::Matrix<double, 14, 4> inputMatrix(const ExtendedState& x) const;

@@ -2,45 +2,42 @@
 // The flat map: flat outputs (r, psi and their derivatives) -> extended state, extended input,
 // thrust and body torques (DESIGN.md, "The flat map"). Allocation-free, fixed-size.
 //
-// The arithmetic is a template on the scalar type so that planners can differentiate it with a
-// forward-mode dual number; FlatMap::evaluate is the double-precision entry point.
+// The arithmetic is a template on the scalar type (flat_map_math.hpp: flatMapMath) so that
+// planners can differentiate it with a forward-mode dual number; FlatMap::evaluate is the
+// double-precision entry point, which checks the domain first and never returns NaN.
 
 #include <span>
 
 #include "flemc/core/extended_model.hpp"
 #include "flemc/core/fl_domain.hpp"
+#include "flemc/core/flat_map_math.hpp"
 #include "flemc/core/types.hpp"
 
 namespace flemc {
 
-template <typename Scalar>
-struct FlatOutputsT {
-  using V3 = Eigen::Matrix<Scalar, 3, 1>;
-  V3 r_W = V3::Zero();      ///< position [m]
-  V3 v_W = V3::Zero();      ///< velocity [m/s]
-  V3 a_W = V3::Zero();      ///< acceleration [m/s^2]
-  V3 jerk_W = V3::Zero();   ///< jerk [m/s^3]
-  V3 snap_W = V3::Zero();   ///< snap [m/s^4]
-  Scalar psi = Scalar(0);       ///< report-XYZ heading angle psi [rad]
-  Scalar psi_rate = Scalar(0);  ///< [rad/s]
-  Scalar psi_acc = Scalar(0);   ///< [rad/s^2]
-};
-using FlatOutputs = FlatOutputsT<double>;
-
 struct FlatMapResult {
-  DomainStatus status = DomainStatus::kInside;  ///< fields below are valid only when kInside
+  /// Fields below are valid only when kInside; otherwise they keep their (finite) defaults.
+  DomainStatus status = DomainStatus::kInside;
   ExtendedState x;        ///< r, v, euler_xyz, w_B, zeta, chi
   ExtendedInput u_bar;    ///< [u1_ddot, u_B]
   double thrust_N = 0.0;  ///< m * zeta
   Vec3 torque_B_Nm = Vec3::Zero();  ///< J * u_B
+  double cos_tilt = 1.0;  ///< n_z = cos(angle between z_B and z_W) = c_phi c_theta
 };
 
 class FlatMap {
  public:
+  /// Throws std::invalid_argument for a non-positive or non-finite mass or an inertia that is
+  /// not symmetric positive definite.
   FlatMap(double mass_kg, const Mat3& inertia_kgm2);
+  /// Status kNonFinite for any NaN/inf input (or overflow), then the checkThrustVector order:
+  /// kThrustTooSmall (zeta <= kMinZeta), kPitchSingular, kRollSingular (n_z <= 0 included).
   FlatMapResult evaluate(const FlatOutputs& y) const;
-  /// out.size() must equal in.size().
+  /// Sample-by-sample evaluate(); throws std::invalid_argument unless out.size() == in.size().
   void evaluateBatch(std::span<const FlatOutputs> in, std::span<FlatMapResult> out) const;
+
+  double mass() const { return mass_kg_; }
+  const ExtendedModel& model() const { return model_; }
 
  private:
   double mass_kg_;

@@ -2,6 +2,8 @@
 // The FL normal form (report eqs. fl_heading, fl_com, fl_final):
 //   [r^(4); psi''] = E(theta, zeta) u_bar + [h_r; h_psi] + [d_r; d_psi],
 // and the state transform z = T(x) = [r, v, a, s, psi, eta] with its inverse.
+// The arithmetic lives in normal_form_math.hpp (scalar-generic, shared with the flat map); the
+// functions here are the double entry points: they check the domain first and never return NaN.
 
 #include "flemc/core/extended_model.hpp"
 #include "flemc/core/fl_domain.hpp"
@@ -29,29 +31,38 @@ struct NormalFormTerms {
   RowVec3 b_psi = RowVec3::Zero(); ///< [-t_theta c_psi, t_theta s_psi, 1]
   double h_psi = 0.0;              ///< known heading nonlinearity [rad/s^2]
   Mat4 E = Mat4::Zero();           ///< decoupling matrix, det E = zeta^2
+  Vec3 h_g = Vec3::Zero();         ///< gyroscopic term J^-1 (w x J w) [rad/s^2]
+
+  /// E u_bar + [h_r; h_psi] = [r^(4); psi''] without disturbances.
+  Vec4 flatAccelerations(const ExtendedInput& u) const;
 };
 
-/// Where x stands with respect to D (NaN/inf are reported first).
+/// Where x stands with respect to D. Precedence: kNonFinite (any entry of x), kThrustTooSmall
+/// (zeta <= kMinZeta), kPitchSingular (|theta| >= pi/2 or cos theta < kMinDomainCos),
+/// kRollSingular (same for phi). Angles are not wrapped: D is |phi|, |theta| < pi/2 literally.
 DomainStatus checkDomain(const ExtendedState& x);
 
 struct NormalFormResult {
-  DomainStatus status = DomainStatus::kInside;  ///< terms valid only when kInside
+  DomainStatus status = DomainStatus::kInside;  ///< terms valid only when kInside (else zero)
   NormalFormTerms terms;
 };
+/// Status as checkDomain, plus kNonFinite if a term overflowed.
 NormalFormResult normalForm(const ExtendedModel& model, const ExtendedState& x);
 
 struct FlatStateResult {
-  DomainStatus status = DomainStatus::kInside;
+  DomainStatus status = DomainStatus::kInside;  ///< z valid only when kInside (else zero)
   FlatState z;
 };
-/// z = T(x) (disturbance-free: a = R zeta e3 + g_W).
+/// z = T(x) (disturbance-free: a = R zeta e3 + g_W, s = R [zeta w_y, -zeta w_x, chi],
+/// eta = b_psi w). Status as checkDomain (T is a diffeomorphism only on D).
 FlatStateResult toFlatState(const ExtendedState& x);
 
 struct ExtendedStateResult {
-  DomainStatus status = DomainStatus::kInside;
+  DomainStatus status = DomainStatus::kInside;  ///< x valid only when kInside (else default)
   ExtendedState x;
 };
-/// x = T^-1(z); zeta > 0 is the branch taken (thrust along +z_B).
+/// x = T^-1(z); zeta > 0 is the branch taken (thrust along +z_B), so |phi|, |theta| < pi/2.
+/// Status: kNonFinite, then checkThrustVector on a - g_W.
 ExtendedStateResult fromFlatState(const FlatState& z);
 
 }  // namespace flemc

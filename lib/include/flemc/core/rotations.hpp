@@ -8,9 +8,44 @@
 // Quaternions are Eigen's (stored x, y, z, w); the *Wxyz helpers give the (w, x, y, z) order
 // used in every flemc file format.
 
+#include <cmath>
+
 #include "flemc/core/types.hpp"
 
 namespace flemc {
+
+/// Sines and cosines of the report's XYZ angles [phi, theta, psi]. The templated FL math works
+/// from these so that callers who know them exactly (the flat map gets them from the thrust
+/// direction) need no inverse trigonometry. Works for any Eigen-compatible scalar.
+template <typename Scalar>
+struct EulerXyzTrigT {
+  Scalar s_phi = Scalar(0), c_phi = Scalar(1);
+  Scalar s_theta = Scalar(0), c_theta = Scalar(1);
+  Scalar s_psi = Scalar(0), c_psi = Scalar(1);
+};
+
+template <typename Scalar>
+EulerXyzTrigT<Scalar> eulerXyzTrig(const Vec3T<Scalar>& xyz) {
+  using std::cos;
+  using std::sin;
+  return {sin(xyz[0]), cos(xyz[0]), sin(xyz[1]), cos(xyz[1]), sin(xyz[2]), cos(xyz[2])};
+}
+
+/// R_WB = Rx(phi) Ry(theta) Rz(psi) written out from the sines and cosines.
+template <typename Scalar>
+Mat3T<Scalar> rotationFromEulerXyzTrig(const EulerXyzTrigT<Scalar>& t) {
+  Mat3T<Scalar> R;
+  R(0, 0) = t.c_theta * t.c_psi;
+  R(0, 1) = -t.c_theta * t.s_psi;
+  R(0, 2) = t.s_theta;
+  R(1, 0) = t.c_phi * t.s_psi + t.s_phi * t.s_theta * t.c_psi;
+  R(1, 1) = t.c_phi * t.c_psi - t.s_phi * t.s_theta * t.s_psi;
+  R(1, 2) = -t.s_phi * t.c_theta;
+  R(2, 0) = t.s_phi * t.s_psi - t.c_phi * t.s_theta * t.c_psi;
+  R(2, 1) = t.s_phi * t.c_psi + t.c_phi * t.s_theta * t.s_psi;
+  R(2, 2) = t.c_phi * t.c_theta;
+  return R;
+}
 
 /// Cosine of theta below which the XYZ sequence is treated as singular (gimbal lock,
 /// |theta| = pi/2): the Euler-rate matrix A is not defined there.
@@ -19,9 +54,11 @@ inline constexpr double kEulerSingularCos = 1e-9;
 /// R = Rx(phi) Ry(theta) Rz(psi) from xyz = [phi, theta, psi] [rad].
 Mat3 rotationFromEulerXyz(const Vec3& xyz);
 
-/// Inverse of rotationFromEulerXyz with theta in [-pi/2, pi/2], phi and psi in (-pi, pi].
-/// At gimbal lock (|cos theta| < kEulerSingularCos) psi is set to 0 and phi absorbs the rest,
-/// so the returned angles still reproduce R; `singular` tells the caller.
+/// Inverse of rotationFromEulerXyz with theta in [-pi/2, pi/2], phi and psi in [-pi, pi].
+/// At gimbal lock (cos theta < kEulerSingularCos) psi is set to 0 and phi absorbs the rest,
+/// so the returned angles still reproduce R (to O(cos theta)); `singular` tells the caller.
+/// Near the lock phi and psi are individually ill-conditioned (their sum or difference is not):
+/// R entries of size cos(theta) carry round-off ~1e-16, so expect ~1e-16 / cos(theta) rad.
 struct EulerXyzResult {
   Vec3 xyz = Vec3::Zero();
   bool singular = false;
@@ -34,16 +71,23 @@ Mat3 eulerXyzRateMatrix(const Vec3& xyz);
 
 /// R = Rz(yaw) Ry(pitch) Rx(roll) from zyx = [roll, pitch, yaw] [rad] (PX4/ROS convention).
 Mat3 rotationFromEulerZyx(const Vec3& roll_pitch_yaw);
-/// Inverse of rotationFromEulerZyx; at gimbal lock (|pitch| = pi/2) roll is set to 0.
+/// Inverse of rotationFromEulerZyx with pitch in [-pi/2, pi/2], roll and yaw in [-pi, pi]; at
+/// gimbal lock (cos pitch < kEulerSingularCos) roll is set to 0 and yaw absorbs the rest.
 struct EulerZyxResult {
   Vec3 roll_pitch_yaw = Vec3::Zero();
   bool singular = false;
 };
 EulerZyxResult eulerZyxFromRotation(const Mat3& R);
 
-/// Unit quaternion from/to (w, x, y, z) as stored in files.
+/// Unit quaternion from (w, x, y, z) as stored in files. The input is normalised; a zero,
+/// NaN or infinite input throws std::invalid_argument (it is user data).
 Quat quaternionFromWxyz(const Vec4& wxyz);
+/// (w, x, y, z) of q, normalised, with the sign fixed so that q and -q (the same rotation) give
+/// the same answer: w > 0, or w == 0 and the first non-zero of x, y, z positive.
 Vec4 wxyzFromQuaternion(const Quat& q);
+/// Shortcuts through the quaternion: R from (w, x, y, z) and (w, x, y, z) (sign as above) from R.
+Mat3 rotationFromWxyz(const Vec4& wxyz);
+Vec4 wxyzFromRotation(const Mat3& R);
 
 /// Skew-symmetric matrix S(w) with S(w) v = w x v.
 Mat3 skew(const Vec3& w);

@@ -14,6 +14,14 @@ using Mat4 = Eigen::Matrix4d;
 using RowVec3 = Eigen::RowVector3d;
 using Quat = Eigen::Quaterniond;
 
+/// Scalar-generic fixed-size aliases for the templated math (e.g. a forward-mode dual number).
+template <typename Scalar>
+using Vec3T = Eigen::Matrix<Scalar, 3, 1>;
+template <typename Scalar>
+using RowVec3T = Eigen::Matrix<Scalar, 1, 3>;
+template <typename Scalar>
+using Mat3T = Eigen::Matrix<Scalar, 3, 3>;
+
 /// Standard gravity magnitude [m/s^2] (the report's g = [0 0 9.81]^T).
 inline constexpr double kGravity = 9.81;
 

@@ -1,0 +1,156 @@
+#include "flemc/core/normal_form.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "flemc/core/normal_form_math.hpp"
+#include "flemc/core/rotations.hpp"
+
+namespace flemc {
+
+namespace {
+
+/// |angle| < pi/2 taken literally, and far enough from it that tan(angle) stays representable.
+bool angleInside(double angle) {
+  return std::abs(angle) < std::numbers::pi / 2 && std::cos(angle) >= kMinDomainCos;
+}
+
+}  // namespace
+
+Vec14 FlatState::pack() const {
+  Vec14 z;
+  z << r_W, v_W, a_W, jerk_W, psi, eta;
+  return z;
+}
+
+FlatState FlatState::unpack(const Vec14& z) {
+  FlatState s;
+  s.r_W = z.segment<3>(0);
+  s.v_W = z.segment<3>(3);
+  s.a_W = z.segment<3>(6);
+  s.jerk_W = z.segment<3>(9);
+  s.psi = z[12];
+  s.eta = z[13];
+  return s;
+}
+
+Vec4 NormalFormTerms::flatAccelerations(const ExtendedInput& u) const {
+  const Vec4 u_bar(u.u1_ddot, u.u_B[0], u.u_B[1], u.u_B[2]);
+  Vec4 h;
+  h << h_r, h_psi;
+  return E * u_bar + h;
+}
+
+DomainStatus checkDomain(const ExtendedState& x) {
+  if (!x.pack().allFinite()) {
+    return DomainStatus::kNonFinite;
+  }
+  if (x.zeta <= kMinZeta) {
+    return DomainStatus::kThrustTooSmall;
+  }
+  if (!angleInside(x.euler_xyz[1])) {
+    return DomainStatus::kPitchSingular;
+  }
+  if (!angleInside(x.euler_xyz[0])) {
+    return DomainStatus::kRollSingular;
+  }
+  return DomainStatus::kInside;
+}
+
+DomainStatus checkThrustVector(const ThrustVectorT<double>& thrust) {
+  if (!thrust.t_W.allFinite() || !std::isfinite(thrust.zeta) ||
+      !std::isfinite(thrust.zeta_c_theta)) {
+    return DomainStatus::kNonFinite;
+  }
+  if (thrust.zeta <= kMinZeta) {
+    return DomainStatus::kThrustTooSmall;
+  }
+  // cos(theta) = zeta_c_theta / zeta and cos(phi) = t_z / zeta_c_theta, without dividing.
+  if (thrust.zeta_c_theta < kMinDomainCos * thrust.zeta) {
+    return DomainStatus::kPitchSingular;
+  }
+  if (thrust.t_W[2] < kMinDomainCos * thrust.zeta_c_theta) {
+    return DomainStatus::kRollSingular;
+  }
+  return DomainStatus::kInside;
+}
+
+NormalFormResult normalForm(const ExtendedModel& model, const ExtendedState& x) {
+  NormalFormResult out;
+  out.status = checkDomain(x);
+  if (out.status != DomainStatus::kInside) {
+    return out;
+  }
+  const EulerXyzTrigT<double> trig = eulerXyzTrig(x.euler_xyz);
+  const Mat3 R = rotationFromEulerXyzTrig(trig);
+  const NormalFormTermsT<double> t = normalFormMath<double>(
+      trig, R, x.w_B, x.zeta, x.chi, model.inertia(), model.inertiaInverse());
+  NormalFormTerms terms;
+  terms.B_r = t.B_r;
+  terms.h_r = t.h_r;
+  terms.b_psi = t.b_psi;
+  terms.h_psi = t.h_psi;
+  terms.h_g = t.h_g;
+  terms.E.setZero();
+  terms.E.topLeftCorner<3, 3>() = t.B_r;
+  terms.E.bottomRightCorner<1, 3>() = t.b_psi;
+  if (!terms.E.allFinite() || !terms.h_r.allFinite() || !std::isfinite(terms.h_psi)) {
+    out.status = DomainStatus::kNonFinite;
+    return out;
+  }
+  out.terms = terms;
+  return out;
+}
+
+FlatStateResult toFlatState(const ExtendedState& x) {
+  FlatStateResult out;
+  out.status = checkDomain(x);
+  if (out.status != DomainStatus::kInside) {
+    return out;
+  }
+  const EulerXyzTrigT<double> trig = eulerXyzTrig(x.euler_xyz);
+  const Mat3 R = rotationFromEulerXyzTrig(trig);
+  FlatState z;
+  z.r_W = x.r_W;
+  z.v_W = x.v_W;
+  z.a_W = R.col(2) * x.zeta + gravityW();
+  // s = R ([0 0 chi]^T + S(w) [0 0 zeta]^T) = R [zeta w_y, -zeta w_x, chi]^T (report eq. jerk).
+  z.jerk_W = R * Vec3(x.zeta * x.w_B[1], -x.zeta * x.w_B[0], x.chi);
+  z.psi = x.euler_xyz[2];
+  z.eta = (headingRateRow(trig) * x.w_B)(0, 0);
+  if (!z.pack().allFinite()) {
+    out.status = DomainStatus::kNonFinite;
+    return out;
+  }
+  out.z = z;
+  return out;
+}
+
+ExtendedStateResult fromFlatState(const FlatState& z) {
+  ExtendedStateResult out;
+  if (!z.pack().allFinite()) {
+    out.status = DomainStatus::kNonFinite;
+    return out;
+  }
+  const ThrustVectorT<double> thrust = thrustVectorMath<double>(z.a_W);
+  out.status = checkThrustVector(thrust);
+  if (out.status != DomainStatus::kInside) {
+    return out;
+  }
+  const FlatAttitudeT<double> att = flatAttitudeMath<double>(thrust, z.jerk_W, z.psi, z.eta);
+  ExtendedState x;
+  x.r_W = z.r_W;
+  x.v_W = z.v_W;
+  x.euler_xyz = Vec3(att.phi, att.theta, att.psi);
+  x.w_B = att.w_B;
+  x.zeta = thrust.zeta;
+  x.chi = att.chi;
+  if (!x.pack().allFinite()) {
+    out.status = DomainStatus::kNonFinite;
+    return out;
+  }
+  out.x = x;
+  return out;
+}
+
+}  // namespace flemc
