@@ -95,7 +95,7 @@ TEST(ExtendedModel, HoverIsAnEquilibrium) {
   ExtendedState hover;
   hover.euler_xyz = Vec3(0.0, 0.0, 0.7);  // psi does not matter
   hover.zeta = kGravity;
-  EXPECT_LT(model.drift(hover).norm(), 1e-15);
+  EXPECT_LT(model.drift(hover).norm(), kModelRelTol);
 }
 
 TEST(ExtendedModel, GyroscopicTermIsEulersEquation) {

@@ -36,6 +36,8 @@ constexpr double kRk4Duration_s = 2.0;
 /// O(h^2 f''') ~ 1e-12 * O(10^3), round-off O(1e-16 |f| / h) ~ 1e-8 for |f| ~ 10^2.
 constexpr double kFdStep = 1e-6;
 constexpr double kDualVsFdRelTol = 1e-6;
+/// Same arithmetic on two paths, or values exact up to a few ulps of O(10) quantities.
+constexpr double kUlpTol = 1e-14;
 
 const Mat3 kHummingbirdInertia = Vec3(0.007, 0.007, 0.012).asDiagonal();
 constexpr double kHummingbirdMass_kg = 0.68;
@@ -294,9 +296,9 @@ TEST(FlatMapMath, DoubleTemplateEqualsEvaluate) {
   const FlatMap map(kHummingbirdMass_kg, kHummingbirdInertia);
   const FlatOutputs y = PolynomialTrajectory{}.at(1.3);
   const FlatMapPartsT<double> p = flatMapMath<double>(y, kHummingbirdMass_kg, kHummingbirdInertia);
-  EXPECT_LT(relErr(plannerQuantities(p), plannerQuantities(map.evaluate(y))), 1e-14);
-  EXPECT_NEAR(p.n_W.norm(), 1.0, 1e-15);
-  EXPECT_LT((p.R_WB.col(2) - p.n_W).norm(), 1e-15);
+  EXPECT_LT(relErr(plannerQuantities(p), plannerQuantities(map.evaluate(y))), kUlpTol);
+  EXPECT_NEAR(p.n_W.norm(), 1.0, kUlpTol);
+  EXPECT_LT((p.R_WB.col(2) - p.n_W).norm(), kUlpTol);
 }
 
 // ---- Domain, NaN, batch ------------------------------------------------------------------------
@@ -321,9 +323,9 @@ TEST(FlatMapDomain, HoverIsInside) {
   const FlatMap map(kHummingbirdMass_kg, kHummingbirdInertia);
   const FlatMapResult r = map.evaluate(hoverOutputs());
   ASSERT_EQ(r.status, DomainStatus::kInside);
-  EXPECT_LT((r.x.euler_xyz - Vec3(0.0, 0.0, 0.4)).norm(), 1e-15);
-  EXPECT_NEAR(r.x.zeta, kGravity, 1e-15);
-  EXPECT_NEAR(r.thrust_N, kHummingbirdMass_kg * kGravity, 1e-14);
+  EXPECT_LT((r.x.euler_xyz - Vec3(0.0, 0.0, 0.4)).norm(), kUlpTol);
+  EXPECT_NEAR(r.x.zeta, kGravity, kUlpTol);
+  EXPECT_NEAR(r.thrust_N, kHummingbirdMass_kg * kGravity, kUlpTol);
   EXPECT_EQ(r.cos_tilt, 1.0);
 }
 
@@ -338,12 +340,12 @@ TEST(FlatMapDomain, BoundaryCasesGiveTheDocumentedStatus) {
       {Vec3(0.0, 0.0, 0.5 * kMinZeta), DomainStatus::kThrustTooSmall},
       {Vec3(3.0, 0.0, 0.0), DomainStatus::kPitchSingular},             // theta = +pi/2
       {Vec3(-3.0, 0.0, 0.0), DomainStatus::kPitchSingular},            // theta = -pi/2
-      {Vec3(3.0, 0.0, 1e-10), DomainStatus::kPitchSingular},           // cos theta < 1e-9
+      {Vec3(3.0, 0.0, 0.1 * kMinDomainCos), DomainStatus::kPitchSingular},  // in the band
       {Vec3(0.0, 5.0, 0.0), DomainStatus::kRollSingular},              // phi = -pi/2
       {Vec3(0.0, -5.0, 0.0), DomainStatus::kRollSingular},             // phi = +pi/2
       {Vec3(1.0, 2.0, -0.5), DomainStatus::kRollSingular},             // |phi| > pi/2
       {Vec3(0.0, 0.0, -9.81), DomainStatus::kRollSingular},            // thrust straight down
-      {Vec3(0.0, 1.0, 1e-10), DomainStatus::kRollSingular},            // cos phi < 1e-9
+      {Vec3(0.0, 1.0, 0.1 * kMinDomainCos), DomainStatus::kRollSingular},   // in the band
   }};
   for (const Case& c : cases) {
     FlatOutputs y = hoverOutputs();
