@@ -16,7 +16,9 @@ class FlSampler {
  public:
   explicit FlSampler(unsigned seed) : rng_(seed) {}
 
-  double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng_); }
+  double uniform(double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng_);
+  }
   Vec3 uniformVec3(double half_range) {
     return {uniform(-half_range, half_range), uniform(-half_range, half_range),
             uniform(-half_range, half_range)};

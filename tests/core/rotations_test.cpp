@@ -94,8 +94,8 @@ TEST(Rotations, XyzNearAndAtGimbalLock) {
     EXPECT_NEAR(e_near.xyz[0], near[0], kNearLockAngleTol);
     EXPECT_NEAR(e_near.xyz[2], near[2], kNearLockAngleTol);
 
-    // Exactly at the lock (and 0.1 kEulerSingularCos from it, inside the singular band): psi = 0 reported,
-    // phi absorbs phi +- psi, R reproduced.
+    // Exactly at the lock (and 0.1 kEulerSingularCos from it, inside the singular band):
+    // psi = 0 reported, phi absorbs phi +- psi, R reproduced.
     const std::array<double, 2> offsets{0.0, 0.1 * kEulerSingularCos};
     for (const double offset : offsets) {
       const Vec3 at(0.3, sign * (pi / 2 - offset), -0.7);
