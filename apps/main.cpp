@@ -1,17 +1,21 @@
 // flemc command-line entry point: one sub-command per file in apps/.
 #include <CLI/CLI.hpp>
 
-#include <iostream>
+#include <string>
+
+#include "cli.hpp"
+#include "commands.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"flemc: feedback-linearized quadrotor planning, EMC tuning and identification"};
   app.set_version_flag("--version", std::string("flemc ") + FLEMC_VERSION);
   app.require_subcommand(1);
-  app.add_subcommand("demo", "Run the whole pipeline on a config (default data/configs/demo.yaml)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  return 0;
+  flemc::cli::registerPlanCommand(app);
+  flemc::cli::registerSimulateCommand(app);
+  flemc::cli::registerTuneCommand(app);
+  flemc::cli::registerIdentifyCommand(app);
+  flemc::cli::registerDemoCommand(app);
+  flemc::cli::registerConfigCommand(app);
+  flemc::cli::registerLogCommand(app);
+  return flemc::cli::run(app, argc, argv);
 }

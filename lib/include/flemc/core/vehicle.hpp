@@ -16,15 +16,26 @@ enum class SpinDirection { kCounterClockwise = +1, kClockwise = -1 };
 struct Rotor {
   Vec3 position_B = Vec3::Zero();  ///< rotor hub position in B relative to the centre of mass [m]
   SpinDirection spin = SpinDirection::kCounterClockwise;
+
+  bool operator==(const Rotor&) const = default;
 };
 
 inline constexpr int kNumRotors = 4;
+
+/// Rotor layouts: X (rotors at +-45 deg from the x axis) and + (rotors on the axes).
+enum class RotorLayout { kX, kPlus };
+
+/// Places four rotors at distance arm_length_m from the CoM in the x-y plane of B (x forward,
+/// y left), in PX4's motor order. X: front-right, rear-left, front-left, rear-right.
+/// +: right, left, front, rear. In both, rotors 1 and 2 spin CCW and rotors 3 and 4 CW.
+std::array<Rotor, kNumRotors> makeRotorLayout(RotorLayout layout, double arm_length_m);
 
 struct Vehicle {
   std::string name = "hummingbird";
   double mass_kg = 0.68;                                   ///< [kg]
   Mat3 inertia_kgm2 = Vec3(0.007, 0.007, 0.012).asDiagonal();  ///< J about the CoM in B [kg m^2]
-  std::array<Rotor, kNumRotors> rotors{};                  ///< filled by a layout or explicitly
+  /// Defaults to the AscTec Hummingbird of RotorS: + layout, arm 0.17 m (front/rear CW).
+  std::array<Rotor, kNumRotors> rotors = makeRotorLayout(RotorLayout::kPlus, 0.17);
   double thrust_coefficient = 8.54858e-6;      ///< k_f: rotor thrust = k_f Omega^2 [N/(rad/s)^2]
   double drag_torque_coefficient = 1.367773e-7;  ///< k_m: rotor drag torque = k_m Omega^2 [N m/(rad/s)^2]
   double rotor_speed_min_rad_s = 0.0;            ///< [rad/s]
@@ -43,14 +54,8 @@ struct Vehicle {
   double zetaMax() const;
   /// Largest body torque magnitude per axis reachable inside the rotor speed box [N m].
   Vec3 torqueLimits() const;
+
+  bool operator==(const Vehicle&) const = default;
 };
-
-/// Rotor layouts: X (rotors at +-45 deg from the x axis) and + (rotors on the axes).
-enum class RotorLayout { kX, kPlus };
-
-/// Places four rotors at distance arm_length_m from the CoM in the x-y plane of B (x forward,
-/// y left), in PX4's motor order. X: front-right, rear-left, front-left, rear-right.
-/// +: right, left, front, rear. In both, rotors 1 and 2 spin CCW and rotors 3 and 4 CW.
-std::array<Rotor, kNumRotors> makeRotorLayout(RotorLayout layout, double arm_length_m);
 
 }  // namespace flemc

@@ -1,0 +1,40 @@
+#include "cli.hpp"
+
+#include <exception>
+#include <iostream>
+
+#include "flemc/core/config_error.hpp"
+
+namespace flemc::cli {
+
+int run(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+    return kExitOk;
+  } catch (const CLI::ParseError& e) {
+    // --help and --version arrive here too, with exit code 0.
+    return app.exit(e) == 0 ? kExitOk : kExitUsageError;
+  } catch (const ConfigError& e) {
+    std::cerr << "flemc: config error: " << e.what() << "\n";
+    return kExitUsageError;
+  } catch (const CommandError& e) {
+    std::cerr << "flemc: " << e.what() << "\n";
+    return e.code();
+  } catch (const std::exception& e) {
+    std::cerr << "flemc: error: " << e.what() << "\n";
+    return kExitRuntimeFailure;
+  }
+}
+
+CLI::App* registerPendingCommand(CLI::App& app, const std::string& name,
+                                 const std::string& description, const std::string& planned_in) {
+  CLI::App* sub = app.add_subcommand(name, description + " (not available yet)");
+  sub->allow_extras();
+  sub->callback([name, planned_in] {
+    throw CommandError(kExitRuntimeFailure,
+                       name + ": not available yet (" + planned_in + ")");
+  });
+  return sub;
+}
+
+}  // namespace flemc::cli

@@ -1,0 +1,39 @@
+#pragma once
+// Shared pieces of the flemc command line: exit codes, the exception a command throws to end
+// with a given code, the one place exceptions become exit codes, and the placeholder for
+// sub-commands that later work fills in.
+
+#include <CLI/CLI.hpp>
+
+#include <stdexcept>
+#include <string>
+
+namespace flemc::cli {
+
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitRuntimeFailure = 1,  ///< the command ran and failed (solver failure, I/O, not available)
+  kExitUsageError = 2,      ///< bad command line or bad configuration (message names key/file/line)
+};
+
+/// Thrown by a command to stop with `code` and print `what()` on stderr.
+class CommandError : public std::runtime_error {
+ public:
+  CommandError(ExitCode code, const std::string& message)
+      : std::runtime_error(message), code_(code) {}
+  ExitCode code() const { return code_; }
+
+ private:
+  ExitCode code_;
+};
+
+/// Parses the command line and runs the chosen command; maps every exception to an exit code:
+/// CLI11 usage errors and flemc::ConfigError -> 2, CommandError -> its code, anything else -> 1.
+int run(CLI::App& app, int argc, char** argv);
+
+/// A sub-command that exists in `flemc --help` but is not implemented yet: it accepts any
+/// arguments, says so on stderr and exits with kExitRuntimeFailure.
+CLI::App* registerPendingCommand(CLI::App& app, const std::string& name,
+                                 const std::string& description, const std::string& planned_in);
+
+}  // namespace flemc::cli

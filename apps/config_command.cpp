@@ -1,0 +1,76 @@
+// flemc config --defaults | --check FILE
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include "cli.hpp"
+#include "commands.hpp"
+#include "flemc/core/config.hpp"
+#include "flemc/core/config_writer.hpp"
+
+namespace flemc::cli {
+
+namespace {
+
+struct ConfigOptions {
+  bool defaults = false;
+  std::string check_file;
+};
+
+// Significant digits of the derived figures (they are for reading, not for reloading).
+constexpr int kSummaryDigits = 6;
+constexpr double kPercent = 100.0;
+
+std::string number(double x) {
+  std::ostringstream out;
+  out << std::setprecision(kSummaryDigits) << x;
+  return out.str();
+}
+
+/// The derived vehicle figures, as YAML comments (so the whole output stays a loadable config).
+std::string vehicleSummary(const Vehicle& v) {
+  const double hover = v.hoverRotorSpeed();
+  const Vec3 tau = v.torqueLimits();
+  std::ostringstream out;
+  out << "# derived from the vehicle (not config keys):\n"
+      << "#   hover_rotor_speed: " << number(hover) << " rad/s  ("
+      << number(kPercent * hover / v.rotor_speed_max_rad_s) << " % of rotor_speed_max)\n"
+      << "#   zeta_min: " << number(v.zetaMin()) << " m/s^2  (collective thrust / mass, rotors at "
+      << "rotor_speed_min)\n"
+      << "#   zeta_max: " << number(v.zetaMax()) << " m/s^2  (thrust-to-weight "
+      << number(v.zetaMax() / kGravity) << ")\n"
+      << "#   torque_limits: [" << number(tau.x()) << ", " << number(tau.y()) << ", "
+      << number(tau.z()) << "] N m  (about x_B, y_B, z_B, each alone)\n";
+  return out.str();
+}
+
+void runConfig(const ConfigOptions& options) {
+  if (options.defaults) {
+    std::cout << defaultConfigYaml();
+    return;
+  }
+  const Config config = loadConfigFile(options.check_file);
+  std::cout << configToYaml(config, options.check_file +
+                                        ": OK\nresolved configuration (presets expanded):")
+            << "\n"
+            << vehicleSummary(config.vehicle);
+}
+
+}  // namespace
+
+void registerConfigCommand(CLI::App& app) {
+  auto options = std::make_shared<ConfigOptions>();
+  CLI::App* sub = app.add_subcommand("config", "Print the default config, or check a config file");
+  CLI::Option* defaults =
+      sub->add_flag("--defaults", options->defaults, "Print every key with its default as YAML");
+  CLI::Option* check = sub->add_option("--check", options->check_file,
+                                       "Validate FILE and print the resolved configuration")
+                           ->type_name("FILE");
+  defaults->excludes(check);
+  sub->require_option(1);
+  sub->callback([options] { runConfig(*options); });
+}
+
+}  // namespace flemc::cli

@@ -1,0 +1,44 @@
+#pragma once
+// The root of a flemc configuration file: one member per section. Sections are config structs
+// (config_types.hpp): defaults in member initialisers, fields listed once in visit().
+//
+// Adding a section (e.g. `plan:`) takes three lines here: include its header, add the member
+// `PlanConfig plan;`, and add `v.field("plan", plan, "what it is");` to visit().
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "flemc/core/config_reader.hpp"
+#include "flemc/core/vehicle.hpp"
+#include "flemc/core/vehicle_config.hpp"
+
+namespace flemc {
+
+struct Config {
+  Vehicle vehicle;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("vehicle", vehicle,
+            "the vehicle: these keys, a preset name (crazyflie | hummingbird | iris) or vehicle "
+            "file path, or {preset: NAME, <key>: <override>, ...}",
+            Required{});
+  }
+};
+
+/// Reads and validates a config file; throws ConfigError naming key, file and line.
+Config loadConfigFile(const std::filesystem::path& file, const ConfigLoadOptions& options = {});
+/// Same for text in memory (an embedded config); `name` stands for the file name in messages.
+Config loadConfigString(std::string_view text, const std::string& name,
+                        const ConfigLoadOptions& options = {});
+
+/// The YAML of a config, every key documented; it loads back to the same Config.
+std::string configToYaml(const Config& config, std::string_view header = {});
+/// configToYaml(Config{}) with a header: what `flemc config --defaults` prints.
+std::string defaultConfigYaml();
+
+/// Checks a Config built or changed in code with the rules of the reader.
+void validateConfig(const Config& config);
+
+}  // namespace flemc

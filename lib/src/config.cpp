@@ -1,0 +1,36 @@
+#include "flemc/core/config.hpp"
+
+#include "flemc/core/config_validator.hpp"
+#include "flemc/core/config_writer.hpp"
+
+namespace flemc {
+
+Config loadConfigFile(const std::filesystem::path& file, const ConfigLoadOptions& options) {
+  Config config;
+  ConfigReader reader(options);
+  reader.readFile(file, config);
+  return config;
+}
+
+Config loadConfigString(std::string_view text, const std::string& name,
+                        const ConfigLoadOptions& options) {
+  Config config;
+  ConfigReader reader(options);
+  reader.readString(text, name, config);
+  return config;
+}
+
+std::string configToYaml(const Config& config, std::string_view header) {
+  return toConfigYaml(config, header);
+}
+
+std::string defaultConfigYaml() {
+  return configToYaml(Config{},
+                      "flemc configuration: every key with its default value.\n"
+                      "SI units (m, s, rad, kg, N); angles in radians. Unknown keys are errors.\n"
+                      "A key marked 'required' must be given when its section is written out.");
+}
+
+void validateConfig(const Config& config) { validateConfigStruct(config); }
+
+}  // namespace flemc

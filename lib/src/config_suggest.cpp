@@ -1,0 +1,55 @@
+#include "flemc/core/config_suggest.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <numeric>
+
+namespace flemc {
+
+namespace {
+// Shortest fragment accepted as an abbreviation ("thr" for "thrust_coefficient").
+constexpr std::size_t kMinPrefixLength = 3;
+
+char lower(char c) { return static_cast<char>(std::tolower(static_cast<unsigned char>(c))); }
+
+bool isPrefixOf(std::string_view prefix, std::string_view word) {
+  if (prefix.size() < kMinPrefixLength || prefix.size() > word.size()) return false;
+  for (std::size_t i = 0; i < prefix.size(); ++i)
+    if (lower(prefix[i]) != lower(word[i])) return false;
+  return true;
+}
+}  // namespace
+
+std::size_t editDistance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  std::iota(row.begin(), row.end(), std::size_t{0});
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      const std::size_t substitution = diagonal + (lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1);
+      row[j] = std::min({above + 1, row[j - 1] + 1, substitution});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+std::optional<std::string_view> closestName(std::string_view given,
+                                            const std::vector<std::string_view>& candidates) {
+  std::optional<std::string_view> best;
+  std::size_t best_distance = 0;
+  const std::size_t max_distance = std::max<std::size_t>(1, given.size() / 3);
+  for (const auto& c : candidates) {
+    const std::size_t d = editDistance(given, c);
+    const bool plausible = d <= max_distance || isPrefixOf(given, c) || isPrefixOf(c, given);
+    if (plausible && (!best || d < best_distance)) {
+      best = c;
+      best_distance = d;
+    }
+  }
+  return best;
+}
+
+}  // namespace flemc

@@ -1,0 +1,209 @@
+#include "flemc/core/vehicle_config.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+
+#include "flemc/core/config_validator.hpp"
+#include "flemc/core/config_writer.hpp"
+
+namespace flemc {
+
+namespace {
+
+// A rigid body's principal moments obey J1 + J2 >= J3; 1e-9 relative absorbs rounding of typed
+// values (a thin plate sits exactly on the bound).
+constexpr double kInertiaTriangleRelTolerance = 1e-9;
+// Rotors closer together than this are at one point [m] (far below any real hub spacing).
+constexpr double kCoincidentRotorsM = 1e-9;
+// Reciprocal condition number of the row-scaled allocation matrix below which the mixer would
+// need rotor-speed ratios beyond 1e6 to realise a unit torque: treated as singular.
+constexpr double kMinAllocationReciprocalCondition = 1e-6;
+
+std::array<Rotor, kNumRotors> rotorsOf(const VehicleSpec& s) {
+  if (s.rotors) {
+    std::array<Rotor, kNumRotors> out{};
+    for (int i = 0; i < kNumRotors; ++i) {
+      out[i].position_B = (*s.rotors)[i].position_m;
+      out[i].spin = (*s.rotors)[i].spin;
+    }
+    return out;
+  }
+  return makeRotorLayout(*s.layout, *s.arm_length_m);
+}
+
+double dragTorqueOf(const VehicleSpec& s) {
+  return s.drag_torque_coefficient ? *s.drag_torque_coefficient
+                                   : *s.moment_constant_m * s.thrust_coefficient;
+}
+
+/// sigma_min / sigma_max of the allocation matrix with each row scaled to unit max-norm (rows
+/// carry different units: N and N m).
+double allocationReciprocalCondition(const Mat4& M) {
+  Mat4 scaled = M;
+  for (int r = 0; r < 4; ++r) {
+    const double row_max = scaled.row(r).cwiseAbs().maxCoeff();
+    if (row_max > 0.0) scaled.row(r) /= row_max;
+  }
+  const Vec4 sigma = Eigen::JacobiSVD<Mat4>(scaled).singularValues();
+  return sigma[0] > 0.0 ? sigma[3] / sigma[0] : 0.0;
+}
+
+/// The layout and arm length that reproduce `rotors` bit for bit, if any.
+std::optional<std::pair<RotorLayout, double>> matchLayout(const std::array<Rotor, kNumRotors>& rotors) {
+  const double norm = rotors[0].position_B.norm();
+  const std::array<double, 3> arms{norm, std::nextafter(norm, 0.0),
+                                   std::nextafter(norm, std::numeric_limits<double>::infinity())};
+  for (const RotorLayout layout : {RotorLayout::kX, RotorLayout::kPlus}) {
+    for (const double arm : arms) {
+      if (arm > 0.0 && makeRotorLayout(layout, arm) == rotors) return std::pair{layout, arm};
+    }
+  }
+  return std::nullopt;
+}
+
+/// The moment constant k_m / k_f with the fewest digits that reproduces k_m exactly, when it
+/// reads shorter than k_m itself.
+std::optional<double> shortMomentConstant(double k_f, double k_m) {
+  constexpr int kMaxDigits = std::numeric_limits<double>::max_digits10;
+  const double ratio = k_m / k_f;
+  for (int digits = 1; digits <= kMaxDigits; ++digits) {
+    char text[64];
+    std::snprintf(text, sizeof(text), "%.*g", digits, ratio);
+    const double candidate = std::strtod(text, nullptr);
+    if (candidate * k_f != k_m) continue;
+    if (formatConfigNumber(candidate).size() < formatConfigNumber(k_m).size()) return candidate;
+    return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+void VehicleSpec::check(const CheckContext& c) const {
+  // Geometry: exactly one of layout + arm_length, or rotors.
+  if (rotors) {
+    c.require(!layout && !arm_length_m, layout ? "layout" : "arm_length",
+              "give either rotors, or layout + arm_length, not both");
+  } else {
+    c.require(layout || arm_length_m, "",
+              "missing rotor geometry: give layout (x | plus) with arm_length, or a rotors list");
+    c.require(layout.has_value(), "arm_length", "arm_length needs layout (x | plus)");
+    c.require(arm_length_m.has_value(), "layout", "layout needs arm_length [m]");
+  }
+  // Yaw drag: exactly one of k_m or k_m / k_f.
+  c.require(drag_torque_coefficient || moment_constant_m, "",
+            "missing yaw drag: give drag_torque_coefficient [N m/(rad/s)^2] or moment_constant [m]");
+  c.require(!(drag_torque_coefficient && moment_constant_m), "moment_constant",
+            "give either drag_torque_coefficient or moment_constant, not both");
+
+  c.require(rotor_speed_max_rad_s > rotor_speed_min_rad_s, "rotor_speed_max",
+            "must be greater than rotor_speed_min (" + formatConfigNumber(rotor_speed_min_rad_s) +
+                " rad/s), got " + formatConfigNumber(rotor_speed_max_rad_s));
+
+  const Vec3 moments =
+      Eigen::SelfAdjointEigenSolver<Mat3>(inertia_kgm2, Eigen::EigenvaluesOnly).eigenvalues();
+  c.require(moments[0] + moments[1] >= moments[2] * (1.0 - kInertiaTriangleRelTolerance), "inertia",
+            "principal moments " + formatConfigNumber(moments[0]) + ", " +
+                formatConfigNumber(moments[1]) + ", " + formatConfigNumber(moments[2]) +
+                " break J1 + J2 >= J3: no rigid body has this inertia");
+
+  const Vehicle v = toVehicle();
+  const std::string_view geometry_key = rotors ? "rotors" : "layout";
+  double spread = 0.0;
+  for (const auto& r : v.rotors) spread = std::max(spread, (r.position_B - v.rotors[0].position_B).norm());
+  c.require(spread > kCoincidentRotorsM, geometry_key, "all rotors are at the same position");
+  const double rcond = allocationReciprocalCondition(v.allocationMatrix());
+  c.require(rcond > kMinAllocationReciprocalCondition, geometry_key,
+            "the rotors cannot produce independent thrust and roll, pitch, yaw torques "
+            "(allocation matrix singular, reciprocal condition number " +
+                formatConfigNumber(rcond) + "): check the rotor positions and spins");
+
+  const double hover = v.hoverRotorSpeed();
+  c.require(hover < rotor_speed_max_rad_s, "rotor_speed_max",
+            "hovering needs " + formatConfigNumber(hover) + " rad/s per rotor (mass " +
+                formatConfigNumber(mass_kg) + " kg, thrust_coefficient " +
+                formatConfigNumber(thrust_coefficient) + "), above rotor_speed_max " +
+                formatConfigNumber(rotor_speed_max_rad_s) + ": the vehicle cannot lift itself");
+  c.require(hover > rotor_speed_min_rad_s, "rotor_speed_min",
+            "hovering needs " + formatConfigNumber(hover) + " rad/s per rotor, below rotor_speed_min " +
+                formatConfigNumber(rotor_speed_min_rad_s) + ": the vehicle cannot descend");
+}
+
+void VehicleSpec::afterOverride(const ConfigKeySet& given) {
+  const bool gave_rotors = given.contains("rotors");
+  const bool gave_layout = given.contains("layout") || given.contains("arm_length");
+  if (gave_rotors && !gave_layout) {
+    layout.reset();
+    arm_length_m.reset();
+  }
+  if (gave_layout && !gave_rotors) rotors.reset();
+  const bool gave_km = given.contains("drag_torque_coefficient");
+  const bool gave_moment = given.contains("moment_constant");
+  if (gave_km && !gave_moment) moment_constant_m.reset();
+  if (gave_moment && !gave_km) drag_torque_coefficient.reset();
+}
+
+Vehicle VehicleSpec::toVehicle() const {
+  Vehicle v;
+  v.name = name;
+  v.mass_kg = mass_kg;
+  v.inertia_kgm2 = inertia_kgm2;
+  v.rotors = rotorsOf(*this);
+  v.thrust_coefficient = thrust_coefficient;
+  v.drag_torque_coefficient = dragTorqueOf(*this);
+  v.rotor_speed_min_rad_s = rotor_speed_min_rad_s;
+  v.rotor_speed_max_rad_s = rotor_speed_max_rad_s;
+  v.motor_time_constant_up_s = motor_time_constant_up_s;
+  v.motor_time_constant_down_s = motor_time_constant_down_s;
+  v.rotor_drag_per_s = rotor_drag_per_s;
+  return v;
+}
+
+VehicleSpec VehicleSpec::fromVehicle(const Vehicle& v) {
+  VehicleSpec s;
+  s.name = v.name;
+  s.mass_kg = v.mass_kg;
+  s.inertia_kgm2 = v.inertia_kgm2;
+  if (const auto layout = matchLayout(v.rotors)) {
+    s.layout = layout->first;
+    s.arm_length_m = layout->second;
+  } else {
+    s.rotors.emplace();
+    for (const auto& r : v.rotors) s.rotors->push_back({r.position_B, r.spin});
+  }
+  s.thrust_coefficient = v.thrust_coefficient;
+  // A preset written with moment_constant reads back with it (when that gives k_m exactly).
+  if (const auto mc = shortMomentConstant(v.thrust_coefficient, v.drag_torque_coefficient)) {
+    s.moment_constant_m = *mc;
+  } else {
+    s.drag_torque_coefficient = v.drag_torque_coefficient;
+  }
+  s.rotor_speed_min_rad_s = v.rotor_speed_min_rad_s;
+  s.rotor_speed_max_rad_s = v.rotor_speed_max_rad_s;
+  s.motor_time_constant_up_s = v.motor_time_constant_up_s;
+  s.motor_time_constant_down_s = v.motor_time_constant_down_s;
+  s.rotor_drag_per_s = v.rotor_drag_per_s;
+  return s;
+}
+
+void validateVehicle(const Vehicle& vehicle, const std::string& path) {
+  validateConfigStruct(VehicleSpec::fromVehicle(vehicle), path);
+}
+
+Vehicle loadVehicleFile(const std::filesystem::path& file, const ConfigLoadOptions& options) {
+  VehicleSpec spec;
+  ConfigReader reader(options);
+  reader.readFile(file, spec);
+  return spec.toVehicle();
+}
+
+std::string vehicleToYaml(const Vehicle& vehicle, std::string_view header) {
+  return toConfigYaml(VehicleSpec::fromVehicle(vehicle), header);
+}
+
+}  // namespace flemc
