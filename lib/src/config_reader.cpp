@@ -27,7 +27,9 @@ bool isPlain(const YAML::Node& node) { return node.Tag() == kPlainScalarTag; }
 std::string describe(const YAML::Node& node) {
   switch (node.Type()) {
     case YAML::NodeType::Null: return "nothing (null)";
-    case YAML::NodeType::Sequence: return "a list of " + std::to_string(node.size()) + " entries";
+    case YAML::NodeType::Sequence:
+      return node.size() == 1 ? std::string("a list of 1 entry")
+                              : "a list of " + std::to_string(node.size()) + " entries";
     case YAML::NodeType::Map: return "a mapping";
     case YAML::NodeType::Scalar:
       return isPlain(node) ? "'" + node.Scalar() + "'" : "the quoted string \"" + node.Scalar() + "\"";

@@ -94,6 +94,15 @@ std::optional<RuleViolation> DissipativeMatrix::violation(const Mat3& m) const {
                                formatConfigNumber(lambda_min)};
 }
 
+std::string_view CheckContext::blame(std::initializer_list<std::string_view> keys) const {
+  const std::string own_file = locateKey(where_, path_).file;
+  for (const auto key : keys) {
+    const std::string p = joinKeyPath(path_, key);
+    if (where_ != nullptr && where_->contains(p) && where_->at(p).file == own_file) return key;
+  }
+  return *keys.begin();
+}
+
 void CheckContext::fail(std::string_view key, const std::string& message) const {
   const std::string p = joinKeyPath(path_, key);
   throw ConfigError(locateKey(where_, p), p, message);

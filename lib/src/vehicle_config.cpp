@@ -41,6 +41,13 @@ double dragTorqueOf(const VehicleSpec& s) {
                                    : *s.moment_constant_m * s.thrust_coefficient;
 }
 
+/// A derived figure for a message (not to be read back): 6 significant digits.
+std::string approx(double x) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.6g", x);
+  return text;
+}
+
 /// sigma_min / sigma_max of the allocation matrix with each row scaled to unit max-norm (rows
 /// carry different units: N and N m).
 double allocationReciprocalCondition(const Mat4& M) {
@@ -101,9 +108,10 @@ void VehicleSpec::check(const CheckContext& c) const {
   c.require(!(drag_torque_coefficient && moment_constant_m), "moment_constant",
             "give either drag_torque_coefficient or moment_constant, not both");
 
-  c.require(rotor_speed_max_rad_s > rotor_speed_min_rad_s, "rotor_speed_max",
-            "must be greater than rotor_speed_min (" + formatConfigNumber(rotor_speed_min_rad_s) +
-                " rad/s), got " + formatConfigNumber(rotor_speed_max_rad_s));
+  c.require(rotor_speed_max_rad_s > rotor_speed_min_rad_s, {"rotor_speed_max", "rotor_speed_min"},
+            "rotor_speed_max (" + formatConfigNumber(rotor_speed_max_rad_s) +
+                " rad/s) must be greater than rotor_speed_min (" +
+                formatConfigNumber(rotor_speed_min_rad_s) + " rad/s)");
 
   const Vec3 moments =
       Eigen::SelfAdjointEigenSolver<Mat3>(inertia_kgm2, Eigen::EigenvaluesOnly).eigenvalues();
@@ -121,16 +129,16 @@ void VehicleSpec::check(const CheckContext& c) const {
   c.require(rcond > kMinAllocationReciprocalCondition, geometry_key,
             "the rotors cannot produce independent thrust and roll, pitch, yaw torques "
             "(allocation matrix singular, reciprocal condition number " +
-                formatConfigNumber(rcond) + "): check the rotor positions and spins");
+                approx(rcond) + "): check the rotor positions and spins");
 
   const double hover = v.hoverRotorSpeed();
-  c.require(hover < rotor_speed_max_rad_s, "rotor_speed_max",
-            "hovering needs " + formatConfigNumber(hover) + " rad/s per rotor (mass " +
+  c.require(hover < rotor_speed_max_rad_s, {"rotor_speed_max", "mass", "thrust_coefficient"},
+            "hovering needs " + approx(hover) + " rad/s per rotor (mass " +
                 formatConfigNumber(mass_kg) + " kg, thrust_coefficient " +
                 formatConfigNumber(thrust_coefficient) + "), above rotor_speed_max " +
                 formatConfigNumber(rotor_speed_max_rad_s) + ": the vehicle cannot lift itself");
-  c.require(hover > rotor_speed_min_rad_s, "rotor_speed_min",
-            "hovering needs " + formatConfigNumber(hover) + " rad/s per rotor, below rotor_speed_min " +
+  c.require(hover > rotor_speed_min_rad_s, {"rotor_speed_min", "mass", "thrust_coefficient"},
+            "hovering needs " + approx(hover) + " rad/s per rotor, below rotor_speed_min " +
                 formatConfigNumber(rotor_speed_min_rad_s) + ": the vehicle cannot descend");
 }
 

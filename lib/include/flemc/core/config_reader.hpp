@@ -142,6 +142,11 @@ class ConfigFieldReader {
       return;
     }
     const std::string path = joinKeyPath(path_, key);
+    // "key:" with nothing after it: report at the key (yaml-cpp marks the null at the next line).
+    if constexpr (!kIsStdOptional<F>) {
+      if (entry->value.IsNull())
+        reader_.fail(entry->key_node, path, "has no value (give one, or remove the key)");
+    }
     reader_.readValue(entry->value, path, value);
     checkRules(value, path, &reader_.locations(), rules...);
     given_.emplace(key);

@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <initializer_list>
 #include <map>
 #include <optional>
 #include <string>
@@ -165,12 +166,20 @@ class CheckContext {
   void require(bool ok, std::string_view key, const std::string& message) const {
     if (!ok) fail(key, message);
   }
+  /// For a rule between several keys: names the first key written in the same file as the
+  /// struct itself (on a preset with overrides: the override that broke the rule), else keys[0].
+  void require(bool ok, std::initializer_list<std::string_view> keys,
+               const std::string& message) const {
+    if (!ok) fail(blame(keys), message);
+  }
   [[noreturn]] void fail(std::string_view key, const std::string& message) const;
 
   const std::string& path() const { return path_; }
   const LocationMap* locations() const { return where_; }
 
  private:
+  std::string_view blame(std::initializer_list<std::string_view> keys) const;
+
   std::string path_;
   const LocationMap* where_;
 };

@@ -7,7 +7,8 @@
 
 namespace flemc {
 
-/// Edit distance (insertions, deletions, substitutions; case-insensitive).
+/// Edit distance: insertions, deletions, substitutions and adjacent transpositions count 1 each;
+/// case-insensitive.
 std::size_t editDistance(std::string_view a, std::string_view b);
 
 /// The candidate closest to `given`, if it is close enough to be a plausible typo: an edit

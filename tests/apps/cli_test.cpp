@@ -1,0 +1,143 @@
+// The flemc executable: sub-commands, exit codes (0 ok, 1 runtime failure, 2 usage/config
+// error) and `flemc config` end to end.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "flemc/core/config.hpp"
+
+namespace flemc {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const fs::path& file) {
+  std::ifstream in(file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("flemc_cli_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+
+  /// Runs `flemc <args>` with stdout and stderr captured in files.
+  RunResult run(const std::string& args) const {
+    const fs::path out = dir_ / "stdout.txt";
+    const fs::path err = dir_ / "stderr.txt";
+    const std::string command = std::string("'") + FLEMC_BINARY + "' " + args + " >'" +
+                                out.string() + "' 2>'" + err.string() + "'";
+    const int status = std::system(command.c_str());
+    RunResult r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    return r;
+  }
+
+  fs::path write(const std::string& name, const std::string& text) const {
+    const fs::path file = dir_ / name;
+    std::ofstream(file) << text;
+    return file;
+  }
+
+  fs::path dir_;
+};
+
+const std::string kDemo = std::string(FLEMC_SOURCE_DIR) + "/data/configs/demo.yaml";
+
+TEST_F(Cli, HelpListsEverySubCommand) {
+  const RunResult r = run("--help");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  for (const std::string sub : {"plan", "simulate", "tune", "identify", "demo", "config", "log"}) {
+    EXPECT_NE(r.out.find("\n  " + sub + " "), std::string::npos) << sub << " missing in:\n" << r.out;
+  }
+}
+
+TEST_F(Cli, Version) {
+  const RunResult r = run("--version");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.out.rfind("flemc ", 0), 0u) << r.out;
+}
+
+TEST_F(Cli, UsageErrorsExitWithTwo) {
+  EXPECT_EQ(run("").exit_code, 2);
+  EXPECT_EQ(run("no-such-command").exit_code, 2);
+  EXPECT_EQ(run("config").exit_code, 2);
+  EXPECT_EQ(run("config --defaults --check x.yaml").exit_code, 2);
+}
+
+TEST_F(Cli, PendingCommandsSayNotAvailableAndExitWithOne) {
+  for (const std::string sub : {"plan", "simulate", "tune", "identify", "demo", "log"}) {
+    const RunResult r = run(sub + " '" + kDemo + "' -o out");
+    EXPECT_EQ(r.exit_code, 1) << sub;
+    EXPECT_NE(r.err.find(sub + ": not available yet"), std::string::npos) << r.err;
+  }
+}
+
+TEST_F(Cli, DefaultsPrintValidYamlThatChecksAndLoadsBack) {
+  const RunResult defaults = run("config --defaults");
+  ASSERT_EQ(defaults.exit_code, 0) << defaults.err;
+  const fs::path file = write("defaults.yaml", defaults.out);
+  EXPECT_EQ(loadConfigFile(file).vehicle, Config{}.vehicle);
+  const RunResult check = run("config --check '" + file.string() + "'");
+  EXPECT_EQ(check.exit_code, 0) << check.err;
+}
+
+TEST_F(Cli, CheckPrintsTheResolvedVehicleAndDerivedFigures) {
+  const RunResult r = run("config --check '" + kDemo + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Vehicle hummingbird = loadConfigString("vehicle: hummingbird\n", "<text>").vehicle;
+  // The output is itself a config: the resolved vehicle, presets expanded.
+  EXPECT_EQ(loadConfigFile(write("resolved.yaml", r.out)).vehicle, hummingbird);
+  for (const std::string key : {"hover_rotor_speed: 441.684 rad/s", "zeta_min:", "zeta_max:",
+                                "torque_limits:"}) {
+    EXPECT_NE(r.out.find(key), std::string::npos) << key << " missing in:\n" << r.out;
+  }
+}
+
+TEST_F(Cli, BadConfigExitsWithTwoAndNamesKeyFileAndLine) {
+  const fs::path file = write("bad.yaml", "vehicle:\n  preset: iris\n  mass: -1\n");
+  const RunResult r = run("config --check '" + file.string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(file.string() + ":3:9: vehicle.mass: must be > 0"), std::string::npos)
+      << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+
+  const RunResult missing = run("config --check '" + (dir_ / "nope.yaml").string() + "'");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("no such file"), std::string::npos) << missing.err;
+
+  const fs::path typo = write("typo.yaml", "vehicle:\n  preset: iris\n  inertai: [1, 1, 1]\n");
+  const RunResult t = run("config --check '" + typo.string() + "'");
+  EXPECT_EQ(t.exit_code, 2);
+  EXPECT_NE(t.err.find(":3:3: vehicle.inertai: unknown key; did you mean 'inertia'?"),
+            std::string::npos)
+      << t.err;
+}
+
+}  // namespace
+}  // namespace flemc
