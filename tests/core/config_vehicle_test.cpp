@@ -21,8 +21,15 @@ const std::filesystem::path kVehiclesDir = kDataDir / "vehicles";
 
 // Preset values are written with 8 significant digits where they were converted (rpm -> rad/s).
 constexpr double kConvertedRelTolerance = 1e-7;
-// Derived figures in preset comments are rounded to 4 significant digits.
+// Derived figures in presets (drag, max speed) are written with 4-5 significant digits.
 constexpr double kRoundedRelTolerance = 5e-4;
+// Vehicle::hoverRotorSpeed and hoverSpeed() below evaluate one formula: only rounding differs.
+constexpr double kSameFormulaRelTolerance = 1e-12;
+// cf2x.urdf states arm = 0.0397 m but places props at (+-0.028, +-0.028): 0.0396 m.
+constexpr double kCrazyflieArmRoundingM = 2e-4;
+// Thrust-to-weight of flying quadrotors: enough to climb and manoeuvre, below racing quads.
+constexpr double kMinThrustToWeight = 1.5;
+constexpr double kMaxThrustToWeight = 5.0;
 
 ConfigLoadOptions sourceTreeOptions() {
   ConfigLoadOptions options;
@@ -48,12 +55,11 @@ void expectPlausible(const Vehicle& v) {
   SCOPED_TRACE(v.name);
   EXPECT_NO_THROW(validateVehicle(v));
   const double hover = v.hoverRotorSpeed();
-  EXPECT_NEAR(hover, hoverSpeed(v.mass_kg, v.thrust_coefficient), 1e-12 * hover);
+  EXPECT_NEAR(hover, hoverSpeed(v.mass_kg, v.thrust_coefficient), kSameFormulaRelTolerance * hover);
   EXPECT_GT(hover, v.rotor_speed_min_rad_s);
   EXPECT_LT(hover, v.rotor_speed_max_rad_s);
-  // Every real quadrotor can climb: thrust-to-weight between 1.5 and 5.
-  EXPECT_GT(v.zetaMax(), 1.5 * kGravity);
-  EXPECT_LT(v.zetaMax(), 5.0 * kGravity);
+  EXPECT_GT(v.zetaMax(), kMinThrustToWeight * kGravity);
+  EXPECT_LT(v.zetaMax(), kMaxThrustToWeight * kGravity);
   EXPECT_LT(v.zetaMin(), kGravity);
   const Vec3 tau = v.torqueLimits();
   for (int axis = 0; axis < 3; ++axis) EXPECT_GT(tau[axis], 0.0);
@@ -74,13 +80,16 @@ TEST(VehiclePresets, CrazyflieMatchesGymPybulletDrones) {
   EXPECT_NEAR(v.drag_torque_coefficient, k_m, kConvertedRelTolerance * k_m);
   // gym-pybullet-drones: MAX_RPM = sqrt(thrust2weight * m * 9.8 / (4 kf)) = 21702 rpm.
   const double max_rpm = std::sqrt(2.25 * 0.027 * 9.8 / (4.0 * 3.16e-10));
-  EXPECT_NEAR(v.rotor_speed_max_rad_s, max_rpm * rpm_to_rad_s, kRoundedRelTolerance * 2272.7);
+  EXPECT_NEAR(v.rotor_speed_max_rad_s, max_rpm * rpm_to_rad_s,
+              kRoundedRelTolerance * v.rotor_speed_max_rad_s);
   // Arm length of the urdf (0.0397 m) within the rounding of its prop positions (0.028 m).
-  for (const auto& r : v.rotors) EXPECT_NEAR(r.position_B.norm(), 0.0397, 2e-4);
+  for (const auto& r : v.rotors) EXPECT_NEAR(r.position_B.norm(), 0.0397, kCrazyflieArmRoundingM);
   // Drag linearised at hover: D = coeff * 4 * Omega_hover / m.
   const double hover = hoverSpeed(0.027, v.thrust_coefficient);
-  EXPECT_NEAR(v.rotor_drag_per_s(0, 0), 9.1785e-7 * 4 * hover / 0.027, kRoundedRelTolerance);
-  EXPECT_NEAR(v.rotor_drag_per_s(2, 2), 10.311e-7 * 4 * hover / 0.027, kRoundedRelTolerance);
+  const double d_xy = 9.1785e-7 * 4 * hover / 0.027;
+  const double d_z = 10.311e-7 * 4 * hover / 0.027;
+  EXPECT_NEAR(v.rotor_drag_per_s(0, 0), d_xy, kRoundedRelTolerance * d_xy);
+  EXPECT_NEAR(v.rotor_drag_per_s(2, 2), d_z, kRoundedRelTolerance * d_z);
   // Firmware motor order: M1 front-right ccw, then rear-right, rear-left, front-left.
   EXPECT_EQ(v.rotors[0].position_B, Vec3(0.028, -0.028, 0.0));
   EXPECT_EQ(v.rotors[0].spin, SpinDirection::kCounterClockwise);

@@ -145,7 +145,7 @@ class ConfigFieldReader {
     // "key:" with nothing after it: report at the key (yaml-cpp marks the null at the next line).
     if constexpr (!kIsStdOptional<F>) {
       if (entry->value.IsNull())
-        reader_.fail(entry->key_node, path, "has no value (give one, or remove the key)");
+        reader_.fail(entry->key_node, path, "has no value after the colon");
     }
     reader_.readValue(entry->value, path, value);
     checkRules(value, path, &reader_.locations(), rules...);
