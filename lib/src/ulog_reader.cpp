@@ -724,11 +724,14 @@ const std::vector<double>& ULogTopic::column(std::string_view column_name) const
   return columns[static_cast<std::size_t>(i)];
 }
 
-std::vector<double> ULogTopic::timesSeconds() const {
+std::vector<double> ULogTopic::timesSeconds(std::uint64_t origin_us) const {
   constexpr double kSecondsPerMicrosecond = 1e-6;
   std::vector<double> t(timestamp_us.size());
-  std::transform(timestamp_us.begin(), timestamp_us.end(), t.begin(), [](std::uint64_t us) {
-    return static_cast<double>(us) * kSecondsPerMicrosecond;
+  std::transform(timestamp_us.begin(), timestamp_us.end(), t.begin(), [origin_us](std::uint64_t us) {
+    // Difference first (exact in integers), so large epoch-based stamps keep microseconds.
+    const double d = us >= origin_us ? static_cast<double>(us - origin_us)
+                                     : -static_cast<double>(origin_us - us);
+    return d * kSecondsPerMicrosecond;
   });
   return t;
 }

@@ -117,8 +117,8 @@ struct ULogTopic {
   int columnIndex(std::string_view column_name) const;
   /// Column by name; throws std::out_of_range naming the topic and the column when absent.
   const std::vector<double>& column(std::string_view column_name) const;
-  /// Timestamps in seconds since boot.
-  std::vector<double> timesSeconds() const;
+  /// Timestamps in seconds relative to origin_us (0: seconds since boot), signed.
+  std::vector<double> timesSeconds(std::uint64_t origin_us = 0) const;
 };
 
 /// What went wrong while parsing, with where.
