@@ -163,14 +163,21 @@ void detectAirborneByThreshold(FlightLog& log, const AirborneThresholdOptions& o
   const bool use_throttle = log.has(FlightSignal::kMotorCommand) &&
                             (log.motor_cmd_unit == MotorCommandUnit::kNormalized ||
                              log.motor_cmd_unit == MotorCommandUnit::kPwmMicroseconds);
+  // Take-off: height above the start altitude (and throttle, when known). Landing: throttle
+  // back to idle when known (the altitude estimate often drifts by decimetres in flight, so it
+  // is a poor landing cue), else the height back below the threshold.
   log.airborne.resize(n);
+  bool up = false;
   for (Eigen::Index i = 0; i < n; ++i) {
-    bool up = log.p_W_m(i, 2) - ground_z > options.min_height_m;
+    const bool high = log.p_W_m(i, 2) - ground_z > options.min_height_m;
     if (use_throttle) {
       double throttle = log.motor_cmd.row(i).mean();
       if (log.motor_cmd_unit == MotorCommandUnit::kPwmMicroseconds)
         throttle = (throttle - kPwmMinUs) / (kPwmMaxUs - kPwmMinUs);
-      up = up && throttle > options.min_throttle_fraction;
+      const bool thrusting = throttle > options.min_throttle_fraction;
+      up = up ? thrusting : (thrusting && high);
+    } else {
+      up = high;
     }
     log.airborne[i] = up;
   }

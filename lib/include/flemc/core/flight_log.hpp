@@ -110,8 +110,10 @@ struct AirborneThresholdOptions {
 inline constexpr double kPwmMinUs = 1000.0;
 inline constexpr double kPwmMaxUs = 2000.0;
 
-/// Fills log.airborne by the threshold rule from position (and throttle when known); leaves
-/// the log without an airborne flag (source kNone, a warning) when there is no position.
+/// Fills log.airborne by the threshold rule: airborne from the first sample above min_height_m
+/// over the start altitude (with the throttle above min_throttle_fraction when the commands are
+/// normalised or PWM) until the throttle falls back (or, without a throttle, the height does).
+/// Leaves the log without an airborne flag (source kNone, a warning) when there is no position.
 void detectAirborneByThreshold(FlightLog& log, const AirborneThresholdOptions& options = {});
 
 }  // namespace flemc
