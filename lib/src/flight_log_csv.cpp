@@ -62,7 +62,16 @@ FlightLog flightLogFromCsvTable(const CsvTable& table, const FlightLogCsvOptions
                      "the canonical flight-log schema needs this column");
   FlightLog log;
   log.source = table.source;
+  // File line of row i (0 when the table was not read from a file).
+  const auto line_of = [&table](std::size_t i) {
+    return i < table.line_numbers.size() ? table.line_numbers[i] : std::size_t{0};
+  };
   const std::vector<double>& t = table.column("t");
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (!(t[i] > t[i - 1]))
+      throw CsvError(table.source, line_of(i), "column 't'",
+                     "time does not strictly increase (previous row: line " +
+                         std::to_string(line_of(i - 1)) + ")");
   log.t_s = Eigen::Map<const Eigen::VectorXd>(t.data(), static_cast<Eigen::Index>(t.size()));
   log.p_W_m = gather<3>(table, names, 1);
   log.v_W_mps = gather<3>(table, names, 4);
@@ -75,7 +84,7 @@ FlightLog flightLogFromCsvTable(const CsvTable& table, const FlightLogCsvOptions
   for (Eigen::Index i = 0; i < log.size(); ++i) {
     const double norm = log.q_WB_wxyz.row(i).norm();
     if (std::abs(norm - 1.0) > kUnitQuaternionTolerance)
-      throw CsvError(table.source, table.line_numbers[static_cast<std::size_t>(i)],
+      throw CsvError(table.source, line_of(static_cast<std::size_t>(i)),
                      "columns qw..qz", "the quaternion has norm " + std::to_string(norm) +
                                            ", not 1");
     log.q_WB_wxyz.row(i) /= norm;

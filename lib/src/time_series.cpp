@@ -60,6 +60,12 @@ std::vector<std::size_t> strictlyIncreasingIndices(std::span<const double> t_s,
   for (std::size_t i = 0; i < t_s.size(); ++i) {
     if (!std::isfinite(t_s[i])) continue;
     if (!keep.empty() && !(t_s[i] > t_s[keep.back()])) continue;
+    // A lone stamp ahead of its successor, which itself continues the history, is a spike
+    // (a corrupted stamp); keeping it would make every later sample look out of order.
+    const bool next_continues = i + 1 < t_s.size() && std::isfinite(t_s[i + 1]) &&
+                                t_s[i + 1] < t_s[i] &&
+                                (keep.empty() || t_s[i + 1] > t_s[keep.back()]);
+    if (next_continues) continue;
     keep.push_back(i);
   }
   if (dropped) *dropped = t_s.size() - keep.size();

@@ -22,6 +22,9 @@ constexpr double kActuatorFunctionMotor1 = 101.0;
 constexpr int kMaxOutputChannels = 16;  // actuator_outputs.output[16]
 // A logged attitude quaternion further than this from unit norm is corrupt, not rounded [-].
 constexpr double kQuaternionNormTolerance = 1e-2;
+// Largest grid built [samples]: 1e8 is a day at 1 kHz, far beyond any flight log; more means
+// corrupted timestamps and would only exhaust memory.
+constexpr double kMaxGridSamples = 1e8;
 
 // A signal on its topic's own clock, already in flemc frames.
 struct Source {
@@ -65,6 +68,11 @@ class Extractor {
     if (topic == nullptr || topic->timestamp_us.empty()) return std::nullopt;
     const std::string label =
         instance == 0 ? topic_name : topic_name + "[" + std::to_string(instance) + "]";
+    if (!topic->decoded) {
+      log_.warnings.push_back(ulog_.source + ": " + label +
+                              " was not decoded by the reader (topic filter); signal not used");
+      return std::nullopt;
+    }
     for (const std::string& c : columns)
       if (topic->columnIndex(c) < 0) {
         log_.warnings.push_back(ulog_.source + ": " + label + " has no field '" + c +
@@ -212,7 +220,7 @@ class Extractor {
     if (topic == nullptr || topic->timestamp_us.empty()) return std::nullopt;
     if (topic->columnIndex("esc_count") >= 0) {
       const auto& count = topic->column("esc_count");
-      if (*std::max_element(count.begin(), count.end()) < kNumMotors) {
+      if (count.empty() || *std::max_element(count.begin(), count.end()) < kNumMotors) {
         log_.warnings.push_back(ulog_.source + ": esc_status reports fewer than 4 ESCs; "
                                 "rotor speeds not used");
         return std::nullopt;
@@ -330,7 +338,12 @@ FlightLog flightLogFromULog(const ULogData& ulog, const ULogFlightLogOptions& op
       if (*s) rate_hz = std::max(rate_hz, 1.0 / medianSpacing(span(**s)));
     rate_hz = std::min(rate_hz, options.max_grid_rate_hz);
   }
-  const auto n = static_cast<Eigen::Index>(std::floor((t1 - t0) * rate_hz)) + 1;
+  const double samples = std::floor((t1 - t0) * rate_hz) + 1.0;
+  if (samples > kMaxGridSamples)
+    throw std::invalid_argument(ulog.source + ": the flight signals span " + formatSeconds(t1 - t0) +
+                                ", too long for a grid at " + std::to_string(rate_hz) +
+                                " Hz (corrupted timestamps?)");
+  const auto n = static_cast<Eigen::Index>(samples);
   log.t_s.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) log.t_s[i] = t0 + static_cast<double>(i) / rate_hz;
   const std::span<const double> grid(log.t_s.data(), static_cast<std::size_t>(n));

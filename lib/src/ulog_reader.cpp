@@ -20,264 +20,14 @@ constexpr std::size_t kFileHeaderBytes = 16;      // magic (7) + version (1) + t
 constexpr std::size_t kMessageHeaderBytes = 3;    // uint16 msg_size + uint8 msg_type
 constexpr std::size_t kFlagBitsBytes = 8 + 8 + 3 * 8;
 constexpr std::uint8_t kIncompatDataAppendedMask = 0x1;
-// The payload size field is 16 bits, so no message (and no format) can exceed this.
-constexpr std::size_t kMaxMessageBytes = std::numeric_limits<std::uint16_t>::max();
-// Nested formats deeper than this are treated as a definition error (real logs nest 1-2 deep;
-// the limit stops a self-referencing format from recursing forever).
-constexpr int kMaxNestingDepth = 8;
-
-// ---------------------------------------------------------------- little-endian loads
-
-std::uint64_t loadUnsigned(const std::uint8_t* p, std::size_t bytes) {
-  std::uint64_t v = 0;
-  for (std::size_t i = 0; i < bytes; ++i) v |= static_cast<std::uint64_t>(p[i]) << (8 * i);
-  return v;
-}
-std::uint16_t loadU16(const std::uint8_t* p) { return static_cast<std::uint16_t>(loadUnsigned(p, 2)); }
-std::uint64_t loadU64(const std::uint8_t* p) { return loadUnsigned(p, 8); }
-
-double loadAsDouble(const std::uint8_t* p, ULogBasicType type) {
-  switch (type) {
-    case ULogBasicType::kInt8: return static_cast<std::int8_t>(p[0]);
-    case ULogBasicType::kUInt8: return p[0];
-    case ULogBasicType::kBool: return p[0] != 0 ? 1.0 : 0.0;
-    case ULogBasicType::kChar: return p[0];
-    case ULogBasicType::kInt16: return static_cast<std::int16_t>(loadUnsigned(p, 2));
-    case ULogBasicType::kUInt16: return static_cast<double>(loadUnsigned(p, 2));
-    case ULogBasicType::kInt32: return static_cast<std::int32_t>(loadUnsigned(p, 4));
-    case ULogBasicType::kUInt32: return static_cast<double>(loadUnsigned(p, 4));
-    case ULogBasicType::kInt64: return static_cast<double>(static_cast<std::int64_t>(loadU64(p)));
-    case ULogBasicType::kUInt64: return static_cast<double>(loadU64(p));
-    case ULogBasicType::kFloat:
-      return std::bit_cast<float>(static_cast<std::uint32_t>(loadUnsigned(p, 4)));
-    case ULogBasicType::kDouble: return std::bit_cast<double>(loadU64(p));
-    case ULogBasicType::kNested: break;
-  }
-  return 0.0;
-}
-
-std::string formatNumber(double v) {
-  std::array<char, 64> buf{};
-  auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  if (ec != std::errc()) return "?";
-  return std::string(buf.data(), end);
-}
-
-std::string printableText(std::span<const std::uint8_t> bytes) {
-  std::string s(bytes.begin(), bytes.end());
-  // Strings are not NUL-terminated by the format, but some writers pad with NULs.
-  if (auto nul = s.find('\0'); nul != std::string::npos) s.resize(nul);
-  return s;
-}
-
-// ---------------------------------------------------------------- type parsing
-
-std::optional<ULogBasicType> basicTypeFromName(std::string_view n) {
-  static const std::pair<std::string_view, ULogBasicType> table[] = {
-      {"int8_t", ULogBasicType::kInt8},     {"uint8_t", ULogBasicType::kUInt8},
-      {"int16_t", ULogBasicType::kInt16},   {"uint16_t", ULogBasicType::kUInt16},
-      {"int32_t", ULogBasicType::kInt32},   {"uint32_t", ULogBasicType::kUInt32},
-      {"int64_t", ULogBasicType::kInt64},   {"uint64_t", ULogBasicType::kUInt64},
-      {"float", ULogBasicType::kFloat},     {"double", ULogBasicType::kDouble},
-      {"bool", ULogBasicType::kBool},       {"char", ULogBasicType::kChar}};
-  for (const auto& [name, type] : table)
-    if (name == n) return type;
-  return std::nullopt;
-}
-
-bool isIdentifier(std::string_view s) {
-  if (s.empty()) return false;
-  return std::all_of(s.begin(), s.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-           c == '_';
-  });
-}
-
-// Parses "type" or "type[N]" into a field's type part. Returns false if malformed.
-bool parseTypeSpec(std::string_view spec, ULogField& field) {
-  field.array_size = 0;
-  if (auto open = spec.find('['); open != std::string_view::npos) {
-    if (spec.back() != ']' || open + 2 > spec.size() - 1) return false;
-    std::string_view digits = spec.substr(open + 1, spec.size() - open - 2);
-    std::size_t n = 0;
-    auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), n);
-    if (ec != std::errc() || ptr != digits.data() + digits.size() || n > kMaxMessageBytes)
-      return false;
-    field.array_size = n;
-    spec = spec.substr(0, open);
-  }
-  if (!isIdentifier(spec)) return false;
-  field.type_name = std::string(spec);
-  if (auto basic = basicTypeFromName(spec)) {
-    field.type = *basic;
-  } else {
-    field.type = ULogBasicType::kNested;
-  }
-  return true;
-}
-
-// Parses "type name" (key of I/M/P/Q messages and format fields).
-bool parseTypedName(std::string_view text, ULogField& field) {
-  auto space = text.find(' ');
-  if (space == std::string_view::npos) return false;
-  if (!parseTypeSpec(text.substr(0, space), field)) return false;
-  std::string_view name = text.substr(space + 1);
-  if (name.empty()) return false;
-  field.name = std::string(name);
-  field.is_padding = name.starts_with("_padding");
-  return true;
-}
-
-std::optional<ULogFormat> parseFormat(std::string_view text) {
-  auto colon = text.find(':');
-  if (colon == std::string_view::npos || colon == 0) return std::nullopt;
-  ULogFormat format;
-  format.name = std::string(text.substr(0, colon));
-  if (!isIdentifier(format.name)) return std::nullopt;
-  std::string_view rest = text.substr(colon + 1);
-  while (!rest.empty()) {
-    auto semi = rest.find(';');
-    std::string_view item = rest.substr(0, semi);
-    rest = semi == std::string_view::npos ? std::string_view{} : rest.substr(semi + 1);
-    if (item.empty()) continue;
-    ULogField field;
-    if (!parseTypedName(item, field) || !isIdentifier(field.name)) return std::nullopt;
-    format.fields.push_back(std::move(field));
-  }
-  if (format.fields.empty()) return std::nullopt;
-  return format;
-}
-
-// Decodes an info/parameter value by its declared type.
-std::optional<ULogValue> decodeValue(const ULogField& key, std::span<const std::uint8_t> bytes) {
-  ULogValue value;
-  value.type_name = key.type_name + (key.array_size > 0 ? "[" + std::to_string(key.array_size) + "]" : "");
-  if (key.type == ULogBasicType::kChar) {
-    value.is_text = true;
-    value.text = printableText(bytes);
-    return value;
-  }
-  if (key.type == ULogBasicType::kNested) return std::nullopt;
-  const std::size_t elem = ulogBasicTypeSize(key.type);
-  const std::size_t count = std::max<std::size_t>(1, key.array_size);
-  if (bytes.size() != elem * count) return std::nullopt;
-  for (std::size_t i = 0; i < count; ++i) {
-    const double v = loadAsDouble(bytes.data() + i * elem, key.type);
-    if (i == 0) value.number = v;
-    if (i > 0) value.text += ",";
-    value.text += formatNumber(v);
-  }
-  return value;
-}
-
-// ---------------------------------------------------------------- layouts
-
-struct Leaf {
-  std::size_t offset = 0;
-  ULogBasicType type = ULogBasicType::kUInt8;
-};
-
-// A format flattened into scalar leaves at byte offsets.
-struct Layout {
-  std::size_t size = 0;         // full size of the format [bytes]
-  std::size_t min_size = 0;     // size without a trailing top-level padding field
-  std::optional<std::size_t> timestamp_offset;  // top-level uint64_t timestamp
-  std::vector<Leaf> leaves;
-  std::vector<std::string> names;
-};
-
-class LayoutBuilder {
- public:
-  explicit LayoutBuilder(const std::map<std::string, ULogFormat>& formats) : formats_(formats) {}
-
-  // Size of a format [bytes], or nullopt (unknown nested type, too deep, too large).
-  std::optional<std::size_t> sizeOf(const std::string& name, int depth, std::string& error) {
-    if (depth > kMaxNestingDepth) {
-      error = "nesting deeper than " + std::to_string(kMaxNestingDepth) + " at '" + name + "'";
-      return std::nullopt;
-    }
-    auto it = formats_.find(name);
-    if (it == formats_.end()) {
-      error = "format '" + name + "' is not defined";
-      return std::nullopt;
-    }
-    std::size_t total = 0;
-    for (const ULogField& f : it->second.fields) {
-      auto elem = elementSize(f, depth, error);
-      if (!elem) return std::nullopt;
-      total += *elem * std::max<std::size_t>(1, f.array_size);
-      if (total > kMaxMessageBytes) {
-        error = "format '" + name + "' is larger than a message can be";
-        return std::nullopt;
-      }
-    }
-    return total;
-  }
-
-  // Appends the leaves of format `name` placed at `base` with name prefix `prefix`.
-  bool appendLeaves(const std::string& name, std::size_t base, const std::string& prefix,
-                    int depth, bool top_level, Layout& out, std::string& error) {
-    const ULogFormat& format = formats_.at(name);  // sizeOf() has checked it exists
-    std::size_t offset = base;
-    for (const ULogField& f : format.fields) {
-      auto elem = elementSize(f, depth, error);
-      if (!elem) return false;
-      const std::size_t count = std::max<std::size_t>(1, f.array_size);
-      const bool skip = f.is_padding || f.type == ULogBasicType::kChar;
-      if (top_level && f.name == "timestamp" && f.type == ULogBasicType::kUInt64 &&
-          f.array_size == 0) {
-        out.timestamp_offset = offset;
-      } else if (!skip) {
-        for (std::size_t i = 0; i < count; ++i) {
-          std::string path = prefix + f.name;
-          if (f.array_size > 0) path += "[" + std::to_string(i) + "]";
-          const std::size_t at = offset + i * *elem;
-          if (f.type == ULogBasicType::kNested) {
-            if (!appendLeaves(f.type_name, at, path + ".", depth + 1, false, out, error))
-              return false;
-          } else {
-            out.leaves.push_back({at, f.type});
-            out.names.push_back(std::move(path));
-          }
-        }
-      }
-      offset += *elem * count;
-    }
-    return true;
-  }
-
-  std::optional<Layout> build(const std::string& name, std::string& error) {
-    auto size = sizeOf(name, 0, error);
-    if (!size) return std::nullopt;
-    Layout layout;
-    layout.size = *size;
-    layout.min_size = *size;
-    const ULogFormat& format = formats_.at(name);
-    const ULogField& last = format.fields.back();
-    if (last.is_padding) {
-      // The logger does not write a trailing padding field, so messages may be shorter.
-      auto elem = elementSize(last, 0, error);
-      if (!elem) return std::nullopt;
-      layout.min_size -= *elem * std::max<std::size_t>(1, last.array_size);
-    }
-    if (!appendLeaves(name, 0, "", 0, true, layout, error)) return std::nullopt;
-    return layout;
-  }
-
- private:
-  std::optional<std::size_t> elementSize(const ULogField& f, int depth, std::string& error) {
-    if (f.type != ULogBasicType::kNested) return ulogBasicTypeSize(f.type);
-    return sizeOf(f.type_name, depth + 1, error);
-  }
-
-  const std::map<std::string, ULogFormat>& formats_;
-};
+std::uint16_t loadU16(const std::uint8_t* p) { return static_cast<std::uint16_t>(loadULogUnsigned(p, 2)); }
+std::uint64_t loadU64(const std::uint8_t* p) { return loadULogUnsigned(p, 8); }
 
 // ---------------------------------------------------------------- the parser
 
 struct Subscription {
   std::size_t topic_index = 0;
-  std::optional<Layout> layout;  // nullopt when the format could not be resolved
+  std::optional<ULogLayout> layout;  // nullopt when the format could not be resolved
   bool active = true;
 };
 
@@ -445,7 +195,7 @@ class Parser {
 
   void handleFormat(std::size_t offset, std::span<const std::uint8_t> p) {
     const std::string text(p.begin(), p.end());
-    auto format = parseFormat(text);
+    auto format = parseULogFormat(text);
     if (!format) {
       addIssue(ULogIssue::Kind::kBadDefinition, offset,
                "format definition could not be parsed: '" + text.substr(0, 80) + "'");
@@ -467,7 +217,9 @@ class Parser {
     if (key_len == 0 || skip + 1 + key_len > p.size()) return false;
     const std::string key_text(p.begin() + static_cast<std::ptrdiff_t>(skip + 1),
                                p.begin() + static_cast<std::ptrdiff_t>(skip + 1 + key_len));
-    if (!parseTypedName(key_text, key)) return false;
+    auto parsed = parseULogTypedName(key_text);
+    if (!parsed) return false;
+    key = std::move(*parsed);
     value = p.subspan(skip + 1 + key_len);
     return true;
   }
@@ -481,7 +233,7 @@ class Parser {
     ULogField key;
     std::span<const std::uint8_t> value_bytes;
     if (!splitKeyValue(p, 0, key, value_bytes)) return badKey(offset, 'I');
-    auto value = decodeValue(key, value_bytes);
+    auto value = decodeULogValue(key, value_bytes);
     if (!value) return badKey(offset, 'I');
     out_.info[key.name] = std::move(*value);
   }
@@ -491,7 +243,7 @@ class Parser {
     ULogField key;
     std::span<const std::uint8_t> value_bytes;
     if (!splitKeyValue(p, 1, key, value_bytes)) return badKey(offset, 'M');
-    auto value = decodeValue(key, value_bytes);
+    auto value = decodeULogValue(key, value_bytes);
     if (!value) return badKey(offset, 'M');
     auto& list = out_.multi_info[key.name];
     if (is_continued && !list.empty()) {
@@ -505,7 +257,7 @@ class Parser {
     ULogField key;
     std::span<const std::uint8_t> value_bytes;
     if (!splitKeyValue(p, 0, key, value_bytes)) return badKey(offset, 'P');
-    auto value = decodeValue(key, value_bytes);
+    auto value = decodeULogValue(key, value_bytes);
     if (!value || value->is_text) return badKey(offset, 'P');
     if (in_data_section_) out_.parameter_changes.push_back({last_timestamp_us_, key.name, value->number});
     out_.parameters.emplace(key.name, value->number);  // keeps the first value
@@ -515,7 +267,7 @@ class Parser {
     ULogField key;
     std::span<const std::uint8_t> value_bytes;
     if (!splitKeyValue(p, 1, key, value_bytes)) return badKey(offset, 'Q');
-    auto value = decodeValue(key, value_bytes);
+    auto value = decodeULogValue(key, value_bytes);
     if (!value || value->is_text) return badKey(offset, 'Q');
     out_.default_parameters.push_back({p[0], key.name, value->number});
   }
@@ -524,8 +276,8 @@ class Parser {
     in_data_section_ = true;
     const std::uint8_t multi_id = p[0];
     const std::uint16_t msg_id = loadU16(p.data() + 1);
-    const std::string name = printableText(p.subspan(3));
-    if (!isIdentifier(name)) {
+    const std::string name = ulogText(p.subspan(3));
+    if (!isULogIdentifier(name)) {
       why = "subscription with an invalid topic name";
       return false;
     }
@@ -546,7 +298,7 @@ class Parser {
     Subscription sub;
     sub.topic_index = topic_index;
     std::string error;
-    sub.layout = LayoutBuilder(out_.formats).build(name, error);
+    sub.layout = buildULogLayout(out_.formats, name, error);
     ULogTopic& topic = out_.topics[topic_index];
     if (!sub.layout) {
       addIssue(ULogIssue::Kind::kUnknownFormat, offset,
@@ -586,7 +338,7 @@ class Parser {
     ULogTopic& topic = out_.topics[sub.topic_index];
     ++topic.message_count;
     if (!sub.layout) return true;
-    const Layout& layout = *sub.layout;
+    const ULogLayout& layout = *sub.layout;
     std::span<const std::uint8_t> data = p.subspan(2);
     if (data.size() < layout.min_size || data.size() > layout.size) {
       ++topic.size_mismatch_count;
@@ -602,7 +354,7 @@ class Parser {
     }
     if (topic.decoded) {
       for (std::size_t c = 0; c < layout.leaves.size(); ++c)
-        topic.columns[c].push_back(loadAsDouble(data.data() + layout.leaves[c].offset,
+        topic.columns[c].push_back(loadULogScalar(data.data() + layout.leaves[c].offset,
                                                 layout.leaves[c].type));
     }
     return true;
@@ -618,7 +370,7 @@ class Parser {
       at = 3;
     }
     m.timestamp_us = loadU64(p.data() + at);
-    m.text = printableText(p.subspan(at + 8));
+    m.text = ulogText(p.subspan(at + 8));
     out_.log_messages.push_back(std::move(m));
   }
 
@@ -696,18 +448,6 @@ class Parser {
 };
 
 }  // namespace
-
-std::size_t ulogBasicTypeSize(ULogBasicType type) {
-  switch (type) {
-    case ULogBasicType::kInt8: case ULogBasicType::kUInt8:
-    case ULogBasicType::kBool: case ULogBasicType::kChar: return 1;
-    case ULogBasicType::kInt16: case ULogBasicType::kUInt16: return 2;
-    case ULogBasicType::kInt32: case ULogBasicType::kUInt32: case ULogBasicType::kFloat: return 4;
-    case ULogBasicType::kInt64: case ULogBasicType::kUInt64: case ULogBasicType::kDouble: return 8;
-    case ULogBasicType::kNested: return 0;
-  }
-  return 0;
-}
 
 int ULogTopic::columnIndex(std::string_view column_name) const {
   for (std::size_t i = 0; i < column_names.size(); ++i)

@@ -142,6 +142,9 @@ TEST(TimeSeries, HoldGapsAndOrdering) {
   const auto keep = strictlyIncreasingIndices(std::vector<double>{0, 1, 1, 0.5, 2, NAN, 3}, &dropped);
   EXPECT_EQ(keep, (std::vector<std::size_t>{0, 1, 4, 6}));
   EXPECT_EQ(dropped, 3u);
+  // A single corrupted stamp far ahead must not discard everything after it.
+  EXPECT_EQ(strictlyIncreasingIndices(std::vector<double>{0, 1, 1e9, 3, 4}),
+            (std::vector<std::size_t>{0, 1, 3, 4}));
 }
 
 // ------------------------------------------------------------------ canonical CSV
@@ -257,6 +260,17 @@ TEST(FlightLogCsv, BadCanonicalFilesNameTheProblem) {
   } catch (const CsvError& e) {
     EXPECT_EQ(e.line(), 7u);
     EXPECT_NE(std::string(e.what()).find("norm"), std::string::npos);
+  }
+  // A table read without a time check still gets one from the canonical reader, naming the line.
+  std::istringstream good(text);
+  CsvTable unordered = parseCsvTable(good, "order.csv");
+  unordered.columns[0][1] = unordered.columns[0][0];  // duplicate t in the second data row
+  try {
+    flightLogFromCsvTable(unordered);
+    ADD_FAILURE();
+  } catch (const CsvError& e) {
+    EXPECT_EQ(e.line(), 3u);
+    EXPECT_EQ(e.column(), "column 't'");
   }
   // A log without rotor speeds cannot be written in the canonical schema.
   FlightLog partial = syntheticHop();

@@ -202,11 +202,12 @@ struct Synthetic {
     b.format("esc_status:uint64_t timestamp;uint8_t esc_count;char[4] label;esc_report[2] esc;"
              "float[3] vec;uint8_t[5] _padding0;");
     b.format("all_types:uint64_t timestamp;int8_t a;uint8_t b;int16_t c;uint16_t d;int32_t e;"
-             "uint32_t f;int64_t g;float h;double i;bool j;");
+             "uint32_t f;int64_t g;float h;double i;bool j;float[0] none;");
     b.infoString("sys_name", "TestRig");
     b.infoUInt32("ver_sw_release", 0x01020304u);
     b.multiInfo("perf", "first part, ", false);
     b.multiInfo("perf", "continued", true);
+    b.multiInfo("perf", "", true);  // PX4 writes empty char[0] pieces too
     b.multiInfo("perf", "second", false);
     b.paramFloat("MC_ROLL_P", 6.5f);
     b.paramInt("SYS_AUTOSTART", 4001);
@@ -376,10 +377,16 @@ TEST(ULogSynthetic, UnknownNestedFormatIsReportedNotDecoded) {
 
 TEST(ULogSynthetic, SelfNestingFormatDoesNotRecurseForever) {
   ULogBuilder b;
-  b.format("loop:uint64_t timestamp;loop[0] again;");
+  b.format("loop:uint64_t timestamp;loop again;");
+  b.format("ping:uint64_t timestamp;pong x;");
+  b.format("pong:uint8_t y;ping z;");
   b.subscribe(0, 1, "loop");
+  b.subscribe(0, 2, "ping");
   const ULogData d = parseULog(b.bytes(), "loop.ulg");
-  EXPECT_TRUE(hasIssue(d, ULogIssue::Kind::kUnknownFormat));
+  std::size_t unknown = 0;
+  for (const ULogIssue& i : d.issues) unknown += i.kind == ULogIssue::Kind::kUnknownFormat;
+  EXPECT_EQ(unknown, 2u);
+  EXPECT_FALSE(d.findTopic("loop")->decoded);
 }
 
 TEST(ULogSynthetic, NotAULogThrows) {

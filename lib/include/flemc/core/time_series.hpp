@@ -39,7 +39,9 @@ double medianSpacing(std::span<const double> t_s);
 GapReport findGaps(std::string signal, std::span<const double> t_s, double gap_factor);
 
 /// Indices of the samples kept so that time strictly increases: a sample whose time is not
-/// after the last kept one (duplicate or backwards stamp) is left out and counted in *dropped.
+/// after the last kept one (duplicate or backwards stamp), a lone forward spike (a stamp
+/// greater than the next one while the next continues the sequence) and non-finite stamps are
+/// left out and counted in *dropped.
 std::vector<std::size_t> strictlyIncreasingIndices(std::span<const double> t_s,
                                                    std::size_t* dropped = nullptr);
 

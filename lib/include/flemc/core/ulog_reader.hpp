@@ -18,6 +18,7 @@
 // Robustness: the reader never reads outside the file's bytes. A truncated file or a corrupted
 // message ends the clean parse with a ULogIssue naming the byte offset and how much was
 // parsed; the reader then looks for the next sync marker and resumes after it if one follows.
+// The type system (formats, nested types, layouts) lives in ulog_format.hpp.
 // Only a file that is not a ULog at all (unreadable, shorter than the header, wrong magic) or
 // one whose flag bits demand features this reader does not know throws ULogError.
 
@@ -31,44 +32,14 @@
 #include <string_view>
 #include <vector>
 
+#include "flemc/core/ulog_format.hpp"
+
 namespace flemc {
 
 /// A file that cannot be read as a ULog at all (the message names the file and the reason).
 class ULogError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
-};
-
-/// Basic field types of the ULog format; kNested refers to another format by name.
-enum class ULogBasicType {
-  kInt8, kUInt8, kInt16, kUInt16, kInt32, kUInt32, kInt64, kUInt64,
-  kFloat, kDouble, kBool, kChar, kNested
-};
-
-/// Size in bytes of a basic type (0 for kNested, whose size comes from its format).
-std::size_t ulogBasicTypeSize(ULogBasicType type);
-
-/// One field of a format definition, e.g. `float[4] q`.
-struct ULogField {
-  std::string type_name;          ///< as written: "float", "uint64_t", or a nested format name
-  ULogBasicType type = ULogBasicType::kUInt8;
-  std::string name;               ///< field name, e.g. "q"
-  std::size_t array_size = 0;     ///< 0 for a scalar, N for type[N]
-  bool is_padding = false;        ///< name starts with "_padding": its bytes are ignored
-};
-
-/// A format definition 'F': `name:type0 field0;type1 field1;...`.
-struct ULogFormat {
-  std::string name;
-  std::vector<ULogField> fields;
-};
-
-/// Value of an info 'I' / multi-info 'M' / parameter entry, decoded by its declared type.
-struct ULogValue {
-  std::string type_name;  ///< declared type, e.g. "char[40]", "int32_t", "float"
-  std::string text;       ///< char arrays as text; numbers printed in full precision
-  double number = 0.0;    ///< numeric value (0 for text)
-  bool is_text = false;   ///< true for char arrays
 };
 
 /// A parameter value change logged in the data section ('P' after the first subscription).
