@@ -6,8 +6,10 @@
 #include <memory>
 #include <string>
 
+#include "commands.hpp"
 #include "flemc/core/log_summary.hpp"
 
+namespace flemc::cli {
 namespace {
 
 struct LogArgs {
@@ -29,13 +31,10 @@ void registerLogCommand(CLI::App& app) {
                   "CSV time column (default: t, t_s, time, time_s, timestamp or timestamp_us)");
   cmd->add_option("--time-scale", args->options.time_scale_s,
                   "CSV seconds per time unit (default: 1e-6 for timestamp[_us], else 1)");
+  // Errors propagate to cli::run(), which prints them and maps them to the exit code.
   cmd->callback([args]() {
-    try {
-      std::cout << flemc::formatLogSummary(flemc::summarizeLog(args->file, args->options));
-    } catch (const std::exception& e) {
-      // CLI::App::exit() prints nothing for a RuntimeError, so say what went wrong here.
-      std::cerr << "flemc log: " << e.what() << "\n";
-      throw CLI::RuntimeError(1);
-    }
+    std::cout << formatLogSummary(summarizeLog(args->file, args->options));
   });
 }
+
+}  // namespace flemc::cli

@@ -25,9 +25,5 @@ void registerDemoCommand(CLI::App& app) {
                          "Run the whole pipeline on a config (default data/configs/demo.yaml)",
                          "issue 7");
 }
-void registerLogCommand(CLI::App& app) {
-  registerPendingCommand(app, "log", "Show what a flight log holds (signals, rates, gaps)",
-                         "issue 6");
-}
 
 }  // namespace flemc::cli

@@ -91,11 +91,20 @@ TEST_F(Cli, UsageErrorsExitWithTwo) {
 }
 
 TEST_F(Cli, PendingCommandsSayNotAvailableAndExitWithOne) {
-  for (const std::string sub : {"plan", "simulate", "tune", "identify", "demo", "log"}) {
+  for (const std::string sub : {"plan", "simulate", "tune", "identify", "demo"}) {
     const RunResult r = run(sub + " '" + kDemo + "' -o out");
     EXPECT_EQ(r.exit_code, 1) << sub;
     EXPECT_NE(r.err.find(sub + ": not available yet"), std::string::npos) << r.err;
   }
+}
+
+TEST_F(Cli, LogSummarisesAUlogAndRejectsAMissingFile) {
+  const RunResult ok = run("log '" + std::string(FLEMC_SOURCE_DIR) + "/data/logs/cubeorange-mc-hop.ulg'");
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_NE(ok.out.find("vehicle_attitude[0]"), std::string::npos) << ok.out;
+  const RunResult missing = run("log '" + (dir_ / "absent.ulg").string() + "'");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("absent.ulg"), std::string::npos) << missing.err;
 }
 
 TEST_F(Cli, DefaultsPrintValidYamlThatChecksAndLoadsBack) {
