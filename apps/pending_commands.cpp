@@ -20,10 +20,5 @@ void registerIdentifyCommand(CLI::App& app) {
   registerPendingCommand(app, "identify", "Identify vehicle parameters from flight logs",
                          "issue 6");
 }
-void registerDemoCommand(CLI::App& app) {
-  registerPendingCommand(app, "demo",
-                         "Run the whole pipeline on a config (default data/configs/demo.yaml)",
-                         "issue 7");
-}
 
 }  // namespace flemc::cli

@@ -91,7 +91,7 @@ TEST_F(Cli, UsageErrorsExitWithTwo) {
 }
 
 TEST_F(Cli, PendingCommandsSayNotAvailableAndExitWithOne) {
-  for (const std::string sub : {"plan", "simulate", "tune", "identify", "demo"}) {
+  for (const std::string sub : {"plan", "simulate", "tune", "identify"}) {
     const RunResult r = run(sub + " '" + kDemo + "' -o out");
     EXPECT_EQ(r.exit_code, 1) << sub;
     EXPECT_NE(r.err.find(sub + ": not available yet"), std::string::npos) << r.err;
@@ -105,6 +105,12 @@ TEST_F(Cli, LogSummarisesAUlogAndRejectsAMissingFile) {
   const RunResult missing = run("log '" + (dir_ / "absent.ulg").string() + "'");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("absent.ulg"), std::string::npos) << missing.err;
+}
+
+TEST_F(Cli, DemoRunsOnTheDemoConfigAndPrintsTheSummary) {
+  const RunResult r = run("demo '" + kDemo + "' -o '" + (dir_ / "demo").string() + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("hover rotor speed [rad/s]"), std::string::npos) << r.out;
 }
 
 TEST_F(Cli, DefaultsPrintValidYamlThatChecksAndLoadsBack) {
