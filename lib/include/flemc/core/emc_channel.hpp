@@ -1,0 +1,99 @@
+#pragma once
+// Embedded Model Control, building block 2: one channel's gains (EmcChannelDesign, immutable,
+// placed once at configure time) and its run-time state (EmcChannel: noise estimator + state
+// predictor and control law; allocation-free).
+//
+// Control law (the chain part x_c of the state):  v = u_ref - K (x^_c - x_ref) - d^.
+// State predictor (prediction form, DESIGN.md):   x^(i+1) = A x^ + B v + sum_j L_j (y_j - C_j x^),
+// the sum over the outputs j with a fresh sample this step (a missing sample: no correction).
+//
+// Gain placement.
+// - K places eig(A_c - B_c K) at the n control eigenvalues.
+// - L is block-triangular: output j (chain derivative k_j) corrects only the states from k_j up to
+//   the next measured derivative (the last output also corrects the disturbance states). The chain
+//   is upper triangular, so A - L C is block upper triangular and its eigenvalues are those of the
+//   blocks: each block is a single-output placement, exact and unique, and its eigenvalues are the
+//   next entries of the predictor eigenvalue list, in state order.
+// - Sensors may be slower than the controller. A sample of output j that arrives gap = M steps
+//   after the previous one is corrected with L_M = A_b^-(M-1) L'_M, where L'_M places
+//   eig(A_b^M - L'_M c) at lambda_k^M: with periodic samples the error of block b then evolves
+//   over one sample period as A_b^(M-1) (A_b - L_M c) = A_b^M - L'_M c, whose eigenvalues are the
+//   requested ones taken to the M-th power (the same continuous bandwidths). Gaps up to
+//   kMaxSampleGap are tabulated; longer gaps use the last entry.
+// - All placement runs in normalised coordinates (emc_model.hpp), further scaled by diag(M^k)
+//   for the M-step block models, so Ackermann's formula only sees O(1) numbers.
+
+#include <array>
+#include <span>
+
+#include "flemc/core/emc_model.hpp"
+
+namespace flemc {
+
+/// Longest gap between two samples of one sensor, in control steps, with its own predictor gain.
+inline constexpr int kMaxSampleGap = 64;
+
+class EmcChannelDesign {
+ public:
+  /// control_eigenvalues: spec.chain_order values; predictor_eigenvalues: chain order +
+  /// disturbance order values, per control step, in state order. All real, |lambda| < 1 is not
+  /// required here (the stability check reports it); callers validate user input first (asserted
+  /// sizes and spec consistency).
+  EmcChannelDesign(const EmbeddedModelSpec& spec, std::span<const double> control_eigenvalues,
+                   std::span<const double> predictor_eigenvalues);
+
+  const EmbeddedModel& model() const { return model_; }
+  /// K (1 x n) in physical units: v [unit/s^n] = -K (x_c - x_ref).
+  const EmcRow& stateFeedback() const { return K_; }
+  /// The N x p predictor gain used when output j's sample arrives gap_steps after its previous
+  /// one (column j; gap_steps clamped to [1, kMaxSampleGap]).
+  const EmcGainMatrix& predictorGain(int gap_steps) const;
+  /// First state corrected by output j; output j corrects states [blockBegin(j), blockEnd(j)).
+  int blockBegin(int output) const { return model_.spec.measured.index[output]; }
+  int blockEnd(int output) const;
+
+  std::span<const double> controlEigenvalues() const {
+    return {control_eigenvalues_.data(), static_cast<size_t>(model_.chain_order)};
+  }
+  std::span<const double> predictorEigenvalues() const {
+    return {predictor_eigenvalues_.data(), static_cast<size_t>(model_.num_states)};
+  }
+
+ private:
+  EmbeddedModel model_;
+  EmcRow K_;
+  std::array<EmcGainMatrix, kMaxSampleGap> L_by_gap_;
+  std::array<double, kMaxEmcStates> control_eigenvalues_{};
+  std::array<double, kMaxEmcStates> predictor_eigenvalues_{};
+};
+
+/// Which outputs have a fresh sample this step.
+using FreshSamples = std::array<bool, kMaxEmcOutputs>;
+
+/// Run-time state of one channel. The design is passed to every call (model/data split), so a
+/// controller may share one design between channels (x and y).
+class EmcChannel {
+ public:
+  /// x^ = x0 (size N), sample counters cleared.
+  void reset(const EmcChannelDesign& design, const EmcVector& x0);
+
+  /// w = u_ref - K (x^_c - x_ref) - d^ (x_ref: the chain part, size n).
+  double control(const EmcChannelDesign& design, const EmcVector& x_ref, double u_ref) const;
+
+  /// One predictor step with the command w that was actually applied; y holds one value per
+  /// output, read only where fresh[j] is true.
+  void predict(const EmcChannelDesign& design, double w, const EmcOutputVector& y,
+               const FreshSamples& fresh);
+
+  const EmcVector& state() const { return x_hat_; }
+  EmcVector& mutableState() { return x_hat_; }
+  double disturbance(const EmcChannelDesign& design) const {
+    return x_hat_(design.model().chain_order);
+  }
+
+ private:
+  EmcVector x_hat_;
+  std::array<int, kMaxEmcOutputs> steps_since_sample_{};
+};
+
+}  // namespace flemc

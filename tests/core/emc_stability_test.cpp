@@ -1,0 +1,150 @@
+// The linear stability check: separation principle on the nominal loop, powered eigenvalues with
+// slow sensors, and agreement with a simulation of the run-time channel on a perturbed plant.
+#include "flemc/core/emc_stability.hpp"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <deque>
+#include <stdexcept>
+#include <vector>
+
+namespace flemc {
+namespace {
+
+/// Separation on the nominal loop: its eigenvalues are the placed ones; computed in normalised
+/// coordinates where the solver is accurate to ~1e-13 for these distinct eigenvalues.
+constexpr double kEigenvalueTolerance = 1e-9;
+
+/// Well separated (see emc_channel_test.cpp), with the control and predictor sets interleaved.
+const std::array<double, 4> kControl{0.6, 0.95, 0.72, 0.85};
+const std::array<double, 6> kPredictor{0.3, 0.8, 0.5, 0.97, 0.65, 0.9};
+
+EmcChannelDesign positionDesign(std::vector<int> measured, DisturbanceOrder order) {
+  EmbeddedModelSpec spec;
+  spec.disturbance_order = order;
+  spec.measured = MeasuredDerivatives::of(measured);
+  return EmcChannelDesign(spec, kControl, std::span(kPredictor.data(), 4 + stateCount(order)));
+}
+
+void expectEigenvalueSet(const Eigen::VectorXcd& actual, std::vector<double> expected) {
+  ASSERT_EQ(actual.size(), static_cast<Eigen::Index>(expected.size()));
+  std::vector<double> re;
+  for (const auto& z : actual) {
+    EXPECT_NEAR(z.imag(), 0.0, kEigenvalueTolerance);
+    re.push_back(z.real());
+  }
+  std::sort(re.begin(), re.end());
+  std::sort(expected.begin(), expected.end());
+  for (size_t k = 0; k < re.size(); ++k) EXPECT_NEAR(re[k], expected[k], kEigenvalueTolerance);
+}
+
+TEST(ChannelStability, NominalLoopHasThePlacedEigenvalues) {
+  const EmcChannelDesign design = positionDesign({0, 2}, DisturbanceOrder::kRandomDrift);
+  const ChannelStability s = checkChannelStability(design, {});
+  std::vector<double> expected(kControl.begin(), kControl.end());
+  expected.insert(expected.end(), kPredictor.begin(), kPredictor.end());
+  expectEigenvalueSet(s.monodromy_eigenvalues, expected);
+  EXPECT_NEAR(s.spectral_radius, 0.97, kEigenvalueTolerance);
+}
+
+TEST(ChannelStability, SlowPositionSensorGivesPoweredEigenvaluesOverTheCommonPeriod) {
+  const EmcChannelDesign design = positionDesign({0, 2, 3}, DisturbanceOrder::kRandomWalk);
+  ChannelLoopConditions conditions;
+  conditions.sample_period_steps = {5, 1, 1, 1};
+  const ChannelStability s = checkChannelStability(design, conditions);
+  EXPECT_EQ(s.period_steps, 5);
+  std::vector<double> expected;
+  for (double l : kControl) expected.push_back(std::pow(l, 5));
+  for (int k = 0; k < 5; ++k) expected.push_back(std::pow(kPredictor[k], 5));
+  expectEigenvalueSet(s.monodromy_eigenvalues, expected);
+}
+
+/// Simulates the run-time EmcChannel on the perturbed plant the check models (gain, lag,
+/// delay) and returns the per-step growth rate of the state over a late window.
+double simulatedGrowthRate(const EmcChannelDesign& design, const ChannelLoopConditions& c,
+                           int window_start, int steps) {
+  const EmbeddedModel& m = design.model();
+  const int n = m.chain_order;
+  const double T = m.spec.step_s;
+  const double alpha = c.actuator_time_constant_s > 0 ? std::exp(-T / c.actuator_time_constant_s) : 0;
+  const double beta = c.actuator_time_constant_s > 0 ? c.actuator_time_constant_s / T * (1 - alpha) : 0;
+  EmcVector x = EmcVector::Zero(n);
+  x(0) = 1e-3;
+  double u_lag = 0.0;
+  std::deque<EmcOutputVector> delayed;
+  EmcChannel channel;
+  channel.reset(design, EmcVector::Zero(m.num_states));
+  const EmcVector zero_ref = EmcVector::Zero(n);
+  double norm_start = 0.0;
+  for (int i = 0; i < steps; ++i) {
+    if (i == window_start) norm_start = x.norm() + channel.state().norm();
+    EmcOutputVector y(m.num_outputs);
+    for (int j = 0; j < m.num_outputs; ++j) y(j) = x(m.spec.measured.index[j]);
+    delayed.push_back(y);
+    const EmcOutputVector y_measured = delayed.front();
+    if (static_cast<int>(delayed.size()) > c.measurement_delay_steps) delayed.pop_front();
+    const double w = channel.control(design, zero_ref, 0.0);
+    FreshSamples fresh{};
+    for (int j = 0; j < m.num_outputs; ++j) fresh[j] = i % c.sample_period_steps[j] == 0;
+    channel.predict(design, w, y_measured, fresh);
+    const double u_plant = beta * u_lag + (1 - beta) * w;
+    u_lag = alpha * u_lag + (1 - alpha) * w;
+    x = m.A.topLeftCorner(n, n) * x + m.B.head(n) * (c.plant_gain * u_plant);
+  }
+  const double norm_end = x.norm() + channel.state().norm();
+  return std::pow(norm_end / norm_start, 1.0 / (steps - window_start));
+}
+
+TEST(ChannelStability, SpectralRadiusMatchesTheSimulatedRunTimeChannel) {
+  // An unstable perturbation (large gain, lag, delay, slow position) and a stable one: the growth
+  // rate of a simulation converges to the spectral radius like (|lambda_2|/|lambda_1|)^k times a
+  // polynomial in k; over the windows below the estimate is within ~1e-3 (the unstable run is
+  // kept short enough not to overflow).
+  constexpr double kRateTolerance = 2e-3;
+  const EmcChannelDesign design = positionDesign({0, 2}, DisturbanceOrder::kRandomWalk);
+  std::vector<ChannelLoopConditions> cases(2);
+  cases[0].plant_gain = 2.5;
+  cases[0].actuator_time_constant_s = 0.02;
+  cases[0].measurement_delay_steps = 3;
+  cases[0].sample_period_steps = {4, 1, 1, 1};
+  cases[1].plant_gain = 0.7;
+  cases[1].measurement_delay_steps = 1;
+  const std::array<std::array<int, 2>, 2> windows{{{1000, 1500}, {2000, 3000}}};
+  for (size_t k = 0; k < cases.size(); ++k) {
+    const double rho = checkChannelStability(design, cases[k]).spectral_radius;
+    EXPECT_NEAR(simulatedGrowthRate(design, cases[k], windows[k][0], windows[k][1]), rho,
+                kRateTolerance)
+        << "gain " << cases[k].plant_gain;
+  }
+  EXPECT_GT(checkChannelStability(design, cases[0]).spectral_radius, 1.0);
+  EXPECT_LT(checkChannelStability(design, cases[1]).spectral_radius, 1.0);
+}
+
+TEST(ChannelStability, ActuatorLagErodesTheMargin) {
+  const EmcChannelDesign design = positionDesign({0}, DisturbanceOrder::kRandomWalk);
+  ChannelLoopConditions lagged;
+  lagged.actuator_time_constant_s = 0.05;
+  EXPECT_GT(checkChannelStability(design, lagged).spectral_radius,
+            checkChannelStability(design, {}).spectral_radius);
+}
+
+TEST(ChannelStability, BadConditionsNameTheRule) {
+  const EmcChannelDesign design = positionDesign({0}, DisturbanceOrder::kRandomWalk);
+  ChannelLoopConditions c;
+  c.plant_gain = 0.0;
+  EXPECT_THROW(
+      {
+        try {
+          checkChannelStability(design, c);
+        } catch (const std::invalid_argument& e) {
+          EXPECT_STREQ(e.what(), "channel loop conditions: plant gain must be positive");
+          throw;
+        }
+      },
+      std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace flemc
