@@ -1,0 +1,87 @@
+#include "flemc/core/mixer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <Eigen/LU>
+
+namespace flemc {
+namespace {
+
+/// M (rows equilibrated) is treated as singular when its smallest full-pivoting LU pivot is below
+/// this fraction of the largest: far below any real rotor layout, far above round-off.
+constexpr double kSingularPivotRatio = 1e-12;
+
+/// Largest s in [0, 1] with lo <= base + s dir <= hi entrywise; base is inside the box.
+double largestFeasibleScale(const Vec4& base, const Vec4& dir, double lo, double hi) {
+  double s = 1.0;
+  for (int i = 0; i < kNumRotors; ++i) {
+    if (dir[i] > 0.0) s = std::min(s, (hi - base[i]) / dir[i]);
+    if (dir[i] < 0.0) s = std::min(s, (lo - base[i]) / dir[i]);
+  }
+  return std::max(s, 0.0);
+}
+
+}  // namespace
+
+Mixer::Mixer(const Vehicle& vehicle)
+    : allocation_(vehicle.allocationMatrix()),
+      w2_min_(vehicle.rotor_speed_min_rad_s * vehicle.rotor_speed_min_rad_s),
+      w2_max_(vehicle.rotor_speed_max_rad_s * vehicle.rotor_speed_max_rad_s) {
+  // Row-equilibrate before judging the pivots: thrust and torque rows differ by orders of
+  // magnitude (k_f vs k_f * arm vs k_m).
+  Mat4 equilibrated = allocation_;
+  for (int r = 0; r < 4; ++r) {
+    const double row_max = equilibrated.row(r).cwiseAbs().maxCoeff();
+    if (!(row_max > 0.0)) throw std::invalid_argument("mixer: allocation matrix has a zero row");
+    equilibrated.row(r) /= row_max;
+  }
+  const Eigen::FullPivLU<Mat4> lu(equilibrated);
+  if (lu.rank() < 4 ||
+      std::abs(lu.matrixLU()(3, 3)) < kSingularPivotRatio * lu.maxPivot()) {
+    throw std::invalid_argument(
+        "mixer: allocation matrix of vehicle '" + vehicle.name +
+        "' is singular (rotor positions or spin directions do not span thrust and torques)");
+  }
+  allocation_inverse_ = allocation_.inverse();
+  // Thrust alone: Omega^2 = T c with c = M^-1 e_1; the box bounds T.
+  const Vec4 c = allocation_inverse_.col(0);
+  thrust_min_N_ = 0.0;
+  thrust_max_N_ = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < kNumRotors; ++i) {
+    if (c[i] > 0.0) {
+      thrust_min_N_ = std::max(thrust_min_N_, w2_min_ / c[i]);
+      thrust_max_N_ = std::min(thrust_max_N_, w2_max_ / c[i]);
+    } else {
+      throw std::invalid_argument("mixer: vehicle '" + vehicle.name +
+                                  "' needs a rotor to slow down to add collective thrust");
+    }
+  }
+}
+
+MixerResult Mixer::mix(double thrust_N, const Vec3& torque_B_Nm) const {
+  MixerResult result;
+  const double thrust = std::clamp(thrust_N, thrust_min_N_, thrust_max_N_);
+  result.thrust_clamped = thrust != thrust_N;
+  const Vec4 base = allocation_inverse_.col(0) * thrust;
+  const Vec4 roll_pitch = allocation_inverse_.col(1) * torque_B_Nm.x() +
+                          allocation_inverse_.col(2) * torque_B_Nm.y();
+  const Vec4 yaw = allocation_inverse_.col(3) * torque_B_Nm.z();
+
+  result.roll_pitch_scale = largestFeasibleScale(base, roll_pitch, w2_min_, w2_max_);
+  const Vec4 with_roll_pitch = base + result.roll_pitch_scale * roll_pitch;
+  result.yaw_scale = largestFeasibleScale(with_roll_pitch, yaw, w2_min_, w2_max_);
+  // Round-off may step a bound by an ulp; the clamp keeps sqrt defined.
+  const Vec4 w2 =
+      (with_roll_pitch + result.yaw_scale * yaw).cwiseMax(w2_min_).cwiseMin(w2_max_);
+
+  result.rotor_speeds_rad_s = w2.cwiseSqrt();
+  const Vec4 wrench = allocation_ * w2;
+  result.thrust_N = wrench[0];
+  result.torque_B_Nm = wrench.tail<3>();
+  return result;
+}
+
+}  // namespace flemc
