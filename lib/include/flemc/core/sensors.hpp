@@ -1,0 +1,87 @@
+#pragma once
+// Simulated sensors, each at its own rate with a latency: position (white noise), attitude
+// (a random body-frame rotation), gyro (noise + constant bias), accelerometer (body-frame
+// specific force + noise + constant bias). Each sensor draws from its own seeded stream.
+
+#include <cstdint>
+
+#include "flemc/core/control_interface.hpp"
+#include "flemc/core/random.hpp"
+#include "flemc/core/sensor_timing.hpp"
+#include "flemc/core/truth_model.hpp"
+#include "flemc/core/types.hpp"
+
+namespace flemc {
+
+struct PositionSensorOptions {
+  bool enabled = true;
+  double rate_hz = 200.0;       ///< [Hz]
+  double latency_s = 0.0;       ///< delay from sampling to delivery [s]
+  double noise_sigma_m = 0.0;   ///< white noise per W axis [m]
+};
+
+struct AttitudeSensorOptions {
+  bool enabled = true;
+  double rate_hz = 500.0;
+  double latency_s = 0.0;
+  double noise_sigma_rad = 0.0;  ///< per body axis of the error rotation vector [rad]
+};
+
+struct GyroOptions {
+  bool enabled = true;
+  double rate_hz = 1000.0;
+  double latency_s = 0.0;
+  double noise_sigma_rad_s = 0.0;       ///< white noise per body axis [rad/s]
+  Vec3 bias_B_rad_s = Vec3::Zero();     ///< constant bias [rad/s]
+};
+
+struct AccelerometerOptions {
+  bool enabled = true;
+  double rate_hz = 1000.0;
+  double latency_s = 0.0;
+  double noise_sigma_m_s2 = 0.0;        ///< white noise per body axis [m/s^2]
+  Vec3 bias_B_m_s2 = Vec3::Zero();      ///< constant bias [m/s^2]
+};
+
+/// Largest number of samples a sensor may hold in flight (latency queue).
+inline constexpr int kSensorQueueCapacity = 256;
+
+struct SensorOptions {
+  PositionSensorOptions position;
+  AttitudeSensorOptions attitude;
+  GyroOptions gyro;
+  AccelerometerOptions accelerometer;
+  /// Throws std::invalid_argument naming the broken rule: rates positive and not above the
+  /// physics rate, latencies and noise non-negative and finite, and no more than
+  /// kSensorQueueCapacity samples in flight.
+  void validate(double physics_rate_hz, double controller_rate_hz) const;
+};
+
+class SensorSuite {
+ public:
+  SensorSuite(const SensorOptions& options, std::uint64_t seed);
+  /// Back to t = 0: empty queues, fresh noise streams from `seed`.
+  void reset(std::uint64_t seed);
+  /// Offers the truth at physics time t_s (call at t = 0 and after every physics step); each
+  /// sensor that is due takes a sample and queues it for delivery at t_s + latency.
+  void sample(double t_s, const TruthState& truth, const TruthModel& model,
+              const Vec3& wind_W_m_s);
+  /// Every sample delivered by time t_s since the previous read; the newest per sensor.
+  Measurements read(double t_s);
+  /// Newest delivered gyro and accelerometer values (zero before the first), for logging.
+  const Vec3& lastGyroB() const { return last_gyro_B_; }
+  const Vec3& lastAccelB() const { return last_accel_B_; }
+
+ private:
+  SensorOptions options_;
+  SampleClock position_clock_, attitude_clock_, gyro_clock_, accel_clock_;
+  RandomSource position_rng_, attitude_rng_, gyro_rng_, accel_rng_;
+  DelayQueue<Vec3, kSensorQueueCapacity> position_queue_;
+  DelayQueue<Quat, kSensorQueueCapacity> attitude_queue_;
+  DelayQueue<Vec3, kSensorQueueCapacity> gyro_queue_;
+  DelayQueue<Vec3, kSensorQueueCapacity> accel_queue_;
+  Vec3 last_gyro_B_ = Vec3::Zero();
+  Vec3 last_accel_B_ = Vec3::Zero();
+};
+
+}  // namespace flemc

@@ -1,0 +1,133 @@
+#include "flemc/core/sensors.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace flemc {
+namespace {
+
+void require(bool ok, const std::string& rule) {
+  if (!ok) throw std::invalid_argument("sensors: " + rule);
+}
+
+/// Relative slack when comparing a sensor rate with the physics rate (round-off in config values).
+constexpr double kRateTolerance = 1e-12;
+
+void validateTiming(const std::string& name, bool enabled, double rate_hz, double latency_s,
+                    double physics_rate_hz, double controller_rate_hz) {
+  if (!enabled) return;
+  require(std::isfinite(rate_hz) && rate_hz > 0.0, name + ".rate_hz must be positive");
+  require(rate_hz <= physics_rate_hz * (1.0 + kRateTolerance),
+          name + ".rate_hz (" + std::to_string(rate_hz) + ") must not exceed the physics rate (" +
+              std::to_string(physics_rate_hz) + " Hz)");
+  require(std::isfinite(latency_s) && latency_s >= 0.0, name + ".latency_s must be >= 0");
+  const double in_flight = rate_hz * (latency_s + 1.0 / controller_rate_hz) + 2.0;
+  require(in_flight < kSensorQueueCapacity,
+          name + ": rate_hz * (latency_s + control period) must stay below " +
+              std::to_string(kSensorQueueCapacity - 2) + " samples in flight");
+}
+
+void requireNoise(const std::string& key, double sigma) {
+  require(std::isfinite(sigma) && sigma >= 0.0, key + " must be finite and >= 0");
+}
+
+/// Rotation by the rotation vector phi (exact exponential map, safe at phi = 0).
+Quat rotationFromVector(const Vec3& phi) {
+  const double angle = phi.norm();
+  if (angle == 0.0) return Quat::Identity();
+  return Quat(Eigen::AngleAxisd(angle, phi / angle));
+}
+
+/// sigma * N(0, I); a noise-free sensor draws nothing (cheap, and still deterministic).
+Vec3 whiteNoise(double sigma, RandomSource& rng) {
+  return sigma > 0.0 ? Vec3(sigma * rng.normal3()) : Vec3::Zero();
+}
+
+}  // namespace
+
+void SensorOptions::validate(double physics_rate_hz, double controller_rate_hz) const {
+  require(std::isfinite(physics_rate_hz) && physics_rate_hz > 0.0, "physics rate must be positive");
+  require(std::isfinite(controller_rate_hz) && controller_rate_hz > 0.0,
+          "controller rate must be positive");
+  validateTiming("position", position.enabled, position.rate_hz, position.latency_s,
+                 physics_rate_hz, controller_rate_hz);
+  validateTiming("attitude", attitude.enabled, attitude.rate_hz, attitude.latency_s,
+                 physics_rate_hz, controller_rate_hz);
+  validateTiming("gyro", gyro.enabled, gyro.rate_hz, gyro.latency_s, physics_rate_hz,
+                 controller_rate_hz);
+  validateTiming("accelerometer", accelerometer.enabled, accelerometer.rate_hz,
+                 accelerometer.latency_s, physics_rate_hz, controller_rate_hz);
+  requireNoise("position.noise_sigma_m", position.noise_sigma_m);
+  requireNoise("attitude.noise_sigma_rad", attitude.noise_sigma_rad);
+  requireNoise("gyro.noise_sigma_rad_s", gyro.noise_sigma_rad_s);
+  requireNoise("accelerometer.noise_sigma_m_s2", accelerometer.noise_sigma_m_s2);
+  require(gyro.bias_B_rad_s.allFinite(), "gyro.bias_B_rad_s must be finite");
+  require(accelerometer.bias_B_m_s2.allFinite(), "accelerometer.bias_B_m_s2 must be finite");
+}
+
+SensorSuite::SensorSuite(const SensorOptions& options, std::uint64_t seed)
+    : options_(options),
+      position_clock_(options.position.rate_hz),
+      attitude_clock_(options.attitude.rate_hz),
+      gyro_clock_(options.gyro.rate_hz),
+      accel_clock_(options.accelerometer.rate_hz) {
+  reset(seed);
+}
+
+void SensorSuite::reset(std::uint64_t seed) {
+  position_rng_.reseed(deriveSeed(seed, RandomStream::kPositionSensor));
+  attitude_rng_.reseed(deriveSeed(seed, RandomStream::kAttitudeSensor));
+  gyro_rng_.reseed(deriveSeed(seed, RandomStream::kGyro));
+  accel_rng_.reseed(deriveSeed(seed, RandomStream::kAccelerometer));
+  for (SampleClock* clock : {&position_clock_, &attitude_clock_, &gyro_clock_, &accel_clock_})
+    clock->reset();
+  position_queue_.clear();
+  attitude_queue_.clear();
+  gyro_queue_.clear();
+  accel_queue_.clear();
+  last_gyro_B_.setZero();
+  last_accel_B_.setZero();
+}
+
+void SensorSuite::sample(double t_s, const TruthState& truth, const TruthModel& model,
+                         const Vec3& wind_W_m_s) {
+  const RigidBodyState& body = truth.body;
+  if (options_.position.enabled && position_clock_.due(t_s)) {
+    position_queue_.push(t_s + options_.position.latency_s,
+                         body.p_W + whiteNoise(options_.position.noise_sigma_m, position_rng_));
+  }
+  if (options_.attitude.enabled && attitude_clock_.due(t_s)) {
+    const double sigma = options_.attitude.noise_sigma_rad;
+    const Quat measured = sigma > 0.0
+        ? Quat((body.q_WB * rotationFromVector(whiteNoise(sigma, attitude_rng_))).normalized())
+        : body.q_WB;
+    attitude_queue_.push(t_s + options_.attitude.latency_s, measured);
+  }
+  if (options_.gyro.enabled && gyro_clock_.due(t_s)) {
+    gyro_queue_.push(t_s + options_.gyro.latency_s,
+                     body.w_B + options_.gyro.bias_B_rad_s +
+                         whiteNoise(options_.gyro.noise_sigma_rad_s, gyro_rng_));
+  }
+  if (options_.accelerometer.enabled && accel_clock_.due(t_s)) {
+    const double thrust_N = model.rotorWrench(truth.rotor_speed_rad_s).thrust_N;
+    const Vec3 f_B = model.specificForceB(body, thrust_N, wind_W_m_s);
+    accel_queue_.push(t_s + options_.accelerometer.latency_s,
+                      f_B + options_.accelerometer.bias_B_m_s2 +
+                          whiteNoise(options_.accelerometer.noise_sigma_m_s2, accel_rng_));
+  }
+}
+
+Measurements SensorSuite::read(double t_s) {
+  Measurements m;
+  m.t_s = t_s;
+  m.has_position = position_queue_.popAvailable(t_s, &m.p_W);
+  m.has_attitude = attitude_queue_.popAvailable(t_s, &m.q_WB);
+  m.has_gyro = gyro_queue_.popAvailable(t_s, &m.gyro_B);
+  m.has_accel = accel_queue_.popAvailable(t_s, &m.accel_B);
+  if (m.has_gyro) last_gyro_B_ = m.gyro_B;
+  if (m.has_accel) last_accel_B_ = m.accel_B;
+  return m;
+}
+
+}  // namespace flemc
