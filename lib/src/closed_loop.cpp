@@ -26,8 +26,9 @@ Quat rotationFromVector(const Vec3& phi) {
 DomainStatus attitudeDomain(const Mat3& R_WB) {
   ThrustVectorT<double> n;
   n.t_W = R_WB.col(2);
-  n.zeta_c_theta = std::hypot(n.t_W.y(), n.t_W.z());
-  n.zeta = std::hypot(n.t_W.x(), n.zeta_c_theta);
+  // n is a unit vector: no overflow, so plain sqrt (hypot is several times slower).
+  n.zeta_c_theta = std::sqrt(n.t_W.y() * n.t_W.y() + n.t_W.z() * n.t_W.z());
+  n.zeta = std::sqrt(n.t_W.x() * n.t_W.x() + n.zeta_c_theta * n.zeta_c_theta);
   return checkThrustVector(n);
 }
 

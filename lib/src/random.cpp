@@ -1,7 +1,7 @@
 #include "flemc/core/random.hpp"
 
+#include <array>
 #include <cmath>
-#include <numbers>
 
 namespace flemc {
 
@@ -17,30 +17,76 @@ std::uint64_t deriveSeed(std::uint64_t seed, RandomStream stream) {
   return deriveSeed(seed, static_cast<std::uint64_t>(stream));
 }
 
+namespace {
+
+/// Ziggurat for the unnormalised density f(x) = exp(-x^2 / 2), x >= 0, in kLayers layers of equal
+/// area kLayerArea. Layer i >= 1 is the box [0, x_i] x [f(x_i), f(x_{i+1})]; layer 0 is the box
+/// [0, r] x [0, f(r)] plus the tail beyond r, drawn as a box of pseudo-width x_0 = v / f(r).
+/// r and v for 256 layers are Marsaglia and Tsang's (2000).
+constexpr int kLayers = 256;
+constexpr double kTailStart = 3.6541528853610088;   ///< r
+constexpr double kLayerArea = 0.00492867323399;     ///< v
+
+double density(double x) { return std::exp(-0.5 * x * x); }
+
+struct ZigguratTables {
+  std::array<double, kLayers + 1> x{};  ///< layer edges, x_0 > x_1 = r > ... > x_256 = 0
+  std::array<double, kLayers + 1> f{};  ///< f(x_i)
+  ZigguratTables() {
+    x[0] = kLayerArea / density(kTailStart);
+    x[1] = kTailStart;
+    for (int i = 1; i < kLayers - 1; ++i)
+      x[i + 1] = std::sqrt(-2.0 * std::log(kLayerArea / x[i] + density(x[i])));
+    x[kLayers] = 0.0;
+    for (int i = 0; i <= kLayers; ++i) f[i] = density(x[i]);
+  }
+};
+
+const ZigguratTables& zigguratTables() {
+  static const ZigguratTables tables;
+  return tables;
+}
+
+constexpr double kTwoToMinus53 = 1.0 / 9007199254740992.0;
+constexpr std::uint64_t kLayerMask = kLayers - 1;
+constexpr int kSignBit = 8;
+constexpr int kMantissaShift = 11;  ///< the top 53 bits form the uniform (bits 0..8 are index, sign)
+
+}  // namespace
+
 void RandomSource::reseed(std::uint64_t seed) {
   engine_.seed(seed);
-  has_spare_ = false;
-  spare_ = 0.0;
+  (void)zigguratTables();  // build the tables outside any hot loop
 }
 
 double RandomSource::uniform() {
   // The top 53 bits of one 64-bit draw, scaled by 2^-53: every double in [0, 1) on that grid.
-  constexpr double kTwoToMinus53 = 1.0 / 9007199254740992.0;
-  return static_cast<double>(engine_() >> 11) * kTwoToMinus53;
+  return static_cast<double>(engine_() >> kMantissaShift) * kTwoToMinus53;
 }
 
 double RandomSource::normal() {
-  if (has_spare_) {
-    has_spare_ = false;
-    return spare_;
+  const ZigguratTables& z = zigguratTables();
+  for (;;) {
+    const std::uint64_t bits = engine_();
+    const int layer = static_cast<int>(bits & kLayerMask);
+    const bool negative = ((bits >> kSignBit) & 1U) != 0;
+    const double u = static_cast<double>(bits >> kMantissaShift) * kTwoToMinus53;
+    const double x = u * z.x[layer];
+    if (x < z.x[layer + 1]) return negative ? -x : x;  // inside the box under the curve
+    if (layer == 0) return normalTail(negative);
+    // The wedge between the curve and the box: accept under the curve.
+    const double y = z.f[layer] + uniform() * (z.f[layer + 1] - z.f[layer]);
+    if (y < density(x)) return negative ? -x : x;
   }
-  const double u1 = 1.0 - uniform();  // (0, 1]: log is finite
-  const double u2 = uniform();
-  const double radius = std::sqrt(-2.0 * std::log(u1));
-  const double angle = 2.0 * std::numbers::pi * u2;
-  spare_ = radius * std::sin(angle);
-  has_spare_ = true;
-  return radius * std::cos(angle);
+}
+
+double RandomSource::normalTail(bool negative) {
+  // Marsaglia's tail method: x = r + a with a ~ Exp(r), accepted with probability exp(-a^2/2).
+  for (;;) {
+    const double a = -std::log(1.0 - uniform()) / kTailStart;
+    const double b = -std::log(1.0 - uniform());
+    if (2.0 * b > a * a) return negative ? -(kTailStart + a) : kTailStart + a;
+  }
 }
 
 }  // namespace flemc

@@ -1,6 +1,7 @@
 // Seeded random numbers: the standard engine, our normal transform's statistics, determinism.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -39,6 +40,24 @@ TEST(SimRandom, NormalSamplesHaveUnitVarianceAndGaussianTails) {
   EXPECT_NEAR(sum4 / n, 3.0, 5.0 * std::sqrt(96.0 / n));
   const double p = 0.0455;
   EXPECT_NEAR(beyond_two_sigma / n, p, 5.0 * std::sqrt(p * (1 - p) / n));
+}
+
+TEST(SimRandom, NormalCdfMatchesAtPointsAcrossBoxesWedgesAndTail) {
+  // Points in the bulk, in the outer layers and beyond the ziggurat's tail start r = 3.654.
+  const std::array<double, 12> points{-4.0, -3.7, -3.0, -2.0, -1.0, -0.3, 0.0, 0.7, 1.5, 2.5, 3.7, 4.2};
+  RandomSource rng(9);
+  constexpr int kSamples = 400000;
+  std::array<int, points.size()> below{};
+  for (int i = 0; i < kSamples; ++i) {
+    const double x = rng.normal();
+    for (std::size_t k = 0; k < points.size(); ++k) below[k] += x < points[k];
+  }
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const double p = 0.5 * std::erfc(-points[k] / std::sqrt(2.0));  // Phi(points[k])
+    // Five binomial standard errors, plus one count for the far tail where p n ~ 10.
+    const double tolerance = 5.0 * std::sqrt(p * (1.0 - p) / kSamples) + 1.0 / kSamples;
+    EXPECT_NEAR(static_cast<double>(below[k]) / kSamples, p, tolerance) << points[k];
+  }
 }
 
 TEST(SimRandom, UniformIsOnTheUnitInterval) {

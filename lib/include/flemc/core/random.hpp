@@ -32,15 +32,15 @@ class RandomSource {
   void reseed(std::uint64_t seed);
   /// Uniform on [0, 1) with 53 random bits.
   double uniform();
-  /// Standard normal N(0, 1) (Box-Muller; pairs are produced and the second one is kept).
+  /// Standard normal N(0, 1): the ziggurat method of Marsaglia and Tsang (J. Stat. Softw. 5(8),
+  /// 2000) with 256 layers; ~99 % of the samples cost one 64-bit draw and a multiply.
   double normal();
   /// Three independent standard normals.
   Vec3 normal3() { const double a = normal(), b = normal(), c = normal(); return {a, b, c}; }
 
  private:
+  double normalTail(bool negative);
   std::mt19937_64 engine_;
-  double spare_ = 0.0;
-  bool has_spare_ = false;
 };
 
 }  // namespace flemc
