@@ -1,36 +1,24 @@
 #include "flemc/core/sensors.hpp"
 
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
+#include "flemc/core/config_validator.hpp"
+
 namespace flemc {
 namespace {
-
-void require(bool ok, const std::string& rule) {
-  if (!ok) throw std::invalid_argument("sensors: " + rule);
-}
 
 /// Relative slack when comparing a sensor rate with the physics rate (round-off in config values).
 constexpr double kRateTolerance = 1e-12;
 
-void validateTiming(const std::string& name, bool enabled, double rate_hz, double latency_s,
-                    double physics_rate_hz, double controller_rate_hz) {
-  if (!enabled) return;
-  require(std::isfinite(rate_hz) && rate_hz > 0.0, name + ".rate_hz must be positive");
-  require(rate_hz <= physics_rate_hz * (1.0 + kRateTolerance),
-          name + ".rate_hz (" + std::to_string(rate_hz) + ") must not exceed the physics rate (" +
-              std::to_string(physics_rate_hz) + " Hz)");
-  require(std::isfinite(latency_s) && latency_s >= 0.0, name + ".latency_s must be >= 0");
-  const double in_flight = rate_hz * (latency_s + 1.0 / controller_rate_hz) + 2.0;
-  require(in_flight < kSensorQueueCapacity,
-          name + ": rate_hz * (latency_s + control period) must stay below " +
-              std::to_string(kSensorQueueCapacity - 2) + " samples in flight");
-}
-
-void requireNoise(const std::string& key, double sigma) {
-  require(std::isfinite(sigma) && sigma >= 0.0, key + " must be finite and >= 0");
-}
+struct TimingView {
+  std::string_view key;
+  bool enabled;
+  double rate_hz;
+  double latency_s;
+};
 
 /// Rotation by the rotation vector phi (exact exponential map, safe at phi = 0).
 Quat rotationFromVector(const Vec3& phi) {
@@ -47,23 +35,29 @@ Vec3 whiteNoise(double sigma, RandomSource& rng) {
 }  // namespace
 
 void SensorOptions::validate(double physics_rate_hz, double controller_rate_hz) const {
-  require(std::isfinite(physics_rate_hz) && physics_rate_hz > 0.0, "physics rate must be positive");
-  require(std::isfinite(controller_rate_hz) && controller_rate_hz > 0.0,
-          "controller rate must be positive");
-  validateTiming("position", position.enabled, position.rate_hz, position.latency_s,
-                 physics_rate_hz, controller_rate_hz);
-  validateTiming("attitude", attitude.enabled, attitude.rate_hz, attitude.latency_s,
-                 physics_rate_hz, controller_rate_hz);
-  validateTiming("gyro", gyro.enabled, gyro.rate_hz, gyro.latency_s, physics_rate_hz,
-                 controller_rate_hz);
-  validateTiming("accelerometer", accelerometer.enabled, accelerometer.rate_hz,
-                 accelerometer.latency_s, physics_rate_hz, controller_rate_hz);
-  requireNoise("position.noise_sigma_m", position.noise_sigma_m);
-  requireNoise("attitude.noise_sigma_rad", attitude.noise_sigma_rad);
-  requireNoise("gyro.noise_sigma_rad_s", gyro.noise_sigma_rad_s);
-  requireNoise("accelerometer.noise_sigma_m_s2", accelerometer.noise_sigma_m_s2);
-  require(gyro.bias_B_rad_s.allFinite(), "gyro.bias_B_rad_s must be finite");
-  require(accelerometer.bias_B_m_s2.allFinite(), "accelerometer.bias_B_m_s2 must be finite");
+  validateConfigStruct(*this, "sensors");
+  checkTiming(physics_rate_hz, controller_rate_hz, CheckContext("", nullptr), "sensors");
+}
+
+void SensorOptions::checkTiming(double physics_rate_hz, double controller_rate_hz,
+                                const CheckContext& c, std::string_view prefix) const {
+  const std::array<TimingView, 4> sensors{{
+      {"position", position.enabled, position.rate_hz, position.latency_s},
+      {"attitude", attitude.enabled, attitude.rate_hz, attitude.latency_s},
+      {"gyro", gyro.enabled, gyro.rate_hz, gyro.latency_s},
+      {"accelerometer", accelerometer.enabled, accelerometer.rate_hz, accelerometer.latency_s},
+  }};
+  for (const TimingView& s : sensors) {
+    if (!s.enabled) continue;
+    const std::string key = joinKeyPath(prefix, s.key);
+    c.require(s.rate_hz <= physics_rate_hz * (1.0 + kRateTolerance), joinKeyPath(key, "rate"),
+              "must not exceed the physics rate (" + formatConfigNumber(physics_rate_hz) +
+                  " Hz), got " + formatConfigNumber(s.rate_hz));
+    const double in_flight = s.rate_hz * (s.latency_s + 1.0 / controller_rate_hz) + 2.0;
+    c.require(in_flight < kSensorQueueCapacity, joinKeyPath(key, "latency"),
+              "rate * (latency + control period) must stay below " +
+                  std::to_string(kSensorQueueCapacity - 2) + " samples in flight");
+  }
 }
 
 SensorSuite::SensorSuite(const SensorOptions& options, std::uint64_t seed)

@@ -6,36 +6,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "flemc/core/config_validator.hpp"
+
 namespace flemc {
-namespace {
-
-void require(bool ok, const std::string& rule) {
-  if (!ok) throw std::invalid_argument("wind: " + rule);
-}
-
-}  // namespace
-
-void WindOptions::validate() const {
-  require(mean_W_m_s.allFinite(), "mean_W_m_s must be finite");
-  require(turbulence.intensity_m_s.allFinite() && (turbulence.intensity_m_s.array() >= 0.0).all(),
-          "turbulence.intensity_m_s must be finite and non-negative");
-  require(std::isfinite(turbulence.length_scale_m) && turbulence.length_scale_m > 0.0,
-          "turbulence.length_scale_m must be positive");
-  require(std::isfinite(turbulence.min_airspeed_m_s) && turbulence.min_airspeed_m_s > 0.0,
-          "turbulence.min_airspeed_m_s must be positive");
-  for (std::size_t i = 0; i < gusts.size(); ++i) {
-    const GustOptions& g = gusts[i];
-    const std::string where = "gusts[" + std::to_string(i) + "].";
-    require(std::isfinite(g.start_s) && g.start_s >= 0.0, where + "start_s must be >= 0");
-    require(std::isfinite(g.duration_s) && g.duration_s > 0.0, where + "duration_s must be positive");
-    require(g.amplitude_W_m_s.allFinite(), where + "amplitude_W_m_s must be finite");
-  }
-}
+void WindOptions::validate() const { validateConfigStruct(*this, "wind"); }
 
 WindModel::WindModel(const WindOptions& options, double step_s, std::uint64_t seed)
     : options_(options), step_s_(step_s) {
   options_.validate();
-  require(std::isfinite(step_s) && step_s > 0.0, "physics step must be positive");
+  if (!(std::isfinite(step_s) && step_s > 0.0))
+    throw std::invalid_argument("wind: physics step must be positive");
   const double airspeed_m_s =
       std::max(options_.mean_W_m_s.norm(), options_.turbulence.min_airspeed_m_s);
   const double correlation_time_s = options_.turbulence.length_scale_m / airspeed_m_s;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "flemc/core/closed_loop.hpp"
+#include "flemc/core/config_error.hpp"
 #include "flemc/core/hover_reference.hpp"
 #include "sim_test_controller.hpp"
 
@@ -263,7 +264,7 @@ TEST(SimClosedLoop, MismatchBuildsTheTruthVehicle) {
 std::string scenarioError(const Scenario& s) {
   try {
     s.validate();
-  } catch (const std::invalid_argument& e) {
+  } catch (const ConfigError& e) {
     return e.what();
   }
   return "";
@@ -273,26 +274,26 @@ TEST(SimClosedLoop, BadScenariosAreRejectedWithTheKey) {
   Scenario s;
   EXPECT_EQ(scenarioError(s), "");
   s.controller_rate_hz = 300.0;
-  EXPECT_NE(scenarioError(s).find("controller_rate_hz"), std::string::npos) << scenarioError(s);
+  EXPECT_NE(scenarioError(s).find("controller_rate"), std::string::npos) << scenarioError(s);
   s = {};
   s.controller_rate_hz = 2000.0;
-  EXPECT_NE(scenarioError(s).find("controller_rate_hz"), std::string::npos);
+  EXPECT_NE(scenarioError(s).find("controller_rate"), std::string::npos);
   s = {};
   s.duration_s = -1.0;
-  EXPECT_NE(scenarioError(s).find("duration_s"), std::string::npos);
+  EXPECT_NE(scenarioError(s).find("duration"), std::string::npos);
   s = {};
   s.mismatch.mass_scale = 0.0;
   EXPECT_NE(scenarioError(s).find("mismatch.mass_scale"), std::string::npos);
   s = {};
   s.divergence_position_error_m = std::numeric_limits<double>::infinity();
-  EXPECT_NE(scenarioError(s).find("divergence_position_error_m"), std::string::npos);
+  EXPECT_NE(scenarioError(s).find("divergence_position_error"), std::string::npos);
   s = {};
   s.sensors.gyro.rate_hz = 5000.0;
-  EXPECT_NE(scenarioError(s).find("gyro.rate_hz"), std::string::npos);
+  EXPECT_NE(scenarioError(s).find("sensors.gyro.rate"), std::string::npos);
   s = {};
   s.name.clear();
   EXPECT_NE(scenarioError(s).find("name"), std::string::npos);
-  EXPECT_THROW(ClosedLoopSimulator(testVehicle(), s), std::invalid_argument);
+  EXPECT_THROW(ClosedLoopSimulator(testVehicle(), s), ConfigError);
 }
 
 TEST(SimClosedLoop, ReferenceOutsideTheDomainIsAnError) {

@@ -5,6 +5,7 @@
 #include <functional>
 #include <stdexcept>
 
+#include "flemc/core/config_error.hpp"
 #include "flemc/core/sensors.hpp"
 #include "flemc/core/truth_model.hpp"
 
@@ -202,23 +203,23 @@ TEST(SimSensors, RejectsBadTiming) {
   const auto message = [](const SensorOptions& o) -> std::string {
     try {
       o.validate(kPhysicsRate_hz, 500.0);
-    } catch (const std::invalid_argument& e) {
+    } catch (const ConfigError& e) {
       return e.what();
     }
     return "";
   };
   SensorOptions o;
   o.gyro.rate_hz = 2000.0;
-  EXPECT_NE(message(o).find("gyro.rate_hz"), std::string::npos) << message(o);
+  EXPECT_NE(message(o).find("sensors.gyro.rate"), std::string::npos) << message(o);
   o = {};
   o.position.latency_s = -0.01;
-  EXPECT_NE(message(o).find("position.latency_s"), std::string::npos) << message(o);
+  EXPECT_NE(message(o).find("sensors.position.latency"), std::string::npos) << message(o);
   o = {};
   o.accelerometer.latency_s = 1.0;  // 1000 samples in flight
-  EXPECT_NE(message(o).find("accelerometer"), std::string::npos) << message(o);
+  EXPECT_NE(message(o).find("sensors.accelerometer.latency"), std::string::npos) << message(o);
   o = {};
   o.attitude.noise_sigma_rad = -1.0;
-  EXPECT_NE(message(o).find("attitude.noise_sigma_rad"), std::string::npos) << message(o);
+  EXPECT_NE(message(o).find("sensors.attitude.noise"), std::string::npos) << message(o);
   o = {};
   EXPECT_EQ(message(o), "");
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "flemc/core/config_error.hpp"
 #include "flemc/core/wind.hpp"
 
 namespace flemc {
@@ -91,17 +92,17 @@ TEST(SimWind, SameSeedSameWindAndResetRestarts) {
 TEST(SimWind, RejectsBadOptions) {
   WindOptions options;
   options.turbulence.length_scale_m = 0.0;
-  EXPECT_THROW(options.validate(), std::invalid_argument);
+  EXPECT_THROW(options.validate(), ConfigError);
   options = {};
   options.turbulence.intensity_m_s.x() = -1.0;
-  EXPECT_THROW(options.validate(), std::invalid_argument);
+  EXPECT_THROW(options.validate(), ConfigError);
   options = {};
   options.gusts.push_back({1.0, 0.0, Vec3::Zero()});
   try {
     options.validate();
     FAIL() << "accepted a zero-length gust";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("gusts[0].duration_s"), std::string::npos) << e.what();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("wind.gusts[0].duration"), std::string::npos) << e.what();
   }
 }
 

@@ -1,11 +1,12 @@
 #pragma once
 // A closed-loop simulation scenario: timing, initial error, wind, torque disturbance, the
 // truth's mismatch against the vehicle the controller believes in, sensors, seed, divergence
-// bound. Plain data with defaults in member initialisers and a validate() naming the broken rule.
+// bound. Config structs (config_types.hpp): defaults in member initialisers, keys in visit().
 
 #include <cstdint>
 #include <string>
 
+#include "flemc/core/config_rules.hpp"
 #include "flemc/core/sensors.hpp"
 #include "flemc/core/types.hpp"
 #include "flemc/core/vehicle.hpp"
@@ -19,6 +20,15 @@ struct InitialError {
   Vec3 velocity_W_m_s = Vec3::Zero();
   Vec3 attitude_B_rad = Vec3::Zero();     ///< rotation vector applied in B (R = R_ref Exp(e))
   Vec3 body_rate_B_rad_s = Vec3::Zero();
+
+  template <class V>
+  void visit(V& v) {
+    v.field("position", position_W_m, "position offset in the world frame [m]");
+    v.field("velocity", velocity_W_m_s, "velocity offset in the world frame [m/s]");
+    v.field("attitude", attitude_B_rad,
+            "attitude offset as a body-frame rotation vector, R = R_ref Exp(e) [rad]");
+    v.field("body_rate", body_rate_B_rad_s, "body-rate offset [rad/s]");
+  }
 };
 
 /// How the truth differs from the nominal vehicle (the one the controller is built with).
@@ -33,6 +43,24 @@ struct ModelMismatch {
   Vec3 com_offset_B_m = Vec3::Zero();
   double motor_time_constant_scale = 1.0;   ///< truth lag / nominal lag (0 = instantaneous rotors)
   double rotor_drag_scale = 1.0;            ///< truth D / nominal D (0 = no rotor drag)
+
+  template <class V>
+  void visit(V& v) {
+    v.field("mass_scale", mass_scale, "truth mass / the controller's mass", Positive{});
+    v.field("inertia_scale", inertia_scale, "truth inertia / the controller's inertia",
+            Positive{});
+    v.field("thrust_coefficient_scale", thrust_coefficient_scale, "truth k_f / nominal k_f",
+            Positive{});
+    v.field("drag_torque_coefficient_scale", drag_torque_coefficient_scale,
+            "truth k_m / nominal k_m", NonNegative{});
+    v.field("com_offset", com_offset_B_m,
+            "true centre of mass relative to the nominal one, in B [m] (rotors shift by -offset)");
+    v.field("motor_time_constant_scale", motor_time_constant_scale,
+            "truth rotor lag / nominal lag; 0 = instantaneous rotors", NonNegative{});
+    v.field("rotor_drag_scale", rotor_drag_scale, "truth rotor drag D / nominal D; 0 = no drag",
+            NonNegative{});
+  }
+  /// Throws ConfigError naming the key (under "mismatch").
   void validate() const;
 };
 
@@ -43,6 +71,12 @@ Vehicle applyMismatch(const Vehicle& nominal, const ModelMismatch& mismatch);
 struct TorqueDisturbanceOptions {
   Vec3 torque_B_Nm = Vec3::Zero();
   double start_s = 0.0;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("torque", torque_B_Nm, "constant external torque in the body frame [N m]");
+    v.field("start", start_s, "time the torque starts acting [s]", NonNegative{});
+  }
 };
 
 struct Scenario {
@@ -62,7 +96,29 @@ struct Scenario {
   /// A position error above this bound stops the run as diverged [m].
   double divergence_position_error_m = 5.0;
 
-  /// Throws std::invalid_argument naming the broken rule (key names as in the config).
+  template <class V>
+  void visit(V& v) {
+    v.field("name", name, "scenario name (folder of its logs, row of the table)", NonEmpty{},
+            Required{});
+    v.field("duration", duration_s, "simulated time [s]; 0 = the reference's duration",
+            NonNegative{});
+    v.field("physics_rate", physics_rate_hz, "rigid-body RK4 rate [Hz]", Positive{});
+    v.field("controller_rate", controller_rate_hz,
+            "controller rate [Hz]; must divide physics_rate", Positive{});
+    v.field("initial_error", initial_error, "offset of the initial state from the reference");
+    v.field("wind", wind, "wind: mean + turbulence + gusts");
+    v.field("torque_disturbance", torque_disturbance, "external body torque");
+    v.field("mismatch", mismatch, "how the simulated truth differs from the vehicle section");
+    v.field("sensors", sensors, "sensor rates, latencies, noise and biases");
+    v.field("seed", seed, "random seed: one seed, one bit-identical run");
+    v.field("metrics_start", metrics_start_s,
+            "metrics are computed from this time on (skips a transient) [s]", NonNegative{});
+    v.field("divergence_position_error", divergence_position_error_m,
+            "position error that stops the run as diverged [m]", Positive{});
+  }
+  /// Rules across fields: controller rate divides the physics rate, sensor timing.
+  void check(const CheckContext& c) const;
+  /// All rules (field and cross-field); throws ConfigError naming the key.
   void validate() const;
   /// Physics steps per control step (valid after validate()).
   int physicsStepsPerControl() const;

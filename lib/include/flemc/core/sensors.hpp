@@ -4,7 +4,9 @@
 // specific force + noise + constant bias). Each sensor draws from its own seeded stream.
 
 #include <cstdint>
+#include <string_view>
 
+#include "flemc/core/config_rules.hpp"
 #include "flemc/core/control_interface.hpp"
 #include "flemc/core/random.hpp"
 #include "flemc/core/sensor_timing.hpp"
@@ -18,6 +20,19 @@ struct PositionSensorOptions {
   double rate_hz = 200.0;       ///< [Hz]
   double latency_s = 0.0;       ///< delay from sampling to delivery [s]
   double noise_sigma_m = 0.0;   ///< white noise per W axis [m]
+
+  template <class V>
+  void visitTiming(V& v) {
+    v.field("enabled", enabled, "false: the sensor never delivers a sample");
+    v.field("rate", rate_hz, "sample rate [Hz], at most the physics rate", Positive{});
+    v.field("latency", latency_s, "delay from sampling to delivery [s]", NonNegative{});
+  }
+  template <class V>
+  void visit(V& v) {
+    visitTiming(v);
+    v.field("noise", noise_sigma_m, "white-noise standard deviation per world axis [m]",
+            NonNegative{});
+  }
 };
 
 struct AttitudeSensorOptions {
@@ -25,6 +40,19 @@ struct AttitudeSensorOptions {
   double rate_hz = 500.0;
   double latency_s = 0.0;
   double noise_sigma_rad = 0.0;  ///< per body axis of the error rotation vector [rad]
+
+  template <class V>
+  void visitTiming(V& v) {
+    v.field("enabled", enabled, "false: the sensor never delivers a sample");
+    v.field("rate", rate_hz, "sample rate [Hz], at most the physics rate", Positive{});
+    v.field("latency", latency_s, "delay from sampling to delivery [s]", NonNegative{});
+  }
+  template <class V>
+  void visit(V& v) {
+    visitTiming(v);
+    v.field("noise", noise_sigma_rad,
+            "standard deviation of the error rotation vector per body axis [rad]", NonNegative{});
+  }
 };
 
 struct GyroOptions {
@@ -33,6 +61,20 @@ struct GyroOptions {
   double latency_s = 0.0;
   double noise_sigma_rad_s = 0.0;       ///< white noise per body axis [rad/s]
   Vec3 bias_B_rad_s = Vec3::Zero();     ///< constant bias [rad/s]
+
+  template <class V>
+  void visitTiming(V& v) {
+    v.field("enabled", enabled, "false: the sensor never delivers a sample");
+    v.field("rate", rate_hz, "sample rate [Hz], at most the physics rate", Positive{});
+    v.field("latency", latency_s, "delay from sampling to delivery [s]", NonNegative{});
+  }
+  template <class V>
+  void visit(V& v) {
+    visitTiming(v);
+    v.field("noise", noise_sigma_rad_s, "white-noise standard deviation per body axis [rad/s]",
+            NonNegative{});
+    v.field("bias", bias_B_rad_s, "constant bias in the body frame [rad/s]");
+  }
 };
 
 struct AccelerometerOptions {
@@ -41,6 +83,20 @@ struct AccelerometerOptions {
   double latency_s = 0.0;
   double noise_sigma_m_s2 = 0.0;        ///< white noise per body axis [m/s^2]
   Vec3 bias_B_m_s2 = Vec3::Zero();      ///< constant bias [m/s^2]
+
+  template <class V>
+  void visitTiming(V& v) {
+    v.field("enabled", enabled, "false: the sensor never delivers a sample");
+    v.field("rate", rate_hz, "sample rate [Hz], at most the physics rate", Positive{});
+    v.field("latency", latency_s, "delay from sampling to delivery [s]", NonNegative{});
+  }
+  template <class V>
+  void visit(V& v) {
+    visitTiming(v);
+    v.field("noise", noise_sigma_m_s2, "white-noise standard deviation per body axis [m/s^2]",
+            NonNegative{});
+    v.field("bias", bias_B_m_s2, "constant bias in the body frame [m/s^2]");
+  }
 };
 
 /// Largest number of samples a sensor may hold in flight (latency queue).
@@ -51,10 +107,22 @@ struct SensorOptions {
   AttitudeSensorOptions attitude;
   GyroOptions gyro;
   AccelerometerOptions accelerometer;
-  /// Throws std::invalid_argument naming the broken rule: rates positive and not above the
-  /// physics rate, latencies and noise non-negative and finite, and no more than
-  /// kSensorQueueCapacity samples in flight.
+
+  template <class V>
+  void visit(V& v) {
+    v.field("position", position, "position in the world frame");
+    v.field("attitude", attitude, "attitude quaternion");
+    v.field("gyro", gyro, "body angular rate");
+    v.field("accelerometer", accelerometer, "body-frame specific force");
+  }
+  /// The field rules plus the timing rules of checkTiming; throws ConfigError naming the key
+  /// (under "sensors").
   void validate(double physics_rate_hz, double controller_rate_hz) const;
+  /// Cross-field timing rules: every enabled sensor's rate at most the physics rate, and no
+  /// more than kSensorQueueCapacity - 2 samples in flight (rate * (latency + control period)).
+  /// Keys are reported as "<prefix>.<sensor>.rate" / ".latency".
+  void checkTiming(double physics_rate_hz, double controller_rate_hz, const CheckContext& c,
+                   std::string_view prefix) const;
 };
 
 class SensorSuite {

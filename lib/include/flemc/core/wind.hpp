@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "flemc/core/config_rules.hpp"
 #include "flemc/core/random.hpp"
 #include "flemc/core/types.hpp"
 
@@ -17,6 +18,18 @@ struct TurbulenceOptions {
   /// (Taylor's frozen-turbulence hypothesis), floored at min_airspeed_m_s.
   double length_scale_m = 10.0;
   double min_airspeed_m_s = 1.0;  ///< floor of V [m/s] (hover in calm air still decorrelates)
+
+  template <class V>
+  void visit(V& v) {
+    v.field("intensity", intensity_m_s,
+            "standard deviation of the turbulent wind per world axis [m/s]; 0 = none",
+            NonNegative{});
+    v.field("length_scale", length_scale_m,
+            "turbulence length scale L [m]; correlation time L / max(|mean|, min_airspeed)",
+            Positive{});
+    v.field("min_airspeed", min_airspeed_m_s,
+            "floor of the speed that turns L into a correlation time [m/s]", Positive{});
+  }
 };
 
 /// One discrete gust: v(t) = amplitude/2 (1 - cos(2 pi (t - start)/duration)) on
@@ -25,13 +38,28 @@ struct GustOptions {
   double start_s = 0.0;
   double duration_s = 1.0;
   Vec3 amplitude_W_m_s = Vec3::Zero();  ///< peak gust velocity in W [m/s]
+
+  template <class V>
+  void visit(V& v) {
+    v.field("start", start_s, "gust onset [s]", NonNegative{}, Required{});
+    v.field("duration", duration_s, "gust length [s]", Positive{}, Required{});
+    v.field("amplitude", amplitude_W_m_s, "peak gust velocity in the world frame [m/s]",
+            Required{});
+  }
 };
 
 struct WindOptions {
   Vec3 mean_W_m_s = Vec3::Zero();  ///< constant wind in W [m/s]
   TurbulenceOptions turbulence;
   std::vector<GustOptions> gusts;
-  /// Throws std::invalid_argument naming the broken rule (key names as in the config).
+
+  template <class V>
+  void visit(V& v) {
+    v.field("mean", mean_W_m_s, "constant wind in the world frame [m/s]");
+    v.field("turbulence", turbulence, "first-order Gauss-Markov turbulence per world axis");
+    v.field("gusts", gusts, "discrete 1 - cos gusts: {start, duration, amplitude}");
+  }
+  /// Throws ConfigError naming the key (under "wind") when a rule is broken.
   void validate() const;
 };
 
