@@ -111,7 +111,8 @@ TEST(Mixer, ThrustOutsideTheRangeIsClampedAndFlagged) {
 }
 
 TEST(Mixer, SingularLayoutIsRejected) {
-  Vehicle v;  // all rotors at the centre of mass
+  Vehicle v;
+  v.rotors = {};  // all rotors at the centre of mass
   EXPECT_THROW(Mixer{v}, std::invalid_argument);
 }
 

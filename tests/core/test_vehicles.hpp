@@ -4,12 +4,8 @@
 
 namespace flemc::testing {
 
-/// The default (hummingbird-like) parameters on a + layout with a 0.17 m arm.
-inline Vehicle hummingbird() {
-  Vehicle v;
-  v.rotors = makeRotorLayout(RotorLayout::kPlus, 0.17);
-  return v;
-}
+/// The default vehicle: the RotorS hummingbird (+ layout, 0.17 m arm).
+inline Vehicle hummingbird() { return Vehicle{}; }
 
 inline Vehicle quadX() {
   Vehicle v;
