@@ -12,7 +12,7 @@ namespace flemc {
 
 const char* ChannelLoopConditions::violatedRule() const {
   for (int period : sample_period_steps) {
-    if (period < 1) return "sample periods must be at least one control step";
+    if (period < 0) return "sample periods must be non-negative (0: never sampled)";
   }
   if (measurement_delay_steps < 0) return "measurement delay must be non-negative";
   if (!(actuator_time_constant_s >= 0.0)) return "actuator time constant must be non-negative";
@@ -35,6 +35,7 @@ ChannelStability checkChannelStability(const EmcChannelDesign& design,
 
   int period = 1;
   for (int j = 0; j < p; ++j) {
+    if (conditions.sample_period_steps[j] == 0) continue;
     period = std::lcm(period, conditions.sample_period_steps[j]);
     if (period > kMaxCommonSamplePeriod) {
       throw std::invalid_argument("channel loop conditions: common sample period exceeds " +
@@ -101,7 +102,7 @@ ChannelStability checkChannelStability(const EmcChannelDesign& design,
     Eigen::MatrixXd M = base;
     for (int j = 0; j < p; ++j) {
       const int sample_period = conditions.sample_period_steps[j];
-      if (step % sample_period != 0) continue;
+      if (sample_period == 0 || step % sample_period != 0) continue;
       const Eigen::VectorXd L_j = design.predictorGain(sample_period).col(j);
       const int measured_column =
           delay == 0 ? model.spec.measured.index[j] : i_delay + j * delay + delay - 1;

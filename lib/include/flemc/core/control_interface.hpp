@@ -40,6 +40,9 @@ struct ControllerTelemetry {
   Vec3 disturbance_W = Vec3::Zero();  ///< estimated position-channel disturbance [m/s^4]
   double disturbance_psi = 0.0;       ///< estimated yaw-channel disturbance [rad/s^2]
   bool saturated = false;             ///< mixer or thrust clamp active this step
+  /// The controller's own state left the FL domain D (or its inputs were not finite) this step:
+  /// it holds its last valid command instead of computing one.
+  bool outside_domain = false;
 };
 
 class Controller {

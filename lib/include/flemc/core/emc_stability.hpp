@@ -20,7 +20,7 @@
 namespace flemc {
 
 struct ChannelLoopConditions {
-  /// Control steps between two samples of output j (>= 1).
+  /// Control steps between two samples of output j (>= 1); 0 = output j is never sampled.
   std::array<int, kMaxEmcOutputs> sample_period_steps{1, 1, 1, 1};
   int measurement_delay_steps = 0;     ///< all outputs are this many control steps old (>= 0)
   double actuator_time_constant_s = 0.0;  ///< first-order lag of the command (0: none) [s]

@@ -1,0 +1,100 @@
+#pragma once
+// The FL-EMC controller (DESIGN.md "EMC in one page", report eq. fl_final): four EMC channels
+// (x, y, z: chains of 4; yaw: a chain of 2) whose commands v are mapped through the decoupling
+// matrix to the extended input, the dynamic extension (zeta, chi) integrated here, torques
+// tau = J^ u, and the mixer.
+//
+// One update(), at control step i with the newest samples:
+//   1. hold the newest attitude (theta^ = XYZ angles of the measured quaternion), gyro and
+//      accelerometer samples;
+//   2. per channel w = u_ref - K (x^ - x_ref) - d^ with x_ref, u_ref from the flat outputs
+//      (r..jerk and snap; psi, psi_rate and psi_acc);
+//   3. v_r = w_r - h_r, v_psi = w_psi - h_psi when cancel_known_terms (h from theta^, the gyro and
+//      the controller's zeta, chi), else v = w; [u1_ddot, u_x, u_y] = B_r(theta^, zeta)^-1 v_r,
+//      u_z = v_psi + t_theta c_psi u_x - t_theta s_psi u_y (E's last row);
+//   4. zeta, chi advance by the exact double integral of u1_ddot, clamped to the thrust range
+//      (anti-windup: chi stops pushing past a bound); thrust = m^ * mean zeta over the step;
+//   5. mix [thrust, J^ u] to rotor speeds; the command actually realised (after the mixer and the
+//      clamp) drives the predictors, so saturation does not wind up the disturbance estimates;
+//   6. every predictor advances one step, corrected by the outputs that have a fresh sample.
+// Outside D (theta^ at +-pi/2, non-finite numbers) the last valid command is held and flagged.
+// update() allocates nothing.
+
+#include <array>
+#include <string_view>
+
+#include "flemc/core/control_interface.hpp"
+#include "flemc/core/emc_channel.hpp"
+#include "flemc/core/extended_model.hpp"
+#include "flemc/core/fl_emc_design.hpp"
+#include "flemc/core/flat_map.hpp"
+#include "flemc/core/mixer.hpp"
+#include "flemc/core/vehicle.hpp"
+
+namespace flemc {
+
+/// Everything the controller knows about one step, beyond ControllerTelemetry.
+struct FlEmcTelemetry {
+  ControllerTelemetry base;
+  Vec3 position_estimate_W = Vec3::Zero();  ///< r^ [m]
+  Vec3 velocity_estimate_W = Vec3::Zero();  ///< v^ [m/s]
+  double psi_estimate = 0.0;                ///< psi^ [rad]
+  double zeta = 0.0;                        ///< dynamic-extension state [m/s^2]
+  double chi = 0.0;                         ///< [m/s^3]
+  bool thrust_clamped = false;              ///< zeta reached its range this step
+  MixerResult mixer;                        ///< the last mix
+};
+
+class FlEmcController final : public Controller {
+ public:
+  /// `vehicle` is the controller's model of the vehicle (mass, inertia, rotors, limits).
+  /// Throws ConfigError / std::invalid_argument for bad options, rate or vehicle.
+  FlEmcController(const FlEmcOptions& options, const Vehicle& vehicle, double control_rate_hz);
+
+  std::string_view name() const override { return "fl_emc"; }
+  void reset(const FlatReference& reference) override;
+  RotorSpeeds update(const Measurements& measurements, const FlatReference& reference) override;
+  ControllerTelemetry telemetry() const override { return telemetry_.base; }
+
+  const FlEmcTelemetry& detailedTelemetry() const { return telemetry_; }
+  const FlEmcDesign& design() const { return design_; }
+
+ private:
+  enum Channel { kX = 0, kY = 1, kZ = 2, kPsi = 3, kNumChannels = 4 };
+  /// Which sensors delivered a usable (finite) sample this step.
+  struct Fresh {
+    bool position = false;
+    bool attitude = false;
+    bool gyro = false;
+    bool accel = false;
+  };
+  const EmcChannelDesign& channelDesign(int channel) const;
+  Fresh holdMeasurements(const Measurements& m);
+  void seed(const Measurements& m, const Fresh& fresh, const FlatOutputs& reference);
+  RotorSpeeds holdLastCommand();
+
+  FlEmcDesign design_;
+  Vehicle vehicle_;
+  ExtendedModel model_;
+  FlatMap flat_map_;
+  Mixer mixer_;
+  double zeta_min_;  ///< [m/s^2]
+  double zeta_max_;  ///< [m/s^2]
+
+  std::array<EmcChannel, kNumChannels> channels_;
+  bool seeded_ = false;
+  double zeta_ = kGravity;
+  double chi_ = 0.0;
+  double zeta_held_ = kGravity;  ///< thrust / m^ the rotors were commanded over the last step
+  Mat3 R_WB_ = Mat3::Identity();
+  Vec3 euler_xyz_ = Vec3::Zero();
+  Vec3 gyro_B_ = Vec3::Zero();
+  Vec3 accel_B_ = Vec3::Zero();
+  bool have_attitude_ = false;
+  bool have_gyro_ = false;
+  bool have_accel_ = false;
+  RotorSpeeds last_command_ = RotorSpeeds::Zero();
+  FlEmcTelemetry telemetry_;
+};
+
+}  // namespace flemc

@@ -1,0 +1,74 @@
+#pragma once
+// The FL-EMC design: the three channel-group designs (horizontal x/y, vertical z, yaw) placed
+// from FlEmcOptions at one controller rate, and the tuner's cheap linear stability pre-check of
+// that design against the conditions of a scenario (sensor rates and latencies, rotor lag,
+// model mismatch).
+
+#include <array>
+
+#include "flemc/core/emc_channel.hpp"
+#include "flemc/core/emc_stability.hpp"
+#include "flemc/core/fl_emc_options.hpp"
+#include "flemc/core/scenario.hpp"
+#include "flemc/core/vehicle.hpp"
+
+namespace flemc {
+
+enum class ChannelGroup { kHorizontal = 0, kVertical = 1, kYaw = 2 };
+inline constexpr int kNumChannelGroups = 3;
+const char* describe(ChannelGroup group);
+
+class FlEmcDesign {
+ public:
+  /// Validates the options (ConfigError naming the key) and control_rate_hz > 0
+  /// (std::invalid_argument), then places K and L for every group.
+  FlEmcDesign(const FlEmcOptions& options, double control_rate_hz);
+
+  const EmcChannelDesign& group(ChannelGroup g) const { return groups_[static_cast<int>(g)]; }
+  const FlEmcOptions& options() const { return options_; }
+  double step_s() const { return step_s_; }
+
+ private:
+  FlEmcOptions options_;
+  double step_s_;
+  std::array<EmcChannelDesign, kNumChannelGroups> groups_;
+};
+
+/// What the linear pre-check assumes about the loop, per sensor and per group.
+struct FlEmcLoopConditions {
+  /// Control steps between samples; 0 = the sensor never delivers.
+  int position_period_steps = 1;
+  int attitude_period_steps = 1;
+  int gyro_period_steps = 1;
+  int accelerometer_period_steps = 1;
+  /// Sensor latency in control steps (the largest of the sensors a channel uses applies).
+  int position_latency_steps = 0;
+  int attitude_latency_steps = 0;
+  int gyro_latency_steps = 0;
+  int accelerometer_latency_steps = 0;
+  double rotor_time_constant_s = 0.0;  ///< first-order rotor lag seen by every channel [s]
+  /// True command effectiveness / modelled, per group (horizontal, vertical, yaw).
+  std::array<double, kNumChannelGroups> plant_gain{1.0, 1.0, 1.0};
+
+  /// The conditions of a simulation scenario for a controller built on `nominal`: sensor rates
+  /// and latencies rounded to control steps, the truth's mean rotor lag, and plant gains from
+  /// the mismatch (vertical k_f/m, horizontal k_f/J, yaw k_m/J scales).
+  static FlEmcLoopConditions fromScenario(const Scenario& scenario, const Vehicle& nominal);
+};
+
+struct FlEmcStability {
+  /// Per-control-step spectral radius of each group's closed loop (< 1: stable).
+  std::array<double, kNumChannelGroups> spectral_radius{};
+  double worst_spectral_radius = 0.0;
+  ChannelGroup worst_group = ChannelGroup::kHorizontal;
+  /// 1 - worst spectral radius (negative when unstable).
+  double margin() const { return 1.0 - worst_spectral_radius; }
+  bool stable(double required_margin = 0.0) const { return margin() > required_margin; }
+};
+
+/// Linear closed loop of every group under `conditions` (emc_stability.hpp). Throws
+/// std::invalid_argument for inconsistent conditions.
+FlEmcStability checkFlEmcStability(const FlEmcDesign& design,
+                                   const FlEmcLoopConditions& conditions);
+
+}  // namespace flemc

@@ -1,0 +1,137 @@
+#pragma once
+// Options of the FL-EMC controller (the `controller.fl_emc` config section; gains.yaml holds the
+// same keys). A handful of interpretable numbers define the whole controller: per channel group
+// (horizontal x/y, vertical z, yaw) the eigenvalues of the control law and of the state
+// predictor, each given as a bandwidth [Hz] (optionally spread) or as explicit complementary
+// eigenvalues gamma_k = 1 - lambda_k. docs/controllers.md explains how they map to K and L.
+
+#include <array>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "flemc/core/config_rules.hpp"
+#include "flemc/core/config_types.hpp"
+#include "flemc/core/emc_model.hpp"
+
+namespace flemc {
+
+/// What the position channels measure (each set includes the previous one).
+enum class PositionMeasurementSet {
+  kPosition,                  ///< position sensor only
+  kPositionAcceleration,      ///< + acceleration a_W = R f_B + g_W from accelerometer and attitude
+  kPositionAccelerationJerk,  ///< + jerk s_W = R [w_y f_z, -w_x f_z, chi] from gyro and attitude
+};
+
+/// What the yaw channel measures.
+enum class YawMeasurementSet {
+  kAngle,      ///< psi (report-XYZ) from the attitude sensor
+  kAngleRate,  ///< + eta = b_psi(theta) w_B from the gyro
+};
+
+template <>
+struct EnumNames<PositionMeasurementSet> {
+  static constexpr std::array<std::pair<PositionMeasurementSet, std::string_view>, 3> kNames{
+      {{PositionMeasurementSet::kPosition, "position"},
+       {PositionMeasurementSet::kPositionAcceleration, "position_acceleration"},
+       {PositionMeasurementSet::kPositionAccelerationJerk, "position_acceleration_jerk"}}};
+};
+
+template <>
+struct EnumNames<YawMeasurementSet> {
+  static constexpr std::array<std::pair<YawMeasurementSet, std::string_view>, 2> kNames{
+      {{YawMeasurementSet::kAngle, "angle"}, {YawMeasurementSet::kAngleRate, "angle_rate"}}};
+};
+
+/// Measured chain derivatives of a position channel / of the yaw channel.
+MeasuredDerivatives measuredDerivatives(PositionMeasurementSet set);
+MeasuredDerivatives measuredDerivatives(YawMeasurementSet set);
+
+/// The eigenvalues of one loop (control law or state predictor) of one channel group.
+/// Without an explicit list, pole k of `count` (state order) gets the bandwidth
+///   f_k = bandwidth * spread^(k - (count - 1) / 2)       (geometric, centred on `bandwidth`)
+/// and the eigenvalue lambda_k = exp(-2 pi f_k T), i.e. gamma_k = 1 - lambda_k ~ 2 pi f_k T.
+struct PoleSet {
+  double bandwidth_hz = 1.0;
+  double spread = 1.0;
+  std::vector<double> complementary_eigenvalues;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("bandwidth", bandwidth_hz,
+            "bandwidth of every pole [Hz]: lambda = exp(-2 pi f T) per control step T",
+            Positive{});
+    v.field("spread", spread,
+            "ratio of neighbouring poles' bandwidths, geometric around bandwidth, later states "
+            "faster when > 1; 1 = all poles equal",
+            Positive{});
+    v.field("complementary_eigenvalues", complementary_eigenvalues,
+            "explicit gamma_k = 1 - lambda_k per control step, in state order (replaces "
+            "bandwidth and spread when given)",
+            Above{0.0}, Below{2.0});
+  }
+
+  /// lambda_0..lambda_{count-1} for control step step_s (count <= kMaxEmcStates).
+  std::array<double, kMaxEmcStates> eigenvalues(int count, double step_s) const;
+};
+
+/// The two loops of one channel group.
+struct ChannelGroupOptions {
+  PoleSet control;    ///< eig(A_c - B_c K): chain order poles (4 position, 2 yaw)
+  PoleSet predictor;  ///< eig(A - L C): chain + disturbance order poles
+
+  template <class V>
+  void visit(V& v) {
+    v.field("control", control, "control-law poles (chain order of them)");
+    v.field("predictor", predictor,
+            "state-predictor poles (chain order + disturbance order of them)");
+  }
+};
+
+/// Defaults: chosen for the hummingbird at 500 Hz with the default sensors (position 200 Hz,
+/// attitude 500 Hz, accelerometer and gyro 1 kHz) and its rotor lag (12.5/25 ms), on an
+/// aggressive figure-eight with 15 % mass and inertia mismatch, wind and sensor noise: the
+/// control law (1.2 Hz) slower than the predictor (5 Hz), both well below the rotor lag, which
+/// is what limits them (the linear pre-check with the rotor lag puts the stability limit near a
+/// control bandwidth of 2 Hz).
+struct FlEmcOptions {
+  ChannelGroupOptions horizontal{PoleSet{1.2, 1.0, {}}, PoleSet{5.0, 1.0, {}}};
+  ChannelGroupOptions vertical{PoleSet{1.2, 1.0, {}}, PoleSet{5.0, 1.0, {}}};
+  ChannelGroupOptions yaw{PoleSet{2.0, 1.0, {}}, PoleSet{6.0, 1.0, {}}};
+  int disturbance_order = 1;  ///< 1: random walk, 2: random drift
+  bool cancel_known_terms = true;
+  PositionMeasurementSet position_measurements = PositionMeasurementSet::kPositionAcceleration;
+  YawMeasurementSet yaw_measurements = YawMeasurementSet::kAngleRate;
+  /// zeta (collective thrust / mass) is kept in [min_thrust_to_weight g, max_thrust_fraction
+  /// zeta_max]: positive (FL domain) and below the rotors' limit with room for torque.
+  double min_thrust_to_weight = 0.2;
+  double max_thrust_fraction = 0.9;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("horizontal", horizontal, "x and y position channels (chains of 4)");
+    v.field("vertical", vertical, "z position channel (chain of 4)");
+    v.field("yaw", yaw, "heading channel (chain of 2)");
+    v.field("disturbance_order", disturbance_order,
+            "disturbance model: 1 = random walk, 2 = random drift", InRange{1.0, 2.0});
+    v.field("cancel_known_terms", cancel_known_terms,
+            "cancel h_r, h_psi computed from the measurements (false: left to the disturbance "
+            "estimate)");
+    v.field("position_measurements", position_measurements,
+            "what corrects the position channels' predictors");
+    v.field("yaw_measurements", yaw_measurements, "what corrects the yaw predictor");
+    v.field("min_thrust_to_weight", min_thrust_to_weight,
+            "lowest collective thrust, as a fraction of the weight", InRange{0.01, 1.0});
+    v.field("max_thrust_fraction", max_thrust_fraction,
+            "highest collective thrust, as a fraction of the rotors' maximum", InRange{0.1, 1.0});
+  }
+
+  DisturbanceOrder disturbanceOrder() const { return static_cast<DisturbanceOrder>(disturbance_order); }
+
+  /// Cross-field rules: explicit eigenvalue lists have the size of their loop.
+  void check(const CheckContext& c) const;
+  /// All rules; throws ConfigError naming the key under `path`.
+  void validate(const std::string& path = "controller.fl_emc") const;
+};
+
+}  // namespace flemc

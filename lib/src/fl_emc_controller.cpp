@@ -1,0 +1,294 @@
+#include "flemc/core/fl_emc_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "flemc/core/normal_form.hpp"
+#include "flemc/core/rotations.hpp"
+
+namespace flemc {
+namespace {
+
+constexpr int kPositionChainOrder = 4;
+constexpr int kYawChainOrder = 2;
+
+/// Angle difference mapped to [-pi, pi].
+double wrapAngle(double angle) { return std::remainder(angle, 2.0 * std::numbers::pi); }
+
+/// Solves E(theta, zeta) u_bar = v with v = w - h (cancel) or w, where
+/// B_r = R [[0,0,zeta],[0,-zeta,0],[1,0,0]] gives R's columns as B_r's (c2/zeta, -c1/zeta, c0).
+ExtendedInput decouple(const NormalFormTerms& nf, double zeta, const Vec4& w, bool cancel) {
+  const Vec3 v_r = w.head<3>() - (cancel ? nf.h_r : Vec3::Zero());
+  const double v_psi = w[3] - (cancel ? nf.h_psi : 0.0);
+  const Vec3 q(nf.B_r.col(2).dot(v_r) / zeta, -nf.B_r.col(1).dot(v_r) / zeta,
+               nf.B_r.col(0).dot(v_r));  // R^T v_r
+  ExtendedInput u;
+  u.u1_ddot = q.z();
+  u.u_B = Vec3(-q.y() / zeta, q.x() / zeta, 0.0);
+  u.u_B.z() = v_psi - nf.b_psi(0) * u.u_B.x() - nf.b_psi(1) * u.u_B.y();
+  return u;
+}
+
+/// Quaternions shorter than this are not attitudes (a sensor glitch), not normalised.
+constexpr double kMinQuaternionNorm = 1e-6;
+
+}  // namespace
+
+FlEmcController::FlEmcController(const FlEmcOptions& options, const Vehicle& vehicle,
+                                 double control_rate_hz)
+    : design_(options, control_rate_hz),
+      vehicle_(vehicle),
+      model_(vehicle.inertia_kgm2),
+      flat_map_(vehicle.mass_kg, vehicle.inertia_kgm2),
+      mixer_(vehicle),
+      zeta_min_(std::max(vehicle.zetaMin(), options.min_thrust_to_weight * kGravity)),
+      zeta_max_(options.max_thrust_fraction * vehicle.zetaMax()) {
+  if (!(zeta_min_ < zeta_max_)) {
+    throw std::invalid_argument(
+        "FL-EMC: vehicle '" + vehicle.name + "' has no thrust range: max_thrust_fraction * " +
+        "zeta_max = " + std::to_string(zeta_max_) + " m/s^2 is not above the lowest thrust " +
+        std::to_string(zeta_min_) + " m/s^2");
+  }
+}
+
+const EmcChannelDesign& FlEmcController::channelDesign(int channel) const {
+  switch (channel) {
+    case kX:
+    case kY:
+      return design_.group(ChannelGroup::kHorizontal);
+    case kZ:
+      return design_.group(ChannelGroup::kVertical);
+    default:
+      return design_.group(ChannelGroup::kYaw);
+  }
+}
+
+void FlEmcController::reset(const FlatReference& reference) {
+  const FlatOutputs y = reference.sample(0.0);
+  const FlatMapResult start = flat_map_.evaluate(y);
+  seeded_ = false;
+  have_attitude_ = have_gyro_ = have_accel_ = false;
+  zeta_ = kGravity;
+  chi_ = 0.0;
+  euler_xyz_.setZero();
+  gyro_B_.setZero();
+  accel_B_.setZero();
+  if (start.status == DomainStatus::kInside) {
+    zeta_ = start.x.zeta;
+    chi_ = start.x.chi;
+    euler_xyz_ = start.x.euler_xyz;
+    gyro_B_ = start.x.w_B;
+    accel_B_ = Vec3(0.0, 0.0, start.x.zeta);
+  }
+  zeta_ = std::clamp(zeta_, zeta_min_, zeta_max_);
+  zeta_held_ = zeta_;
+  R_WB_ = rotationFromEulerXyz(euler_xyz_);
+  // Until the first valid step, the command that flies the reference's start.
+  const MixerResult hover = mixer_.mix(vehicle_.mass_kg * zeta_,
+                                       start.status == DomainStatus::kInside
+                                           ? start.torque_B_Nm
+                                           : Vec3::Zero());
+  last_command_ = hover.rotor_speeds_rad_s;
+  telemetry_ = {};
+  for (int c = 0; c < kNumChannels; ++c) {
+    channels_[c].reset(channelDesign(c), EmcVector::Zero(channelDesign(c).model().num_states));
+  }
+}
+
+FlEmcController::Fresh FlEmcController::holdMeasurements(const Measurements& m) {
+  Fresh fresh;
+  fresh.position = m.has_position && m.p_W.allFinite();
+  if (m.has_attitude && m.q_WB.coeffs().allFinite() && m.q_WB.norm() > kMinQuaternionNorm) {
+    R_WB_ = m.q_WB.normalized().toRotationMatrix();
+    euler_xyz_ = eulerXyzFromRotation(R_WB_).xyz;
+    have_attitude_ = fresh.attitude = true;
+  }
+  if (m.has_gyro && m.gyro_B.allFinite()) {
+    gyro_B_ = m.gyro_B;
+    have_gyro_ = fresh.gyro = true;
+  }
+  if (m.has_accel && m.accel_B.allFinite()) {
+    accel_B_ = m.accel_B;
+    have_accel_ = fresh.accel = true;
+  }
+  return fresh;
+}
+
+void FlEmcController::seed(const Measurements& m, const Fresh& fresh, const FlatOutputs& y) {
+  const bool accel_set =
+      design_.options().position_measurements != PositionMeasurementSet::kPosition;
+  const Vec3 a_measured_W = R_WB_ * (accel_B_ + Vec3(0.0, 0.0, zeta_ - zeta_held_)) + gravityW();
+  for (int axis = 0; axis < 3; ++axis) {
+    EmcVector x0 = EmcVector::Zero(channelDesign(axis).model().num_states);
+    x0.head(kPositionChainOrder) << y.r_W[axis], y.v_W[axis], y.a_W[axis], y.jerk_W[axis];
+    if (fresh.position) x0(0) = m.p_W[axis];
+    if (accel_set && fresh.accel && have_attitude_) x0(2) = a_measured_W[axis];
+    channels_[axis].reset(channelDesign(axis), x0);
+  }
+  EmcVector x0 = EmcVector::Zero(channelDesign(kPsi).model().num_states);
+  x0.head(kYawChainOrder) << y.psi, y.psi_rate;
+  if (have_attitude_) x0(0) = y.psi + wrapAngle(euler_xyz_.z() - y.psi);
+  channels_[kPsi].reset(channelDesign(kPsi), x0);
+  seeded_ = true;
+}
+
+RotorSpeeds FlEmcController::holdLastCommand() {
+  telemetry_.base.outside_domain = true;
+  return last_command_;
+}
+
+RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& reference) {
+  const Fresh fresh = holdMeasurements(m);
+  const FlatOutputs y = reference.sample(m.t_s);
+  const bool reference_finite = y.r_W.allFinite() && y.v_W.allFinite() && y.a_W.allFinite() &&
+                                y.jerk_W.allFinite() && y.snap_W.allFinite() &&
+                                std::isfinite(y.psi) && std::isfinite(y.psi_rate) &&
+                                std::isfinite(y.psi_acc);
+  if (!reference_finite) return holdLastCommand();
+  if (!seeded_) seed(m, fresh, y);
+
+  ExtendedState x;
+  x.euler_xyz = euler_xyz_;
+  x.w_B = gyro_B_;
+  x.zeta = zeta_;
+  x.chi = chi_;
+  const NormalFormResult normal_form = normalForm(model_, x);
+  if (normal_form.status != DomainStatus::kInside) return holdLastCommand();
+  const NormalFormTerms& nf = normal_form.terms;
+  const bool cancel = design_.options().cancel_known_terms;
+  const double T = design_.step_s();
+
+  // 2. Control law per channel.
+  // The feed-forward is the reference's mean over the step, its value at mid-step (to O(T^2)):
+  // the embedded model's chain driven by it reproduces the reference's jerk exactly for a
+  // linear snap.
+  const FlatOutputs y_mid = reference.sample(m.t_s + 0.5 * T);
+  Vec4 w;
+  for (int axis = 0; axis < 3; ++axis) {
+    EmcVector x_ref(kPositionChainOrder);
+    x_ref << y.r_W[axis], y.v_W[axis], y.a_W[axis], y.jerk_W[axis];
+    w[axis] = channels_[axis].control(channelDesign(axis), x_ref, y_mid.snap_W[axis]);
+  }
+  EmcVector psi_ref(kYawChainOrder);
+  psi_ref << y.psi, y.psi_rate;
+  w[kPsi] = channels_[kPsi].control(channelDesign(kPsi), psi_ref, y_mid.psi_acc);
+
+  // 3. Through the decoupling matrix, evaluated at the predicted mid-step state: the rotors
+  // hold u_bar over the step while B_r(x(t)) and h(x(t)) move, and the mean of
+  // B_r u_bar + h over the step is its mid-step value to O(T^2). One explicit predictor pass
+  // (start-of-step u_bar, then the mid-step terms) is enough for that order.
+  ExtendedInput u_bar = decouple(nf, x.zeta, w, cancel);
+  NormalFormResult mid_form = normal_form;
+  {
+    ExtendedState x_mid = x;
+    x_mid.euler_xyz += 0.5 * T * eulerXyzRateMatrix(x.euler_xyz) * x.w_B;
+    x_mid.w_B += 0.5 * T * (u_bar.u_B - nf.h_g);
+    x_mid.zeta += 0.5 * T * x.chi + T * T / 8.0 * u_bar.u1_ddot;
+    x_mid.chi += 0.5 * T * u_bar.u1_ddot;
+    const NormalFormResult at_mid = normalForm(model_, x_mid);
+    if (at_mid.status == DomainStatus::kInside) {
+      mid_form = at_mid;
+      u_bar = decouple(at_mid.terms, x_mid.zeta, w, cancel);
+    }
+  }
+  const double u1_ddot = u_bar.u1_ddot;
+  const Vec3 u_B = u_bar.u_B;
+
+  // 4. Dynamic extension with the thrust clamp (anti-windup).
+  double zeta_next = zeta_ + T * chi_ + 0.5 * T * T * u1_ddot;
+  double chi_next = chi_ + T * u1_ddot;
+  bool clamped = false;
+  if (zeta_next > zeta_max_) {
+    zeta_next = zeta_max_;
+    chi_next = std::min(chi_next, 0.0);
+    clamped = true;
+  } else if (zeta_next < zeta_min_) {
+    zeta_next = zeta_min_;
+    chi_next = std::max(chi_next, 0.0);
+    clamped = true;
+  }
+  const double u1_ddot_realised = clamped ? (chi_next - chi_) / T : u1_ddot;
+  // Rotor speeds are held over the step: command the mean of zeta(t) over it.
+  const double zeta_mean = clamped ? 0.5 * (zeta_ + zeta_next)
+                                   : zeta_ + 0.5 * T * chi_ + T * T / 6.0 * u1_ddot;
+
+  // 5. Torque and mixer.
+  const Vec3 torque_B = vehicle_.inertia_kgm2 * u_B;
+  const MixerResult mix = mixer_.mix(vehicle_.mass_kg * zeta_mean, torque_B);
+  if (!mix.rotor_speeds_rad_s.allFinite()) return holdLastCommand();
+
+  Vec4 w_realised = w;
+  if (mix.saturated() || clamped) {
+    const Vec3 u_realised = model_.inertiaInverse() * mix.torque_B_Nm;
+    const NormalFormTerms& nf_mid = mid_form.terms;
+    w_realised.head<3>() =
+        nf_mid.B_r * Vec3(u1_ddot_realised, u_realised.x(), u_realised.y()) +
+        (cancel ? nf_mid.h_r : Vec3::Zero());
+    w_realised[kPsi] = nf_mid.b_psi.dot(u_realised) + (cancel ? nf_mid.h_psi : 0.0);
+  }
+
+  // 6. Predictors. Outputs by chain derivative: position, -, acceleration, jerk. The
+  // accelerometer read the thrust held over the previous step (zeta_held_), the chain's
+  // acceleration at t_i has zeta(t_i): the known difference is added to the specific force. Jerk
+  // takes that corrected specific force along z_B for zeta (the controller's zeta without an
+  // accelerometer) and the controller's chi.
+  const Vec3 f_B = have_accel_ ? Vec3(accel_B_ + Vec3(0.0, 0.0, zeta_ - zeta_held_))
+                               : Vec3(0.0, 0.0, zeta_);
+  const Vec3 a_measured_W = R_WB_ * f_B + gravityW();
+  const double zeta_for_jerk = f_B.z();
+  const Vec3 s_measured_W =
+      R_WB_ * Vec3(gyro_B_.y() * zeta_for_jerk, -gyro_B_.x() * zeta_for_jerk, chi_);
+  for (int axis = 0; axis < 3; ++axis) {
+    const std::array<double, kPositionChainOrder> value{m.p_W[axis], 0.0, a_measured_W[axis],
+                                                        s_measured_W[axis]};
+    const std::array<bool, kPositionChainOrder> is_fresh{
+        fresh.position, false, fresh.accel && have_attitude_, fresh.gyro && have_attitude_};
+    const EmbeddedModel& model = channelDesign(axis).model();
+    EmcOutputVector y_out(model.num_outputs);
+    FreshSamples fresh_out{};
+    for (int j = 0; j < model.num_outputs; ++j) {
+      y_out(j) = value[model.spec.measured.index[j]];
+      fresh_out[j] = is_fresh[model.spec.measured.index[j]];
+    }
+    channels_[axis].predict(channelDesign(axis), w_realised[axis], y_out, fresh_out);
+  }
+  {
+    const EmbeddedModel& model = channelDesign(kPsi).model();
+    const double psi_hat = channels_[kPsi].state()(0);
+    const std::array<double, kYawChainOrder> value{psi_hat + wrapAngle(euler_xyz_.z() - psi_hat),
+                                                   nf.b_psi.dot(gyro_B_)};
+    const std::array<bool, kYawChainOrder> is_fresh{fresh.attitude, fresh.gyro && have_attitude_};
+    EmcOutputVector y_out(model.num_outputs);
+    FreshSamples fresh_out{};
+    for (int j = 0; j < model.num_outputs; ++j) {
+      y_out(j) = value[model.spec.measured.index[j]];
+      fresh_out[j] = is_fresh[model.spec.measured.index[j]];
+    }
+    channels_[kPsi].predict(channelDesign(kPsi), w_realised[kPsi], y_out, fresh_out);
+  }
+
+  zeta_ = zeta_next;
+  chi_ = chi_next;
+  zeta_held_ = mix.thrust_N / vehicle_.mass_kg;
+  last_command_ = mix.rotor_speeds_rad_s;
+
+  telemetry_.base.outside_domain = false;
+  telemetry_.base.saturated = mix.saturated() || clamped;
+  for (int axis = 0; axis < 3; ++axis) {
+    telemetry_.base.disturbance_W[axis] = channels_[axis].disturbance(channelDesign(axis));
+    telemetry_.position_estimate_W[axis] = channels_[axis].state()(0);
+    telemetry_.velocity_estimate_W[axis] = channels_[axis].state()(1);
+  }
+  telemetry_.base.disturbance_psi = channels_[kPsi].disturbance(channelDesign(kPsi));
+  telemetry_.psi_estimate = channels_[kPsi].state()(0);
+  telemetry_.zeta = zeta_;
+  telemetry_.chi = chi_;
+  telemetry_.thrust_clamped = clamped;
+  telemetry_.mixer = mix;
+  return last_command_;
+}
+
+}  // namespace flemc

@@ -1,0 +1,195 @@
+#include "flemc/core/se3_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "flemc/core/config_validator.hpp"
+#include "flemc/core/pole_placement.hpp"
+#include "flemc/core/rotations.hpp"
+
+namespace flemc {
+namespace {
+
+/// The velocity estimator: chain p, v (order 2) + a random-walk acceleration bias, corrected by
+/// position. Its control law is not used; its poles are placed anyway (any stable set).
+constexpr int kEstimatorChainOrder = 2;
+constexpr double kUnusedControlEigenvalue = 0.5;
+
+/// Below this norm a desired thrust direction or heading cross product is degenerate (free
+/// fall, heading along the thrust): the previous direction is kept [m/s^2 and unitless].
+constexpr double kMinDirectionNorm = 1e-9;
+
+/// Quaternions shorter than this are not attitudes (a sensor glitch), not normalised.
+constexpr double kMinQuaternionNorm = 1e-6;
+
+Se3Options validated(const Se3Options& options, double control_rate_hz) {
+  if (!(control_rate_hz > 0.0) || !std::isfinite(control_rate_hz)) {
+    throw std::invalid_argument("SE(3) controller: controller rate must be positive, got " +
+                                std::to_string(control_rate_hz) + " Hz");
+  }
+  options.validate();
+  return options;
+}
+
+EmcChannelDesign estimatorDesign(double bandwidth_hz, double step_s) {
+  EmbeddedModelSpec spec;
+  spec.chain_order = kEstimatorChainOrder;
+  spec.disturbance_order = DisturbanceOrder::kRandomWalk;
+  spec.measured = MeasuredDerivatives::of(std::array{0});
+  spec.step_s = step_s;
+  const std::array<double, kEstimatorChainOrder> control{kUnusedControlEigenvalue,
+                                                         kUnusedControlEigenvalue};
+  const double lambda = eigenvalueFromBandwidth(bandwidth_hz, step_s);
+  const std::array<double, kEstimatorChainOrder + 1> predictor{lambda, lambda, lambda};
+  return EmcChannelDesign(spec, control, predictor);
+}
+
+Vec3 vee(const Mat3& S) { return Vec3(S(2, 1), S(0, 2), S(1, 0)); }
+
+}  // namespace
+
+void Se3Options::validate(const std::string& path) const { validateConfigStruct(*this, path); }
+
+Se3Controller::Se3Controller(const Se3Options& options, const Vehicle& vehicle,
+                             double control_rate_hz)
+    : options_(validated(options, control_rate_hz)),
+      vehicle_(vehicle),
+      step_s_(1.0 / control_rate_hz),
+      flat_map_(vehicle.mass_kg, vehicle.inertia_kgm2),
+      mixer_(vehicle),
+      estimator_design_(estimatorDesign(options.estimator_bandwidth_hz, 1.0 / control_rate_hz)) {}
+
+void Se3Controller::reset(const FlatReference& reference) {
+  const FlatOutputs y = reference.sample(0.0);
+  const FlatMapResult start = flat_map_.evaluate(y);
+  seeded_ = false;
+  have_accel_ = false;
+  integral_W_.setZero();
+  gyro_B_.setZero();
+  R_WB_.setIdentity();
+  if (start.status == DomainStatus::kInside) {
+    R_WB_ = rotationFromEulerXyz(start.x.euler_xyz);
+    gyro_B_ = start.x.w_B;
+  }
+  accel_B_ = R_WB_.transpose() * (y.a_W - gravityW());
+  commanded_acc_W_ = y.a_W;
+  last_b3_d_ = R_WB_.col(2);
+  last_b2_d_ = R_WB_.col(1);
+  e_R_.setZero();
+  const MixerResult hover =
+      mixer_.mix(start.status == DomainStatus::kInside ? start.thrust_N
+                                                       : vehicle_.mass_kg * kGravity,
+                 start.status == DomainStatus::kInside ? start.torque_B_Nm : Vec3::Zero());
+  last_command_ = hover.rotor_speeds_rad_s;
+  telemetry_ = {};
+  for (EmcChannel& e : estimators_) e.reset(estimator_design_, EmcVector::Zero(3));
+}
+
+RotorSpeeds Se3Controller::update(const Measurements& m, const FlatReference& reference) {
+  const bool fresh_position = m.has_position && m.p_W.allFinite();
+  if (m.has_attitude && m.q_WB.coeffs().allFinite() && m.q_WB.norm() > kMinQuaternionNorm) {
+    R_WB_ = m.q_WB.normalized().toRotationMatrix();
+  }
+  if (m.has_gyro && m.gyro_B.allFinite()) gyro_B_ = m.gyro_B;
+  if (m.has_accel && m.accel_B.allFinite()) {
+    accel_B_ = m.accel_B;
+    have_accel_ = true;
+  }
+  const FlatOutputs y = reference.sample(m.t_s);
+  if (!(y.r_W.allFinite() && y.v_W.allFinite() && y.a_W.allFinite() && std::isfinite(y.psi))) {
+    telemetry_.outside_domain = true;
+    return last_command_;
+  }
+  if (!seeded_) {
+    for (int axis = 0; axis < 3; ++axis) {
+      EmcVector x0(3);
+      x0 << (fresh_position ? m.p_W[axis] : y.r_W[axis]), y.v_W[axis], 0.0;
+      estimators_[axis].reset(estimator_design_, x0);
+    }
+    seeded_ = true;
+  }
+  for (int axis = 0; axis < 3; ++axis) {
+    p_hat_W_[axis] = estimators_[axis].state()(0);
+    v_hat_W_[axis] = estimators_[axis].state()(1);
+  }
+
+  // Flatness feed-forward at the reference (heading, body rate, angular acceleration).
+  const FlatMapResult ff = flat_map_.evaluate(y);
+  Vec3 b1_c(std::cos(y.psi), std::sin(y.psi), 0.0);
+  Vec3 w_d_B = Vec3::Zero();
+  Vec3 w_d_dot_B = Vec3::Zero();
+  if (ff.status == DomainStatus::kInside) {
+    b1_c = rotationFromEulerXyz(ff.x.euler_xyz).col(0);
+    w_d_B = ff.x.w_B;
+    w_d_dot_B = ff.u_bar.u_B - flat_map_.model().gyroscopicTerm(ff.x.w_B);
+  }
+
+  // Translational law.
+  const Vec3 e_x = p_hat_W_ - y.r_W;
+  const Vec3 e_v = v_hat_W_ - y.v_W;
+  Vec3 integral_acc = Vec3::Zero();
+  if (options_.ki_per_s3 > 0.0) {
+    integral_W_ += step_s_ * e_x;
+    const double limit = options_.integral_limit_m_s2 / options_.ki_per_s3;  // [m s]
+    if (integral_W_.norm() > limit) integral_W_ *= limit / integral_W_.norm();
+    integral_acc = options_.ki_per_s3 * integral_W_;
+  }
+  const Vec3 A_W = -options_.kx_per_s2 * e_x - options_.kv_per_s * e_v - integral_acc + y.a_W -
+                   gravityW();
+  const double thrust_N = vehicle_.mass_kg * A_W.dot(R_WB_.col(2));
+  const double A_norm = A_W.norm();
+  const Vec3 b3_d = A_norm > kMinDirectionNorm ? Vec3(A_W / A_norm) : last_b3_d_;
+  last_b3_d_ = b3_d;
+  Mat3 R_d;
+  if (options_.heading == Se3Heading::kEulerXyz) {
+    // R_d = Rx(phi_d) Ry(theta_d) Rz(psi_ref) with R_d e3 = b3_d: the tilt from b3_d as in the
+    // flat map, the report-XYZ heading of the reference (R e3 does not depend on psi).
+    const double theta_d = std::asin(std::clamp(b3_d.x(), -1.0, 1.0));
+    const double phi_d = std::atan2(-b3_d.y(), b3_d.z());
+    R_d = rotationFromEulerXyz(Vec3(phi_d, theta_d, y.psi));
+  } else {
+    const Vec3 c = b3_d.cross(b1_c);
+    const Vec3 b2_d = c.norm() > kMinDirectionNorm ? Vec3(c.normalized()) : last_b2_d_;
+    R_d.col(0) = b2_d.cross(b3_d);
+    R_d.col(1) = b2_d;
+    R_d.col(2) = b3_d;
+    last_b2_d_ = b2_d;
+  }
+
+  // Rotational law.
+  const Mat3 R_t_R_d = R_WB_.transpose() * R_d;
+  e_R_ = 0.5 * vee(R_t_R_d.transpose() - R_t_R_d);
+  const Vec3 w_d_in_B = R_t_R_d * w_d_B;
+  const Vec3 e_w = gyro_B_ - w_d_in_B;
+  const Mat3& J = vehicle_.inertia_kgm2;
+  const Vec3 torque_B = J * (-options_.kR_per_s2 * e_R_ - options_.kOmega_per_s * e_w) +
+                        gyro_B_.cross(J * gyro_B_) -
+                        J * (gyro_B_.cross(w_d_in_B) - R_t_R_d * w_d_dot_B);
+
+  const MixerResult mix = mixer_.mix(thrust_N, torque_B);
+  if (!mix.rotor_speeds_rad_s.allFinite()) {
+    telemetry_.outside_domain = true;
+    return last_command_;
+  }
+  commanded_acc_W_ = mix.thrust_N / vehicle_.mass_kg * R_WB_.col(2) + gravityW();
+
+  const bool accelerometer =
+      options_.estimator_input == AccelerationSource::kAccelerometer && have_accel_;
+  const Vec3 a_in_W = accelerometer ? Vec3(R_WB_ * accel_B_ + gravityW()) : commanded_acc_W_;
+  EmcOutputVector y_out(1);
+  FreshSamples fresh{};
+  fresh[0] = fresh_position;
+  for (int axis = 0; axis < 3; ++axis) {
+    y_out(0) = m.p_W[axis];
+    estimators_[axis].predict(estimator_design_, a_in_W[axis], y_out, fresh);
+  }
+
+  last_command_ = mix.rotor_speeds_rad_s;
+  telemetry_.saturated = mix.saturated();
+  telemetry_.outside_domain = false;
+  return last_command_;
+}
+
+}  // namespace flemc
