@@ -34,13 +34,10 @@ EmcChannelDesign makeGroup(const ChannelGroupOptions& group, int chain_order,
                           std::span(predictor.data(), num_states));
 }
 
-int periodSteps(bool enabled, double rate_hz, double controller_rate_hz) {
-  if (!enabled) return 0;
-  return std::max(1, static_cast<int>(std::lround(controller_rate_hz / rate_hz)));
-}
+double rateOf(bool enabled, double rate_hz) { return enabled ? rate_hz : 0.0; }
 
-int latencySteps(double latency_s, double controller_rate_hz) {
-  return static_cast<int>(std::lround(latency_s * controller_rate_hz));
+int steps(double latency_s, double step_s) {
+  return static_cast<int>(std::lround(latency_s / step_s));
 }
 
 }  // namespace
@@ -72,20 +69,19 @@ FlEmcDesign::FlEmcDesign(const FlEmcOptions& options, double control_rate_hz)
 
 FlEmcLoopConditions FlEmcLoopConditions::fromScenario(const Scenario& scenario,
                                                       const Vehicle& nominal) {
-  const double rate = scenario.controller_rate_hz;
   const SensorOptions& s = scenario.sensors;
   FlEmcLoopConditions c;
-  c.position_period_steps = periodSteps(s.position.enabled, s.position.rate_hz, rate);
-  c.attitude_period_steps = periodSteps(s.attitude.enabled, s.attitude.rate_hz, rate);
-  c.gyro_period_steps = periodSteps(s.gyro.enabled, s.gyro.rate_hz, rate);
-  c.accelerometer_period_steps =
-      periodSteps(s.accelerometer.enabled, s.accelerometer.rate_hz, rate);
-  c.position_latency_steps = latencySteps(s.position.latency_s, rate);
-  c.attitude_latency_steps = latencySteps(s.attitude.latency_s, rate);
-  c.gyro_latency_steps = latencySteps(s.gyro.latency_s, rate);
-  c.accelerometer_latency_steps = latencySteps(s.accelerometer.latency_s, rate);
+  c.position_rate_hz = rateOf(s.position.enabled, s.position.rate_hz);
+  c.attitude_rate_hz = rateOf(s.attitude.enabled, s.attitude.rate_hz);
+  c.gyro_rate_hz = rateOf(s.gyro.enabled, s.gyro.rate_hz);
+  c.accelerometer_rate_hz = rateOf(s.accelerometer.enabled, s.accelerometer.rate_hz);
+  c.position_latency_s = s.position.latency_s;
+  c.attitude_latency_s = s.attitude.latency_s;
+  c.gyro_latency_s = s.gyro.latency_s;
+  c.accelerometer_latency_s = s.accelerometer.latency_s;
   const Vehicle truth = applyMismatch(nominal, scenario.mismatch);
-  c.rotor_time_constant_s = 0.5 * (truth.motor_time_constant_up_s + truth.motor_time_constant_down_s);
+  c.rotor_time_constant_s =
+      0.5 * (truth.motor_time_constant_up_s + truth.motor_time_constant_down_s);
   const ModelMismatch& m = scenario.mismatch;
   c.plant_gain[static_cast<int>(ChannelGroup::kHorizontal)] =
       m.thrust_coefficient_scale / m.inertia_scale;
@@ -98,48 +94,40 @@ FlEmcLoopConditions FlEmcLoopConditions::fromScenario(const Scenario& scenario,
 
 FlEmcStability checkFlEmcStability(const FlEmcDesign& design,
                                    const FlEmcLoopConditions& conditions) {
-  // Output j of each group and the sensor that delivers it (derived outputs also need the
-  // attitude, which the controller holds between samples: the sensor of the derivative sets the
-  // rate, the slower latency of the two applies).
-  const auto positionGroup = [&](ChannelGroup g) {
-    ChannelLoopConditions c;
-    c.sample_period_steps = {conditions.position_period_steps,
-                             conditions.accelerometer_period_steps,
-                             conditions.gyro_period_steps, 0};
-    const PositionMeasurementSet set = design.options().position_measurements;
-    int latency = conditions.position_latency_steps;
-    if (set != PositionMeasurementSet::kPosition) {
-      latency = std::max({latency, conditions.accelerometer_latency_steps,
-                          conditions.attitude_latency_steps});
-    }
-    if (set == PositionMeasurementSet::kPositionAccelerationJerk) {
-      latency = std::max(latency, conditions.gyro_latency_steps);
-    }
-    c.measurement_delay_steps = latency;
-    c.actuator_time_constant_s = conditions.rotor_time_constant_s;
-    c.plant_gain = conditions.plant_gain[static_cast<int>(g)];
-    return c;
-  };
-  ChannelLoopConditions yaw;
-  yaw.sample_period_steps = {conditions.attitude_period_steps, conditions.gyro_period_steps, 0,
-                             0};
-  yaw.measurement_delay_steps =
-      design.options().yaw_measurements == YawMeasurementSet::kAngleRate
-          ? std::max(conditions.attitude_latency_steps, conditions.gyro_latency_steps)
-          : conditions.attitude_latency_steps;
-  yaw.actuator_time_constant_s = conditions.rotor_time_constant_s;
-  yaw.plant_gain = conditions.plant_gain[static_cast<int>(ChannelGroup::kYaw)];
+  const double T = design.step_s();
+  const int attitude_delay = steps(conditions.attitude_latency_s, T);
+  // Outputs by chain derivative (position channels: r, -, a, s; yaw: psi, eta) and the sensor
+  // behind each: its rate, and its latency (derived outputs: the larger of it and the
+  // attitude's, which the controller holds between samples).
+  const std::array<double, 4> position_rate{conditions.position_rate_hz, 0.0,
+                                            conditions.accelerometer_rate_hz,
+                                            conditions.gyro_rate_hz};
+  const std::array<int, 4> position_delay{
+      steps(conditions.position_latency_s, T), 0,
+      std::max(attitude_delay, steps(conditions.accelerometer_latency_s, T)),
+      std::max(attitude_delay, steps(conditions.gyro_latency_s, T))};
+  const std::array<double, 4> yaw_rate{conditions.attitude_rate_hz, conditions.gyro_rate_hz, 0.0,
+                                       0.0};
+  const std::array<int, 4> yaw_delay{
+      attitude_delay, std::max(attitude_delay, steps(conditions.gyro_latency_s, T)), 0, 0};
 
-  const std::array<ChannelLoopConditions, kNumChannelGroups> loops{
-      positionGroup(ChannelGroup::kHorizontal), positionGroup(ChannelGroup::kVertical), yaw};
   FlEmcStability result;
   for (int g = 0; g < kNumChannelGroups; ++g) {
-    result.spectral_radius[g] =
-        checkChannelStability(design.group(static_cast<ChannelGroup>(g)), loops[g])
-            .spectral_radius;
+    const auto group = static_cast<ChannelGroup>(g);
+    const EmcChannelDesign& channel = design.group(group);
+    const bool is_yaw = group == ChannelGroup::kYaw;
+    ChannelLoopConditions loop;
+    for (int j = 0; j < channel.model().num_outputs; ++j) {
+      const int k = channel.model().spec.measured.index[j];
+      loop.sample_rate_hz[j] = is_yaw ? yaw_rate[k] : position_rate[k];
+      loop.delay_steps[j] = is_yaw ? yaw_delay[k] : position_delay[k];
+    }
+    loop.actuator_time_constant_s = conditions.rotor_time_constant_s;
+    loop.plant_gain = conditions.plant_gain[g];
+    result.spectral_radius[g] = checkChannelStability(channel, loop).spectral_radius;
     if (g == 0 || result.spectral_radius[g] > result.worst_spectral_radius) {
       result.worst_spectral_radius = result.spectral_radius[g];
-      result.worst_group = static_cast<ChannelGroup>(g);
+      result.worst_group = group;
     }
   }
   return result;

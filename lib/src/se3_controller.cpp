@@ -138,7 +138,10 @@ RotorSpeeds Se3Controller::update(const Measurements& m, const FlatReference& re
   }
   const Vec3 A_W = -options_.kx_per_s2 * e_x - options_.kv_per_s * e_v - integral_acc + y.a_W -
                    gravityW();
-  const double thrust_N = vehicle_.mass_kg * A_W.dot(R_WB_.col(2));
+  const double thrust_N =
+      std::clamp(vehicle_.mass_kg * A_W.dot(R_WB_.col(2)),
+                 options_.min_thrust_to_weight * vehicle_.mass_kg * kGravity,
+                 options_.max_thrust_fraction * mixer_.thrustMax_N());
   const double A_norm = A_W.norm();
   const Vec3 b3_d = A_norm > kMinDirectionNorm ? Vec3(A_W / A_norm) : last_b3_d_;
   last_b3_d_ = b3_d;

@@ -52,7 +52,7 @@ TEST(ChannelStability, NominalLoopHasThePlacedEigenvalues) {
 TEST(ChannelStability, SlowPositionSensorGivesPoweredEigenvaluesOverTheCommonPeriod) {
   const EmcChannelDesign design = positionDesign({0, 2, 3}, DisturbanceOrder::kRandomWalk);
   ChannelLoopConditions conditions;
-  conditions.sample_period_steps = {5, 1, 1, 1};
+  conditions.sample_rate_hz[0] = 100.0;  // every 5 steps at 500 Hz
   const ChannelStability s = checkChannelStability(design, conditions);
   EXPECT_EQ(s.period_steps, 5);
   std::vector<double> expected;
@@ -73,21 +73,24 @@ double simulatedGrowthRate(const EmcChannelDesign& design, const ChannelLoopCond
   EmcVector x = EmcVector::Zero(n);
   x(0) = 1e-3;
   double u_lag = 0.0;
-  std::deque<EmcOutputVector> delayed;
+  std::array<std::deque<double>, kMaxEmcOutputs> delayed;
   EmcChannel channel;
   channel.reset(design, EmcVector::Zero(m.num_states));
   const EmcVector zero_ref = EmcVector::Zero(n);
   double norm_start = 0.0;
   for (int i = 0; i < steps; ++i) {
     if (i == window_start) norm_start = x.norm() + channel.state().norm();
-    EmcOutputVector y(m.num_outputs);
-    for (int j = 0; j < m.num_outputs; ++j) y(j) = x(m.spec.measured.index[j]);
-    delayed.push_back(y);
-    const EmcOutputVector y_measured = delayed.front();
-    if (static_cast<int>(delayed.size()) > c.measurement_delay_steps) delayed.pop_front();
-    const double w = channel.control(design, zero_ref, 0.0);
+    EmcOutputVector y_measured(m.num_outputs);
     FreshSamples fresh{};
-    for (int j = 0; j < m.num_outputs; ++j) fresh[j] = i % c.sample_period_steps[j] == 0;
+    for (int j = 0; j < m.num_outputs; ++j) {
+      delayed[j].push_back(x(m.spec.measured.index[j]));
+      y_measured(j) = delayed[j].front();
+      if (static_cast<int>(delayed[j].size()) > c.delay_steps[j]) delayed[j].pop_front();
+      // A sample instant k / rate in (t_(i-1), t_i] (the check's rule, written out here).
+      const double ratio = std::min(1.0, c.sample_rate_hz[j] * T);
+      fresh[j] = i == 0 || std::floor(i * ratio + 1e-9) > std::floor((i - 1) * ratio + 1e-9);
+    }
+    const double w = channel.control(design, zero_ref, 0.0);
     channel.predict(design, w, y_measured, fresh);
     const double u_plant = beta * u_lag + (1 - beta) * w;
     u_lag = alpha * u_lag + (1 - alpha) * w;
@@ -107,10 +110,11 @@ TEST(ChannelStability, SpectralRadiusMatchesTheSimulatedRunTimeChannel) {
   std::vector<ChannelLoopConditions> cases(2);
   cases[0].plant_gain = 2.5;
   cases[0].actuator_time_constant_s = 0.02;
-  cases[0].measurement_delay_steps = 3;
-  cases[0].sample_period_steps = {4, 1, 1, 1};
+  cases[0].delay_steps = {3, 1, 0, 0};
+  cases[0].sample_rate_hz[0] = 200.0;  // gaps 3, 2, 3, 2, ... at 500 Hz
   cases[1].plant_gain = 0.7;
-  cases[1].measurement_delay_steps = 1;
+  cases[1].delay_steps = {1, 1, 0, 0};
+  cases[1].sample_rate_hz[1] = 125.0;  // every 4 steps
   const std::array<std::array<int, 2>, 2> windows{{{1000, 1500}, {2000, 3000}}};
   for (size_t k = 0; k < cases.size(); ++k) {
     const double rho = checkChannelStability(design, cases[k]).spectral_radius;

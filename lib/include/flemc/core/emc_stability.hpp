@@ -5,13 +5,16 @@
 // candidate design before simulating it.
 //
 // Plant: the same integrator chain, driven by plant_gain x (the command through a first-order
-// actuator lag); outputs measured with a pure delay and sampled every sample_period_steps[j]
-// control steps (all sensors sample at step 0 of the common period). Controller: exactly
-// EmcChannel (prediction form, gap-scheduled gains). With gain 1, no lag, no delay and samples
-// every step the closed-loop eigenvalues are the placed ones (separation principle) -- the test
-// of the whole assembly.
+// actuator lag); output j measured with a pure delay of delay_steps[j] and sampled at
+// sample_rate_hz[j]: a control step uses a sample when one was taken since the previous step
+// (as the simulator's sensors deliver them), so a 200 Hz sensor at 500 Hz gives gaps of 3, 2,
+// 3, 2, ... steps. Controller: exactly EmcChannel (prediction form, gains scheduled on the
+// gap). The loop is periodic over the common sample period; the check takes the eigenvalues of
+// its monodromy matrix. With gain 1, no lag, no delay and samples every step the closed-loop
+// eigenvalues are the placed ones (separation principle) -- the test of the whole assembly.
 
 #include <array>
+#include <limits>
 
 #include <Eigen/Core>
 
@@ -19,10 +22,16 @@
 
 namespace flemc {
 
+/// A sample rate at or above the controller rate: a fresh sample every control step.
+inline constexpr double kSampleEveryStep = std::numeric_limits<double>::infinity();
+
 struct ChannelLoopConditions {
-  /// Control steps between two samples of output j (>= 1); 0 = output j is never sampled.
-  std::array<int, kMaxEmcOutputs> sample_period_steps{1, 1, 1, 1};
-  int measurement_delay_steps = 0;     ///< all outputs are this many control steps old (>= 0)
+  /// Sample rate of output j [Hz]; kSampleEveryStep (default) or >= the controller rate: every
+  /// step; 0: output j is never sampled.
+  std::array<double, kMaxEmcOutputs> sample_rate_hz{kSampleEveryStep, kSampleEveryStep,
+                                                    kSampleEveryStep, kSampleEveryStep};
+  /// Output j's samples are this many control steps old when they arrive (>= 0).
+  std::array<int, kMaxEmcOutputs> delay_steps{};
   double actuator_time_constant_s = 0.0;  ///< first-order lag of the command (0: none) [s]
   double plant_gain = 1.0;             ///< true command effectiveness / modelled (> 0)
 
@@ -30,8 +39,9 @@ struct ChannelLoopConditions {
   const char* violatedRule() const;
 };
 
-/// Longest common sample period the check accepts [control steps] (bounds its cost).
-inline constexpr int kMaxCommonSamplePeriod = 720;
+/// Longest common sample period the check accepts [control steps] (bounds its cost); rates
+/// whose pattern does not repeat within it are rejected.
+inline constexpr int kMaxCommonSamplePeriod = 1000;
 
 struct ChannelStability {
   /// Per-control-step spectral radius: rho(monodromy)^(1 / period). < 1 means stable.
@@ -41,7 +51,8 @@ struct ChannelStability {
   Eigen::VectorXcd monodromy_eigenvalues;
 };
 
-/// conditions must be consistent (std::invalid_argument otherwise, naming the rule).
+/// Throws std::invalid_argument, naming the rule, for inconsistent conditions or sample rates
+/// with no common period within kMaxCommonSamplePeriod steps.
 ChannelStability checkChannelStability(const EmcChannelDesign& design,
                                        const ChannelLoopConditions& conditions);
 

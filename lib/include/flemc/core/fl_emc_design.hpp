@@ -36,23 +36,24 @@ class FlEmcDesign {
 
 /// What the linear pre-check assumes about the loop, per sensor and per group.
 struct FlEmcLoopConditions {
-  /// Control steps between samples; 0 = the sensor never delivers.
-  int position_period_steps = 1;
-  int attitude_period_steps = 1;
-  int gyro_period_steps = 1;
-  int accelerometer_period_steps = 1;
-  /// Sensor latency in control steps (the largest of the sensors a channel uses applies).
-  int position_latency_steps = 0;
-  int attitude_latency_steps = 0;
-  int gyro_latency_steps = 0;
-  int accelerometer_latency_steps = 0;
+  /// Sensor rates [Hz]; kSampleEveryStep or >= the controller rate: every step; 0: disabled.
+  double position_rate_hz = kSampleEveryStep;
+  double attitude_rate_hz = kSampleEveryStep;
+  double gyro_rate_hz = kSampleEveryStep;
+  double accelerometer_rate_hz = kSampleEveryStep;
+  /// Sensor latencies [s], rounded to control steps. A derived output (acceleration, jerk,
+  /// heading rate) takes the larger latency of its sensor and the attitude sensor.
+  double position_latency_s = 0.0;
+  double attitude_latency_s = 0.0;
+  double gyro_latency_s = 0.0;
+  double accelerometer_latency_s = 0.0;
   double rotor_time_constant_s = 0.0;  ///< first-order rotor lag seen by every channel [s]
   /// True command effectiveness / modelled, per group (horizontal, vertical, yaw).
   std::array<double, kNumChannelGroups> plant_gain{1.0, 1.0, 1.0};
 
-  /// The conditions of a simulation scenario for a controller built on `nominal`: sensor rates
-  /// and latencies rounded to control steps, the truth's mean rotor lag, and plant gains from
-  /// the mismatch (vertical k_f/m, horizontal k_f/J, yaw k_m/J scales).
+  /// The conditions of a simulation scenario for a controller built on `nominal`: its sensor
+  /// rates and latencies, the truth's mean rotor lag (up and down), and plant gains from the
+  /// mismatch (horizontal k_f/J, vertical k_f/m, yaw k_m/J scales).
   static FlEmcLoopConditions fromScenario(const Scenario& scenario, const Vehicle& nominal);
 };
 

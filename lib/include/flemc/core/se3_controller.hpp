@@ -64,20 +64,24 @@ struct EnumNames<Se3Heading> {
 };
 
 /// The `controller.se3` config section. Defaults fly the hummingbird at 500 Hz: position loop at
-/// 7 rad/s with damping 0.9 and an integral term (mass errors and wind otherwise leave an
+/// 5 rad/s with damping 0.9 and an integral term (mass errors and wind otherwise leave an
 /// offset), attitude loop at 20 rad/s with damping 0.9, inside the rotor lag. Picked by hand on
-/// the same scenarios as FL-EMC's defaults; stiffer position gains start to saturate the rotors
-/// on an aggressive figure-eight.
+/// the scenarios FL-EMC's defaults were picked on: stiffer position gains track an aggressive
+/// figure-eight better but flip the vehicle on a 1 m initial error (the rotors saturate).
 struct Se3Options {
-  double kx_per_s2 = 49.0;     ///< position gain k_x / m [1/s^2]
-  double kv_per_s = 12.6;      ///< velocity gain k_v / m [1/s]
+  double kx_per_s2 = 25.0;     ///< position gain k_x / m [1/s^2]
+  double kv_per_s = 9.0;       ///< velocity gain k_v / m [1/s]
   double kR_per_s2 = 400.0;    ///< attitude gain J^-1 k_R [1/s^2]
   double kOmega_per_s = 36.0;  ///< body-rate gain J^-1 k_Omega [1/s]
-  double ki_per_s3 = 16.0;     ///< position integral gain k_i / m [1/s^3]; 0 = off
+  double ki_per_s3 = 8.0;      ///< position integral gain k_i / m [1/s^3]; 0 = off
   double integral_limit_m_s2 = 2.0;  ///< |k_i e_i| is clamped to this [m/s^2]
   double estimator_bandwidth_hz = 5.0;  ///< poles of the position/velocity/bias predictor [Hz]
   AccelerationSource estimator_input = AccelerationSource::kAccelerometer;
   Se3Heading heading = Se3Heading::kEulerXyz;
+  /// Thrust range, as for FL-EMC: [min_thrust_to_weight m g, max_thrust_fraction f_max]. The
+  /// mixer keeps thrust before roll/pitch, so the headroom below f_max is roll/pitch authority.
+  double min_thrust_to_weight = 0.2;
+  double max_thrust_fraction = 0.9;
 
   template <class V>
   void visit(V& v) {
@@ -96,6 +100,10 @@ struct Se3Options {
     v.field("estimator_input", estimator_input,
             "acceleration driving the velocity estimator");
     v.field("heading", heading, "how the reference heading sets the desired attitude");
+    v.field("min_thrust_to_weight", min_thrust_to_weight,
+            "lowest collective thrust, as a fraction of the weight", InRange{0.0, 1.0});
+    v.field("max_thrust_fraction", max_thrust_fraction,
+            "highest collective thrust, as a fraction of the rotors' maximum", InRange{0.1, 1.0});
   }
   /// All rules; throws ConfigError naming the key under `path`.
   void validate(const std::string& path = "controller.se3") const;
