@@ -8,6 +8,8 @@
 #include <new>
 
 #include "flemc/core/closed_loop.hpp"
+#include "flemc/core/fl_emc_controller.hpp"
+#include "flemc/core/se3_controller.hpp"
 #include "flemc/core/hover_reference.hpp"
 #include "sim_test_controller.hpp"
 
@@ -82,6 +84,45 @@ TEST(SimAllocation, RunAllocatesNothingWithAReservedLog) {
   g_counting = false;
   EXPECT_FALSE(result.metrics.diverged);
   EXPECT_EQ(log.rows.size(), 1000u);
+  EXPECT_EQ(g_allocations.load(), 0);
+}
+
+TEST(SimAllocation, FlEmcAndSe3UpdatesAllocateNothing) {
+  // The controllers' per-step update() (predictors, normal form, flat map, mixer) on every
+  // measurement set, through a run with noise, latency, wind and mismatch.
+  Vehicle v;
+  v.rotor_drag_per_s = Vec3(0.3, 0.3, 0.1).asDiagonal();
+  Scenario scenario;
+  scenario.duration_s = 1.0;
+  scenario.sensors.position.noise_sigma_m = 0.002;
+  scenario.sensors.position.latency_s = 0.01;
+  scenario.sensors.gyro.noise_sigma_rad_s = 0.005;
+  scenario.sensors.accelerometer.noise_sigma_m_s2 = 0.05;
+  scenario.wind.mean_W_m_s = Vec3(3.0, 0.0, 0.0);
+  scenario.mismatch.mass_scale = 1.1;
+  ClosedLoopSimulator sim(v, scenario);
+  const HoverReference reference(Vec3(0.0, 0.0, 1.0), 0.2, 1.0);
+  for (PositionMeasurementSet set :
+       {PositionMeasurementSet::kPosition, PositionMeasurementSet::kPositionAcceleration,
+        PositionMeasurementSet::kPositionAccelerationJerk}) {
+    FlEmcOptions options;
+    options.position_measurements = set;
+    options.disturbance_order = set == PositionMeasurementSet::kPosition ? 1 : 2;
+    options.horizontal.predictor.bandwidth_hz = options.vertical.predictor.bandwidth_hz = 2.0;
+    FlEmcController controller(options, v, scenario.controller_rate_hz);
+    g_allocations = 0;
+    g_counting = true;
+    const SimulationResult result = sim.run(controller, reference);
+    g_counting = false;
+    EXPECT_FALSE(result.metrics.diverged) << enumName(set);
+    EXPECT_EQ(g_allocations.load(), 0) << enumName(set);
+  }
+  Se3Controller se3(Se3Options{}, v, scenario.controller_rate_hz);
+  g_allocations = 0;
+  g_counting = true;
+  const SimulationResult result = sim.run(se3, reference);
+  g_counting = false;
+  EXPECT_FALSE(result.metrics.diverged);
   EXPECT_EQ(g_allocations.load(), 0);
 }
 
