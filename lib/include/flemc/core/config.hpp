@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "flemc/core/config_reader.hpp"
+#include "flemc/core/controller_config.hpp"
 #include "flemc/core/vehicle.hpp"
 #include "flemc/core/vehicle_config.hpp"
 
@@ -17,6 +18,7 @@ namespace flemc {
 
 struct Config {
   Vehicle vehicle;
+  ControllerConfig controller;
 
   template <class V>
   void visit(V& v) {
@@ -24,6 +26,9 @@ struct Config {
             "the vehicle: these keys, a preset name (crazyflie | hummingbird | iris) or vehicle "
             "file path, or {preset: NAME, <key>: <override>, ...}",
             Required{});
+    v.field("controller", controller,
+            "controller gains and options: these keys, or a gains file path (gains.yaml from "
+            "`flemc tune`), or {preset: FILE, <key>: <override>, ...}");
   }
 };
 

@@ -58,21 +58,20 @@ struct PoleSet {
 
   template <class V>
   void visit(V& v) {
-    v.field("bandwidth", bandwidth_hz,
-            "bandwidth of every pole [Hz]: lambda = exp(-2 pi f T) per control step T",
+    v.field("bandwidth", bandwidth_hz, "pole bandwidth f [Hz]: lambda = exp(-2 pi f T)",
             Positive{});
     v.field("spread", spread,
-            "ratio of neighbouring poles' bandwidths, geometric around bandwidth, later states "
-            "faster when > 1; 1 = all poles equal",
+            "ratio of neighbouring poles' bandwidths, geometric about bandwidth; 1 = equal",
             Positive{});
     v.field("complementary_eigenvalues", complementary_eigenvalues,
-            "explicit gamma_k = 1 - lambda_k per control step, in state order (replaces "
-            "bandwidth and spread when given)",
+            "explicit gamma_k = 1 - lambda_k per step, in state order; replaces bandwidth",
             Above{0.0}, Below{2.0});
   }
 
   /// lambda_0..lambda_{count-1} for control step step_s (count <= kMaxEmcStates).
   std::array<double, kMaxEmcStates> eigenvalues(int count, double step_s) const;
+
+  bool operator==(const PoleSet&) const = default;
 };
 
 /// The two loops of one channel group.
@@ -86,6 +85,8 @@ struct ChannelGroupOptions {
     v.field("predictor", predictor,
             "state-predictor poles (chain order + disturbance order of them)");
   }
+
+  bool operator==(const ChannelGroupOptions&) const = default;
 };
 
 /// Defaults: chosen for the hummingbird at 500 Hz with the default sensors (position 200 Hz,
@@ -132,6 +133,8 @@ struct FlEmcOptions {
   void check(const CheckContext& c) const;
   /// All rules; throws ConfigError naming the key under `path`.
   void validate(const std::string& path = "controller.fl_emc") const;
+
+  bool operator==(const FlEmcOptions&) const = default;
 };
 
 }  // namespace flemc

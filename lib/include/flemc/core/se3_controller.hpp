@@ -73,7 +73,7 @@ struct Se3Options {
   double kv_per_s = 9.0;       ///< velocity gain k_v / m [1/s]
   double kR_per_s2 = 400.0;    ///< attitude gain J^-1 k_R [1/s^2]
   double kOmega_per_s = 36.0;  ///< body-rate gain J^-1 k_Omega [1/s]
-  double ki_per_s3 = 8.0;      ///< position integral gain k_i / m [1/s^3]; 0 = off
+  double ki_per_s3 = 20.0;     ///< position integral gain k_i / m [1/s^3]; 0 = off
   double integral_limit_m_s2 = 2.0;  ///< |k_i e_i| is clamped to this [m/s^2]
   double estimator_bandwidth_hz = 5.0;  ///< poles of the position/velocity/bias predictor [Hz]
   AccelerationSource estimator_input = AccelerationSource::kAccelerometer;
@@ -107,6 +107,8 @@ struct Se3Options {
   }
   /// All rules; throws ConfigError naming the key under `path`.
   void validate(const std::string& path = "controller.se3") const;
+
+  bool operator==(const Se3Options&) const = default;
 };
 
 class Se3Controller final : public Controller {

@@ -1,0 +1,24 @@
+#include "flemc/core/controller_config.hpp"
+
+#include "flemc/core/config_validator.hpp"
+#include "flemc/core/config_writer.hpp"
+
+namespace flemc {
+
+ControllerConfig loadControllerFile(const std::filesystem::path& file,
+                                    const ConfigLoadOptions& options) {
+  ControllerConfig config;
+  ConfigReader reader(options);
+  reader.readFile(file, config);
+  return config;
+}
+
+std::string controllerToYaml(const ControllerConfig& config, std::string_view header) {
+  return toConfigYaml(config, header);
+}
+
+void validateControllerConfig(const ControllerConfig& config) {
+  validateConfigStruct(config, "controller");
+}
+
+}  // namespace flemc
