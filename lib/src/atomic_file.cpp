@@ -1,47 +1,46 @@
 #include "flemc/core/atomic_file.hpp"
 
+#include <unistd.h>
+
 #include <atomic>
-#include <chrono>
 #include <fstream>
 #include <stdexcept>
 #include <string>
-#include <system_error>
 
 namespace flemc {
-namespace {
-
-// A name unique within this process and unlikely to collide across processes.
-std::filesystem::path temporaryName(const std::filesystem::path& path) {
-  static std::atomic<unsigned long> counter{0};
-  const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
-  std::filesystem::path tmp = path;
-  tmp += ".tmp-" + std::to_string(now) + "-" + std::to_string(counter.fetch_add(1));
-  return tmp;
-}
-
-}  // namespace
 
 void writeFileAtomically(const std::filesystem::path& path, std::string_view content) {
-  const std::filesystem::path tmp = temporaryName(path);
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path parent = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  fs::create_directories(parent, ec);
+  if (ec) throw std::runtime_error("cannot create folder " + parent.string() + ": " + ec.message());
+  // Unique per process and call: two writers of the same target never share a temporary file.
+  static std::atomic<int> counter{0};
+  std::string name = ".";
+  name += path.filename().string();
+  name += ".tmp.";
+  name += std::to_string(::getpid());
+  name += '.';
+  name += std::to_string(++counter);
+  const fs::path temporary = parent / name;
   {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw std::runtime_error(path.string() + ": cannot create a file in that folder");
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + temporary.string());
     out.write(content.data(), static_cast<std::streamsize>(content.size()));
     out.flush();
     if (!out) {
       out.close();
-      std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
-      throw std::runtime_error(path.string() + ": write failed");
+      fs::remove(temporary, ec);
+      throw std::runtime_error("writing " + temporary.string() + " failed");
     }
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
+  fs::rename(temporary, path, ec);
   if (ec) {
     std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw std::runtime_error(path.string() + ": cannot replace the file: " + ec.message());
+    fs::remove(temporary, ignored);
+    throw std::runtime_error("cannot rename " + temporary.string() + " to " + path.string() +
+                             ": " + ec.message());
   }
 }
 

@@ -154,7 +154,10 @@ TEST(CsvTable, WriterRoundTripsExactlyThroughATemporaryFile) {
     EXPECT_EQ(entry.path().filename(), "table.csv");
   }
   EXPECT_EQ(files, 1u);
-  EXPECT_THROW(writeCsvTable(dir / "missing" / "x.csv", names, cols), std::runtime_error);
+  // Missing folders are created; a folder that cannot exist (a file is in the way) is an error.
+  std::ofstream(dir / "blocker") << "not a folder";
+  EXPECT_THROW(writeCsvTable(dir / "blocker" / "x.csv", names, cols), std::runtime_error);
+  std::filesystem::remove(dir / "blocker");
   EXPECT_THROW(formatCsvTable({"a"}, {{1.0}, {2.0}}), std::invalid_argument);
   EXPECT_THROW(formatCsvTable({"a", "b"}, {{1.0}, {2.0, 3.0}}), std::invalid_argument);
   std::filesystem::remove_all(dir);
