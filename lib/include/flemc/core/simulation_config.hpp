@@ -1,0 +1,73 @@
+#pragma once
+// The `simulation:` configuration section (what `flemc simulate` runs):
+//   simulation:
+//     controllers: [fl_emc, se3]            # one run per controller and scenario
+//     trajectory: out/plan/trajectory.yaml  # the reference: a file from `flemc plan` (.yaml/.csv)
+//     hover: {position: [0, 0, 1], yaw: 0, duration: 10}  # or hold a point
+//                                           # (neither: the config's plan: section)
+//     write_logs: true                      # DIR/<scenario>/<controller>/log.csv
+//     scenarios:
+//       - name: nominal                     # keys of Scenario (scenario.hpp)
+//         duration: 10
+//         ...
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "flemc/core/config_rules.hpp"
+#include "flemc/core/config_types.hpp"
+#include "flemc/core/scenario.hpp"
+#include "flemc/core/types.hpp"
+
+namespace flemc {
+
+/// The controllers `flemc simulate` can run.
+enum class ControllerKind { kFlEmc, kSe3 };
+
+template <>
+struct EnumNames<ControllerKind> {
+  static constexpr std::array<std::pair<ControllerKind, std::string_view>, 2> kNames{
+      {{ControllerKind::kFlEmc, "fl_emc"}, {ControllerKind::kSe3, "se3"}}};
+};
+
+struct HoverReferenceSpec {
+  Vec3 position_W_m = Vec3(0.0, 0.0, 1.0);
+  double psi_rad = 0.0;
+  double duration_s = 10.0;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("position", position_W_m, "point to hold in the world frame [m]");
+    v.field("yaw", psi_rad, "heading to hold (the report's XYZ psi) [rad]");
+    v.field("duration", duration_s, "reference duration [s]", Positive{});
+  }
+};
+
+struct SimulationConfig {
+  std::vector<ControllerKind> controllers{ControllerKind::kFlEmc, ControllerKind::kSe3};
+  /// The reference: a trajectory file written by `flemc plan` (.yaml or .csv, relative to the
+  /// config's folder), or a hover point; neither: the config's plan: section.
+  std::optional<std::string> trajectory;
+  std::optional<HoverReferenceSpec> hover;
+  bool write_logs = true;
+  std::vector<Scenario> scenarios{Scenario{}};
+
+  template <class V>
+  void visit(V& v) {
+    v.field("controllers", controllers, "controllers to run side by side: fl_emc, se3",
+            NonEmpty{});
+    v.field("trajectory", trajectory,
+            "reference: trajectory file from `flemc plan` (.yaml or .csv), relative to this "
+            "config; neither trajectory nor hover: the config's plan: section",
+            NonEmpty{});
+    v.field("hover", hover, "reference: hold a point instead of following a trajectory");
+    v.field("write_logs", write_logs, "write <out>/<scenario>/<controller>/log.csv");
+    v.field("scenarios", scenarios, "named scenarios, each run with every controller",
+            NonEmpty{});
+  }
+  /// At most one reference; no controller twice; scenario names unique folder names.
+  void check(const CheckContext& c) const;
+};
+
+}  // namespace flemc
