@@ -9,9 +9,6 @@ void registerPlanCommand(CLI::App& app) {
   registerPendingCommand(app, "plan", "Plan a snap-continuous trajectory through waypoints",
                          "issue 3");
 }
-void registerSimulateCommand(CLI::App& app) {
-  registerPendingCommand(app, "simulate", "Simulate FL-EMC and SE(3) in closed loop", "issue 4");
-}
 void registerTuneCommand(CLI::App& app) {
   registerPendingCommand(app, "tune", "Auto-tune controller gains against simulated scenarios",
                          "issue 5");

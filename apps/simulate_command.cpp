@@ -1,0 +1,77 @@
+// flemc simulate CONFIG -o DIR: every scenario of the config's simulation: section with every
+// listed controller; writes DIR/<scenario>/<controller>/log.csv and DIR/metrics.yaml and prints
+// a side-by-side table.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cli.hpp"
+#include "commands.hpp"
+#include "flemc/core/atomic_file.hpp"
+#include "flemc/core/closed_loop.hpp"
+#include "flemc/core/config.hpp"
+#include "flemc/core/flight_log.hpp"
+#include "flemc/core/simulation_report.hpp"
+#include "simulation_setup.hpp"
+
+namespace flemc::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SimulateOptions {
+  std::string config_file;
+  std::string out_dir = "out/sim";
+};
+
+void runSimulate(const SimulateOptions& options) {
+  const Config config = loadConfigFile(options.config_file);
+  const fs::path config_dir = fs::absolute(options.config_file).parent_path();
+  const std::unique_ptr<FlatReference> reference = makeSimulationReference(config, config_dir);
+  const fs::path out_dir(options.out_dir);
+  const SimulationConfig& sim = config.simulation;
+
+  std::vector<SimulationRecord> records;
+  FlightLog log;
+  for (const Scenario& scenario : sim.scenarios) {
+    ClosedLoopSimulator simulator(config.vehicle, scenario);
+    log.reserve(simulator.logRowCount(*reference));
+    for (const ControllerKind kind : sim.controllers) {
+      const std::unique_ptr<Controller> controller = makeController(kind, config, scenario);
+      SimulationRecord record{scenario.name, std::string(enumName(kind)), {}};
+      try {
+        record.result = simulator.run(*controller, *reference, sim.write_logs ? &log : nullptr);
+      } catch (const std::invalid_argument& e) {
+        throw CommandError(kExitUsageError, "simulate: scenario " + scenario.name + ": " + e.what());
+      }
+      if (sim.write_logs)
+        writeFlightLogCsv(log, out_dir / scenario.name / record.controller / "log.csv");
+      records.push_back(std::move(record));
+    }
+  }
+  writeFileAtomically(out_dir / "metrics.yaml", simulationMetricsYaml(records));
+  std::cout << simulationMetricsTable(records);
+  std::cout << "wrote " << (out_dir / "metrics.yaml").string();
+  if (sim.write_logs) std::cout << " and " << records.size() << " flight logs";
+  std::cout << "\n";
+}
+
+}  // namespace
+
+void registerSimulateCommand(CLI::App& app) {
+  auto options = std::make_shared<SimulateOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "simulate", "Simulate the configured controllers in closed loop over the scenarios");
+  sub->add_option("config", options->config_file, "Config file with a simulation: section")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option("-o,--out", options->out_dir,
+                  "Output folder: <scenario>/<controller>/log.csv and metrics.yaml")
+      ->capture_default_str();
+  sub->callback([options] { runSimulate(*options); });
+}
+
+}  // namespace flemc::cli

@@ -1,0 +1,26 @@
+#pragma once
+// What `flemc simulate` (and later `flemc demo`) builds from a config: the reference the
+// controllers track and the controllers themselves.
+
+#include <filesystem>
+#include <memory>
+
+#include "flemc/core/config.hpp"
+#include "flemc/core/control_interface.hpp"
+#include "flemc/core/scenario.hpp"
+#include "flemc/core/simulation_config.hpp"
+
+namespace flemc::cli {
+
+/// The reference of config.simulation: a hover point, a trajectory file (relative paths
+/// against config_dir), or the config's plan: section. Throws CommandError (exit 2) when the
+/// reference cannot be built from the config.
+std::unique_ptr<FlatReference> makeSimulationReference(const Config& config,
+                                                       const std::filesystem::path& config_dir);
+
+/// A controller of the given kind for the config's vehicle (the nominal vehicle: the truth
+/// differs by the scenario's mismatch) at the scenario's controller rate.
+std::unique_ptr<Controller> makeController(ControllerKind kind, const Config& config,
+                                           const Scenario& scenario);
+
+}  // namespace flemc::cli
