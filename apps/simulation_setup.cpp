@@ -3,7 +3,9 @@
 #include <string>
 
 #include "cli.hpp"
+#include "flemc/core/fl_emc_controller.hpp"
 #include "flemc/core/hover_reference.hpp"
+#include "flemc/core/se3_controller.hpp"
 
 namespace flemc::cli {
 
@@ -24,11 +26,19 @@ std::unique_ptr<FlatReference> makeSimulationReference(const Config& config,
                      "(a plan: section needs the planner, issue 3)");
 }
 
-std::unique_ptr<Controller> makeController(ControllerKind kind, const Config& /*config*/,
-                                           const Scenario& /*scenario*/) {
-  throw CommandError(kExitRuntimeFailure, "simulate: controller " +
-                                              std::string(enumName(kind)) +
-                                              " is not available yet (issue 4, control)");
+std::unique_ptr<Controller> makeController(ControllerKind kind, const Config& config,
+                                           const Scenario& scenario) {
+  // Until the config has a controller: section the controllers fly their default options.
+  switch (kind) {
+    case ControllerKind::kFlEmc:
+      return std::make_unique<FlEmcController>(FlEmcOptions{}, config.vehicle,
+                                               scenario.controller_rate_hz);
+    case ControllerKind::kSe3:
+      return std::make_unique<Se3Controller>(Se3Options{}, config.vehicle,
+                                             scenario.controller_rate_hz);
+  }
+  throw CommandError(kExitRuntimeFailure,
+                     "simulate: unknown controller " + std::string(enumName(kind)));
 }
 
 }  // namespace flemc::cli
