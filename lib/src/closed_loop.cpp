@@ -37,6 +37,11 @@ bool finite(const TruthState& x) {
          x.body.w_B.allFinite() && x.rotor_speed_rad_s.allFinite();
 }
 
+/// The report-XYZ heading psi of R = Rx(phi) Ry(theta) Rz(psi): R(0,0) = c_theta c_psi,
+/// R(0,1) = -c_theta s_psi, so psi = atan2(-R01, R00) for c_theta > 0 (inside D). The same value
+/// as eulerXyzFromRotation(R).xyz[2] (rotations.hpp) with one atan2 instead of three.
+double headingXyz(const Mat3& R_WB) { return std::atan2(-R_WB(0, 1), R_WB(0, 0)); }
+
 double wrapAngle(double angle_rad) { return std::remainder(angle_rad, 2.0 * std::numbers::pi); }
 
 /// Running sums of the metrics over the control instants.
@@ -175,7 +180,7 @@ SimulationResult ClosedLoopSimulator::run(Controller& controller, const FlatRefe
     // Metrics and log at the control instant t_s (state before the command acts).
     const Mat3 R_WB = x.body.q_WB.toRotationMatrix();
     const double position_error_m = (x.body.p_W - y.r_W).norm();
-    const double psi = eulerXyzFromRotation(R_WB).xyz[2];
+    const double psi = headingXyz(R_WB);
     const double yaw_error_rad = wrapAngle(psi - y.psi);
     const double tilt_rad = std::acos(std::clamp(R_WB(2, 2), -1.0, 1.0));
     const double torque_Nm = model.rotorWrench(x.rotor_speed_rad_s).torque_B_Nm.norm();

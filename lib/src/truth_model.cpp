@@ -38,17 +38,40 @@ void validateVehicle(const Vehicle& v) {
   for (const Rotor& r : v.rotors) require(r.position_B.allFinite(), "rotor positions must be finite");
 }
 
-/// Quaternion (w, x, y, z) of a RigidBodyState.
-Vec4 wxyz(const Quat& q) { return {q.w(), q.x(), q.y(), q.z()}; }
+// Offsets of the blocks of a RigidBodyVector.
+constexpr int kP = 0;
+constexpr int kV = 3;
+constexpr int kQ = 6;
+constexpr int kW = 10;
 
-RigidBodyState advance(const RigidBodyState& x, const RigidBodyDerivative& k, double dt) {
-  RigidBodyState out;
-  out.p_W = x.p_W + dt * k.p_dot_W;
-  out.v_W = x.v_W + dt * k.v_dot_W;
-  const Vec4 q = wxyz(x.q_WB) + dt * k.q_dot_wxyz;
-  out.q_WB = Quat(q[0], q[1], q[2], q[3]);
-  out.w_B = x.w_B + dt * k.w_dot_B;
-  return out;
+RigidBodyVector pack(const RigidBodyState& x) {
+  RigidBodyVector s;
+  s.segment<3>(kP) = x.p_W;
+  s.segment<3>(kV) = x.v_W;
+  s.segment<4>(kQ) << x.q_WB.w(), x.q_WB.x(), x.q_WB.y(), x.q_WB.z();
+  s.segment<3>(kW) = x.w_B;
+  return s;
+}
+
+RigidBodyState unpack(const RigidBodyVector& s) {
+  RigidBodyState x;
+  x.p_W = s.segment<3>(kP);
+  x.v_W = s.segment<3>(kV);
+  x.q_WB = Quat(s[kQ], s[kQ + 1], s[kQ + 2], s[kQ + 3]);
+  x.w_B = s.segment<3>(kW);
+  return x;
+}
+
+/// R of the direction of a (not necessarily unit) quaternion (w, x, y, z): the usual formula
+/// with 2 / |q|^2 in place of 2, so no square root.
+Mat3 rotationOfDirection(const Eigen::Ref<const Vec4>& q) {
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  const double s = 2.0 / q.squaredNorm();
+  Mat3 R;
+  R << 1.0 - s * (y * y + z * z), s * (x * y - z * w), s * (x * z + y * w),  //
+      s * (x * y + z * w), 1.0 - s * (x * x + z * z), s * (y * z - x * w),   //
+      s * (x * z - y * w), s * (y * z + x * w), 1.0 - s * (x * x + y * y);
+  return R;
 }
 
 double decay(double step_s, double time_constant_s) {
@@ -65,6 +88,7 @@ TruthModel::TruthModel(const Vehicle& vehicle) : vehicle_(vehicle) {
   allocation_inverse_ = lu.inverse();
   inertia_inverse_ = vehicle_.inertia_kgm2.inverse();
   mass_inverse_ = 1.0 / vehicle_.mass_kg;
+  has_rotor_drag_ = !vehicle_.rotor_drag_per_s.isZero(0.0);
 }
 
 RotorWrench TruthModel::rotorWrench(const Vec4& rotor_speed_rad_s) const {
@@ -72,24 +96,37 @@ RotorWrench TruthModel::rotorWrench(const Vec4& rotor_speed_rad_s) const {
   return {wrench[0], wrench.tail<3>()};
 }
 
+RigidBodyVector TruthModel::derivative(const RigidBodyVector& x, const RotorWrench& wrench,
+                                       const TruthEnvironment& environment) const {
+  const auto v_W = x.segment<3>(kV);
+  const auto q = x.segment<4>(kQ);
+  const Vec3 w_B = x.segment<3>(kW);
+  const Mat3 R = rotationOfDirection(q);
+  RigidBodyVector d;
+  d.segment<3>(kP) = v_W;
+  Vec3 v_dot = R.col(2) * (wrench.thrust_N * mass_inverse_) + gravityW();
+  if (has_rotor_drag_)
+    v_dot -= R * (vehicle_.rotor_drag_per_s * (R.transpose() * (v_W - environment.wind_W_m_s)));
+  d.segment<3>(kV) = v_dot;
+  // q_dot = 1/2 q (x) (0, w).
+  const Vec3 qv = q.tail<3>();
+  d[kQ] = -0.5 * qv.dot(w_B);
+  d.segment<3>(kQ + 1) = 0.5 * (q[0] * w_B + qv.cross(w_B));
+  const Vec3 torque = wrench.torque_B_Nm + environment.torque_disturbance_B_Nm -
+                      w_B.cross(vehicle_.inertia_kgm2 * w_B);
+  d.segment<3>(kW) = inertia_inverse_ * torque;
+  return d;
+}
+
 RigidBodyDerivative TruthModel::derivative(const RigidBodyState& x, const RotorWrench& wrench,
                                            const TruthEnvironment& environment) const {
-  // Intermediate RK4 stages carry a quaternion slightly off the unit sphere; R uses its direction.
-  const Mat3 R = x.q_WB.normalized().toRotationMatrix();
-  const Vec3 v_rel_W = x.v_W - environment.wind_W_m_s;
-  RigidBodyDerivative d;
-  d.p_dot_W = x.v_W;
-  d.v_dot_W = R.col(2) * (wrench.thrust_N * mass_inverse_) + gravityW() -
-              R * (vehicle_.rotor_drag_per_s * (R.transpose() * v_rel_W));
-  const Vec3 torque = wrench.torque_B_Nm + environment.torque_disturbance_B_Nm -
-                      x.w_B.cross(vehicle_.inertia_kgm2 * x.w_B);
-  d.w_dot_B = inertia_inverse_ * torque;
-  // q_dot = 1/2 q (x) (0, w).
-  const Vec3 qv = x.q_WB.vec();
-  const double qw = x.q_WB.w();
-  d.q_dot_wxyz[0] = -0.5 * qv.dot(x.w_B);
-  d.q_dot_wxyz.tail<3>() = 0.5 * (qw * x.w_B + qv.cross(x.w_B));
-  return d;
+  const RigidBodyVector d = derivative(pack(x), wrench, environment);
+  RigidBodyDerivative out;
+  out.p_dot_W = d.segment<3>(kP);
+  out.v_dot_W = d.segment<3>(kV);
+  out.q_dot_wxyz = d.segment<4>(kQ);
+  out.w_dot_B = d.segment<3>(kW);
+  return out;
 }
 
 Vec3 TruthModel::specificForceB(const RigidBodyState& x, double thrust_N,
@@ -154,18 +191,12 @@ void TruthStepper::step(TruthState& x, const Vec4& rotor_command_rad_s,
   const RotorWrench w_end = model_.rotorWrench(rotors.end);
 
   const double h = step_s_;
-  const RigidBodyState& x0 = x.body;
-  const RigidBodyDerivative k1 = model_.derivative(x0, w_start, environment);
-  const RigidBodyDerivative k2 = model_.derivative(advance(x0, k1, 0.5 * h), w_middle, environment);
-  const RigidBodyDerivative k3 = model_.derivative(advance(x0, k2, 0.5 * h), w_middle, environment);
-  const RigidBodyDerivative k4 = model_.derivative(advance(x0, k3, h), w_end, environment);
-
-  RigidBodyDerivative sum;
-  sum.p_dot_W = k1.p_dot_W + 2.0 * (k2.p_dot_W + k3.p_dot_W) + k4.p_dot_W;
-  sum.v_dot_W = k1.v_dot_W + 2.0 * (k2.v_dot_W + k3.v_dot_W) + k4.v_dot_W;
-  sum.q_dot_wxyz = k1.q_dot_wxyz + 2.0 * (k2.q_dot_wxyz + k3.q_dot_wxyz) + k4.q_dot_wxyz;
-  sum.w_dot_B = k1.w_dot_B + 2.0 * (k2.w_dot_B + k3.w_dot_B) + k4.w_dot_B;
-  x.body = advance(x0, sum, h / 6.0);
+  const RigidBodyVector x0 = pack(x.body);
+  const RigidBodyVector k1 = model_.derivative(x0, w_start, environment);
+  const RigidBodyVector k2 = model_.derivative(x0 + (0.5 * h) * k1, w_middle, environment);
+  const RigidBodyVector k3 = model_.derivative(x0 + (0.5 * h) * k2, w_middle, environment);
+  const RigidBodyVector k4 = model_.derivative(x0 + h * k3, w_end, environment);
+  x.body = unpack(x0 + (h / 6.0) * (k1 + 2.0 * (k2 + k3) + k4));
   x.body.q_WB.normalize();
   x.rotor_speed_rad_s = rotors.end;
 }

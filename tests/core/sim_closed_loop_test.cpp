@@ -9,6 +9,7 @@
 #include "flemc/core/closed_loop.hpp"
 #include "flemc/core/config_error.hpp"
 #include "flemc/core/hover_reference.hpp"
+#include "flemc/core/rotations.hpp"
 #include "sim_test_controller.hpp"
 
 namespace flemc {
@@ -213,6 +214,25 @@ TEST(SimClosedLoop, SaturationAndTorqueMetrics) {
     EXPECT_EQ(r.metrics.saturation_fraction, 0.0);
     EXPECT_GT(r.metrics.rms_yaw_error_rad, 0.0);
   }
+}
+
+TEST(SimClosedLoop, YawAndTiltMetricsMatchTheEulerAngles) {
+  // Instantaneous rotors held at hover, a tilted and turned start, a short run: the attitude
+  // barely moves, so the metrics equal the initial heading and tilt errors.
+  Vehicle v = testVehicle();
+  v.motor_time_constant_up_s = v.motor_time_constant_down_s = 0.0;
+  Scenario scenario;
+  scenario.duration_s = 0.002;  // one control step
+  scenario.initial_error.attitude_B_rad = Vec3(0.2, -0.1, 0.3);
+  ClosedLoopSimulator sim(v, scenario);
+  const double psi_ref = 0.4;
+  const HoverReference reference(Vec3::Zero(), psi_ref, 1.0);
+  ConstantController hold(Vec4::Constant(v.hoverRotorSpeed()));
+  const SimulationResult r = sim.run(hold, reference);
+  const Mat3 R = sim.initialState(reference).body.q_WB.toRotationMatrix();
+  const Vec3 xyz = eulerXyzFromRotation(R).xyz;
+  EXPECT_NEAR(r.metrics.rms_yaw_error_rad, std::abs(xyz[2] - psi_ref), 1e-12);
+  EXPECT_NEAR(r.metrics.max_tilt_rad, std::acos(std::cos(xyz[0]) * std::cos(xyz[1])), 1e-12);
 }
 
 TEST(SimClosedLoop, InitialStateFollowsTheReferenceAndTheError) {

@@ -48,6 +48,9 @@ struct RigidBodyDerivative {
   Vec3 w_dot_B = Vec3::Zero();   ///< [rad/s^2]
 };
 
+/// The rigid-body state packed for the integrator: [p_W, v_W, q_WB (w, x, y, z), w_B].
+using RigidBodyVector = Eigen::Matrix<double, 13, 1>;
+
 class TruthModel {
  public:
   /// Throws std::invalid_argument naming the broken rule when the vehicle is not physical
@@ -58,6 +61,10 @@ class TruthModel {
   RotorWrench rotorWrench(const Vec4& rotor_speed_rad_s) const;
   RigidBodyDerivative derivative(const RigidBodyState& x, const RotorWrench& wrench,
                                  const TruthEnvironment& environment) const;
+  /// The same on the packed state (what the integrator uses). The quaternion need not be unit:
+  /// R is that of its direction.
+  RigidBodyVector derivative(const RigidBodyVector& x, const RotorWrench& wrench,
+                             const TruthEnvironment& environment) const;
   /// Specific force (non-gravitational acceleration) in B, what an ideal accelerometer at the
   /// CoM measures: thrust/m e3 - D R^T (v - v_wind) [m/s^2].
   Vec3 specificForceB(const RigidBodyState& x, double thrust_N, const Vec3& wind_W_m_s) const;
@@ -71,6 +78,7 @@ class TruthModel {
 
  private:
   Vehicle vehicle_;
+  bool has_rotor_drag_ = false;
   Mat4 allocation_;
   Mat4 allocation_inverse_;
   Mat3 inertia_inverse_;
