@@ -1,10 +1,9 @@
 #include "flemc/core/emc_channel.hpp"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-
-#include <Eigen/LU>
 
 #include "flemc/core/pole_placement.hpp"
 

@@ -1,5 +1,6 @@
 #include "flemc/core/emc_stability.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -7,8 +8,6 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <Eigen/Eigenvalues>
 
 namespace flemc {
 
@@ -78,7 +77,8 @@ ChannelStability checkChannelStability(const EmcChannelDesign& design,
     if (ratio[j] == 0.0) continue;
     int last_fresh = -1;
     for (int i = 0; i < 2 * period; ++i) {  // second pass: gaps across the period boundary
-      const bool is_fresh = i == 0 || lastSampleIndex(i, ratio[j]) > lastSampleIndex(i - 1, ratio[j]);
+      const bool is_fresh =
+          i == 0 || lastSampleIndex(i, ratio[j]) > lastSampleIndex(i - 1, ratio[j]);
       if (!is_fresh) continue;
       if (i >= period) {
         fresh[i - period][j] = true;

@@ -87,10 +87,9 @@ void FlEmcController::reset(const FlatReference& reference) {
   zeta_held_ = zeta_;
   R_WB_ = rotationFromEulerXyz(euler_xyz_);
   // Until the first valid step, the command that flies the reference's start.
-  const MixerResult hover = mixer_.mix(vehicle_.mass_kg * zeta_,
-                                       start.status == DomainStatus::kInside
-                                           ? start.torque_B_Nm
-                                           : Vec3::Zero());
+  const MixerResult hover =
+      mixer_.mix(vehicle_.mass_kg * zeta_,
+                 start.status == DomainStatus::kInside ? start.torque_B_Nm : Vec3::Zero());
   last_command_ = hover.rotor_speeds_rad_s;
   telemetry_ = {};
   for (int c = 0; c < kNumChannels; ++c) {
@@ -212,8 +211,8 @@ RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& 
   }
   const double u1_ddot_realised = clamped ? (chi_next - chi_) / T : u1_ddot;
   // Rotor speeds are held over the step: command the mean of zeta(t) over it.
-  const double zeta_mean = clamped ? 0.5 * (zeta_ + zeta_next)
-                                   : zeta_ + 0.5 * T * chi_ + T * T / 6.0 * u1_ddot;
+  const double zeta_mean =
+      clamped ? 0.5 * (zeta_ + zeta_next) : zeta_ + 0.5 * T * chi_ + T * T / 6.0 * u1_ddot;
 
   // 5. Torque and mixer.
   const Vec3 torque_B = vehicle_.inertia_kgm2 * u_B;
@@ -224,9 +223,8 @@ RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& 
   if (mix.saturated() || clamped) {
     const Vec3 u_realised = model_.inertiaInverse() * mix.torque_B_Nm;
     const NormalFormTerms& nf_mid = mid_form.terms;
-    w_realised.head<3>() =
-        nf_mid.B_r * Vec3(u1_ddot_realised, u_realised.x(), u_realised.y()) +
-        (cancel ? nf_mid.h_r : Vec3::Zero());
+    w_realised.head<3>() = nf_mid.B_r * Vec3(u1_ddot_realised, u_realised.x(), u_realised.y()) +
+                           (cancel ? nf_mid.h_r : Vec3::Zero());
     w_realised[kPsi] = nf_mid.b_psi.dot(u_realised) + (cancel ? nf_mid.h_psi : 0.0);
   }
 
@@ -235,8 +233,8 @@ RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& 
   // acceleration at t_i has zeta(t_i): the known difference is added to the specific force. Jerk
   // takes that corrected specific force along z_B for zeta (the controller's zeta without an
   // accelerometer) and the controller's chi.
-  const Vec3 f_B = have_accel_ ? Vec3(accel_B_ + Vec3(0.0, 0.0, zeta_ - zeta_held_))
-                               : Vec3(0.0, 0.0, zeta_);
+  const Vec3 f_B =
+      have_accel_ ? Vec3(accel_B_ + Vec3(0.0, 0.0, zeta_ - zeta_held_)) : Vec3(0.0, 0.0, zeta_);
   const Vec3 a_measured_W = R_WB_ * f_B + gravityW();
   const double zeta_for_jerk = f_B.z();
   const Vec3 s_measured_W =

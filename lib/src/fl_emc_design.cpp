@@ -57,15 +57,15 @@ const char* describe(ChannelGroup group) {
 FlEmcDesign::FlEmcDesign(const FlEmcOptions& options, double control_rate_hz)
     : options_(validated(options, control_rate_hz)),
       step_s_(1.0 / control_rate_hz),
-      groups_{makeGroup(options_.horizontal, kMaxChainOrder,
-                        measuredDerivatives(options_.position_measurements),
-                        options_.disturbanceOrder(), step_s_),
-              makeGroup(options_.vertical, kMaxChainOrder,
-                        measuredDerivatives(options_.position_measurements),
-                        options_.disturbanceOrder(), step_s_),
-              makeGroup(options_.yaw, kYawChainOrder,
-                        measuredDerivatives(options_.yaw_measurements),
-                        options_.disturbanceOrder(), step_s_)} {}
+      groups_{
+          makeGroup(options_.horizontal, kMaxChainOrder,
+                    measuredDerivatives(options_.position_measurements),
+                    options_.disturbanceOrder(), step_s_),
+          makeGroup(options_.vertical, kMaxChainOrder,
+                    measuredDerivatives(options_.position_measurements),
+                    options_.disturbanceOrder(), step_s_),
+          makeGroup(options_.yaw, kYawChainOrder, measuredDerivatives(options_.yaw_measurements),
+                    options_.disturbanceOrder(), step_s_)} {}
 
 FlEmcLoopConditions FlEmcLoopConditions::fromScenario(const Scenario& scenario,
                                                       const Vehicle& nominal) {
@@ -99,9 +99,8 @@ FlEmcStability checkFlEmcStability(const FlEmcDesign& design,
   // Outputs by chain derivative (position channels: r, -, a, s; yaw: psi, eta) and the sensor
   // behind each: its rate, and its latency (derived outputs: the larger of it and the
   // attitude's, which the controller holds between samples).
-  const std::array<double, 4> position_rate{conditions.position_rate_hz, 0.0,
-                                            conditions.accelerometer_rate_hz,
-                                            conditions.gyro_rate_hz};
+  const std::array<double, 4> position_rate{
+      conditions.position_rate_hz, 0.0, conditions.accelerometer_rate_hz, conditions.gyro_rate_hz};
   const std::array<int, 4> position_delay{
       steps(conditions.position_latency_s, T), 0,
       std::max(attitude_delay, steps(conditions.accelerometer_latency_s, T)),

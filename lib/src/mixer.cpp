@@ -1,11 +1,10 @@
 #include "flemc/core/mixer.hpp"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-
-#include <Eigen/LU>
 
 namespace flemc {
 namespace {
@@ -39,8 +38,7 @@ Mixer::Mixer(const Vehicle& vehicle)
     equilibrated.row(r) /= row_max;
   }
   const Eigen::FullPivLU<Mat4> lu(equilibrated);
-  if (lu.rank() < 4 ||
-      std::abs(lu.matrixLU()(3, 3)) < kSingularPivotRatio * lu.maxPivot()) {
+  if (lu.rank() < 4 || std::abs(lu.matrixLU()(3, 3)) < kSingularPivotRatio * lu.maxPivot()) {
     throw std::invalid_argument(
         "mixer: allocation matrix of vehicle '" + vehicle.name +
         "' is singular (rotor positions or spin directions do not span thrust and torques)");
@@ -66,16 +64,15 @@ MixerResult Mixer::mix(double thrust_N, const Vec3& torque_B_Nm) const {
   const double thrust = std::clamp(thrust_N, thrust_min_N_, thrust_max_N_);
   result.thrust_clamped = thrust != thrust_N;
   const Vec4 base = allocation_inverse_.col(0) * thrust;
-  const Vec4 roll_pitch = allocation_inverse_.col(1) * torque_B_Nm.x() +
-                          allocation_inverse_.col(2) * torque_B_Nm.y();
+  const Vec4 roll_pitch =
+      allocation_inverse_.col(1) * torque_B_Nm.x() + allocation_inverse_.col(2) * torque_B_Nm.y();
   const Vec4 yaw = allocation_inverse_.col(3) * torque_B_Nm.z();
 
   result.roll_pitch_scale = largestFeasibleScale(base, roll_pitch, w2_min_, w2_max_);
   const Vec4 with_roll_pitch = base + result.roll_pitch_scale * roll_pitch;
   result.yaw_scale = largestFeasibleScale(with_roll_pitch, yaw, w2_min_, w2_max_);
   // Round-off may step a bound by an ulp; the clamp keeps sqrt defined.
-  const Vec4 w2 =
-      (with_roll_pitch + result.yaw_scale * yaw).cwiseMax(w2_min_).cwiseMin(w2_max_);
+  const Vec4 w2 = (with_roll_pitch + result.yaw_scale * yaw).cwiseMax(w2_min_).cwiseMin(w2_max_);
 
   result.rotor_speeds_rad_s = w2.cwiseSqrt();
   const Vec4 wrench = allocation_ * w2;

@@ -1,10 +1,9 @@
 #include "flemc/core/pole_placement.hpp"
 
+#include <Eigen/LU>
 #include <cassert>
 #include <cmath>
 #include <numbers>
-
-#include <Eigen/LU>
 
 namespace flemc {
 

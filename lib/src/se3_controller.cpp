@@ -78,10 +78,9 @@ void Se3Controller::reset(const FlatReference& reference) {
   last_b3_d_ = R_WB_.col(2);
   last_b2_d_ = R_WB_.col(1);
   e_R_.setZero();
-  const MixerResult hover =
-      mixer_.mix(start.status == DomainStatus::kInside ? start.thrust_N
-                                                       : vehicle_.mass_kg * kGravity,
-                 start.status == DomainStatus::kInside ? start.torque_B_Nm : Vec3::Zero());
+  const MixerResult hover = mixer_.mix(
+      start.status == DomainStatus::kInside ? start.thrust_N : vehicle_.mass_kg * kGravity,
+      start.status == DomainStatus::kInside ? start.torque_B_Nm : Vec3::Zero());
   last_command_ = hover.rotor_speeds_rad_s;
   telemetry_ = {};
   for (EmcChannel& e : estimators_) e.reset(estimator_design_, EmcVector::Zero(3));
@@ -136,12 +135,11 @@ RotorSpeeds Se3Controller::update(const Measurements& m, const FlatReference& re
     if (integral_W_.norm() > limit) integral_W_ *= limit / integral_W_.norm();
     integral_acc = options_.ki_per_s3 * integral_W_;
   }
-  const Vec3 A_W = -options_.kx_per_s2 * e_x - options_.kv_per_s * e_v - integral_acc + y.a_W -
-                   gravityW();
-  const double thrust_N =
-      std::clamp(vehicle_.mass_kg * A_W.dot(R_WB_.col(2)),
-                 options_.min_thrust_to_weight * vehicle_.mass_kg * kGravity,
-                 options_.max_thrust_fraction * mixer_.thrustMax_N());
+  const Vec3 A_W =
+      -options_.kx_per_s2 * e_x - options_.kv_per_s * e_v - integral_acc + y.a_W - gravityW();
+  const double thrust_N = std::clamp(vehicle_.mass_kg * A_W.dot(R_WB_.col(2)),
+                                     options_.min_thrust_to_weight * vehicle_.mass_kg * kGravity,
+                                     options_.max_thrust_fraction * mixer_.thrustMax_N());
   const double A_norm = A_W.norm();
   const Vec3 b3_d = A_norm > kMinDirectionNorm ? Vec3(A_W / A_norm) : last_b3_d_;
   last_b3_d_ = b3_d;

@@ -1,12 +1,13 @@
 // The `controller:` section and gains files: defaults round-trip, partial sections, a gains file
 // named from a config, and errors that name key, file and line.
+#include "flemc/core/controller_config.hpp"
+
 #include <gtest/gtest.h>
 
 #include <string>
 
 #include "config_test_util.hpp"
 #include "flemc/core/config.hpp"
-#include "flemc/core/controller_config.hpp"
 
 namespace flemc {
 namespace {
@@ -64,12 +65,13 @@ TEST(ControllerConfig, PartialSectionKeepsTheOtherDefaults) {
 TEST(ControllerConfig, AConfigNamesAGainsFileWithOverrides) {
   testing::TempFolder folder;
   folder.write("out/gains.yaml", controllerToYaml(tuned()));
-  const auto plain = folder.write("plain.yaml", "vehicle: hummingbird\ncontroller: out/gains.yaml\n");
+  const auto plain =
+      folder.write("plain.yaml", "vehicle: hummingbird\ncontroller: out/gains.yaml\n");
   EXPECT_EQ(loadConfigFile(plain, sourceTreeOptions()).controller, tuned());
-  const auto overridden = folder.write(
-      "overridden.yaml",
-      "vehicle: hummingbird\n"
-      "controller: {preset: out/gains.yaml, fl_emc: {cancel_known_terms: true}}\n");
+  const auto overridden =
+      folder.write("overridden.yaml",
+                   "vehicle: hummingbird\n"
+                   "controller: {preset: out/gains.yaml, fl_emc: {cancel_known_terms: true}}\n");
   ControllerConfig expected = tuned();
   expected.fl_emc.cancel_known_terms = true;
   EXPECT_EQ(loadConfigFile(overridden, sourceTreeOptions()).controller, expected);
@@ -102,8 +104,8 @@ TEST(ControllerConfig, ErrorsNameKeyFileAndLine) {
   testing::expectConfigError([&] { loadConfigFile(bad_enum, sourceTreeOptions()); },
                              "controller.se3.estimator_input", 2, "enum.yaml", "commanded");
   const auto gains = folder.write("bad_gains.yaml", "se3: {kv: -1}\n");
-  testing::expectConfigError([&] { loadControllerFile(gains, sourceTreeOptions()); }, "se3.kv",
-                             1, "bad_gains.yaml", "> 0");
+  testing::expectConfigError([&] { loadControllerFile(gains, sourceTreeOptions()); }, "se3.kv", 1,
+                             "bad_gains.yaml", "> 0");
 }
 
 }  // namespace

@@ -50,17 +50,17 @@ class SineReference final : public FlatReference {
 
 /// A gentle figure-eight at 1 m height: 1 m x 0.5 m, one lap in ~6.3 s, heading swinging 0.5 rad.
 inline SineReference gentleFigureEight(double duration_s) {
-  return SineReference({SineAxis{0.0, 1.0, 1.0, 0.0}, SineAxis{0.0, 0.5, 2.0, 0.0},
-                        SineAxis{1.0, 0.2, 1.0, 0.5}},
-                       SineAxis{0.3, 0.5, 0.8, 0.0}, duration_s);
+  return SineReference(
+      {SineAxis{0.0, 1.0, 1.0, 0.0}, SineAxis{0.0, 0.5, 2.0, 0.0}, SineAxis{1.0, 0.2, 1.0, 0.5}},
+      SineAxis{0.3, 0.5, 0.8, 0.0}, duration_s);
 }
 
 /// An aggressive figure-eight: 2.5 m x 0.8 m at 1.2 rad/s (peak speed ~3.4 m/s, peak
 /// horizontal acceleration ~5.6 m/s^2, tilt up to ~30 deg), heading swinging 1 rad.
 inline SineReference aggressiveFigureEight(double duration_s) {
-  return SineReference({SineAxis{0.0, 2.5, 1.2, 0.0}, SineAxis{0.0, 0.8, 2.4, 0.0},
-                        SineAxis{1.5, 0.3, 1.2, 0.5}},
-                       SineAxis{0.0, 1.0, 0.6, 0.0}, duration_s);
+  return SineReference(
+      {SineAxis{0.0, 2.5, 1.2, 0.0}, SineAxis{0.0, 0.8, 2.4, 0.0}, SineAxis{1.5, 0.3, 1.2, 0.5}},
+      SineAxis{0.0, 1.0, 0.6, 0.0}, duration_s);
 }
 
 }  // namespace flemc::testing

@@ -71,8 +71,7 @@ TEST(EmcChannelDesign, ControlAndPredictorEigenvaluesAreThePlacedOnes) {
                                     std::span(kPredictor.data(), N));
       const EmbeddedModel& m = design.model();
       SCOPED_TRACE(::testing::Message() << "n " << n << " N " << N << " p " << m.num_outputs);
-      const EmcMatrix A_cl =
-          m.A.topLeftCorner(n, n) - m.B.head(n) * design.stateFeedback();
+      const EmcMatrix A_cl = m.A.topLeftCorner(n, n) - m.B.head(n) * design.stateFeedback();
       testing::expectRealEigenvalues(normalised(A_cl, m.scale.head(n)),
                                      std::span(kControl.data(), n), kEigenvalueTolerance);
       const EmcMatrix E_cl = m.A - design.predictorGain(1) * m.C;
@@ -128,7 +127,8 @@ TEST(EmcChannelDesign, SlowSamplesGetThePoweredEigenvaluesOverOnePeriod) {
       std::vector<double> powered;
       for (int k = 0; k < N; ++k) powered.push_back(std::pow(kPredictor[k], M));
       SCOPED_TRACE(::testing::Message() << "M " << M << " n " << n << " p " << m.num_outputs);
-      const Eigen::MatrixXd scaled = scale.asDiagonal() * period * scale.cwiseInverse().asDiagonal();
+      const Eigen::MatrixXd scaled =
+          scale.asDiagonal() * period * scale.cwiseInverse().asDiagonal();
       // High powers cluster the roots near 0 (0.3^20 ~ 3e-11): eigenvalues only for short gaps.
       if (M <= 5) testing::expectRealEigenvalues(scaled, powered, kEigenvalueTolerance);
       EXPECT_LT(testing::characteristicResidual(scaled, powered), kResidualTolerance);
@@ -159,8 +159,8 @@ TEST(EmcChannel, PredictorConvergesOnNoiseFreeData) {
                                     std::span(kClusteredPredictor.data(), N));
       LinearPlant plant{design.model(), EmcVector::Zero(N)};
       plant.x(0) = 0.5;
-      plant.x(n) = 0.8;                        // disturbance, constant or drifting:
-      if (N == n + 2) plant.x(n + 1) = 5.0;    // its rate (stopped half way: bounded states)
+      plant.x(n) = 0.8;                      // disturbance, constant or drifting:
+      if (N == n + 2) plant.x(n + 1) = 5.0;  // its rate (stopped half way: bounded states)
       EmcChannel channel;
       channel.reset(design, EmcVector::Zero(N));
       for (int i = 0; i < 3000; ++i) {
@@ -176,9 +176,9 @@ TEST(EmcChannel, PredictorConvergesOnNoiseFreeData) {
         if (N == n + 2 && i == 1500) plant.x(n + 1) = 0.0;
         plant.step(w);
       }
-      SCOPED_TRACE(::testing::Message() << "n " << n << " N " << N << " p "
-                                        << design.model().num_outputs << " period "
-                                        << position_period);
+      SCOPED_TRACE(::testing::Message()
+                   << "n " << n << " N " << N << " p " << design.model().num_outputs << " period "
+                   << position_period);
       for (int k = 0; k < N; ++k) {
         EXPECT_NEAR(channel.state()(k), plant.x(k), kRoundOff * std::pow(fastest_rate, k))
             << "state " << k;

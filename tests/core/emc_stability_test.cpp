@@ -68,8 +68,10 @@ double simulatedGrowthRate(const EmcChannelDesign& design, const ChannelLoopCond
   const EmbeddedModel& m = design.model();
   const int n = m.chain_order;
   const double T = m.spec.step_s;
-  const double alpha = c.actuator_time_constant_s > 0 ? std::exp(-T / c.actuator_time_constant_s) : 0;
-  const double beta = c.actuator_time_constant_s > 0 ? c.actuator_time_constant_s / T * (1 - alpha) : 0;
+  const double alpha =
+      c.actuator_time_constant_s > 0 ? std::exp(-T / c.actuator_time_constant_s) : 0;
+  const double beta =
+      c.actuator_time_constant_s > 0 ? c.actuator_time_constant_s / T * (1 - alpha) : 0;
   EmcVector x = EmcVector::Zero(n);
   x(0) = 1e-3;
   double u_lag = 0.0;

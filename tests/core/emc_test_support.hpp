@@ -2,12 +2,11 @@
 // Helpers shared by the EMC tests: eigenvalues of a small real matrix compared as sorted sets.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <complex>
 #include <span>
 #include <vector>
-
-#include <Eigen/Eigenvalues>
 
 namespace flemc::testing {
 
@@ -17,8 +16,7 @@ inline void expectRealEigenvalues(const Eigen::MatrixXd& M, std::span<const doub
   ASSERT_EQ(M.rows(), static_cast<Eigen::Index>(expected.size()));
   const Eigen::VectorXcd eig = Eigen::EigenSolver<Eigen::MatrixXd>(M, false).eigenvalues();
   std::vector<std::complex<double>> actual(eig.data(), eig.data() + eig.size());
-  std::sort(actual.begin(), actual.end(),
-            [](auto a, auto b) { return a.real() < b.real(); });
+  std::sort(actual.begin(), actual.end(), [](auto a, auto b) { return a.real() < b.real(); });
   std::vector<double> want(expected.begin(), expected.end());
   std::sort(want.begin(), want.end());
   for (size_t k = 0; k < want.size(); ++k) {

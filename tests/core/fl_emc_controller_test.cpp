@@ -61,8 +61,8 @@ TEST(FlEmcClosedLoop, EveryMeasurementSetAndDisturbanceOrderTracksTheIdealTruth)
         options.disturbance_order = order;
         options.yaw_measurements = yaw;
         const SimulationResult r = fly(options, v, testing::idealScenario(3.0), reference);
-        SCOPED_TRACE(::testing::Message() << enumName(set) << " order " << order << " "
-                                          << enumName(yaw));
+        SCOPED_TRACE(::testing::Message()
+                     << enumName(set) << " order " << order << " " << enumName(yaw));
         ASSERT_FALSE(r.metrics.diverged) << describe(r.cause);
         EXPECT_LT(r.metrics.max_position_error_m, 7e-7);
         EXPECT_LT(r.metrics.rms_yaw_error_rad, 1e-7);
@@ -216,8 +216,7 @@ TEST(FlEmcStabilityCheck, AgreesWithTheSimulator) {
   // Without the rotor lag the same design is stable: the check is not just conservative.
   FlEmcLoopConditions no_lag = conditions;
   no_lag.rotor_time_constant_s = 0.0;
-  EXPECT_TRUE(
-      checkFlEmcStability(FlEmcDesign(bad, scenario.controller_rate_hz), no_lag).stable());
+  EXPECT_TRUE(checkFlEmcStability(FlEmcDesign(bad, scenario.controller_rate_hz), no_lag).stable());
 }
 
 TEST(FlEmcStabilityCheck, ConditionsFromAScenario) {
@@ -260,7 +259,8 @@ TEST(FlEmcOptions, BandwidthsSpreadAndExplicitEigenvaluesMapToThePlacedOnes) {
   ASSERT_EQ(yaw.size(), 3u);
   EXPECT_DOUBLE_EQ(yaw[2], 0.7);
   const auto vertical = design.group(ChannelGroup::kVertical).predictorEigenvalues();
-  EXPECT_DOUBLE_EQ(vertical[0], eigenvalueFromBandwidth(options.vertical.predictor.bandwidth_hz, T));
+  EXPECT_DOUBLE_EQ(vertical[0],
+                   eigenvalueFromBandwidth(options.vertical.predictor.bandwidth_hz, T));
 }
 
 void expectOptionsError(const FlEmcOptions& options, const std::string& key,

@@ -99,12 +99,13 @@ TEST(Mixer, RollPitchIsScaledKeepingThrustAndDirection) {
 TEST(Mixer, ThrustOutsideTheRangeIsClampedAndFlagged) {
   const Vehicle v = testing::quadX();
   const Mixer mixer(v);
-  const double max_thrust = kNumRotors * v.thrust_coefficient * v.rotor_speed_max_rad_s *
-                            v.rotor_speed_max_rad_s;
+  const double max_thrust =
+      kNumRotors * v.thrust_coefficient * v.rotor_speed_max_rad_s * v.rotor_speed_max_rad_s;
   const MixerResult high = mixer.mix(2.0 * max_thrust, Vec3::Zero());
   EXPECT_TRUE(high.thrust_clamped);
   EXPECT_NEAR(high.thrust_N, max_thrust, kInversionTolerance * max_thrust);
-  for (int i = 0; i < 4; ++i) EXPECT_NEAR(high.rotor_speeds_rad_s[i], v.rotor_speed_max_rad_s, 1e-9);
+  for (int i = 0; i < 4; ++i)
+    EXPECT_NEAR(high.rotor_speeds_rad_s[i], v.rotor_speed_max_rad_s, 1e-9);
   const MixerResult low = mixer.mix(-1.0, Vec3::Zero());
   EXPECT_TRUE(low.thrust_clamped);
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(low.rotor_speeds_rad_s[i], v.rotor_speed_min_rad_s, 1e-9);

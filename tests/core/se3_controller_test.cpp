@@ -56,8 +56,8 @@ TEST(Se3Controller, EveryTermPushesTheRightWay) {
     Se3Controller controller(options, v, 500.0);
     controller.reset(reference);
     // The first update seeds the estimator with the measured position.
-    const RotorSpeeds omega = controller.update(
-        perfect(0.0, c.p_W, c.R_WB, c.w_B, Vec3::Zero()), reference);
+    const RotorSpeeds omega =
+        controller.update(perfect(0.0, c.p_W, c.R_WB, c.w_B, Vec3::Zero()), reference);
     return wrenchOf(v, omega);
   };
 
@@ -107,8 +107,8 @@ TEST(Se3Controller, VelocityErrorAndIntegralPushTheRightWay) {
     o.kv_per_s = kv;
     Se3Controller controller(o, v, 500.0);
     controller.reset(moving);
-    const Measurements m = perfect(0.0, Vec3(0.0, 0.0, 1.0), Mat3::Identity(), Vec3::Zero(),
-                                   Vec3::Zero());
+    const Measurements m =
+        perfect(0.0, Vec3(0.0, 0.0, 1.0), Mat3::Identity(), Vec3::Zero(), Vec3::Zero());
     controller.update(m, moving);
     EXPECT_NEAR(controller.velocityEstimate().y(), 0.1, 1e-3);
     return wrenchOf(v, controller.update(m, hover))[1];
@@ -160,11 +160,9 @@ TEST(Se3Controller, OnTheReferenceItCommandsTheFlatMapWrench) {
 
   Se3Controller controller(Se3Options{}, v, 500.0);
   controller.reset(shifted);
-  const RotorSpeeds omega =
-      controller.update(perfect(0.0, y.r_W, R_ref, ff.x.w_B, y.a_W), shifted);
+  const RotorSpeeds omega = controller.update(perfect(0.0, y.r_W, R_ref, ff.x.w_B, y.a_W), shifted);
   EXPECT_LT(controller.attitudeError().norm(), 1e-12);
-  const Vec4 expected =
-      wrenchOf(v, Mixer(v).mix(ff.thrust_N, ff.torque_B_Nm).rotor_speeds_rad_s);
+  const Vec4 expected = wrenchOf(v, Mixer(v).mix(ff.thrust_N, ff.torque_B_Nm).rotor_speeds_rad_s);
   const Vec4 actual = wrenchOf(v, omega);
   EXPECT_NEAR(actual[0], expected[0], 1e-9 * expected[0]);
   for (int a = 1; a < 4; ++a) EXPECT_NEAR(actual[a], expected[a], 1e-9 * expected[0]);

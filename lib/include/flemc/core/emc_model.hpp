@@ -15,10 +15,9 @@
 // x~ = D x has matrices that do not depend on T (entries 1/k!). Gains are placed there, where the
 // numbers are O(1), and mapped back exactly (emc_channel.hpp).
 
+#include <Eigen/Core>
 #include <array>
 #include <span>
-
-#include <Eigen/Core>
 
 namespace flemc {
 

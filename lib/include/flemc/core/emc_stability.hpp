@@ -13,10 +13,9 @@
 // its monodromy matrix. With gain 1, no lag, no delay and samples every step the closed-loop
 // eigenvalues are the placed ones (separation principle) -- the test of the whole assembly.
 
+#include <Eigen/Core>
 #include <array>
 #include <limits>
-
-#include <Eigen/Core>
 
 #include "flemc/core/emc_channel.hpp"
 
@@ -33,7 +32,7 @@ struct ChannelLoopConditions {
   /// Output j's samples are this many control steps old when they arrive (>= 0).
   std::array<int, kMaxEmcOutputs> delay_steps{};
   double actuator_time_constant_s = 0.0;  ///< first-order lag of the command (0: none) [s]
-  double plant_gain = 1.0;             ///< true command effectiveness / modelled (> 0)
+  double plant_gain = 1.0;                ///< true command effectiveness / modelled (> 0)
 
   /// nullptr when consistent, else the violated rule.
   const char* violatedRule() const;

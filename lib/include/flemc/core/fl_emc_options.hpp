@@ -127,7 +127,9 @@ struct FlEmcOptions {
             "highest collective thrust, as a fraction of the rotors' maximum", InRange{0.1, 1.0});
   }
 
-  DisturbanceOrder disturbanceOrder() const { return static_cast<DisturbanceOrder>(disturbance_order); }
+  DisturbanceOrder disturbanceOrder() const {
+    return static_cast<DisturbanceOrder>(disturbance_order);
+  }
 
   /// Cross-field rules: explicit eigenvalue lists have the size of their loop.
   void check(const CheckContext& c) const;

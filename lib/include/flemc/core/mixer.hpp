@@ -22,9 +22,7 @@ struct MixerResult {
   bool thrust_clamped = false;      ///< requested thrust outside the achievable range
   double roll_pitch_scale = 1.0;    ///< fraction of the requested roll/pitch torque achieved
   double yaw_scale = 1.0;           ///< fraction of the requested yaw torque achieved
-  bool saturated() const {
-    return thrust_clamped || roll_pitch_scale < 1.0 || yaw_scale < 1.0;
-  }
+  bool saturated() const { return thrust_clamped || roll_pitch_scale < 1.0 || yaw_scale < 1.0; }
 };
 
 class Mixer {

@@ -69,12 +69,12 @@ struct EnumNames<Se3Heading> {
 /// the scenarios FL-EMC's defaults were picked on: stiffer position gains track an aggressive
 /// figure-eight better but flip the vehicle on a 1 m initial error (the rotors saturate).
 struct Se3Options {
-  double kx_per_s2 = 25.0;     ///< position gain k_x / m [1/s^2]
-  double kv_per_s = 9.0;       ///< velocity gain k_v / m [1/s]
-  double kR_per_s2 = 400.0;    ///< attitude gain J^-1 k_R [1/s^2]
-  double kOmega_per_s = 36.0;  ///< body-rate gain J^-1 k_Omega [1/s]
-  double ki_per_s3 = 20.0;     ///< position integral gain k_i / m [1/s^3]; 0 = off
-  double integral_limit_m_s2 = 2.0;  ///< |k_i e_i| is clamped to this [m/s^2]
+  double kx_per_s2 = 25.0;              ///< position gain k_x / m [1/s^2]
+  double kv_per_s = 9.0;                ///< velocity gain k_v / m [1/s]
+  double kR_per_s2 = 400.0;             ///< attitude gain J^-1 k_R [1/s^2]
+  double kOmega_per_s = 36.0;           ///< body-rate gain J^-1 k_Omega [1/s]
+  double ki_per_s3 = 20.0;              ///< position integral gain k_i / m [1/s^3]; 0 = off
+  double integral_limit_m_s2 = 2.0;     ///< |k_i e_i| is clamped to this [m/s^2]
   double estimator_bandwidth_hz = 5.0;  ///< poles of the position/velocity/bias predictor [Hz]
   AccelerationSource estimator_input = AccelerationSource::kAccelerometer;
   Se3Heading heading = Se3Heading::kEulerXyz;
@@ -87,8 +87,7 @@ struct Se3Options {
   void visit(V& v) {
     v.field("kx", kx_per_s2, "position gain per unit mass [1/s^2] (Lee's k_x / m)", Positive{});
     v.field("kv", kv_per_s, "velocity gain per unit mass [1/s] (Lee's k_v / m)", Positive{});
-    v.field("kR", kR_per_s2, "attitude gain per unit inertia [1/s^2] (Lee's J^-1 k_R)",
-            Positive{});
+    v.field("kR", kR_per_s2, "attitude gain per unit inertia [1/s^2] (Lee's J^-1 k_R)", Positive{});
     v.field("kOmega", kOmega_per_s, "body-rate gain per unit inertia [1/s] (Lee's J^-1 k_Omega)",
             Positive{});
     v.field("ki", ki_per_s3, "position integral gain per unit mass [1/s^3]; 0 = off",
@@ -97,8 +96,7 @@ struct Se3Options {
             "largest acceleration the integral term may add [m/s^2]", NonNegative{});
     v.field("estimator_bandwidth", estimator_bandwidth_hz,
             "bandwidth of the position/velocity estimator's poles [Hz]", Positive{});
-    v.field("estimator_input", estimator_input,
-            "acceleration driving the velocity estimator");
+    v.field("estimator_input", estimator_input, "acceleration driving the velocity estimator");
     v.field("heading", heading, "how the reference heading sets the desired attitude");
     v.field("min_thrust_to_weight", min_thrust_to_weight,
             "lowest collective thrust, as a fraction of the weight", InRange{0.0, 1.0});
