@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "flemc/core/config_reader.hpp"
+#include "flemc/core/controller_config.hpp"
 #include "flemc/core/simulation_config.hpp"
 #include "flemc/core/vehicle.hpp"
 #include "flemc/core/vehicle_config.hpp"
@@ -18,6 +19,7 @@ namespace flemc {
 
 struct Config {
   Vehicle vehicle;
+  ControllerConfig controller;
   SimulationConfig simulation;
 
   template <class V>
@@ -26,6 +28,9 @@ struct Config {
             "the vehicle: these keys, a preset name (crazyflie | hummingbird | iris) or vehicle "
             "file path, or {preset: NAME, <key>: <override>, ...}",
             Required{});
+    v.field("controller", controller,
+            "controller gains and options: these keys, or a gains file path (gains.yaml from "
+            "`flemc tune`), or {preset: FILE, <key>: <override>, ...}");
     v.field("simulation", simulation, "closed-loop simulation: controllers, reference, scenarios");
   }
 };
