@@ -11,6 +11,7 @@
 
 #include "flemc/core/config_reader.hpp"
 #include "flemc/core/controller_config.hpp"
+#include "flemc/core/simulation_config.hpp"
 #include "flemc/core/vehicle.hpp"
 #include "flemc/core/vehicle_config.hpp"
 
@@ -19,6 +20,7 @@ namespace flemc {
 struct Config {
   Vehicle vehicle;
   ControllerConfig controller;
+  SimulationConfig simulation;
 
   template <class V>
   void visit(V& v) {
@@ -29,6 +31,7 @@ struct Config {
     v.field("controller", controller,
             "controller gains and options: these keys, or a gains file path (gains.yaml from "
             "`flemc tune`), or {preset: FILE, <key>: <override>, ...}");
+    v.field("simulation", simulation, "closed-loop simulation: controllers, reference, scenarios");
   }
 };
 
