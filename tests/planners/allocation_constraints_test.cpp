@@ -1,0 +1,124 @@
+#include "flemc/planners/allocation_constraints.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "flemc/planners/feasibility.hpp"
+
+namespace flemc {
+namespace {
+
+// Richardson central differences (h, h/2) in the durations: O(h^4) truncation with h = 1e-3 s and
+// O(eps/h) rounding on O(1) scaled constraints; 1e-6 relative to the Jacobian's scale is far
+// below any wrong term (a missing chain-rule factor is O(1)).
+constexpr double kFdStepS = 1e-3;
+constexpr double kFdRelTol = 1e-6;
+
+Vehicle hummingbird() {
+  Vehicle v;
+  v.rotors = makeRotorLayout(RotorLayout::kX, 0.17);
+  return v;
+}
+
+PlanProblem problem(YawMode mode) {
+  PlanProblem p;
+  p.waypoints_W.resize(3, 5);
+  p.waypoints_W << 0.0, 2.0, 2.5, 0.5, -1.0,
+                   0.0, 0.5, 2.5, 3.0, 1.0,
+                   1.0, 1.5, 1.2, 1.0, 1.4;
+  p.yaw_mode = mode;
+  p.yaw_rad = 0.3;
+  p.yaw_waypoints_rad = {0.0, 1.0, 2.0, -2.5, 0.5};
+  p.start_derivatives_W = Eigen::Matrix3Xd::Zero(3, 1);
+  p.start_derivatives_W.col(0) << 0.2, 0.1, 0.0;  // leave hover: follow_velocity starts blended
+  return p;
+}
+
+TEST(AllocationConstraints, LimitFunctionGradientMatchesDifferences) {
+  const Vehicle v = hummingbird();
+  const DynamicLimits limits = DynamicLimits::forVehicle(v, 3.0, 6.0, 0.6, 5.0, 2.0);
+  for (YawMode mode : {YawMode::kWaypoints, YawMode::kFollowVelocity}) {
+    const LimitFunctions f(v, limits, mode, FollowVelocityOptions{});
+    LimitInputs x;
+    x << 0.7, -0.4, 0.1, 1.2, 0.5, -0.8, 2.0, -1.0, 0.3, 5.0, 3.0, -2.0, 0.4, 0.3, -0.2;
+    std::array<double, kNumLimits> g;
+    Eigen::Matrix<double, kNumLimits, kLimitInputs> J;
+    ASSERT_EQ(f.evaluate(x, g, &J), DomainStatus::kInside);
+    for (int i = 0; i < kLimitInputs; ++i) {
+      const auto at = [&](double h) {
+        LimitInputs y = x;
+        y[i] += h;
+        std::array<double, kNumLimits> gy;
+        EXPECT_EQ(f.evaluate(y, gy, nullptr), DomainStatus::kInside);
+        return Eigen::Map<const Eigen::Matrix<double, kNumLimits, 1>>(gy.data()).eval();
+      };
+      const auto central = [&](double h) { return ((at(h) - at(-h)) / (2 * h)).eval(); };
+      const Eigen::Matrix<double, kNumLimits, 1> fd = (4 * central(kFdStepS / 2) - central(kFdStepS)) / 3;
+      EXPECT_LT((J.col(i) - fd).norm(), kFdRelTol * (1.0 + fd.norm())) << "input " << i;
+    }
+  }
+}
+
+TEST(AllocationConstraints, DurationJacobianMatchesDifferencesInEveryYawMode) {
+  const Vehicle v = hummingbird();
+  const DynamicLimits limits = DynamicLimits::forVehicle(v, 3.0, 6.0, 0.6, 5.0, 2.0);
+  const std::vector<double> T{1.6, 1.2, 1.8, 1.4};
+  for (YawMode mode : {YawMode::kConstant, YawMode::kWaypoints, YawMode::kFollowVelocity}) {
+    TrajectoryBuilder builder(problem(mode));
+    AllocationConstraints c(v, limits, builder.problem(), uniformSamplePoints(4, 6));
+    ASSERT_EQ(builder.solve(T), MinDerivativeStatus::kSuccess);
+    Eigen::VectorXd g;
+    Eigen::MatrixXd J;
+    ASSERT_TRUE(c.evaluate(builder, g, &J));
+    ASSERT_EQ(J.rows(), c.numConstraints());
+    for (int l = 0; l < 4; ++l) {
+      const auto at = [&](double h) {
+        std::vector<double> Th = T;
+        Th[l] += h;
+        builder.solve(Th);
+        Eigen::VectorXd gh;
+        EXPECT_TRUE(c.evaluate(builder, gh, nullptr));
+        return gh;
+      };
+      const auto central = [&](double h) { return ((at(h) - at(-h)) / (2 * h)).eval(); };
+      const Eigen::VectorXd fd = (4 * central(kFdStepS / 2) - central(kFdStepS)) / 3;
+      EXPECT_LT((J.col(l) - fd).norm(), kFdRelTol * (1.0 + fd.norm()))
+          << "mode " << static_cast<int>(mode) << " T" << l;
+    }
+  }
+}
+
+TEST(Feasibility, TableNamesTheViolatedLimit) {
+  const Vehicle v = hummingbird();
+  TrajectoryBuilder builder(problem(YawMode::kWaypoints));
+  builder.solve(std::vector<double>{1.6, 1.2, 1.8, 1.4});
+  const PlannedTrajectory traj = builder.trajectory();
+  // Measure the speed independently on a fine grid.
+  double max_speed = 0.0;
+  for (double t = 0.0; t <= traj.duration_s(); t += 1e-3) max_speed = std::max(max_speed, traj.sample(t).v_W.norm());
+  DynamicLimits generous = DynamicLimits::forVehicle(v, 10.0, 30.0, 1.4, 50.0, 50.0);
+  generous.validate();
+  const FeasibilityReport ok = checkFeasibility(traj, v, generous, 200);
+  EXPECT_TRUE(ok.feasible) << ok.violations();
+  EXPECT_NEAR(ok.checks[0].value, max_speed, 1e-4 * max_speed);
+  DynamicLimits tight = generous;
+  tight.max_velocity_m_s = 0.9 * max_speed;
+  const FeasibilityReport bad = checkFeasibility(traj, v, tight, 200);
+  EXPECT_FALSE(bad.feasible);
+  EXPECT_NE(bad.violations().find("max_speed"), std::string::npos) << bad.violations();
+  EXPECT_NEAR(bad.checks[0].margin, 1.0 - 1.0 / 0.9, 1e-3);
+  EXPECT_EQ(bad.violations().find("max_zeta"), std::string::npos);
+}
+
+TEST(Feasibility, LimitsNoTrajectoryCanMeetAreRejected) {
+  Vehicle weak = hummingbird();
+  weak.rotor_speed_max_rad_s = 300.0;  // 4 k_f w^2 / m < g: cannot hover
+  DynamicLimits l = DynamicLimits::forVehicle(weak, 3.0, 6.0, 0.6, 5.0, 2.0);
+  EXPECT_THROW(l.validate(), std::invalid_argument);
+  l = DynamicLimits::forVehicle(hummingbird(), 3.0, 6.0, 1.6, 5.0, 2.0);
+  EXPECT_THROW(l.validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace flemc
