@@ -5,8 +5,10 @@
 
 #include <benchmark/benchmark.h>
 
+#include "flemc/planners/allocation_constraints.hpp"
 #include "flemc/planners/dense_min_derivative.hpp"
 #include "flemc/planners/min_derivative.hpp"
+#include "flemc/planners/time_allocation.hpp"
 
 namespace {
 
@@ -61,6 +63,64 @@ void BM_MinSnap3D_DenseKkt(benchmark::State& state) {
   setSegmentCounters(state, n);
 }
 BENCHMARK(BM_MinSnap3D_DenseKkt)->Arg(10)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond);
+
+/// A 10-segment 3-D flight for the hummingbird with yaw through every waypoint.
+flemc::PlanProblem allocationProblem() {
+  flemc::PlanProblem p;
+  p.waypoints_W.resize(3, 11);
+  p.waypoints_W << 0.0, 2.0, 4.0, 4.0, 2.0, 0.0, -1.0, 0.0, 1.5, 3.0, 2.0,
+                   0.0, 1.0, 0.0, 3.0, 2.0, 3.0, 1.5, 0.0, -1.0, 0.5, 1.0,
+                   1.0, 1.5, 1.2, 2.0, 1.0, 1.5, 1.2, 1.0, 1.6, 1.3, 1.0;
+  p.yaw_mode = flemc::YawMode::kWaypoints;
+  p.yaw_waypoints_rad = {0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 3.0, 2.0, 1.0};
+  return p;
+}
+
+flemc::Vehicle benchVehicle() {
+  flemc::Vehicle v;  // defaults: the AscTec Hummingbird
+  v.rotors = flemc::makeRotorLayout(flemc::RotorLayout::kX, 0.17);
+  return v;
+}
+
+void BM_Allocation(benchmark::State& state, flemc::AllocationMethod method) {
+  const flemc::Vehicle vehicle = benchVehicle();
+  const flemc::DynamicLimits limits = flemc::DynamicLimits::forVehicle(vehicle, 3.0, 5.0, 0.5, 4.0, 1.5);
+  flemc::TrajectoryBuilder builder(allocationProblem());
+  flemc::AllocationOptions options;
+  options.method = method;
+  int iterations = 0;
+  bool feasible = true;
+  for (auto _ : state) {
+    const flemc::AllocationSummary s = flemc::allocateTimes(builder, vehicle, limits, options);
+    iterations = s.iterations;
+    feasible = feasible && s.feasibility.feasible;
+    benchmark::DoNotOptimize(s.total_time_s);
+  }
+  state.counters["solver_iterations"] = iterations;
+  state.counters["feasible"] = feasible ? 1 : 0;
+}
+/// One evaluation of every peak constraint row (values, optionally the duration Jacobian) at
+/// N = 10: the cost of one time-allocation iteration outside the optimiser.
+void BM_PeakConstraints(benchmark::State& state) {
+  const flemc::Vehicle vehicle = benchVehicle();
+  const flemc::DynamicLimits limits = flemc::DynamicLimits::forVehicle(vehicle, 3.0, 5.0, 0.5, 4.0, 1.5);
+  flemc::TrajectoryBuilder builder(allocationProblem());
+  builder.solve(flemc::trapezoidalDurations(builder.problem().waypoints_W, limits));
+  flemc::AllocationConstraints constraints(vehicle, limits, builder.problem(), 16);
+  Eigen::VectorXd g;
+  Eigen::MatrixXd J;
+  const bool jacobian = state.range(0) != 0;
+  for (auto _ : state) {
+    constraints.evaluate(builder, g, jacobian ? &J : nullptr);
+    benchmark::DoNotOptimize(g.data());
+  }
+  state.counters["rows"] = constraints.numConstraints();
+}
+BENCHMARK(BM_PeakConstraints)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+BENCHMARK_CAPTURE(BM_Allocation, ipopt_N10, flemc::AllocationMethod::kIpopt)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Allocation, nlopt_N10, flemc::AllocationMethod::kNlopt)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Allocation, heuristic_N10, flemc::AllocationMethod::kHeuristic)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,6 +1,10 @@
 #include "flemc/planners/allocation_constraints.hpp"
 
+#include <algorithm>
 #include <cassert>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
 #include <utility>
 
 #include "flemc/core/flat_map_math.hpp"
@@ -11,6 +15,64 @@ namespace flemc {
 namespace {
 
 using Dual = ForwardDual<kLimitInputs>;
+
+// A row's grid peak is refined to the exact peak when its closeness to the bound is at least
+// this (rows farther away cannot be active; their grid peak is good enough).
+constexpr double kPeakRefineCloseness = 0.25;
+// Brent's method stops when the peak is bracketed to this width (fraction of the segment).
+constexpr double kPeakFractionTol = 1e-7;
+constexpr int kPeakMaxIterations = 40;
+
+/// Brent's method (parabolic interpolation with golden-section safeguard) for the maximum of f
+/// on [a, b] starting from x0 with f(x0) = f_best; returns the arg max, updates f_best.
+template <typename F>
+double brentMaximize(F&& f, double a, double b, double x0, double& f_best) {
+  constexpr double kGolden = 0.3819660112501051;
+  double x = x0, w = x0, v = x0;
+  double fx = -f_best, fw = fx, fv = fx;  // minimise -f
+  double d = 0.0, e = 0.0;
+  for (int iter = 0; iter < kPeakMaxIterations; ++iter) {
+    const double mid = 0.5 * (a + b);
+    const double tol1 = kPeakFractionTol, tol2 = 2.0 * tol1;
+    if (std::abs(x - mid) <= tol2 - 0.5 * (b - a)) break;
+    bool golden = true;
+    if (std::abs(e) > tol1) {
+      double r = (x - w) * (fx - fv);
+      double q = (x - v) * (fx - fw);
+      double p = (x - v) * q - (x - w) * r;
+      q = 2.0 * (q - r);
+      if (q > 0.0) p = -p;
+      q = std::abs(q);
+      const double e_old = e;
+      e = d;
+      if (std::abs(p) < std::abs(0.5 * q * e_old) && p > q * (a - x) && p < q * (b - x)) {
+        d = p / q;
+        const double u = x + d;
+        if (u - a < tol2 || b - u < tol2) d = mid > x ? tol1 : -tol1;
+        golden = false;
+      }
+    }
+    if (golden) {
+      e = x >= mid ? a - x : b - x;
+      d = kGolden * e;
+    }
+    const double u = std::abs(d) >= tol1 ? x + d : x + (d > 0.0 ? tol1 : -tol1);
+    const double fu = -f(u);
+    if (fu <= fx) {
+      (u >= x ? a : b) = x;
+      v = w, fv = fw, w = x, fw = fx, x = u, fx = fu;
+    } else {
+      (u < x ? a : b) = u;
+      if (fu <= fw || w == x) {
+        v = w, fv = fw, w = u, fw = fu;
+      } else if (fu <= fv || v == x || v == w) {
+        v = u, fv = fu;
+      }
+    }
+  }
+  f_best = -fx;
+  return x;
+}
 
 /// d^q/dtau^q of sum_m c_m tau^m for a Dim x ncoef column-major block at c.
 template <int Dim>
@@ -121,8 +183,44 @@ DomainStatus LimitFunctions::evaluate(const LimitInputs& x, std::array<double, k
 }
 
 AllocationConstraints::AllocationConstraints(const Vehicle& vehicle, const DynamicLimits& limits,
-                                             const PlanProblem& problem, std::vector<SamplePoint> points)
-    : functions_(vehicle, limits, problem.yaw_mode, problem.follow), points_(std::move(points)) {}
+                                             const PlanProblem& problem, int grid_per_segment)
+    : functions_(vehicle, limits, problem.yaw_mode, problem.follow),
+      grid_per_segment_((std::max(grid_per_segment, 1) + kPeakWindows - 1) / kPeakWindows * kPeakWindows) {
+  const LimitBounds& b = functions_.bounds();
+  for (int j = 0; j < problem.numSegments(); ++j) {
+    for (int w = 0; w < kPeakWindows; ++w) {
+      for (int c = 0; c < kNumLimits; ++c) {
+        if (std::isfinite(b.upper[c])) all_rows_.push_back({j, w, static_cast<LimitId>(c), true});
+        if (std::isfinite(b.lower[c])) all_rows_.push_back({j, w, static_cast<LimitId>(c), false});
+      }
+    }
+  }
+  setRows(all_rows_);
+}
+
+void AllocationConstraints::setRows(std::vector<PeakRow> rows) {
+  assert(std::is_sorted(rows.begin(), rows.end(),
+                        [](const PeakRow& a, const PeakRow& b) { return a.segment < b.segment; }));
+  rows_ = std::move(rows);
+  peak_fraction_.assign(rows_.size(), 0.0);
+}
+
+double AllocationConstraints::rowBound(int i) const {
+  const PeakRow& r = row(i);
+  const int c = static_cast<int>(r.limit);
+  return r.is_max ? bounds().upper[c] : bounds().lower[c];
+}
+
+double AllocationConstraints::rowCloseness(int i, double v) const {
+  const int c = static_cast<int>(row(i).limit);
+  const double h = bounds().hover[c];
+  const double span = rowBound(i) - h;  // signed: positive for a max row above hover
+  return span != 0.0 ? (v - h) / span : 0.0;
+}
+
+double AllocationConstraints::rowViolation(int i, double v) const {
+  return row(i).is_max ? v - rowBound(i) : rowBound(i) - v;
+}
 
 void AllocationConstraints::prepare(TrajectoryBuilder& builder) {
   num_segments_ = builder.numSegments();
@@ -173,23 +271,87 @@ void AllocationConstraints::sampleInputs(const TrajectoryBuilder& builder, const
   }
 }
 
+bool AllocationConstraints::evaluatePoint(const TrajectoryBuilder& builder, const SamplePoint& p,
+                                          std::array<double, kNumLimits>& g, Eigen::MatrixXd* dg_dT) const {
+  LimitInputs x;
+  if (dg_dT == nullptr) {
+    sampleInputs(builder, p, x, nullptr);
+    return functions_.evaluate(x, g, nullptr) == DomainStatus::kInside;
+  }
+  Eigen::Matrix<double, kLimitInputs, Eigen::Dynamic> dx_dT(kLimitInputs, builder.numSegments());
+  Eigen::Matrix<double, kNumLimits, kLimitInputs> dg_dx;
+  sampleInputs(builder, p, x, &dx_dT);
+  if (functions_.evaluate(x, g, &dg_dx) != DomainStatus::kInside) return false;
+  *dg_dT = dg_dx * dx_dT;
+  return true;
+}
+
 bool AllocationConstraints::evaluate(TrajectoryBuilder& builder, Eigen::VectorXd& g, Eigen::MatrixXd* dg_dT) {
   const int n = builder.numSegments();
+  const int m = grid_per_segment_;
   g.resize(numConstraints());
   if (dg_dT != nullptr) {
     prepare(builder);
-    dg_dT->resize(numConstraints(), n);
+    dg_dT->setZero(numConstraints(), n);
   }
-  LimitInputs x;
-  Eigen::Matrix<double, kLimitInputs, Eigen::Dynamic> dx_dT(kLimitInputs, n);
-  Eigen::Matrix<double, kNumLimits, kLimitInputs> dg_dx;
+  Eigen::Matrix<double, Eigen::Dynamic, kNumLimits> grid(m + 1, kNumLimits);
   std::array<double, kNumLimits> gp;
-  for (std::size_t i = 0; i < points_.size(); ++i) {
-    sampleInputs(builder, points_[i], x, dg_dT != nullptr ? &dx_dT : nullptr);
-    if (functions_.evaluate(x, gp, dg_dT != nullptr ? &dg_dx : nullptr) != DomainStatus::kInside) return false;
-    const Eigen::Index row = static_cast<Eigen::Index>(i) * kNumLimits;
-    for (int c = 0; c < kNumLimits; ++c) g[row + c] = gp[c];
-    if (dg_dT != nullptr) dg_dT->middleRows(row, kNumLimits).noalias() = dg_dx * dx_dT;
+  Eigen::MatrixXd point_jac;
+  bool ok = true;
+  std::size_t r = 0;
+  for (int j = 0; j < n; ++j) {
+    if (r >= rows_.size() || rows_[r].segment != j) continue;  // no rows on this segment
+    for (int i = 0; i <= m; ++i) {
+      if (!evaluatePoint(builder, {j, static_cast<double>(i) / m}, gp, nullptr)) return false;
+      for (int c = 0; c < kNumLimits; ++c) grid(i, c) = gp[c];
+    }
+    const std::size_t first = r;
+    for (; r < rows_.size() && rows_[r].segment == j; ++r) {
+      const int c = static_cast<int>(rows_[r].limit);
+      const double sign = rows_[r].is_max ? 1.0 : -1.0;
+      const int per_window = m / kPeakWindows;
+      const Eigen::Index w_lo = static_cast<Eigen::Index>(rows_[r].window) * per_window;
+      const Eigen::Index w_hi = w_lo + per_window;
+      Eigen::Index best = 0;
+      (sign * grid.col(c).segment(w_lo, per_window + 1)).maxCoeff(&best);
+      best += w_lo;
+      double value = grid(best, c);
+      double where = static_cast<double>(best) / m;
+      if (rowCloseness(static_cast<int>(r), value) >= kPeakRefineCloseness) {
+        const auto f = [&](double sigma) {
+          std::array<double, kNumLimits> gs;
+          if (!evaluatePoint(builder, {j, sigma}, gs, nullptr)) {
+            ok = false;
+            return -std::numeric_limits<double>::infinity();
+          }
+          return sign * gs[c];
+        };
+        const double lo = static_cast<double>(std::max<Eigen::Index>(best - 1, w_lo)) / m;
+        const double hi = static_cast<double>(std::min<Eigen::Index>(best + 1, w_hi)) / m;
+        double f_best = sign * value;
+        const double x = brentMaximize(f, lo, hi, where, f_best);
+        if (!ok) return false;
+        if (f_best > sign * value) {
+          value = sign * f_best;
+          where = x;
+        }
+      }
+      g[static_cast<Eigen::Index>(r)] = value;
+      peak_fraction_[r] = where;
+    }
+    if (dg_dT == nullptr) continue;
+    // One dual evaluation per distinct peak location of this segment.
+    for (std::size_t a = first; a < r; ++a) {
+      bool done = false;
+      for (std::size_t q = first; q < a; ++q) done = done || peak_fraction_[q] == peak_fraction_[a];
+      if (done) continue;
+      if (!evaluatePoint(builder, {j, peak_fraction_[a]}, gp, &point_jac)) return false;
+      for (std::size_t q = a; q < r; ++q) {
+        if (peak_fraction_[q] == peak_fraction_[a]) {
+          dg_dT->row(static_cast<Eigen::Index>(q)) = point_jac.row(static_cast<int>(rows_[q].limit));
+        }
+      }
+    }
   }
   return true;
 }

@@ -64,17 +64,18 @@ void DynamicLimits::validate() const {
 LimitBounds LimitBounds::fromLimits(const DynamicLimits& l) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   LimitBounds b;
-  const auto set = [&](LimitId id, double lo, double hi, double scale) {
+  const auto set = [&](LimitId id, double lo, double hi, double scale, double hover = 0.0) {
     const int i = static_cast<int>(id);
     b.lower[i] = lo / scale;
     b.upper[i] = hi / scale;
     b.scale[i] = scale;
+    b.hover[i] = hover / scale;
   };
   const double wxy2 = l.max_body_rate_xy_rad_s * l.max_body_rate_xy_rad_s;
-  set(LimitId::kZeta, l.min_zeta_m_s2, l.max_zeta_m_s2, l.max_zeta_m_s2);
+  set(LimitId::kZeta, l.min_zeta_m_s2, l.max_zeta_m_s2, l.max_zeta_m_s2, kGravity);
   set(LimitId::kBodyRateXy, -kInf, wxy2, wxy2);
   set(LimitId::kBodyRateZ, -l.max_body_rate_z_rad_s, l.max_body_rate_z_rad_s, l.max_body_rate_z_rad_s);
-  set(LimitId::kTilt, std::cos(l.max_tilt_rad), kInf, 1.0);
+  set(LimitId::kTilt, std::cos(l.max_tilt_rad), kInf, 1.0, 1.0);
   set(LimitId::kVelocity, -kInf, l.max_velocity_m_s * l.max_velocity_m_s,
       l.max_velocity_m_s * l.max_velocity_m_s);
   set(LimitId::kAcceleration, -kInf, l.max_acceleration_m_s2 * l.max_acceleration_m_s2,
@@ -84,6 +85,14 @@ LimitBounds LimitBounds::fromLimits(const DynamicLimits& l) {
         l.max_torque_Nm[i], l.max_torque_Nm[i]);
   }
   return b;
+}
+
+double LimitBounds::closeness(int limit, double v) const {
+  const double h = hover[limit];
+  double c = -std::numeric_limits<double>::infinity();
+  if (std::isfinite(upper[limit]) && upper[limit] > h) c = std::max(c, (v - h) / (upper[limit] - h));
+  if (std::isfinite(lower[limit]) && lower[limit] < h) c = std::max(c, (h - v) / (h - lower[limit]));
+  return c;
 }
 
 std::string FeasibilityReport::violations() const {

@@ -60,18 +60,70 @@ TEST(AllocationConstraints, LimitFunctionGradientMatchesDifferences) {
   }
 }
 
-TEST(AllocationConstraints, DurationJacobianMatchesDifferencesInEveryYawMode) {
+TEST(AllocationConstraints, PointJacobianMatchesDifferencesInEveryYawMode) {
   const Vehicle v = hummingbird();
   const DynamicLimits limits = DynamicLimits::forVehicle(v, 3.0, 6.0, 0.6, 5.0, 2.0);
   const std::vector<double> T{1.6, 1.2, 1.8, 1.4};
   for (YawMode mode : {YawMode::kConstant, YawMode::kWaypoints, YawMode::kFollowVelocity}) {
     TrajectoryBuilder builder(problem(mode));
-    AllocationConstraints c(v, limits, builder.problem(), uniformSamplePoints(4, 6));
+    AllocationConstraints c(v, limits, builder.problem(), 8);
+    ASSERT_EQ(builder.solve(T), MinDerivativeStatus::kSuccess);
+    c.prepare(builder);
+    for (const SamplePoint& p : uniformSamplePoints(4, 5)) {
+      std::array<double, kNumLimits> g;
+      Eigen::MatrixXd J;
+      ASSERT_TRUE(c.evaluatePoint(builder, p, g, &J));
+      for (int l = 0; l < 4; ++l) {
+        const auto at = [&](double h) {
+          std::vector<double> Th = T;
+          Th[l] += h;
+          builder.solve(Th);
+          std::array<double, kNumLimits> gh;
+          EXPECT_TRUE(c.evaluatePoint(builder, p, gh, nullptr));
+          return Eigen::Map<const Eigen::Matrix<double, kNumLimits, 1>>(gh.data()).eval();
+        };
+        const auto central = [&](double h) { return ((at(h) - at(-h)) / (2 * h)).eval(); };
+        const Eigen::Matrix<double, kNumLimits, 1> fd = (4 * central(kFdStepS / 2) - central(kFdStepS)) / 3;
+        EXPECT_LT((J.col(l) - fd).norm(), kFdRelTol * (1.0 + fd.norm()))
+            << "mode " << static_cast<int>(mode) << " segment " << p.segment << " fraction " << p.fraction
+            << " T" << l;
+      }
+      builder.solve(T);
+    }
+  }
+}
+
+TEST(AllocationConstraints, PeaksAreTheSegmentExtremesAndTheirGradientIsDanskins) {
+  const Vehicle v = hummingbird();
+  // Tight limits put many rows above the refinement closeness.
+  const DynamicLimits limits = DynamicLimits::forVehicle(v, 1.5, 2.0, 0.2, 1.0, 0.5);
+  const std::vector<double> T{1.6, 1.2, 1.8, 1.4};
+  for (YawMode mode : {YawMode::kWaypoints, YawMode::kFollowVelocity}) {
+    TrajectoryBuilder builder(problem(mode));
+    AllocationConstraints c(v, limits, builder.problem(), 16);
     ASSERT_EQ(builder.solve(T), MinDerivativeStatus::kSuccess);
     Eigen::VectorXd g;
     Eigen::MatrixXd J;
     ASSERT_TRUE(c.evaluate(builder, g, &J));
-    ASSERT_EQ(J.rows(), c.numConstraints());
+    // Independent extreme: brute force on 2000 points per window.
+    constexpr int kBrute = 2000;
+    for (int r = 0; r < c.numConstraints(); ++r) {
+      const PeakRow& row = c.row(r);
+      const int lim = static_cast<int>(row.limit);
+      if (c.rowCloseness(r, g[r]) < 0.5) continue;  // unrefined rows: grid peaks only
+      double brute = row.is_max ? -1e300 : 1e300;
+      for (int i = 0; i <= kBrute; ++i) {
+        std::array<double, kNumLimits> gp;
+        const double sigma = (row.window + static_cast<double>(i) / kBrute) / kPeakWindows;
+        ASSERT_TRUE(c.evaluatePoint(builder, {row.segment, sigma}, gp, nullptr));
+        brute = row.is_max ? std::max(brute, gp[lim]) : std::min(brute, gp[lim]);
+      }
+      // The refined peak is at least the brute-force extreme, and above it by no more than the
+      // brute-force grid can miss (second order in its spacing).
+      const double beyond = row.is_max ? g[r] - brute : brute - g[r];
+      EXPECT_GE(beyond, -1e-12 * (1 + std::abs(brute))) << "row " << r;
+      EXPECT_LE(beyond, 1e-5 * (1 + std::abs(brute))) << "row " << r;
+    }
     for (int l = 0; l < 4; ++l) {
       const auto at = [&](double h) {
         std::vector<double> Th = T;
@@ -83,8 +135,11 @@ TEST(AllocationConstraints, DurationJacobianMatchesDifferencesInEveryYawMode) {
       };
       const auto central = [&](double h) { return ((at(h) - at(-h)) / (2 * h)).eval(); };
       const Eigen::VectorXd fd = (4 * central(kFdStepS / 2) - central(kFdStepS)) / 3;
-      EXPECT_LT((J.col(l) - fd).norm(), kFdRelTol * (1.0 + fd.norm()))
-          << "mode " << static_cast<int>(mode) << " T" << l;
+      for (int r = 0; r < c.numConstraints(); ++r) {
+        if (c.rowCloseness(r, g[r]) < 0.5) continue;
+        EXPECT_NEAR(J(r, l), fd[r], 1e-5 * (1.0 + std::abs(fd[r])))
+            << "mode " << static_cast<int>(mode) << " row " << r << " T" << l;
+      }
     }
   }
 }

@@ -6,6 +6,7 @@
 // follow_velocity yaw are differentiated with ForwardDual. No finite differences anywhere.
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -49,21 +50,53 @@ class LimitFunctions {
   FollowVelocityOptions follow_;
 };
 
+/// One constraint row: the maximum (or minimum) of one limit function over one segment.
+struct PeakRow {
+  int segment = 0;
+  int window = 0;      ///< which of the segment's kPeakWindows equal windows
+  LimitId limit = LimitId::kZeta;
+  bool is_max = true;  ///< max over the window <= upper bound, else min >= lower bound
+};
+
+/// Windows per segment: each row constrains the extreme over one window, so that two separate
+/// peaks of one segment are two smooth constraints rather than one max that jumps between them.
+inline constexpr int kPeakWindows = 4;
+
+/// The limit constraints of a plan as "peak" rows: for every window of every segment and every
+/// bounded side of every limit, the extreme value over the window, found on a grid (at least
+/// `grid_per_segment` intervals per segment, rounded up to a multiple of kPeakWindows) and, for
+/// rows near their bound, refined by Brent's method to the exact peak. By
+/// Danskin's theorem the gradient of a peak w.r.t. T is the partial derivative at the peak
+/// (sigma* fixed), so each row needs one dual evaluation. Constraining the continuous peak makes
+/// the dense check hold by construction.
 class AllocationConstraints {
  public:
   AllocationConstraints(const Vehicle& vehicle, const DynamicLimits& limits,
-                        const PlanProblem& problem, std::vector<SamplePoint> points);
+                        const PlanProblem& problem, int grid_per_segment);
 
-  int numConstraints() const { return static_cast<int>(points_.size()) * kNumLimits; }
-  const std::vector<SamplePoint>& points() const { return points_; }
+  int numConstraints() const { return static_cast<int>(rows_.size()); }
+  /// Restricts the constraint set to these rows (sorted by segment), e.g. those near their bound.
+  void setRows(std::vector<PeakRow> rows);
+  /// Every row: each bounded side of each limit on each segment, sorted by segment.
+  const std::vector<PeakRow>& allRows() const { return all_rows_; }
+  const PeakRow& row(int i) const { return rows_[static_cast<std::size_t>(i)]; }
+  /// Scaled bound of a row (upper for a max row, lower for a min row).
+  double rowBound(int i) const;
+  /// Scaled violation of row i at value v (<= 0 when satisfied).
+  double rowViolation(int i, double v) const;
+  /// Closeness of row i's value v to its bound: 0 at hover, 1 on the bound.
+  double rowCloseness(int i, double v) const;
   const LimitBounds& bounds() const { return functions_.bounds(); }
-  void setPoints(std::vector<SamplePoint> points) { points_ = std::move(points); }
+  /// Fraction of the segment where each row's extreme lies (after evaluate()).
+  const std::vector<double>& peakFractions() const { return peak_fraction_; }
 
-  /// Constraint values (point-major, LimitId order, scaled) for the builder's last solve, and
-  /// optionally the dense Jacobian w.r.t. the durations (numConstraints x N). Returns false when
-  /// a sample leaves the FL domain (the values are then not usable).
+  /// Peak values (scaled) of all rows for the builder's last solve and optionally their Jacobian
+  /// w.r.t. the durations (numConstraints x N). Returns false when a sample leaves the FL domain.
   bool evaluate(TrajectoryBuilder& builder, Eigen::VectorXd& g, Eigen::MatrixXd* dg_dT);
 
+  /// All limits at one point (scaled) and optionally d/dT (kNumLimits x N; needs prepare()).
+  bool evaluatePoint(const TrajectoryBuilder& builder, const SamplePoint& p,
+                     std::array<double, kNumLimits>& g, Eigen::MatrixXd* dg_dT) const;
   /// The inputs at one point and their derivatives w.r.t. all N durations (after prepare()).
   void sampleInputs(const TrajectoryBuilder& builder, const SamplePoint& p, LimitInputs& x,
                     Eigen::Matrix<double, kLimitInputs, Eigen::Dynamic>* dx_dT) const;
@@ -72,7 +105,10 @@ class AllocationConstraints {
 
  private:
   LimitFunctions functions_;
-  std::vector<SamplePoint> points_;
+  int grid_per_segment_;
+  std::vector<PeakRow> all_rows_;
+  std::vector<PeakRow> rows_;
+  std::vector<double> peak_fraction_;
   int num_segments_ = 0;
   // dc/dT: for segment j and duration l, Dim x 2k coefficients (position, then yaw).
   std::vector<double> position_dc_;

@@ -5,6 +5,7 @@
 // limits (|(J u_B)_i| <= tau_max_i). The values are generic in the scalar so the allocation
 // solvers get exact gradients with ForwardDual; the check reports every limit with its margin.
 
+#include <algorithm>
 #include <array>
 #include <string>
 #include <string_view>
@@ -59,7 +60,15 @@ struct LimitBounds {
   std::array<double, kNumLimits> lower{};
   std::array<double, kNumLimits> upper{};
   std::array<double, kNumLimits> scale{};
+  std::array<double, kNumLimits> hover{};  ///< scaled value at hover (zeta = g, at rest, level)
   static LimitBounds fromLimits(const DynamicLimits& limits);
+  /// How far a scaled value has moved from hover towards the nearer bound it heads for: 0 at
+  /// hover, 1 on the bound, > 1 beyond it.
+  double closeness(int limit, double scaled_value) const;
+  /// Scaled violation of the bounds (<= 0 when inside).
+  double violation(int limit, double scaled_value) const {
+    return std::max(scaled_value - upper[limit], lower[limit] - scaled_value);
+  }
 };
 
 /// Constraint values (unscaled, LimitId order) from flat-map parts and the velocity.

@@ -1,0 +1,86 @@
+#pragma once
+// Time allocation: the segment durations of a plan.
+//   fixed      the user's durations;
+//   heuristic  per segment a trapezoidal-velocity time from max_velocity / max_acceleration,
+//              then one uniform time scale (repeated until it settles) so that the solved
+//              polynomial meets |v| and |a|;
+//   nlopt      minimise J + rho sum T (J the position cost) with analytic gradients (envelope
+//              theorem) by L-BFGS over log T, the dynamic limits as smooth quadratic penalties;
+//   ipopt      hard constraints on every limit through the flat map: per segment the peak of
+//              each limit (grid of samples_per_segment intervals, refined to the exact peak for
+//              rows near their bound; see AllocationConstraints), objective sum T (fastest within
+//              the polynomial class) or J + rho sum T, exact Jacobian (duration sensitivities of
+//              the banded solve + dual numbers through the flat map), limited-memory Hessian.
+// Every method ends with the dense feasibility check; the result is a summary, never a throw,
+// except for input that no method can use (std::invalid_argument, message names the rule).
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "flemc/core/vehicle.hpp"
+#include "flemc/planners/feasibility.hpp"
+#include "flemc/planners/trajectory_builder.hpp"
+
+namespace flemc {
+
+enum class AllocationMethod { kFixed, kHeuristic, kNlopt, kIpopt };
+enum class AllocationObjective {
+  kTime,         ///< sum T (ipopt only)
+  kCostAndTime,  ///< J + rho sum T
+};
+
+struct AllocationOptions {
+  AllocationMethod method = AllocationMethod::kHeuristic;
+  AllocationObjective objective = AllocationObjective::kTime;  ///< ipopt; nlopt always J + rho sum T
+  double rho = 100.0;             ///< weight of the total time in J + rho sum T [J per s]
+  int max_iterations = 200;       ///< solver iterations (ipopt) / evaluations (nlopt)
+  int samples_per_segment = 16;   ///< peak-search grid intervals per segment (ipopt, nlopt)
+  int check_factor = 10;          ///< the final check samples this many times more densely
+  double penalty_weight = 1e3;    ///< nlopt: penalty weight relative to the initial objective
+  double min_duration_s = 1e-2;   ///< lower bound of every duration during optimisation [s]
+  void validate() const;          ///< throws std::invalid_argument naming the broken rule
+};
+
+enum class AllocationStatus {
+  kSuccess,          ///< solved and the dense check holds every limit
+  kLimitsViolated,   ///< a trajectory was produced but the check found violated limits
+  kSolverFailure,    ///< the optimiser failed (message says how); durations are its last iterate
+};
+
+struct AllocationSummary {
+  AllocationStatus status = AllocationStatus::kSuccess;
+  std::string message;          ///< solver status / violated limits, human readable
+  std::vector<double> durations_s;
+  double total_time_s = 0.0;
+  double cost = 0.0;            ///< position J of the final trajectory
+  int iterations = 0;
+  double solve_time_ms = 0.0;   ///< wall time of the allocation (all solves, the check included)
+  FeasibilityReport feasibility;
+};
+
+/// Throws std::invalid_argument when the boundary or interior derivative constraints already
+/// break a limit (no trajectory can then meet the limits), naming the constraint and the limit.
+void checkBoundaryLimits(const PlanProblem& problem, const Vehicle& vehicle, const DynamicLimits& limits);
+
+/// Trapezoidal-velocity duration of each segment from its straight-line length.
+std::vector<double> trapezoidalDurations(const Eigen::Matrix3Xd& waypoints_W, const DynamicLimits& limits);
+
+/// Runs the chosen method. `fixed_durations_s` is used by kFixed (and must then have N entries)
+/// and ignored otherwise. Leaves `builder` solved at the returned durations.
+AllocationSummary allocateTimes(TrajectoryBuilder& builder, const Vehicle& vehicle,
+                                const DynamicLimits& limits, const AllocationOptions& options,
+                                std::span<const double> fixed_durations_s = {});
+
+// The optimisers, each starting from `initial_s` (used by allocateTimes; exposed for tests and
+// benchmarks). They return the durations, iterations and status/message, without the check.
+AllocationSummary allocateNlopt(TrajectoryBuilder& builder, const Vehicle& vehicle,
+                                const DynamicLimits& limits, const AllocationOptions& options,
+                                std::span<const double> initial_s);
+AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehicle,
+                                const DynamicLimits& limits, const AllocationOptions& options,
+                                std::span<const double> initial_s);
+
+const char* methodName(AllocationMethod method);
+
+}  // namespace flemc

@@ -1,0 +1,260 @@
+// ipopt time allocation: hard limit constraints at sample points, exact Jacobian, L-BFGS Hessian.
+#include <algorithm>
+#include <string>
+#include <cmath>
+#include <limits>
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+
+#include "flemc/planners/allocation_constraints.hpp"
+#include "flemc/planners/time_allocation.hpp"
+
+namespace flemc {
+
+namespace {
+
+// Ipopt's convergence tolerance (optimality of sum T to ~1e-6 relative) and constraint violation
+// tolerance (constraints are scaled by their limits, so 1e-9 is a relative violation well inside
+// the check's 1e-6).
+constexpr double kIpoptTol = 1e-6;
+constexpr double kIpoptConstraintTol = 1e-9;
+// Ipopt treats |bound| >= 1e19 as no bound.
+constexpr double kIpoptInfinity = 2e19;
+// Upper bound of every duration relative to its initial value.
+constexpr double kMaxDurationFactor = 50.0;
+// Ipopt's bounds are tightened by this (scaled units, i.e. relative to the limit): ipopt relaxes
+// bounds internally by ~1e-8 and the peaks are located to ~1e-14 in value, so the final check
+// (1e-6 relative) holds with room to spare.
+constexpr double kBoundMargin = 1e-7;
+// Rows enter ipopt's constraint set when their closeness to the bound (0 at hover, 1 on it) is
+// at least this at the current durations; rows farther away cannot be active near there. After a
+// solve every row is checked and, if one is violated, the set is re-selected and solved again.
+constexpr double kSelectCloseness = 0.1;
+constexpr int kMaxSelectionRounds = 4;
+// MUMPS ICNTL(7) = 0: approximate minimum degree ordering.
+constexpr int kMumpsAmdOrdering = 0;
+// Initial barrier parameter of the rounds that restart from a previous optimum.
+constexpr double kWarmMuInit = 1e-4;
+
+/// Rows of `all` (values g) with closeness >= kSelectCloseness, merged into `set` (sorted).
+std::vector<PeakRow> selectRows(const AllocationConstraints& all, const Eigen::VectorXd& g,
+                                const std::vector<PeakRow>& set) {
+  std::vector<PeakRow> out;
+  std::size_t k = 0;
+  for (int i = 0; i < all.numConstraints(); ++i) {
+    const PeakRow& r = all.row(i);
+    const bool in_set = k < set.size() && set[k].segment == r.segment && set[k].window == r.window &&
+                        set[k].limit == r.limit && set[k].is_max == r.is_max;
+    if (in_set) ++k;
+    if (in_set || all.rowCloseness(i, g[i]) >= kSelectCloseness) out.push_back(r);
+  }
+  return out;
+}
+
+class TimeAllocationNlp : public Ipopt::TNLP {
+ public:
+  TimeAllocationNlp(TrajectoryBuilder& builder, AllocationConstraints& constraints,
+                    const AllocationOptions& options, std::vector<double> initial)
+      : builder_(builder), constraints_(constraints), options_(options), x_(std::move(initial)) {
+    upper_.resize(x_.size());
+    for (std::size_t i = 0; i < x_.size(); ++i) upper_[i] = kMaxDurationFactor * x_[i];
+  }
+
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = static_cast<Ipopt::Index>(x_.size());
+    m = constraints_.numConstraints();
+    nnz_jac_g = n * m;
+    nnz_h_lag = 0;
+    index_style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m,
+                       Ipopt::Number* g_l, Ipopt::Number* g_u) override {
+    for (Ipopt::Index i = 0; i < n; ++i) {
+      x_l[i] = options_.min_duration_s;
+      x_u[i] = std::max(upper_[i], 2.0 * options_.min_duration_s);
+    }
+    for (Ipopt::Index i = 0; i < m; ++i) {
+      const bool is_max = constraints_.row(i).is_max;
+      const double bound = constraints_.rowBound(i);
+      g_l[i] = is_max ? -kIpoptInfinity : bound + kBoundMargin;
+      g_u[i] = is_max ? bound - kBoundMargin : kIpoptInfinity;
+    }
+    return true;
+  }
+
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool, Ipopt::Number*,
+                          Ipopt::Number*, Ipopt::Index, bool, Ipopt::Number*) override {
+    if (init_x) std::copy(x_.begin(), x_.begin() + n, x);
+    return true;
+  }
+
+  bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number& f) override {
+    double total = 0.0;
+    for (Ipopt::Index i = 0; i < n; ++i) total += x[i];
+    if (options_.objective == AllocationObjective::kTime) {
+      f = total;
+      return true;
+    }
+    if (!solveAt(n, x, new_x)) return false;
+    f = builder_.cost() + options_.rho * total;
+    return true;
+  }
+
+  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number* grad) override {
+    if (options_.objective == AllocationObjective::kTime) {
+      std::fill(grad, grad + n, 1.0);
+      return true;
+    }
+    if (!solveAt(n, x, new_x)) return false;
+    minDerivativeCostGradient(builder_.positionProblem(), builder_.positionSolution(), dJ_dT_, dJ_dw_);
+    for (Ipopt::Index i = 0; i < n; ++i) grad[i] = dJ_dT_[i] + options_.rho;
+    return true;
+  }
+
+  bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Index m, Ipopt::Number* g) override {
+    if (!evaluateConstraints(n, x, new_x)) return false;
+    std::copy(g_.data(), g_.data() + m, g);
+    return true;
+  }
+
+  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Index m, Ipopt::Index,
+                  Ipopt::Index* rows, Ipopt::Index* cols, Ipopt::Number* values) override {
+    if (values == nullptr) {
+      Ipopt::Index k = 0;
+      for (Ipopt::Index r = 0; r < m; ++r) {
+        for (Ipopt::Index c = 0; c < n; ++c, ++k) {
+          rows[k] = r;
+          cols[k] = c;
+        }
+      }
+      return true;
+    }
+    if (!evaluateConstraints(n, x, new_x)) return false;
+    Ipopt::Index k = 0;
+    for (Ipopt::Index r = 0; r < m; ++r) {
+      for (Ipopt::Index c = 0; c < n; ++c) values[k++] = dg_dT_(r, c);
+    }
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*,
+                         const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*,
+                         Ipopt::Number, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    x_.assign(x, x + n);
+  }
+
+  const std::vector<double>& solution() const { return x_; }
+
+ private:
+  /// Solves the fixed-time problem at x unless it is the point already solved.
+  bool solveAt(Ipopt::Index n, const Ipopt::Number* x, bool new_x) {
+    if (!new_x && solved_) return solve_ok_;
+    if (new_x) evaluated_ = false;
+    solved_ = true;
+    current_.assign(x, x + n);
+    solve_ok_ = builder_.solve(current_) == MinDerivativeStatus::kSuccess;
+    return solve_ok_;
+  }
+  /// Constraint values and Jacobian at x (both at once: they share the sensitivities).
+  bool evaluateConstraints(Ipopt::Index n, const Ipopt::Number* x, bool new_x) {
+    if (new_x) {
+      solved_ = false;
+      evaluated_ = false;
+    }
+    if (evaluated_) return evaluate_ok_;
+    evaluated_ = true;
+    evaluate_ok_ = solveAt(n, x, false) && constraints_.evaluate(builder_, g_, &dg_dT_);
+    return evaluate_ok_;
+  }
+
+  TrajectoryBuilder& builder_;
+  AllocationConstraints& constraints_;
+  const AllocationOptions& options_;
+  std::vector<double> x_, upper_, current_;
+  bool solved_ = false, solve_ok_ = false, evaluated_ = false, evaluate_ok_ = false;
+  Eigen::VectorXd g_, dJ_dT_;
+  Eigen::MatrixXd dg_dT_;
+  Eigen::Matrix3Xd dJ_dw_;
+};
+
+const char* ipoptStatusText(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded: return "solve succeeded";
+    case Ipopt::Solved_To_Acceptable_Level: return "solved to acceptable level";
+    case Ipopt::Infeasible_Problem_Detected: return "infeasible problem detected (the limits cannot all be met)";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "search direction becomes too small";
+    case Ipopt::Diverging_Iterates: return "diverging iterates";
+    case Ipopt::Maximum_Iterations_Exceeded: return "maximum iterations exceeded";
+    case Ipopt::Restoration_Failed: return "restoration failed";
+    case Ipopt::Error_In_Step_Computation: return "error in step computation";
+    case Ipopt::Invalid_Number_Detected: return "invalid number detected";
+    default: return "failure";
+  }
+}
+
+}  // namespace
+
+AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehicle,
+                                const DynamicLimits& limits, const AllocationOptions& options,
+                                std::span<const double> initial_s) {
+  AllocationConstraints constraints(vehicle, limits, builder.problem(), options.samples_per_segment);
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication();
+  app->Options()->SetStringValue("sb", "yes");
+  app->Options()->SetIntegerValue("print_level", 0);
+  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+  app->Options()->SetNumericValue("tol", kIpoptTol);
+  app->Options()->SetNumericValue("constr_viol_tol", kIpoptConstraintTol);
+  app->Options()->SetIntegerValue("max_iter", options.max_iterations);
+  app->Options()->SetStringValue("mu_strategy", "adaptive");
+  // AMD ordering: cheapest for this arrowhead KKT (few variables, dense constraint columns).
+  app->Options()->SetIntegerValue("mumps_pivot_order", kMumpsAmdOrdering);
+  AllocationSummary summary;
+  summary.durations_s.assign(initial_s.begin(), initial_s.end());
+  if (app->Initialize("") != Ipopt::Solve_Succeeded) {
+    summary.status = AllocationStatus::kSolverFailure;
+    summary.message = "ipopt failed to initialise";
+    return summary;
+  }
+  AllocationConstraints all(vehicle, limits, builder.problem(), options.samples_per_segment);
+  Eigen::VectorXd g;
+  std::vector<PeakRow> rows;
+  std::vector<double> x = summary.durations_s;
+  builder.solve(x);
+  if (!all.evaluate(builder, g, nullptr)) {
+    summary.status = AllocationStatus::kSolverFailure;
+    summary.message = "ipopt: the initial durations leave the FL domain";
+    return summary;
+  }
+  for (int round = 0; round < kMaxSelectionRounds; ++round) {
+    rows = selectRows(all, g, rows);
+    constraints.setRows(rows);
+    // Later rounds start at the previous optimum: a small barrier keeps them near it.
+    if (round == 1) app->Options()->SetNumericValue("mu_init", kWarmMuInit);
+    Ipopt::SmartPtr<TimeAllocationNlp> nlp = new TimeAllocationNlp(builder, constraints, options, x);
+    const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
+    if (Ipopt::IsValid(app->Statistics())) summary.iterations += app->Statistics()->IterationCount();
+    const bool ok = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+    summary.message = std::string("ipopt: ") + ipoptStatusText(status) + " (" +
+                      std::to_string(constraints.numConstraints()) + " of " +
+                      std::to_string(all.numConstraints()) + " peak constraints)";
+    x = nlp->solution();
+    if (!ok) {
+      summary.status = AllocationStatus::kSolverFailure;
+      break;
+    }
+    builder.solve(x);
+    if (!all.evaluate(builder, g, nullptr)) break;  // the final check reports it
+    bool violated = false;
+    for (int i = 0; i < all.numConstraints(); ++i) violated = violated || all.rowViolation(i, g[i]) > 0.0;
+    if (!violated) break;
+  }
+  summary.durations_s = x;
+  return summary;
+}
+
+}  // namespace flemc

@@ -1,0 +1,107 @@
+#include "flemc/planners/time_allocation.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace flemc {
+namespace {
+
+// Margins are relative: the check allows kFeasibilityRelTol; an active limit of an optimal
+// allocation sits within this of its bound (sampling of the constraint set is 16 per segment, the
+// check 160: the peak between constraint points is a few 1e-3 lower at most).
+constexpr double kActiveMargin = 1e-2;
+
+Vehicle hummingbird() {
+  Vehicle v;
+  v.rotors = makeRotorLayout(RotorLayout::kX, 0.17);
+  return v;
+}
+
+PlanProblem figure(YawMode mode) {
+  PlanProblem p;
+  p.waypoints_W.resize(3, 8);
+  p.waypoints_W << 0.0, 2.0, 4.0, 4.0, 2.0, 0.0, -1.0, 0.0,
+                   0.0, 1.0, 0.0, 3.0, 2.0, 3.0, 1.5, 0.0,
+                   1.0, 1.5, 1.2, 2.0, 1.0, 1.5, 1.2, 1.0;
+  p.yaw_mode = mode;
+  p.yaw_waypoints_rad = {0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5};
+  return p;
+}
+
+DynamicLimits limits() {
+  DynamicLimits l = DynamicLimits::forVehicle(hummingbird(), 3.0, 5.0, 0.5, 4.0, 1.5);
+  l.validate();
+  return l;
+}
+
+AllocationSummary run(AllocationMethod method, YawMode yaw = YawMode::kWaypoints,
+                      AllocationObjective objective = AllocationObjective::kTime) {
+  TrajectoryBuilder builder(figure(yaw));
+  AllocationOptions o;
+  o.method = method;
+  o.objective = objective;
+  return allocateTimes(builder, hummingbird(), limits(), o);
+}
+
+TEST(TimeAllocation, HeuristicMeetsVelocityAndAccelerationAndTouchesOne) {
+  const AllocationSummary s = run(AllocationMethod::kHeuristic);
+  const LimitCheck& v = s.feasibility.checks[0];
+  const LimitCheck& a = s.feasibility.checks[1];
+  EXPECT_GE(v.margin, -1e-3);
+  EXPECT_GE(a.margin, -1e-3);
+  EXPECT_LT(std::min(v.margin, a.margin), kActiveMargin);
+}
+
+TEST(TimeAllocation, IpoptMeetsEveryLimitOnTheDenseGridAndBeatsTheHeuristic) {
+  for (YawMode yaw : {YawMode::kConstant, YawMode::kWaypoints, YawMode::kFollowVelocity}) {
+    const AllocationSummary s = run(AllocationMethod::kIpopt, yaw);
+    EXPECT_EQ(s.status, AllocationStatus::kSuccess) << s.message;
+    EXPECT_TRUE(s.feasibility.feasible) << s.feasibility.violations();
+    double min_margin = 1.0;
+    for (const LimitCheck& c : s.feasibility.checks) min_margin = std::min(min_margin, c.margin);
+    EXPECT_LT(min_margin, kActiveMargin) << "an optimal allocation has an active limit";
+    const AllocationSummary h = run(AllocationMethod::kHeuristic, yaw);
+    if (h.feasibility.feasible) {
+      EXPECT_LE(s.total_time_s, h.total_time_s * (1 + 1e-6));
+    }
+  }
+}
+
+TEST(TimeAllocation, NloptLowersCostPlusTime) {
+  TrajectoryBuilder builder(figure(YawMode::kWaypoints));
+  AllocationOptions o;
+  o.method = AllocationMethod::kHeuristic;
+  const AllocationSummary h = allocateTimes(builder, hummingbird(), limits(), o);
+  o.method = AllocationMethod::kNlopt;
+  const AllocationSummary s = allocateTimes(builder, hummingbird(), limits(), o);
+  EXPECT_NE(s.status, AllocationStatus::kSolverFailure) << s.message;
+  EXPECT_LT(s.cost + o.rho * s.total_time_s, h.cost + o.rho * h.total_time_s);
+}
+
+TEST(TimeAllocation, FixedKeepsTheDurations) {
+  TrajectoryBuilder builder(figure(YawMode::kConstant));
+  AllocationOptions o;
+  o.method = AllocationMethod::kFixed;
+  const std::vector<double> T(7, 2.0);
+  const AllocationSummary s = allocateTimes(builder, hummingbird(), limits(), o, T);
+  EXPECT_EQ(s.durations_s, T);
+  EXPECT_DOUBLE_EQ(s.total_time_s, 14.0);
+}
+
+TEST(TimeAllocation, BoundaryConditionsBeyondTheLimitsAreRejected) {
+  PlanProblem p = figure(YawMode::kConstant);
+  p.start_derivatives_W = Eigen::Matrix3Xd::Zero(3, 1);
+  p.start_derivatives_W(0, 0) = 4.0;  // faster than max_velocity = 3
+  TrajectoryBuilder builder(p);
+  AllocationOptions o;
+  try {
+    allocateTimes(builder, hummingbird(), limits(), o);
+    ADD_FAILURE() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("max_velocity"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace flemc
