@@ -5,10 +5,6 @@
 
 namespace flemc::cli {
 
-void registerPlanCommand(CLI::App& app) {
-  registerPendingCommand(app, "plan", "Plan a snap-continuous trajectory through waypoints",
-                         "issue 3");
-}
 void registerSimulateCommand(CLI::App& app) {
   registerPendingCommand(app, "simulate", "Simulate FL-EMC and SE(3) in closed loop", "issue 4");
 }

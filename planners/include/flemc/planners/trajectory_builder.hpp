@@ -10,14 +10,12 @@
 
 #include <Eigen/Core>
 
+#include "flemc/core/plan_config.hpp"
 #include "flemc/planners/min_derivative.hpp"
 #include "flemc/planners/trajectory.hpp"
 #include "flemc/planners/yaw.hpp"
 
 namespace flemc {
-
-/// Consecutive waypoints closer than this are "repeated" (a segment needs a direction) [m].
-inline constexpr double kMinWaypointSpacingM = 1e-6;
 
 struct PlanProblem {
   Eigen::Matrix3Xd waypoints_W;  ///< 3 x (N+1), N >= 1 segments [m]

@@ -1,0 +1,74 @@
+// flemc plan CONFIG -o DIR: plan the config's `plan:` section for its vehicle and write
+// trajectory.csv, trajectory.yaml, crazyswarm.csv (degree <= 7) and summary.yaml into DIR.
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "cli.hpp"
+#include "commands.hpp"
+#include "flemc/core/config.hpp"
+#include "flemc/planners/plan_request.hpp"
+#include "flemc/planners/trajectory_export.hpp"
+
+namespace flemc::cli {
+
+namespace {
+
+struct PlanOptions {
+  std::string config_file;
+  std::string output_dir;
+};
+
+void runPlan(const PlanOptions& options) {
+  const Config config = loadConfigFile(options.config_file);
+  PlanRequest request;
+  std::optional<PlanResult> planned;
+  try {
+    request = planRequestFromConfig(config.plan, config.vehicle);
+    planned = planTrajectory(request, config.vehicle);
+  } catch (const std::invalid_argument& e) {
+    throw CommandError(kExitUsageError, options.config_file + ": " + e.what());
+  }
+  const PlanResult& result = *planned;
+  const AllocationSummary& a = result.allocation;
+  if (a.status == AllocationStatus::kSolverFailure) {
+    throw CommandError(kExitRuntimeFailure, "plan: time allocation failed: " + a.message);
+  }
+  // Hard limits are a promise of ipopt: a violation there is a failure; the other methods report.
+  if (!a.feasibility.feasible && request.allocation.method == AllocationMethod::kIpopt) {
+    throw CommandError(kExitRuntimeFailure, "plan: ipopt's trajectory violates the limits: " +
+                                                a.feasibility.violations());
+  }
+  PlanFiles files;
+  try {
+    files = renderPlanFiles(result, request, config.vehicle);
+  } catch (const std::runtime_error& e) {
+    throw CommandError(kExitRuntimeFailure, std::string("plan: ") + e.what());
+  }
+  writeFilesAtomically(options.output_dir, files);
+  std::cout << "planned " << a.durations_s.size() << " segments, " << a.total_time_s << " s ("
+            << methodName(request.allocation.method) << ", " << a.solve_time_ms << " ms)";
+  for (const auto& f : files.files) std::cout << "\n  " << options.output_dir << "/" << f.first;
+  std::cout << "\n";
+  if (!a.feasibility.feasible) {
+    std::cerr << "flemc: warning: the trajectory violates limits: " << a.feasibility.violations() << "\n";
+  }
+}
+
+}  // namespace
+
+void registerPlanCommand(CLI::App& app) {
+  auto options = std::make_shared<PlanOptions>();
+  CLI::App* sub = app.add_subcommand("plan", "Plan a snap-continuous trajectory through waypoints");
+  sub->add_option("CONFIG", options->config_file, "config file with vehicle: and plan: sections")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option("-o,--output", options->output_dir, "output folder (created if missing)")
+      ->required()
+      ->type_name("DIR");
+  sub->callback([options] { runPlan(*options); });
+}
+
+}  // namespace flemc::cli

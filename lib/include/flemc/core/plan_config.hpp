@@ -1,0 +1,197 @@
+#pragma once
+// The `plan:` configuration section (what `flemc plan` reads). Plain data with defaults; the
+// planner library (flemc::planners) turns it into its problem and options. Angles in radians,
+// yaw values are the report's psi (XYZ Euler angle; equal to the ZYX yaw at hover).
+//
+//   plan:
+//     waypoints: [[0, 0, 1], [2, 0, 1.5], [2, 2, 1]]
+//     yaw: {mode: waypoints, values: [0, 1.57, 3.14]}
+//     time_allocation: {method: ipopt}
+//     limits: {max_velocity: 3, max_tilt: 0.5}
+
+#include <array>
+#include <numbers>
+#include <optional>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "flemc/core/config_rules.hpp"
+#include "flemc/core/config_types.hpp"
+#include "flemc/core/types.hpp"
+
+namespace flemc {
+
+/// Consecutive waypoints closer than this are "repeated" (a segment needs a direction) [m].
+inline constexpr double kMinWaypointSpacingM = 1e-6;
+
+enum class PlanYawMode { kConstant, kWaypoints, kFollowVelocity };
+enum class PlanAllocationMethod { kFixed, kHeuristic, kNlopt, kIpopt };
+enum class PlanObjective { kTime, kCostAndTime };
+
+template <>
+struct EnumNames<PlanYawMode> {
+  static constexpr std::array<std::pair<PlanYawMode, std::string_view>, 3> kNames{
+      {{PlanYawMode::kConstant, "constant"},
+       {PlanYawMode::kWaypoints, "waypoints"},
+       {PlanYawMode::kFollowVelocity, "follow_velocity"}}};
+};
+template <>
+struct EnumNames<PlanAllocationMethod> {
+  static constexpr std::array<std::pair<PlanAllocationMethod, std::string_view>, 4> kNames{
+      {{PlanAllocationMethod::kFixed, "fixed"},
+       {PlanAllocationMethod::kHeuristic, "heuristic"},
+       {PlanAllocationMethod::kNlopt, "nlopt"},
+       {PlanAllocationMethod::kIpopt, "ipopt"}}};
+};
+template <>
+struct EnumNames<PlanObjective> {
+  static constexpr std::array<std::pair<PlanObjective, std::string_view>, 2> kNames{
+      {{PlanObjective::kTime, "time"}, {PlanObjective::kCostAndTime, "cost_and_time"}}};
+};
+
+struct PlanYawConfig {
+  PlanYawMode mode = PlanYawMode::kConstant;
+  double value_rad = 0.0;
+  std::vector<double> values_rad;
+  double blend_start_speed_m_s = 0.2;
+  double full_follow_speed_m_s = 1.0;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("mode", mode,
+            "constant: psi = value; waypoints: one psi per waypoint (values), each step the short "
+            "way; follow_velocity: nose along the horizontal velocity");
+    v.field("value", value_rad,
+            "constant mode: psi [rad]; follow_velocity: heading when no segment has a horizontal "
+            "direction");
+    v.field("values", values_rad, "waypoints mode: psi at every waypoint [rad]");
+    v.field("blend_start_speed", blend_start_speed_m_s,
+            "follow_velocity: below this horizontal speed the nose keeps the fallback heading "
+            "(chord directions) [m/s]",
+            NonNegative{});
+    v.field("full_follow_speed", full_follow_speed_m_s,
+            "follow_velocity: above this horizontal speed the nose follows the velocity, with a "
+            "smooth blend between [m/s]",
+            Positive{});
+  }
+  void check(const CheckContext& c) const;
+};
+
+/// Derivatives of the position at the first or last waypoint (zero: at rest).
+struct PlanBoundaryConfig {
+  Vec3 velocity_m_s = Vec3::Zero();
+  Vec3 acceleration_m_s2 = Vec3::Zero();
+  Vec3 jerk_m_s3 = Vec3::Zero();
+
+  template <class V>
+  void visit(V& v) {
+    v.field("velocity", velocity_m_s, "[m/s]");
+    v.field("acceleration", acceleration_m_s2, "[m/s^2]");
+    v.field("jerk", jerk_m_s3, "[m/s^3] (needs order.position >= 4)");
+  }
+};
+
+/// Velocity and/or acceleration imposed at one interior waypoint.
+struct PlanWaypointDerivativeConfig {
+  int waypoint = 1;
+  std::optional<Vec3> velocity_m_s;
+  std::optional<Vec3> acceleration_m_s2;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("waypoint", waypoint, "index of an interior waypoint (1 .. count-2)", Required{});
+    v.field("velocity", velocity_m_s, "velocity through the waypoint [m/s]");
+    v.field("acceleration", acceleration_m_s2, "acceleration at the waypoint [m/s^2]");
+  }
+};
+
+struct PlanTimeAllocationConfig {
+  PlanAllocationMethod method = PlanAllocationMethod::kHeuristic;
+  PlanObjective objective = PlanObjective::kTime;
+  double rho = 100.0;
+  int max_iterations = 200;
+  int samples_per_segment = 16;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("method", method,
+            "fixed: segment_times; heuristic: trapezoidal estimate scaled to the velocity and "
+            "acceleration limits; nlopt: J + rho sum T, limits as penalties; ipopt: hard limits");
+    v.field("objective", objective, "ipopt's objective: time = sum T, cost_and_time = J + rho sum T");
+    v.field("rho", rho, "weight of the total time in J + rho sum T", NonNegative{});
+    v.field("max_iterations", max_iterations, "optimiser iterations (ipopt) / evaluations (nlopt)",
+            AtLeast{1});
+    v.field("samples_per_segment", samples_per_segment,
+            "limit-search grid per segment for nlopt/ipopt (peaks are refined between)",
+            AtLeast{2});
+  }
+};
+
+struct PlanLimitsConfig {
+  double max_velocity_m_s = 3.0;
+  double max_acceleration_m_s2 = 5.0;
+  double max_tilt_rad = 0.6;
+  double max_body_rate_xy_rad_s = 6.0;
+  double max_body_rate_z_rad_s = 3.0;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("max_velocity", max_velocity_m_s, "speed limit [m/s]", Positive{});
+    v.field("max_acceleration", max_acceleration_m_s2, "acceleration limit [m/s^2]", Positive{});
+    v.field("max_tilt", max_tilt_rad,
+            "angle between thrust and vertical [rad], below pi/2 (the FL domain)", Positive{},
+            Below{std::numbers::pi / 2});
+    v.field("max_body_rate_xy", max_body_rate_xy_rad_s, "|(w_x, w_y)| limit [rad/s]", Positive{});
+    v.field("max_body_rate_z", max_body_rate_z_rad_s, "|w_z| limit [rad/s]", Positive{});
+  }
+};
+
+struct PlanOrderConfig {
+  int position = 4;
+  int yaw = 3;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("position", position, "k of int |r^(k)|^2: 3 jerk, 4 snap (degree 7), 5 crackle",
+            InRange{3, 5});
+    v.field("yaw", yaw, "k of int (psi^(k))^2: 2 acceleration, 3 jerk, 4 snap", InRange{2, 5});
+  }
+};
+
+struct PlanConfig {
+  std::vector<Vec3> waypoints_m;
+  std::optional<std::vector<double>> segment_times_s;
+  PlanYawConfig yaw;
+  PlanBoundaryConfig start;
+  PlanBoundaryConfig end;
+  std::vector<PlanWaypointDerivativeConfig> waypoint_derivatives;
+  PlanTimeAllocationConfig time_allocation;
+  PlanLimitsConfig limits;
+  PlanOrderConfig order;
+  double sample_rate_hz = 100.0;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("waypoints", waypoints_m, "positions [x, y, z] the trajectory passes through [m]");
+    v.field("segment_times", segment_times_s,
+            "duration of each segment (one fewer than waypoints) [s]; used by method fixed",
+            Positive{});
+    v.field("yaw", yaw, "yaw mode and values");
+    v.field("start", start, "derivatives at the first waypoint (default: at rest)");
+    v.field("end", end, "derivatives at the last waypoint (default: at rest)");
+    v.field("waypoint_derivatives", waypoint_derivatives,
+            "velocity / acceleration imposed at interior waypoints");
+    v.field("time_allocation", time_allocation, "how segment durations are chosen");
+    v.field("limits", limits,
+            "kinematic limits; thrust and torque limits come from the vehicle's rotors");
+    v.field("order", order, "minimised derivative of position and yaw");
+    v.field("sample_rate_hz", sample_rate_hz, "trajectory.csv sample rate [Hz]", Positive{});
+  }
+  /// Cross-field rules: at least two waypoints (when any are given), consecutive waypoints
+  /// differ, segment_times has one entry per segment (and is given for method fixed), one yaw
+  /// value per waypoint in waypoints mode, interior waypoint indices, jerk only with order >= 4.
+  void check(const CheckContext& c) const;
+};
+
+}  // namespace flemc

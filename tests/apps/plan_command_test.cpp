@@ -1,0 +1,129 @@
+// `flemc plan CONFIG -o DIR` end to end: the files and their columns, and every class of bad
+// input (clear message, non-zero exit, nothing left behind).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace flemc {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const fs::path& file) {
+  std::ifstream in(file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+class PlanCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("flemc_plan_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  RunResult run(const std::string& args) const {
+    const fs::path out = dir_ / "stdout.txt";
+    const fs::path err = dir_ / "stderr.txt";
+    const std::string command = std::string("'") + FLEMC_BINARY + "' " + args + " >'" + out.string() +
+                                "' 2>'" + err.string() + "'";
+    const int status = std::system(command.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  }
+  /// A config with the hummingbird preset and the given plan section.
+  fs::path config(const std::string& plan) const {
+    const fs::path file = dir_ / "config.yaml";
+    std::ofstream(file) << "vehicle: hummingbird\nplan:\n" << plan;
+    return file;
+  }
+  /// Runs plan on `plan`, expects failure with `fragment` in the message and no output folder.
+  void expectRejected(const std::string& plan, const std::string& fragment, int code) const {
+    const fs::path out = dir_ / "out";
+    const RunResult r = run("plan '" + config(plan).string() + "' -o '" + out.string() + "'");
+    EXPECT_EQ(r.exit_code, code) << r.err;
+    EXPECT_NE(r.err.find(fragment), std::string::npos) << "message: " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << "output left behind for: " << plan;
+  }
+
+  fs::path dir_;
+};
+
+const std::string kWaypoints = "  waypoints: [[0, 0, 1], [2, 1, 1.5], [4, 0, 1.2], [3, 3, 2]]\n";
+
+TEST_F(PlanCommand, DemoWritesEveryFileWithTheDocumentedColumns) {
+  const fs::path out = dir_ / "plan";
+  const RunResult r =
+      run("plan '" + std::string(FLEMC_SOURCE_DIR) + "/data/configs/demo.yaml' -o '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"trajectory.csv", "trajectory.yaml", "crazyswarm.csv", "summary.yaml"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  std::istringstream csv(slurp(out / "trajectory.csv"));
+  std::string header, first, line, last;
+  std::getline(csv, header);
+  EXPECT_EQ(header,
+            "t,x,y,z,vx,vy,vz,ax,ay,az,jx,jy,jz,sx,sy,sz,yaw,yaw_rate,yaw_acc,roll,pitch,wx,wy,wz,zeta,"
+            "chi,u1_ddot,ux,uy,uz,thrust,tau_x,tau_y,tau_z");
+  std::getline(csv, first);
+  int rows = 1;
+  while (std::getline(csv, line)) {
+    last = line;
+    ++rows;
+  }
+  EXPECT_EQ(first.substr(0, 2), "0,");
+  const std::string summary = slurp(out / "summary.yaml");
+  for (const char* key : {"total_time_s:", "cost:", "segments: 7", "solve_time_ms:", "feasible: true",
+                          "max_speed:", "max_tilt:", "max_torque_z:", "margin:"}) {
+    EXPECT_NE(summary.find(key), std::string::npos) << key;
+  }
+  // 100 Hz from 0 to the end, both end points included.
+  const double total = std::stod(summary.substr(summary.find("total_time_s:") + 13));
+  const int steps = static_cast<int>(std::floor(total * 100.0));
+  EXPECT_EQ(rows, steps + 1 + (total - steps / 100.0 > 1e-9 ? 1 : 0));
+  EXPECT_NEAR(std::stod(last.substr(0, last.find(','))), total, 1e-9);
+  const std::string cs = slurp(out / "crazyswarm.csv");
+  EXPECT_EQ(cs.substr(0, cs.find('\n')).substr(0, 20), "Duration,x^0,x^1,x^2");
+  EXPECT_NE(slurp(out / "trajectory.yaml").find("vehicle: hummingbird"), std::string::npos);
+  // No temporary files remain.
+  for (const auto& e : fs::directory_iterator(out)) EXPECT_NE(e.path().filename().string()[0], '.');
+}
+
+TEST_F(PlanCommand, BadInputIsRejectedWithAClearMessageAndNoOutput) {
+  expectRejected("  waypoints: [[0, 0, 1]]\n", "at least two waypoints", 2);
+  expectRejected("  waypoints: [[0, 0, 1], [1, 0, 1], [1, 0, 1]]\n", "waypoints[2]", 2);
+  expectRejected(kWaypoints + "  segment_times: [1, 0, 1]\n  time_allocation: {method: fixed}\n",
+                 "segment_times", 2);
+  expectRejected(kWaypoints + "  segment_times: [1, .inf, 1]\n  time_allocation: {method: fixed}\n",
+                 "finite", 2);
+  expectRejected("  waypoints: [[0, 0, 1], [.nan, 0, 1]]\n", "waypoints[1][0]", 2);
+  expectRejected(kWaypoints + "  start: {velocity: [5, 0, 0]}\n  limits: {max_velocity: 3}\n",
+                 "max_velocity", 2);
+  expectRejected(kWaypoints + "  limits: {max_tilt: 1.6}\n", "max_tilt", 2);
+  expectRejected(kWaypoints + "  time_allocation: {method: ipopt, max_iterations: 1}\n",
+                 "ipopt", 1);
+  expectRejected(kWaypoints + "  yaw: {mode: waypoints, values: [0, 1]}\n", "one value per waypoint", 2);
+  expectRejected(kWaypoints + "  no_such_key: 1\n", "no_such_key", 2);
+}
+
+}  // namespace
+}  // namespace flemc
