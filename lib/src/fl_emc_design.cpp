@@ -1,0 +1,136 @@
+#include "flemc/core/fl_emc_design.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace flemc {
+namespace {
+
+constexpr int kYawChainOrder = 2;
+
+FlEmcOptions validated(const FlEmcOptions& options, double control_rate_hz) {
+  if (!(control_rate_hz > 0.0) || !std::isfinite(control_rate_hz)) {
+    throw std::invalid_argument("FL-EMC design: controller rate must be positive, got " +
+                                std::to_string(control_rate_hz) + " Hz");
+  }
+  options.validate();
+  return options;
+}
+
+EmcChannelDesign makeGroup(const ChannelGroupOptions& group, int chain_order,
+                           const MeasuredDerivatives& measured, DisturbanceOrder disturbance,
+                           double step_s) {
+  EmbeddedModelSpec spec;
+  spec.chain_order = chain_order;
+  spec.disturbance_order = disturbance;
+  spec.measured = measured;
+  spec.step_s = step_s;
+  const int num_states = chain_order + stateCount(disturbance);
+  const auto control = group.control.eigenvalues(chain_order, step_s);
+  const auto predictor = group.predictor.eigenvalues(num_states, step_s);
+  return EmcChannelDesign(spec, std::span(control.data(), chain_order),
+                          std::span(predictor.data(), num_states));
+}
+
+double rateOf(bool enabled, double rate_hz) { return enabled ? rate_hz : 0.0; }
+
+int steps(double latency_s, double step_s) {
+  return static_cast<int>(std::lround(latency_s / step_s));
+}
+
+}  // namespace
+
+const char* describe(ChannelGroup group) {
+  switch (group) {
+    case ChannelGroup::kHorizontal:
+      return "horizontal";
+    case ChannelGroup::kVertical:
+      return "vertical";
+    case ChannelGroup::kYaw:
+      return "yaw";
+  }
+  return "?";
+}
+
+FlEmcDesign::FlEmcDesign(const FlEmcOptions& options, double control_rate_hz)
+    : options_(validated(options, control_rate_hz)),
+      step_s_(1.0 / control_rate_hz),
+      groups_{makeGroup(options_.horizontal, kMaxChainOrder,
+                        measuredDerivatives(options_.position_measurements),
+                        options_.disturbanceOrder(), step_s_),
+              makeGroup(options_.vertical, kMaxChainOrder,
+                        measuredDerivatives(options_.position_measurements),
+                        options_.disturbanceOrder(), step_s_),
+              makeGroup(options_.yaw, kYawChainOrder,
+                        measuredDerivatives(options_.yaw_measurements),
+                        options_.disturbanceOrder(), step_s_)} {}
+
+FlEmcLoopConditions FlEmcLoopConditions::fromScenario(const Scenario& scenario,
+                                                      const Vehicle& nominal) {
+  const SensorOptions& s = scenario.sensors;
+  FlEmcLoopConditions c;
+  c.position_rate_hz = rateOf(s.position.enabled, s.position.rate_hz);
+  c.attitude_rate_hz = rateOf(s.attitude.enabled, s.attitude.rate_hz);
+  c.gyro_rate_hz = rateOf(s.gyro.enabled, s.gyro.rate_hz);
+  c.accelerometer_rate_hz = rateOf(s.accelerometer.enabled, s.accelerometer.rate_hz);
+  c.position_latency_s = s.position.latency_s;
+  c.attitude_latency_s = s.attitude.latency_s;
+  c.gyro_latency_s = s.gyro.latency_s;
+  c.accelerometer_latency_s = s.accelerometer.latency_s;
+  const Vehicle truth = applyMismatch(nominal, scenario.mismatch);
+  c.rotor_time_constant_s =
+      0.5 * (truth.motor_time_constant_up_s + truth.motor_time_constant_down_s);
+  const ModelMismatch& m = scenario.mismatch;
+  c.plant_gain[static_cast<int>(ChannelGroup::kHorizontal)] =
+      m.thrust_coefficient_scale / m.inertia_scale;
+  c.plant_gain[static_cast<int>(ChannelGroup::kVertical)] =
+      m.thrust_coefficient_scale / m.mass_scale;
+  c.plant_gain[static_cast<int>(ChannelGroup::kYaw)] =
+      m.drag_torque_coefficient_scale / m.inertia_scale;
+  return c;
+}
+
+FlEmcStability checkFlEmcStability(const FlEmcDesign& design,
+                                   const FlEmcLoopConditions& conditions) {
+  const double T = design.step_s();
+  const int attitude_delay = steps(conditions.attitude_latency_s, T);
+  // Outputs by chain derivative (position channels: r, -, a, s; yaw: psi, eta) and the sensor
+  // behind each: its rate, and its latency (derived outputs: the larger of it and the
+  // attitude's, which the controller holds between samples).
+  const std::array<double, 4> position_rate{conditions.position_rate_hz, 0.0,
+                                            conditions.accelerometer_rate_hz,
+                                            conditions.gyro_rate_hz};
+  const std::array<int, 4> position_delay{
+      steps(conditions.position_latency_s, T), 0,
+      std::max(attitude_delay, steps(conditions.accelerometer_latency_s, T)),
+      std::max(attitude_delay, steps(conditions.gyro_latency_s, T))};
+  const std::array<double, 4> yaw_rate{conditions.attitude_rate_hz, conditions.gyro_rate_hz, 0.0,
+                                       0.0};
+  const std::array<int, 4> yaw_delay{
+      attitude_delay, std::max(attitude_delay, steps(conditions.gyro_latency_s, T)), 0, 0};
+
+  FlEmcStability result;
+  for (int g = 0; g < kNumChannelGroups; ++g) {
+    const auto group = static_cast<ChannelGroup>(g);
+    const EmcChannelDesign& channel = design.group(group);
+    const bool is_yaw = group == ChannelGroup::kYaw;
+    ChannelLoopConditions loop;
+    for (int j = 0; j < channel.model().num_outputs; ++j) {
+      const int k = channel.model().spec.measured.index[j];
+      loop.sample_rate_hz[j] = is_yaw ? yaw_rate[k] : position_rate[k];
+      loop.delay_steps[j] = is_yaw ? yaw_delay[k] : position_delay[k];
+    }
+    loop.actuator_time_constant_s = conditions.rotor_time_constant_s;
+    loop.plant_gain = conditions.plant_gain[g];
+    result.spectral_radius[g] = checkChannelStability(channel, loop).spectral_radius;
+    if (g == 0 || result.spectral_radius[g] > result.worst_spectral_radius) {
+      result.worst_spectral_radius = result.spectral_radius[g];
+      result.worst_group = group;
+    }
+  }
+  return result;
+}
+
+}  // namespace flemc
