@@ -5,10 +5,6 @@
 
 namespace flemc::cli {
 
-void registerPlanCommand(CLI::App& app) {
-  registerPendingCommand(app, "plan", "Plan a snap-continuous trajectory through waypoints",
-                         "issue 3");
-}
 void registerTuneCommand(CLI::App& app) {
   registerPendingCommand(app, "tune", "Auto-tune controller gains against simulated scenarios",
                          "issue 5");

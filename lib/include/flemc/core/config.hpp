@@ -11,6 +11,7 @@
 
 #include "flemc/core/config_reader.hpp"
 #include "flemc/core/controller_config.hpp"
+#include "flemc/core/plan_config.hpp"
 #include "flemc/core/simulation_config.hpp"
 #include "flemc/core/vehicle.hpp"
 #include "flemc/core/vehicle_config.hpp"
@@ -19,6 +20,7 @@ namespace flemc {
 
 struct Config {
   Vehicle vehicle;
+  PlanConfig plan;
   ControllerConfig controller;
   SimulationConfig simulation;
 
@@ -28,6 +30,7 @@ struct Config {
             "the vehicle: these keys, a preset name (crazyflie | hummingbird | iris) or vehicle "
             "file path, or {preset: NAME, <key>: <override>, ...}",
             Required{});
+    v.field("plan", plan, "trajectory planning (flemc plan): waypoints, yaw, time allocation, limits");
     v.field("controller", controller,
             "controller gains and options: these keys, or a gains file path (gains.yaml from "
             "`flemc tune`), or {preset: FILE, <key>: <override>, ...}");

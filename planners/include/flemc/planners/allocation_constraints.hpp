@@ -1,0 +1,120 @@
+#pragma once
+// The limit constraints of time allocation as functions of the segment durations T, with their
+// exact Jacobian: at each sample point (segment j, fraction sigma of T_j) the flat outputs depend
+// on T through the optimal end-point derivatives (sensitivity of the block-tridiagonal solve,
+// one O(N) solve per duration) and through the sample time sigma T_j; the flat map and the
+// follow_velocity yaw are differentiated with ForwardDual. No finite differences anywhere.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "flemc/core/vehicle.hpp"
+#include "flemc/planners/feasibility.hpp"
+#include "flemc/planners/trajectory_builder.hpp"
+
+namespace flemc {
+
+/// Inputs of the limit functions at a sample: v, a, jerk, snap (world frame), then the yaw
+/// polynomial's value, rate and acceleration (psi itself, or the follow_velocity fallback).
+inline constexpr int kLimitInputs = 15;
+using LimitInputs = Eigen::Matrix<double, kLimitInputs, 1>;
+
+struct SamplePoint {
+  int segment = 0;
+  double fraction = 0.0;  ///< local time = fraction * T_segment, in [0, 1]
+};
+
+/// `per_segment` equally spaced points in every segment (fractions i / per_segment) plus the
+/// end point of the last segment.
+std::vector<SamplePoint> uniformSamplePoints(int num_segments, int per_segment);
+
+/// Limit functions (scaled by LimitBounds::scale) at a sample from its inputs, and optionally their
+/// gradient. Returns the FL-domain status of the sample (values are only set when kInside).
+class LimitFunctions {
+ public:
+  LimitFunctions(const Vehicle& vehicle, const DynamicLimits& limits, YawMode yaw_mode,
+                 const FollowVelocityOptions& follow);
+  DomainStatus evaluate(const LimitInputs& x, std::array<double, kNumLimits>& g,
+                        Eigen::Matrix<double, kNumLimits, kLimitInputs>* dg_dx) const;
+  const LimitBounds& bounds() const { return bounds_; }
+
+ private:
+  double mass_kg_;
+  Mat3 J_;
+  Mat3 J_inv_;
+  LimitBounds bounds_;
+  YawMode yaw_mode_;
+  FollowVelocityOptions follow_;
+};
+
+/// One constraint row: the maximum (or minimum) of one limit function over one segment.
+struct PeakRow {
+  int segment = 0;
+  int window = 0;      ///< which of the segment's kPeakWindows equal windows
+  LimitId limit = LimitId::kZeta;
+  bool is_max = true;  ///< max over the window <= upper bound, else min >= lower bound
+};
+
+/// Windows per segment: each row constrains the extreme over one window, so that two separate
+/// peaks of one segment are two smooth constraints rather than one max that jumps between them.
+inline constexpr int kPeakWindows = 4;
+
+/// The limit constraints of a plan as "peak" rows: for every window of every segment and every
+/// bounded side of every limit, the extreme value over the window, found on a grid (at least
+/// `grid_per_segment` intervals per segment, rounded up to a multiple of kPeakWindows) and, for
+/// rows near their bound, refined by Brent's method to the exact peak. By
+/// Danskin's theorem the gradient of a peak w.r.t. T is the partial derivative at the peak
+/// (sigma* fixed), so each row needs one dual evaluation. Constraining the continuous peak makes
+/// the dense check hold by construction.
+class AllocationConstraints {
+ public:
+  AllocationConstraints(const Vehicle& vehicle, const DynamicLimits& limits,
+                        const PlanProblem& problem, int grid_per_segment);
+
+  int numConstraints() const { return static_cast<int>(rows_.size()); }
+  /// Restricts the constraint set to these rows (sorted by segment), e.g. those near their bound.
+  void setRows(std::vector<PeakRow> rows);
+  /// Every row: each bounded side of each limit on each segment, sorted by segment.
+  const std::vector<PeakRow>& allRows() const { return all_rows_; }
+  const PeakRow& row(int i) const { return rows_[static_cast<std::size_t>(i)]; }
+  /// Scaled bound of a row (upper for a max row, lower for a min row).
+  double rowBound(int i) const;
+  /// Scaled violation of row i at value v (<= 0 when satisfied).
+  double rowViolation(int i, double v) const;
+  /// Closeness of row i's value v to its bound: 0 at hover, 1 on the bound.
+  double rowCloseness(int i, double v) const;
+  const LimitBounds& bounds() const { return functions_.bounds(); }
+  /// Fraction of the segment where each row's extreme lies (after evaluate()).
+  const std::vector<double>& peakFractions() const { return peak_fraction_; }
+
+  /// Peak values (scaled) of all rows for the builder's last solve and optionally their Jacobian
+  /// w.r.t. the durations (numConstraints x N). Returns false when a sample leaves the FL domain.
+  bool evaluate(TrajectoryBuilder& builder, Eigen::VectorXd& g, Eigen::MatrixXd* dg_dT);
+
+  /// All limits at one point (scaled) and optionally d/dT (kNumLimits x N; needs prepare()).
+  bool evaluatePoint(const TrajectoryBuilder& builder, const SamplePoint& p,
+                     std::array<double, kNumLimits>& g, Eigen::MatrixXd* dg_dT) const;
+  /// The inputs at one point and their derivatives w.r.t. all N durations (after prepare()).
+  void sampleInputs(const TrajectoryBuilder& builder, const SamplePoint& p, LimitInputs& x,
+                    Eigen::Matrix<double, kLimitInputs, Eigen::Dynamic>* dx_dT) const;
+  /// Computes the coefficient sensitivities dc/dT of every segment (O(N^2)).
+  void prepare(TrajectoryBuilder& builder);
+
+ private:
+  LimitFunctions functions_;
+  int grid_per_segment_;
+  std::vector<PeakRow> all_rows_;
+  std::vector<PeakRow> rows_;
+  std::vector<double> peak_fraction_;
+  int num_segments_ = 0;
+  // dc/dT: for segment j and duration l, Dim x 2k coefficients (position, then yaw).
+  std::vector<double> position_dc_;
+  std::vector<double> yaw_dc_;
+  Eigen::Matrix3Xd sens3_;
+  Eigen::Matrix<double, 1, Eigen::Dynamic> sens1_;
+};
+
+}  // namespace flemc

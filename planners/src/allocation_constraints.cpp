@@ -1,0 +1,359 @@
+#include "flemc/planners/allocation_constraints.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+#include "flemc/core/flat_map_math.hpp"
+#include "flemc/planners/forward_dual.hpp"
+
+namespace flemc {
+
+namespace {
+
+using Dual = ForwardDual<kLimitInputs>;
+
+// A row's grid peak is refined to the exact peak when its closeness to the bound is at least
+// this (rows farther away cannot be active; their grid peak is good enough).
+constexpr double kPeakRefineCloseness = 0.25;
+// Brent's method stops when the peak is bracketed to this width (fraction of the segment).
+constexpr double kPeakFractionTol = 1e-7;
+constexpr int kPeakMaxIterations = 40;
+
+/// Brent's method (parabolic interpolation with golden-section safeguard) for the maximum of f
+/// on [a, b] starting from x0 with f(x0) = f_best; returns the arg max, updates f_best.
+template <typename F>
+double brentMaximize(F&& f, double a, double b, double x0, double& f_best) {
+  constexpr double kGolden = 0.3819660112501051;
+  double x = x0, w = x0, v = x0;
+  double fx = -f_best, fw = fx, fv = fx;  // minimise -f
+  double d = 0.0, e = 0.0;
+  for (int iter = 0; iter < kPeakMaxIterations; ++iter) {
+    const double mid = 0.5 * (a + b);
+    const double tol1 = kPeakFractionTol, tol2 = 2.0 * tol1;
+    if (std::abs(x - mid) <= tol2 - 0.5 * (b - a)) break;
+    bool golden = true;
+    if (std::abs(e) > tol1) {
+      double r = (x - w) * (fx - fv);
+      double q = (x - v) * (fx - fw);
+      double p = (x - v) * q - (x - w) * r;
+      q = 2.0 * (q - r);
+      if (q > 0.0) p = -p;
+      q = std::abs(q);
+      const double e_old = e;
+      e = d;
+      if (std::abs(p) < std::abs(0.5 * q * e_old) && p > q * (a - x) && p < q * (b - x)) {
+        d = p / q;
+        const double u = x + d;
+        if (u - a < tol2 || b - u < tol2) d = mid > x ? tol1 : -tol1;
+        golden = false;
+      }
+    }
+    if (golden) {
+      e = x >= mid ? a - x : b - x;
+      d = kGolden * e;
+    }
+    const double u = std::abs(d) >= tol1 ? x + d : x + (d > 0.0 ? tol1 : -tol1);
+    const double fu = -f(u);
+    if (fu <= fx) {
+      (u >= x ? a : b) = x;
+      v = w, fv = fw, w = x, fw = fx, x = u, fx = fu;
+    } else {
+      (u < x ? a : b) = u;
+      if (fu <= fw || w == x) {
+        v = w, fv = fw, w = u, fw = fu;
+      } else if (fu <= fv || v == x || v == w) {
+        v = u, fv = fu;
+      }
+    }
+  }
+  f_best = -fx;
+  return x;
+}
+
+/// d^q/dtau^q of sum_m c_m tau^m for a Dim x ncoef column-major block at c.
+template <int Dim>
+Eigen::Matrix<double, Dim, 1> hornerDerivative(const double* c, int ncoef, int q, double tau) {
+  Eigen::Matrix<double, Dim, 1> v = Eigen::Matrix<double, Dim, 1>::Zero();
+  for (int m = ncoef - 1; m >= q; --m) {
+    const double f = fallingFactorial(m, q);
+    for (int d = 0; d < Dim; ++d) v[d] = v[d] * tau + f * c[m * Dim + d];
+  }
+  return v;
+}
+
+/// Coefficient sensitivities dc_j/dT_l (Dim x 2k per (j, l)) of one minimum-derivative solve.
+template <int Dim>
+void coefficientSensitivities(const MinDerivativeProblem<Dim>& problem,
+                              const MinDerivativeSolution<Dim>& solution, MinDerivativeWorkspace& ws,
+                              Eigen::Matrix<double, Dim, Eigen::Dynamic>& sens, std::vector<double>& out) {
+  const int n = problem.numSegments();
+  const int k = problem.order;
+  const int block = Dim * 2 * k;
+  out.resize(static_cast<std::size_t>(n) * n * block);
+  Eigen::Matrix<double, Dim, Eigen::Dynamic> end(Dim, k);
+  for (int l = 0; l < n; ++l) {
+    minDerivativeDurationSensitivity(problem, solution, ws, l, sens);
+    for (int j = 0; j < n; ++j) {
+      end = sens.middleCols(static_cast<Eigen::Index>(j + 1) * k, k);
+      if (j == l) {
+        // Moving the end of segment j at fixed end-point data: the end derivatives of dp/dT are
+        // -p^(m+1)(T_j), its start derivatives zero.
+        for (int m = 0; m < k; ++m) {
+          end.col(m) -= solution.polynomial.evaluateLocal(j, problem.durations_s[j], m + 1);
+        }
+      }
+      Eigen::Map<Eigen::Matrix<double, Dim, Eigen::Dynamic>> dc(
+          out.data() + (static_cast<std::size_t>(j) * n + l) * block, Dim, 2 * k);
+      hermiteCoefficients<Dim>(k, problem.durations_s[j], sens.middleCols(static_cast<Eigen::Index>(j) * k, k),
+                               end, dc);
+    }
+  }
+}
+
+template <typename S>
+DomainStatus limitValuesT(const Eigen::Matrix<S, kLimitInputs, 1>& x, double mass_kg, const Mat3& J,
+                          const Mat3& J_inv, YawMode mode, const FollowVelocityOptions& follow,
+                          std::array<S, kNumLimits>& g) {
+  FlatOutputsT<S> y;
+  y.v_W = x.template segment<3>(0);
+  y.a_W = x.template segment<3>(3);
+  y.jerk_W = x.template segment<3>(6);
+  y.snap_W = x.template segment<3>(9);
+  const TimeJet<S> source{x[12], x[13], x[14]};
+  const TimeJet<S> psi = mode == YawMode::kFollowVelocity ? followVelocityPsi(y, source, follow) : source;
+  y.psi = psi.v;
+  y.psi_rate = psi.d1;
+  y.psi_acc = psi.d2;
+  const FlatMapPartsT<S> parts = flatMapMath<S>(y, S(mass_kg), J.cast<S>(), J_inv.cast<S>());
+  g = limitValues<S>(parts, y.v_W, y.a_W);
+  return DomainStatus::kInside;
+}
+
+}  // namespace
+
+std::vector<SamplePoint> uniformSamplePoints(int num_segments, int per_segment) {
+  std::vector<SamplePoint> points;
+  points.reserve(static_cast<std::size_t>(num_segments) * per_segment + 1);
+  for (int j = 0; j < num_segments; ++j) {
+    for (int i = 0; i < per_segment; ++i) points.push_back({j, static_cast<double>(i) / per_segment});
+  }
+  points.push_back({num_segments - 1, 1.0});
+  return points;
+}
+
+LimitFunctions::LimitFunctions(const Vehicle& vehicle, const DynamicLimits& limits, YawMode yaw_mode,
+                               const FollowVelocityOptions& follow)
+    : mass_kg_(vehicle.mass_kg),
+      J_(vehicle.inertia_kgm2),
+      J_inv_(vehicle.inertia_kgm2.inverse()),
+      bounds_(LimitBounds::fromLimits(limits)),
+      yaw_mode_(yaw_mode),
+      follow_(follow) {}
+
+DomainStatus LimitFunctions::evaluate(const LimitInputs& x, std::array<double, kNumLimits>& g,
+                                      Eigen::Matrix<double, kNumLimits, kLimitInputs>* dg_dx) const {
+  if (!x.allFinite()) return DomainStatus::kNonFinite;
+  const DomainStatus status = checkThrustVector(thrustVectorMath<double>(x.segment<3>(3)));
+  if (status != DomainStatus::kInside) return status;
+  if (dg_dx == nullptr) {
+    limitValuesT<double>(x, mass_kg_, J_, J_inv_, yaw_mode_, follow_, g);
+  } else {
+    Eigen::Matrix<Dual, kLimitInputs, 1> xd;
+    for (int i = 0; i < kLimitInputs; ++i) xd[i] = Dual::variable(x[i], i);
+    std::array<Dual, kNumLimits> gd;
+    limitValuesT<Dual>(xd, mass_kg_, J_, J_inv_, yaw_mode_, follow_, gd);
+    for (int c = 0; c < kNumLimits; ++c) {
+      g[c] = gd[c].v;
+      for (int i = 0; i < kLimitInputs; ++i) (*dg_dx)(c, i) = gd[c].d[i];
+    }
+  }
+  for (int c = 0; c < kNumLimits; ++c) {
+    const double inv = 1.0 / bounds_.scale[c];
+    g[c] *= inv;
+    if (dg_dx != nullptr) dg_dx->row(c) *= inv;
+  }
+  for (double v : g) {
+    if (!std::isfinite(v)) return DomainStatus::kNonFinite;
+  }
+  return DomainStatus::kInside;
+}
+
+AllocationConstraints::AllocationConstraints(const Vehicle& vehicle, const DynamicLimits& limits,
+                                             const PlanProblem& problem, int grid_per_segment)
+    : functions_(vehicle, limits, problem.yaw_mode, problem.follow),
+      grid_per_segment_((std::max(grid_per_segment, 1) + kPeakWindows - 1) / kPeakWindows * kPeakWindows) {
+  const LimitBounds& b = functions_.bounds();
+  for (int j = 0; j < problem.numSegments(); ++j) {
+    for (int w = 0; w < kPeakWindows; ++w) {
+      for (int c = 0; c < kNumLimits; ++c) {
+        if (std::isfinite(b.upper[c])) all_rows_.push_back({j, w, static_cast<LimitId>(c), true});
+        if (std::isfinite(b.lower[c])) all_rows_.push_back({j, w, static_cast<LimitId>(c), false});
+      }
+    }
+  }
+  setRows(all_rows_);
+}
+
+void AllocationConstraints::setRows(std::vector<PeakRow> rows) {
+  assert(std::is_sorted(rows.begin(), rows.end(),
+                        [](const PeakRow& a, const PeakRow& b) { return a.segment < b.segment; }));
+  rows_ = std::move(rows);
+  peak_fraction_.assign(rows_.size(), 0.0);
+}
+
+double AllocationConstraints::rowBound(int i) const {
+  const PeakRow& r = row(i);
+  const int c = static_cast<int>(r.limit);
+  return r.is_max ? bounds().upper[c] : bounds().lower[c];
+}
+
+double AllocationConstraints::rowCloseness(int i, double v) const {
+  const int c = static_cast<int>(row(i).limit);
+  const double h = bounds().hover[c];
+  const double span = rowBound(i) - h;  // signed: positive for a max row above hover
+  return span != 0.0 ? (v - h) / span : 0.0;
+}
+
+double AllocationConstraints::rowViolation(int i, double v) const {
+  return row(i).is_max ? v - rowBound(i) : rowBound(i) - v;
+}
+
+void AllocationConstraints::prepare(TrajectoryBuilder& builder) {
+  num_segments_ = builder.numSegments();
+  coefficientSensitivities<3>(builder.positionProblem(), builder.positionSolution(),
+                              builder.positionWorkspace(), sens3_, position_dc_);
+  if (builder.yawIsSolved()) {
+    coefficientSensitivities<1>(builder.yawProblem(), builder.yawSolution(), builder.yawWorkspace(),
+                                sens1_, yaw_dc_);
+  }
+}
+
+void AllocationConstraints::sampleInputs(const TrajectoryBuilder& builder, const SamplePoint& p,
+                                         LimitInputs& x,
+                                         Eigen::Matrix<double, kLimitInputs, Eigen::Dynamic>* dx_dT) const {
+  const int n = builder.numSegments();
+  const int j = p.segment;
+  const double T = builder.positionProblem().durations_s[j];
+  const double tau = p.fraction * T;
+  const PiecewisePolynomial<3>& pos = builder.positionSolution().polynomial;
+  for (int q = 1; q <= 4; ++q) x.segment<3>(3 * (q - 1)) = pos.evaluateLocal(j, tau, q);
+  const bool yaw_solved = builder.yawIsSolved();
+  if (yaw_solved) {
+    const PiecewisePolynomial<1>& yaw = builder.yawSolution().polynomial;
+    for (int q = 0; q < 3; ++q) x[12 + q] = yaw.evaluateLocal(j, tau, q)[0];
+  } else {
+    x.segment<3>(12) << builder.problem().yaw_rad, 0.0, 0.0;
+  }
+  if (dx_dT == nullptr) return;
+  assert(num_segments_ == n);
+  dx_dT->setZero(kLimitInputs, n);
+  const int kp = builder.positionProblem().order;
+  const int ky = builder.yawProblem().order;
+  for (int l = 0; l < n; ++l) {
+    const double* dc = position_dc_.data() + (static_cast<std::size_t>(j) * n + l) * 3 * 2 * kp;
+    for (int q = 1; q <= 4; ++q) {
+      Eigen::Vector3d d = hornerDerivative<3>(dc, 2 * kp, q, tau);
+      if (l == j) d += p.fraction * pos.evaluateLocal(j, tau, q + 1);  // the sample moves with T_j
+      dx_dT->block<3, 1>(3 * (q - 1), l) = d;
+    }
+    if (yaw_solved) {
+      const double* dy = yaw_dc_.data() + (static_cast<std::size_t>(j) * n + l) * 2 * ky;
+      for (int q = 0; q < 3; ++q) {
+        double d = hornerDerivative<1>(dy, 2 * ky, q, tau)[0];
+        if (l == j) d += p.fraction * builder.yawSolution().polynomial.evaluateLocal(j, tau, q + 1)[0];
+        (*dx_dT)(12 + q, l) = d;
+      }
+    }
+  }
+}
+
+bool AllocationConstraints::evaluatePoint(const TrajectoryBuilder& builder, const SamplePoint& p,
+                                          std::array<double, kNumLimits>& g, Eigen::MatrixXd* dg_dT) const {
+  LimitInputs x;
+  if (dg_dT == nullptr) {
+    sampleInputs(builder, p, x, nullptr);
+    return functions_.evaluate(x, g, nullptr) == DomainStatus::kInside;
+  }
+  Eigen::Matrix<double, kLimitInputs, Eigen::Dynamic> dx_dT(kLimitInputs, builder.numSegments());
+  Eigen::Matrix<double, kNumLimits, kLimitInputs> dg_dx;
+  sampleInputs(builder, p, x, &dx_dT);
+  if (functions_.evaluate(x, g, &dg_dx) != DomainStatus::kInside) return false;
+  *dg_dT = dg_dx * dx_dT;
+  return true;
+}
+
+bool AllocationConstraints::evaluate(TrajectoryBuilder& builder, Eigen::VectorXd& g, Eigen::MatrixXd* dg_dT) {
+  const int n = builder.numSegments();
+  const int m = grid_per_segment_;
+  g.resize(numConstraints());
+  if (dg_dT != nullptr) {
+    prepare(builder);
+    dg_dT->setZero(numConstraints(), n);
+  }
+  Eigen::Matrix<double, Eigen::Dynamic, kNumLimits> grid(m + 1, kNumLimits);
+  std::array<double, kNumLimits> gp;
+  Eigen::MatrixXd point_jac;
+  bool ok = true;
+  std::size_t r = 0;
+  for (int j = 0; j < n; ++j) {
+    if (r >= rows_.size() || rows_[r].segment != j) continue;  // no rows on this segment
+    for (int i = 0; i <= m; ++i) {
+      if (!evaluatePoint(builder, {j, static_cast<double>(i) / m}, gp, nullptr)) return false;
+      for (int c = 0; c < kNumLimits; ++c) grid(i, c) = gp[c];
+    }
+    const std::size_t first = r;
+    for (; r < rows_.size() && rows_[r].segment == j; ++r) {
+      const int c = static_cast<int>(rows_[r].limit);
+      const double sign = rows_[r].is_max ? 1.0 : -1.0;
+      const int per_window = m / kPeakWindows;
+      const Eigen::Index w_lo = static_cast<Eigen::Index>(rows_[r].window) * per_window;
+      const Eigen::Index w_hi = w_lo + per_window;
+      Eigen::Index best = 0;
+      (sign * grid.col(c).segment(w_lo, per_window + 1)).maxCoeff(&best);
+      best += w_lo;
+      double value = grid(best, c);
+      double where = static_cast<double>(best) / m;
+      if (rowCloseness(static_cast<int>(r), value) >= kPeakRefineCloseness) {
+        const auto f = [&](double sigma) {
+          std::array<double, kNumLimits> gs;
+          if (!evaluatePoint(builder, {j, sigma}, gs, nullptr)) {
+            ok = false;
+            return -std::numeric_limits<double>::infinity();
+          }
+          return sign * gs[c];
+        };
+        const double lo = static_cast<double>(std::max<Eigen::Index>(best - 1, w_lo)) / m;
+        const double hi = static_cast<double>(std::min<Eigen::Index>(best + 1, w_hi)) / m;
+        double f_best = sign * value;
+        const double x = brentMaximize(f, lo, hi, where, f_best);
+        if (!ok) return false;
+        if (f_best > sign * value) {
+          value = sign * f_best;
+          where = x;
+        }
+      }
+      g[static_cast<Eigen::Index>(r)] = value;
+      peak_fraction_[r] = where;
+    }
+    if (dg_dT == nullptr) continue;
+    // One dual evaluation per distinct peak location of this segment.
+    for (std::size_t a = first; a < r; ++a) {
+      bool done = false;
+      for (std::size_t q = first; q < a; ++q) done = done || peak_fraction_[q] == peak_fraction_[a];
+      if (done) continue;
+      if (!evaluatePoint(builder, {j, peak_fraction_[a]}, gp, &point_jac)) return false;
+      for (std::size_t q = a; q < r; ++q) {
+        if (peak_fraction_[q] == peak_fraction_[a]) {
+          dg_dT->row(static_cast<Eigen::Index>(q)) = point_jac.row(static_cast<int>(rows_[q].limit));
+        }
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace flemc
