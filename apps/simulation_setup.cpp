@@ -28,13 +28,12 @@ std::unique_ptr<FlatReference> makeSimulationReference(const Config& config,
 
 std::unique_ptr<Controller> makeController(ControllerKind kind, const Config& config,
                                            const Scenario& scenario) {
-  // Until the config has a controller: section the controllers fly their default options.
   switch (kind) {
     case ControllerKind::kFlEmc:
-      return std::make_unique<FlEmcController>(FlEmcOptions{}, config.vehicle,
+      return std::make_unique<FlEmcController>(config.controller.fl_emc, config.vehicle,
                                                scenario.controller_rate_hz);
     case ControllerKind::kSe3:
-      return std::make_unique<Se3Controller>(Se3Options{}, config.vehicle,
+      return std::make_unique<Se3Controller>(config.controller.se3, config.vehicle,
                                              scenario.controller_rate_hz);
   }
   throw CommandError(kExitRuntimeFailure,

@@ -4,7 +4,9 @@
 #include <benchmark/benchmark.h>
 
 #include "flemc/core/closed_loop.hpp"
+#include "flemc/core/fl_emc_controller.hpp"
 #include "flemc/core/hover_reference.hpp"
+#include "flemc/core/se3_controller.hpp"
 
 namespace flemc {
 namespace {
@@ -62,6 +64,19 @@ void BM_SimulatorOnly(benchmark::State& state) {
   runBenchmark(state, hold, state.range(0) != 0);
 }
 BENCHMARK(BM_SimulatorOnly)->Arg(0)->Arg(1)->ArgName("log")->Unit(benchmark::kMillisecond);
+
+/// The closed loop of the target: the FL-EMC controller (default options) in the loop.
+void BM_FlEmcClosedLoop(benchmark::State& state) {
+  FlEmcController controller(FlEmcOptions{}, benchVehicle(), benchScenario().controller_rate_hz);
+  runBenchmark(state, controller, state.range(0) != 0);
+}
+BENCHMARK(BM_FlEmcClosedLoop)->Arg(0)->Arg(1)->ArgName("log")->Unit(benchmark::kMillisecond);
+
+void BM_Se3ClosedLoop(benchmark::State& state) {
+  Se3Controller controller(Se3Options{}, benchVehicle(), benchScenario().controller_rate_hz);
+  runBenchmark(state, controller, state.range(0) != 0);
+}
+BENCHMARK(BM_Se3ClosedLoop)->Arg(0)->Arg(1)->ArgName("log")->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace flemc
