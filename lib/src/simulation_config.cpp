@@ -15,8 +15,14 @@ bool isFolderName(const std::string& name) {
 }
 }  // namespace
 
+void FigureEightSpec::check(const CheckContext& c) const {
+  c.require(amplitude_m.z() == 0.0, "amplitude", "the third entry must be 0 (the curve is flat)");
+}
+
 void SimulationConfig::check(const CheckContext& c) const {
-  c.require(!(trajectory && hover), "hover", "give either trajectory or hover, not both");
+  const int references = (trajectory ? 1 : 0) + (hover ? 1 : 0) + (figure_eight ? 1 : 0);
+  c.require(references <= 1, figure_eight ? "figure_eight" : "hover",
+            "give at most one of trajectory, hover and figure_eight");
   for (std::size_t i = 0; i < controllers.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       c.require(controllers[i] != controllers[j], elementKeyPath("controllers", i),

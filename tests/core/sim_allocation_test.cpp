@@ -64,6 +64,7 @@ TEST(SimAllocation, RunAllocatesNothingWithAReservedLog) {
   scenario.initial_error.position_W_m = Vec3(0.1, 0.0, -0.1);
   scenario.sensors.position.noise_sigma_m = 0.002;
   scenario.sensors.position.latency_s = 0.01;
+  scenario.sensors.position.rate_hz = 100.0;  // the test controller differentiates positions
   scenario.sensors.attitude.noise_sigma_rad = 0.002;
   scenario.sensors.gyro.noise_sigma_rad_s = 0.005;
   scenario.sensors.accelerometer.noise_sigma_m_s2 = 0.05;
@@ -96,6 +97,7 @@ TEST(SimAllocation, FlEmcAndSe3UpdatesAllocateNothing) {
   scenario.duration_s = 1.0;
   scenario.sensors.position.noise_sigma_m = 0.002;
   scenario.sensors.position.latency_s = 0.01;
+  scenario.sensors.position.rate_hz = 100.0;  // the test controller differentiates positions
   scenario.sensors.gyro.noise_sigma_rad_s = 0.005;
   scenario.sensors.accelerometer.noise_sigma_m_s2 = 0.05;
   scenario.wind.mean_W_m_s = Vec3(3.0, 0.0, 0.0);

@@ -104,6 +104,11 @@ TEST(SimConfig, BadScenarioConfigsNameKeyFileAndLine) {
   expectError(errorAfter("[se3]", "[se3, se3]"), "simulation.controllers[1]", 3);
   expectError(errorAfter("[se3]", "[]"), "simulation.controllers", 3);
   expectError(errorAfter("  hover:", "  trajectory: t.yaml\n  hover:"), "simulation.hover", 5);
+  expectError(errorAfter("  hover:", "  figure_eight: {period: 4}\n  hover:"),
+              "simulation.figure_eight", 4);
+  expectError(errorAfter("  hover: {position: [0, 0, 2], yaw: 0.5, duration: 4}",
+                         "  figure_eight: {amplitude: [2, 1, 1]}"),
+              "simulation.figure_eight.amplitude", 4);
 }
 
 TEST(SimConfig, DefaultsAreValid) {

@@ -17,7 +17,10 @@ namespace flemc {
 
 struct PositionSensorOptions {
   bool enabled = true;
-  double rate_hz = 200.0;       ///< [Hz]
+  /// 250 Hz divides the default controller (500 Hz) and physics (1 kHz) rates: every sample is
+  /// taken at a control instant. A rate that does not divide the controller rate delivers
+  /// samples up to one control period old, which the controller cannot tell (no time stamp).
+  double rate_hz = 250.0;       ///< [Hz]
   double latency_s = 0.0;       ///< delay from sampling to delivery [s]
   double noise_sigma_m = 0.0;   ///< white noise per W axis [m]
 

@@ -4,6 +4,7 @@
 //     controllers: [fl_emc, se3]            # one run per controller and scenario
 //     trajectory: out/plan/trajectory.yaml  # the reference: a file from `flemc plan` (.yaml/.csv)
 //     hover: {position: [0, 0, 1], yaw: 0, duration: 10}  # or hold a point
+//     figure_eight: {amplitude: [2, 1, 0], period: 5}     # or an analytic figure-eight
 //                                           # (neither: the config's plan: section)
 //     write_logs: true                      # DIR/<scenario>/<controller>/log.csv
 //     scenarios:
@@ -44,12 +45,33 @@ struct HoverReferenceSpec {
   }
 };
 
+/// The analytic figure-eight of figure_eight_reference.hpp.
+struct FigureEightSpec {
+  Vec3 center_W_m = Vec3(0.0, 0.0, 1.0);
+  Vec3 amplitude_m = Vec3(2.0, 1.0, 0.0);  ///< [a_x, a_y, unused]: x = a_x sin(w t), y = a_y sin(2 w t)
+  double period_s = 5.0;
+  double psi_rad = 0.0;
+  double duration_s = 10.0;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("center", center_W_m, "centre of the figure-eight in the world frame [m]");
+    v.field("amplitude", amplitude_m,
+            "[a_x, a_y, 0]: x = a_x sin(w t), y = a_y sin(2 w t) about the centre [m]");
+    v.field("period", period_s, "time of one figure-eight, 2 pi / w [s]", Positive{});
+    v.field("yaw", psi_rad, "constant heading (the report's XYZ psi) [rad]");
+    v.field("duration", duration_s, "reference duration [s]", Positive{});
+  }
+  void check(const CheckContext& c) const;
+};
+
 struct SimulationConfig {
   std::vector<ControllerKind> controllers{ControllerKind::kFlEmc, ControllerKind::kSe3};
   /// The reference: a trajectory file written by `flemc plan` (.yaml or .csv, relative to the
   /// config's folder), or a hover point; neither: the config's plan: section.
   std::optional<std::string> trajectory;
   std::optional<HoverReferenceSpec> hover;
+  std::optional<FigureEightSpec> figure_eight;
   bool write_logs = true;
   std::vector<Scenario> scenarios{Scenario{}};
 
@@ -62,6 +84,7 @@ struct SimulationConfig {
             "config; neither trajectory nor hover: the config's plan: section",
             NonEmpty{});
     v.field("hover", hover, "reference: hold a point instead of following a trajectory");
+    v.field("figure_eight", figure_eight, "reference: an analytic figure-eight");
     v.field("write_logs", write_logs, "write <out>/<scenario>/<controller>/log.csv");
     v.field("scenarios", scenarios, "named scenarios, each run with every controller",
             NonEmpty{});
