@@ -17,14 +17,5 @@ void registerIdentifyCommand(CLI::App& app) {
   registerPendingCommand(app, "identify", "Identify vehicle parameters from flight logs",
                          "issue 6");
 }
-void registerDemoCommand(CLI::App& app) {
-  registerPendingCommand(app, "demo",
-                         "Run the whole pipeline on a config (default data/configs/demo.yaml)",
-                         "issue 7");
-}
-void registerLogCommand(CLI::App& app) {
-  registerPendingCommand(app, "log", "Show what a flight log holds (signals, rates, gaps)",
-                         "issue 6");
-}
 
 }  // namespace flemc::cli

@@ -13,7 +13,7 @@
 #include "flemc/core/atomic_file.hpp"
 #include "flemc/core/closed_loop.hpp"
 #include "flemc/core/config.hpp"
-#include "flemc/core/flight_log.hpp"
+#include "flemc/core/simulation_log.hpp"
 #include "flemc/core/simulation_report.hpp"
 #include "simulation_setup.hpp"
 
@@ -35,7 +35,7 @@ void runSimulate(const SimulateOptions& options) {
   const SimulationConfig& sim = config.simulation;
 
   std::vector<SimulationRecord> records;
-  FlightLog log;
+  SimulationLog log;
   for (const Scenario& scenario : sim.scenarios) {
     ClosedLoopSimulator simulator(config.vehicle, scenario);
     log.reserve(simulator.logRowCount(*reference));
@@ -48,7 +48,7 @@ void runSimulate(const SimulateOptions& options) {
         throw CommandError(kExitUsageError, "simulate: scenario " + scenario.name + ": " + e.what());
       }
       if (sim.write_logs)
-        writeFlightLogCsv(log, out_dir / scenario.name / record.controller / "log.csv");
+        writeSimulationLogCsv(log, out_dir / scenario.name / record.controller / "log.csv");
       records.push_back(std::move(record));
     }
   }

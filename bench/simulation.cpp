@@ -49,7 +49,7 @@ void runBenchmark(benchmark::State& state, Controller& controller, bool with_log
   const Vehicle v = benchVehicle();
   ClosedLoopSimulator sim(v, benchScenario());
   const HoverReference reference(Vec3(0.0, 0.0, 1.0), 0.0, kDuration_s);
-  FlightLog log;
+  SimulationLog log;
   log.reserve(sim.logRowCount(reference));
   for (auto _ : state) {
     SimulationResult r = sim.run(controller, reference, with_log ? &log : nullptr);

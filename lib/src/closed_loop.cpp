@@ -136,7 +136,7 @@ TruthState ClosedLoopSimulator::initialState(const FlatReference& reference) con
 }
 
 SimulationResult ClosedLoopSimulator::run(Controller& controller, const FlatReference& reference,
-                                          FlightLog* log) {
+                                          SimulationLog* log) {
   const auto wall_start = std::chrono::steady_clock::now();
   const int control_steps = controlStepCount(reference);
   const double control_period_s = 1.0 / scenario_.controller_rate_hz;
@@ -187,7 +187,7 @@ SimulationResult ClosedLoopSimulator::run(Controller& controller, const FlatRefe
     if (t_s + kSensorTimeTolerance_s >= scenario_.metrics_start_s)
       metrics.add(position_error_m, yaw_error_rad, tilt_rad, torque_Nm, saturated);
     if (log != nullptr) {
-      FlightLogRow& row = log->rows.emplace_back();
+      SimulationLogRow& row = log->rows.emplace_back();
       row[kLogT] = t_s;
       const Vec4 q = wxyzFromQuaternion(x.body.q_WB);
       const Vec3& gyro = sensors_.lastGyroB();

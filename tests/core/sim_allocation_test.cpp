@@ -76,7 +76,7 @@ TEST(SimAllocation, RunAllocatesNothingWithAReservedLog) {
   ClosedLoopSimulator sim(v, scenario);
   const HoverReference reference(Vec3(0.0, 0.0, 1.0), 0.2, 2.0);
   testing::TestController controller(v);
-  FlightLog log;
+  SimulationLog log;
   log.reserve(sim.logRowCount(reference));
 
   g_allocations = 0;

@@ -32,8 +32,8 @@ Scenario hoverScenario(double duration_s) {
   return s;
 }
 
-bool allFinite(const FlightLog& log) {
-  for (const FlightLogRow& row : log.rows)
+bool allFinite(const SimulationLog& log) {
+  for (const SimulationLogRow& row : log.rows)
     for (double value : row)
       if (!std::isfinite(value)) return false;
   return true;
@@ -46,7 +46,7 @@ TEST(SimClosedLoop, TestControllerConvergesToHoverAndTheLogRecordsIt) {
   ClosedLoopSimulator sim(v, scenario);
   const HoverReference reference(Vec3(1.0, 2.0, 3.0), 0.0, 6.0);
   TestController controller(v);
-  FlightLog log;
+  SimulationLog log;
   const SimulationResult result = sim.run(controller, reference, &log);
   ASSERT_FALSE(result.metrics.diverged) << describe(result.cause);
   EXPECT_EQ(result.control_steps, 3000);
@@ -60,12 +60,12 @@ TEST(SimClosedLoop, TestControllerConvergesToHoverAndTheLogRecordsIt) {
 
   ASSERT_EQ(log.rows.size(), 3000u);
   EXPECT_TRUE(allFinite(log));
-  const FlightLogRow& first = log.rows.front();
+  const SimulationLogRow& first = log.rows.front();
   EXPECT_EQ(first[kLogT], 0.0);
   EXPECT_NEAR(first[kLogPx], 1.2, 1e-12);  // reference + initial error
   EXPECT_NEAR(first[kLogPzRef], 3.0, 1e-15);
   EXPECT_NEAR(log.rows[1][kLogT], 1.0 / 500.0, 1e-15);
-  const FlightLogRow& last = log.rows.back();
+  const SimulationLogRow& last = log.rows.back();
   EXPECT_NEAR(last[kLogPx], 1.0, 1e-4);
   // Hovering: the accelerometer reads +g along z_B, the rotors near the hover speed.
   EXPECT_NEAR(last[kLogAz], kGravity, 1e-3);
@@ -108,18 +108,18 @@ TEST(SimClosedLoop, SameSeedGivesBitIdenticalLogs) {
     s.seed = seed;
     ClosedLoopSimulator sim(dragging, s);
     TestController controller(dragging);
-    FlightLog log;
+    SimulationLog log;
     sim.run(controller, reference, &log);
     return log;
   };
-  const FlightLog a = runLog(31), b = runLog(31), c = runLog(32);
+  const SimulationLog a = runLog(31), b = runLog(31), c = runLog(32);
   ASSERT_EQ(a.rows.size(), b.rows.size());
   EXPECT_TRUE(a.rows == b.rows);
   EXPECT_FALSE(a.rows == c.rows);
   // Re-running the same simulator object restarts every stream.
   ClosedLoopSimulator sim(dragging, scenario);
   TestController controller(dragging);
-  FlightLog first, second;
+  SimulationLog first, second;
   sim.run(controller, reference, &first);
   sim.run(controller, reference, &second);
   EXPECT_TRUE(first.rows == second.rows);
@@ -134,7 +134,7 @@ TEST(SimClosedLoop, FreeFallStopsAtThePositionBound) {
   ClosedLoopSimulator sim(v, scenario);
   const HoverReference reference(Vec3::Zero(), 0.0, 5.0);
   ConstantController off(Vec4::Zero());
-  FlightLog log;
+  SimulationLog log;
   const SimulationResult r = sim.run(off, reference, &log);
   ASSERT_TRUE(r.metrics.diverged);
   EXPECT_EQ(r.cause, DivergenceCause::kPositionErrorBound);
@@ -176,7 +176,7 @@ TEST(SimClosedLoop, NonFiniteCommandStopsCleanly) {
   ClosedLoopSimulator sim(v, scenario);
   const HoverReference reference(Vec3::Zero(), 0.0, 1.0);
   ConstantController broken(Vec4(400.0, std::numeric_limits<double>::quiet_NaN(), 400.0, 400.0));
-  FlightLog log;
+  SimulationLog log;
   const SimulationResult r = sim.run(broken, reference, &log);
   ASSERT_TRUE(r.metrics.diverged);
   EXPECT_EQ(r.cause, DivergenceCause::kNonFiniteCommand);

@@ -14,7 +14,7 @@
 
 #include "flemc/core/control_interface.hpp"
 #include "flemc/core/fl_domain.hpp"
-#include "flemc/core/flight_log.hpp"
+#include "flemc/core/simulation_log.hpp"
 #include "flemc/core/scenario.hpp"
 #include "flemc/core/sensors.hpp"
 #include "flemc/core/truth_model.hpp"
@@ -65,7 +65,7 @@ class ClosedLoopSimulator {
   /// when that is 0. Throws std::invalid_argument if the reference at t = 0 lies outside D.
   /// If `log` is given it is cleared and receives one row per control step.
   SimulationResult run(Controller& controller, const FlatReference& reference,
-                       FlightLog* log = nullptr);
+                       SimulationLog* log = nullptr);
 
   /// Rows a log needs for this scenario and reference (reserve this many before run()).
   std::size_t logRowCount(const FlatReference& reference) const;
