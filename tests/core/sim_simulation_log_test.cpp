@@ -21,7 +21,7 @@ std::vector<std::string> split(const std::string& line) {
   return out;
 }
 
-TEST(SimFlightLog, HeaderStartsWithTheCanonicalSchema) {
+TEST(SimSimulationLog, HeaderStartsWithTheCanonicalSchema) {
   const std::string canonical =
       "t,px,py,pz,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,ax,ay,az,m1,m2,m3,m4,rpm1,rpm2,rpm3,rpm4";
   const std::string csv = simulationLogCsv(SimulationLog{});
@@ -30,7 +30,7 @@ TEST(SimFlightLog, HeaderStartsWithTheCanonicalSchema) {
   EXPECT_EQ(csv, canonical + ",px_ref,py_ref,pz_ref,yaw_ref,dist_x,dist_y,dist_z,dist_psi\n");
 }
 
-TEST(SimFlightLog, NumbersRoundTripAndFileIsWrittenAtomically) {
+TEST(SimSimulationLog, NumbersRoundTripAndFileIsWrittenAtomically) {
   SimulationLog log;
   SimulationLogRow row{};
   for (int c = 0; c < kLogColumnCount; ++c) row[c] = 0.1 * c - 1.0 / 3.0 + 1e-17 * c;
@@ -63,7 +63,7 @@ TEST(SimFlightLog, NumbersRoundTripAndFileIsWrittenAtomically) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(SimFlightLog, UnwritableTargetThrows) {
+TEST(SimSimulationLog, UnwritableTargetThrows) {
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "flemc_log_blocked";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
