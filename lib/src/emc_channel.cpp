@@ -12,13 +12,12 @@ namespace {
 
 /// Single-output gain of one predictor block for samples every gap steps, in normalised
 /// coordinates: the block (A_b, c = e_1^T) gets L_b = A_b^-(gap-1) L' with
-/// eig(A_b^gap - L' c) = eigenvalues^gap.
-EmcVector placeBlockGain(const EmcMatrix& A_b, std::span<const double> eigenvalues, int gap) {
+/// eig(A_b^gap - L' c) = eigenvalues^gap. A_gap_minus_1 = A_b^(gap-1) (unit upper triangular,
+/// like A_b).
+EmcVector placeBlockGain(const EmcMatrix& A_b, const EmcMatrix& A_gap_minus_1,
+                         std::span<const double> eigenvalues, int gap) {
   const int nb = static_cast<int>(A_b.rows());
-  EmcMatrix A_gap_minus_1 = EmcMatrix::Identity(nb, nb);
-  for (int k = 1; k < gap; ++k) A_gap_minus_1 = (A_gap_minus_1 * A_b).eval();
   const EmcMatrix A_gap = A_gap_minus_1 * A_b;
-
   // Q = diag(gap^k) makes Q A_gap Q^-1 O(1) (A_gap(i, j) grows like gap^(j-i)); c Q^-1 = c.
   EmcVector q(nb);
   q(0) = 1.0;
@@ -31,7 +30,7 @@ EmcVector placeBlockGain(const EmcMatrix& A_b, std::span<const double> eigenvalu
   const EmcVector L_scaled =
       placeOutputInjection(A_scaled, c, std::span<const double>(powered.data(), nb));
   const EmcVector L_prime = q.cwiseInverse().asDiagonal() * L_scaled;
-  return A_gap_minus_1.partialPivLu().solve(L_prime);
+  return A_gap_minus_1.triangularView<Eigen::UnitUpper>().solve(L_prime);
 }
 
 }  // namespace
@@ -59,20 +58,27 @@ EmcChannelDesign::EmcChannelDesign(const EmbeddedModelSpec& spec,
   const EmcRow K_n = placeStateFeedback(A_n.topLeftCorner(n, n), B_n.head(n), control_eigenvalues);
   K_ = K_n.cwiseProduct(d.head(n).transpose()) / T_n;
 
-  // L = D^-1 L~ D_y, column by column and block by block.
-  for (int gap = 1; gap <= kMaxSampleGap; ++gap) {
-    EmcGainMatrix& L = L_by_gap_[gap - 1];
-    L = EmcGainMatrix::Zero(N, p);
-    for (int j = 0; j < p; ++j) {
-      const int begin = blockBegin(j);
-      const int size = blockEnd(j) - begin;
-      const EmcVector L_block = placeBlockGain(
-          A_n.block(begin, begin, size, size),
-          predictor_eigenvalues.subspan(static_cast<size_t>(begin), static_cast<size_t>(size)),
-          gap);
-      for (int i = 0; i < size; ++i) L(begin + i, j) = L_block(i) * d(begin) / d(begin + i);
+  // L = D^-1 L~ D_y, column by column and block by block; A_b^(gap-1) carried across gaps.
+  for (EmcFixedGain& L : L_by_gap_) L.setZero();
+  for (int j = 0; j < p; ++j) {
+    const int begin = blockBegin(j);
+    const int size = blockEnd(j) - begin;
+    const EmcMatrix A_b = A_n.block(begin, begin, size, size);
+    const auto poles =
+        predictor_eigenvalues.subspan(static_cast<size_t>(begin), static_cast<size_t>(size));
+    EmcMatrix A_power = EmcMatrix::Identity(size, size);
+    for (int gap = 1; gap <= kMaxSampleGap; ++gap) {
+      const EmcVector L_block = placeBlockGain(A_b, A_power, poles, gap);
+      for (int i = 0; i < size; ++i) {
+        L_by_gap_[gap - 1](begin + i, j) = L_block(i) * d(begin) / d(begin + i);
+      }
+      A_power = (A_power * A_b).eval();
     }
   }
+  A_padded_.setZero();
+  A_padded_.topLeftCorner(N, N) = model_.A;
+  B_padded_.setZero();
+  B_padded_.head(N) = model_.B;
 }
 
 int EmcChannelDesign::blockEnd(int output) const {
@@ -80,13 +86,15 @@ int EmcChannelDesign::blockEnd(int output) const {
                                          : model_.num_states;
 }
 
-const EmcGainMatrix& EmcChannelDesign::predictorGain(int gap_steps) const {
-  return L_by_gap_[std::clamp(gap_steps, 1, kMaxSampleGap) - 1];
+EmcGainMatrix EmcChannelDesign::predictorGain(int gap_steps) const {
+  return paddedPredictorGain(gap_steps).topLeftCorner(model_.num_states, model_.num_outputs);
 }
 
-void EmcChannel::reset([[maybe_unused]] const EmcChannelDesign& design, const EmcVector& x0) {
+void EmcChannel::reset(const EmcChannelDesign& design, const EmcVector& x0) {
   assert(x0.size() == design.model().num_states);
-  x_hat_ = x0;
+  num_states_ = design.model().num_states;
+  x_hat_.setZero();
+  x_hat_.head(num_states_) = x0;
   steps_since_sample_.fill(0);
 }
 
@@ -100,16 +108,17 @@ double EmcChannel::control(const EmcChannelDesign& design, const EmcVector& x_re
 void EmcChannel::predict(const EmcChannelDesign& design, double w, const EmcOutputVector& y,
                          const FreshSamples& fresh) {
   const EmbeddedModel& model = design.model();
-  // Innovations use the prediction x^(i) before it is advanced.
-  EmcVector correction = EmcVector::Zero(model.num_states);
+  // Innovations use the prediction x^(i) before it is advanced. Padded fixed-size arithmetic:
+  // the states beyond N stay zero (zero rows and columns in A, B and L).
+  EmcFixedVector correction = EmcFixedVector::Zero();
   for (int j = 0; j < model.num_outputs; ++j) {
     ++steps_since_sample_[j];
     if (!fresh[j]) continue;
     const double innovation = y(j) - x_hat_(model.spec.measured.index[j]);
-    correction += design.predictorGain(steps_since_sample_[j]).col(j) * innovation;
+    correction += design.paddedPredictorGain(steps_since_sample_[j]).col(j) * innovation;
     steps_since_sample_[j] = 0;
   }
-  x_hat_ = model.A * x_hat_ + model.B * w + correction;
+  x_hat_ = design.paddedA() * x_hat_ + design.paddedB() * w + correction;
 }
 
 }  // namespace flemc

@@ -23,6 +23,7 @@
 // - All placement runs in normalised coordinates (emc_model.hpp), further scaled by diag(M^k)
 //   for the M-step block models, so Ackermann's formula only sees O(1) numbers.
 
+#include <algorithm>
 #include <array>
 #include <span>
 
@@ -32,6 +33,11 @@ namespace flemc {
 
 /// Longest gap between two samples of one sensor, in control steps, with its own predictor gain.
 inline constexpr int kMaxSampleGap = 64;
+
+/// Run-time storage: fixed maximum size, unused states zero (fixed-size arithmetic is unrolled).
+using EmcFixedVector = Eigen::Matrix<double, kMaxEmcStates, 1>;
+using EmcFixedMatrix = Eigen::Matrix<double, kMaxEmcStates, kMaxEmcStates>;
+using EmcFixedGain = Eigen::Matrix<double, kMaxEmcStates, kMaxEmcOutputs>;
 
 class EmcChannelDesign {
  public:
@@ -47,7 +53,13 @@ class EmcChannelDesign {
   const EmcRow& stateFeedback() const { return K_; }
   /// The N x p predictor gain used when output j's sample arrives gap_steps after its previous
   /// one (column j; gap_steps clamped to [1, kMaxSampleGap]).
-  const EmcGainMatrix& predictorGain(int gap_steps) const;
+  EmcGainMatrix predictorGain(int gap_steps) const;
+  /// The same, zero-padded to the maximum size (run time).
+  const EmcFixedGain& paddedPredictorGain(int gap_steps) const {
+    return L_by_gap_[std::clamp(gap_steps, 1, kMaxSampleGap) - 1];
+  }
+  const EmcFixedMatrix& paddedA() const { return A_padded_; }
+  const EmcFixedVector& paddedB() const { return B_padded_; }
   /// First state corrected by output j; output j corrects states [blockBegin(j), blockEnd(j)).
   int blockBegin(int output) const { return model_.spec.measured.index[output]; }
   int blockEnd(int output) const;
@@ -62,7 +74,9 @@ class EmcChannelDesign {
  private:
   EmbeddedModel model_;
   EmcRow K_;
-  std::array<EmcGainMatrix, kMaxSampleGap> L_by_gap_;
+  std::array<EmcFixedGain, kMaxSampleGap> L_by_gap_;
+  EmcFixedMatrix A_padded_;
+  EmcFixedVector B_padded_;
   std::array<double, kMaxEmcStates> control_eigenvalues_{};
   std::array<double, kMaxEmcStates> predictor_eigenvalues_{};
 };
@@ -85,14 +99,15 @@ class EmcChannel {
   void predict(const EmcChannelDesign& design, double w, const EmcOutputVector& y,
                const FreshSamples& fresh);
 
-  const EmcVector& state() const { return x_hat_; }
-  EmcVector& mutableState() { return x_hat_; }
+  /// x^ (the N states of the channel).
+  Eigen::VectorBlock<const EmcFixedVector> state() const { return x_hat_.head(num_states_); }
   double disturbance(const EmcChannelDesign& design) const {
     return x_hat_(design.model().chain_order);
   }
 
  private:
-  EmcVector x_hat_;
+  EmcFixedVector x_hat_ = EmcFixedVector::Zero();
+  int num_states_ = 0;
   std::array<int, kMaxEmcOutputs> steps_since_sample_{};
 };
 
