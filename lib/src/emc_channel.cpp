@@ -91,11 +91,19 @@ EmcGainMatrix EmcChannelDesign::predictorGain(int gap_steps) const {
 }
 
 void EmcChannel::reset(const EmcChannelDesign& design, const EmcVector& x0) {
+  const EmbeddedModelSpec& spec = design.model().spec;
   assert(x0.size() == design.model().num_states);
   num_states_ = design.model().num_states;
   x_hat_.setZero();
   x_hat_.head(num_states_) = x0;
+  x_delayed_ = x_hat_;
   steps_since_sample_.fill(0);
+  const int D = spec.maxDelay();
+  commands_.reset(D, 0.0);
+  history_filled_ = false;
+  for (int j = 0; j < kMaxEmcOutputs; ++j) {
+    aligners_[j].reset(j < spec.measured.count ? D - spec.delay_steps[j] : 0, Sample{});
+  }
 }
 
 double EmcChannel::control(const EmcChannelDesign& design, const EmcVector& x_ref,
@@ -108,17 +116,28 @@ double EmcChannel::control(const EmcChannelDesign& design, const EmcVector& x_re
 void EmcChannel::predict(const EmcChannelDesign& design, double w, const EmcOutputVector& y,
                          const FreshSamples& fresh) {
   const EmbeddedModel& model = design.model();
-  // Innovations use the prediction x^(i) before it is advanced. Padded fixed-size arithmetic:
-  // the states beyond N stay zero (zero rows and columns in A, B and L).
+  const int D = commands_.delay();
+  if (!history_filled_) {
+    for (int k = 0; k < D; ++k) commands_.push(w);
+    history_filled_ = true;
+  }
+  // Innovations use the (delayed) prediction before it is advanced. Padded fixed-size
+  // arithmetic: the states beyond N stay zero (zero rows and columns in A, B and L).
   EmcFixedVector correction = EmcFixedVector::Zero();
   for (int j = 0; j < model.num_outputs; ++j) {
+    const Sample aligned = aligners_[j].push(Sample{fresh[j] ? y(j) : 0.0, fresh[j]});
     ++steps_since_sample_[j];
-    if (!fresh[j]) continue;
-    const double innovation = y(j) - x_hat_(model.spec.measured.index[j]);
+    if (!aligned.fresh) continue;
+    const double innovation = aligned.value - x_delayed_(model.spec.measured.index[j]);
     correction += design.paddedPredictorGain(steps_since_sample_[j]).col(j) * innovation;
     steps_since_sample_[j] = 0;
   }
-  x_hat_ = design.paddedA() * x_hat_ + design.paddedB() * w + correction;
+  const double w_then = commands_.push(w);  // w(i - D); w itself when D = 0
+  x_delayed_ = design.paddedA() * x_delayed_ + design.paddedB() * w_then + correction;
+  x_hat_ = x_delayed_;
+  for (int k = 0; k < D; ++k) {
+    x_hat_ = design.paddedA() * x_hat_ + design.paddedB() * commands_.at(k);
+  }
 }
 
 }  // namespace flemc

@@ -1,5 +1,6 @@
 #include "flemc/core/emc_model.hpp"
 
+#include <algorithm>
 #include <cassert>
 
 namespace flemc {
@@ -40,12 +41,23 @@ const char* EmbeddedModelSpec::violatedRule() const {
   if (measured.count < 1 || measured.index[0] != 0) {
     return "the channel output (chain derivative 0) must be measured";
   }
+  for (int j = 0; j < measured.count; ++j) {
+    if (delay_steps[j] < 0 || delay_steps[j] > kMaxCompensatedDelay) {
+      return "measurement delays must be in [0, 32] control steps";
+    }
+  }
   for (int j = 1; j < measured.count; ++j) {
     if (measured.index[j] <= measured.index[j - 1] || measured.index[j] >= chain_order) {
       return "measured derivatives must be ascending and below the chain order";
     }
   }
   return nullptr;
+}
+
+int EmbeddedModelSpec::maxDelay() const {
+  int delay = 0;
+  for (int j = 0; j < measured.count; ++j) delay = std::max(delay, delay_steps[j]);
+  return delay;
 }
 
 EmbeddedModel makeEmbeddedModel(const EmbeddedModelSpec& spec) {

@@ -22,6 +22,12 @@
 //   kMaxSampleGap are tabulated; longer gaps use the last entry.
 // - All placement runs in normalised coordinates (emc_model.hpp), further scaled by diag(M^k)
 //   for the M-step block models, so Ackermann's formula only sees O(1) numbers.
+//
+// Sensor latency (spec.delay_steps). With D the largest delay, the predictor above runs D steps
+// in the past: its state x^_D estimates x(i - D), every output's samples are held until they
+// describe time i - D (output j by D - d_j steps), and the commands of the last D steps are
+// kept. The current prediction x^(i) = A^D x^_D + sum A^(D-1-k) B w(i-D+k) feeds the control
+// law. The model is exact, so the prediction error evolves as designed, only D steps later.
 
 #include <algorithm>
 #include <array>
@@ -84,31 +90,66 @@ class EmcChannelDesign {
 /// Which outputs have a fresh sample this step.
 using FreshSamples = std::array<bool, kMaxEmcOutputs>;
 
+/// Fixed-capacity delay line: push(x) returns the value pushed `delay` calls earlier.
+template <typename T, int Capacity>
+class DelayLine {
+ public:
+  void reset(int delay, const T& fill) {
+    delay_ = delay;
+    head_ = 0;
+    values_.fill(fill);
+  }
+  T push(const T& x) {
+    if (delay_ == 0) return x;
+    const T out = values_[head_];
+    values_[head_] = x;
+    head_ = (head_ + 1) % delay_;
+    return out;
+  }
+  /// The k-th oldest value held (k in [0, delay)).
+  const T& at(int k) const { return values_[(head_ + k) % delay_]; }
+  int delay() const { return delay_; }
+
+ private:
+  std::array<T, Capacity> values_{};
+  int delay_ = 0;
+  int head_ = 0;
+};
+
 /// Run-time state of one channel. The design is passed to every call (model/data split), so a
 /// controller may share one design between channels (x and y).
 class EmcChannel {
  public:
-  /// x^ = x0 (size N), sample counters cleared.
+  /// x^ = x0 (size N), sample counters cleared; with delays, x^_D = x0 too and the command
+  /// history is filled with the first command predict() receives.
   void reset(const EmcChannelDesign& design, const EmcVector& x0);
 
   /// w = u_ref - K (x^_c - x_ref) - d^ (x_ref: the chain part, size n).
   double control(const EmcChannelDesign& design, const EmcVector& x_ref, double u_ref) const;
 
   /// One predictor step with the command w that was actually applied; y holds one value per
-  /// output, read only where fresh[j] is true.
+  /// output (as sampled, i.e. delay_steps[j] old), read only where fresh[j] is true.
   void predict(const EmcChannelDesign& design, double w, const EmcOutputVector& y,
                const FreshSamples& fresh);
 
-  /// x^ (the N states of the channel).
+  /// x^ (the N states of the channel), the prediction for the current step.
   Eigen::VectorBlock<const EmcFixedVector> state() const { return x_hat_.head(num_states_); }
   double disturbance(const EmcChannelDesign& design) const {
     return x_hat_(design.model().chain_order);
   }
 
  private:
+  struct Sample {
+    double value = 0.0;
+    bool fresh = false;
+  };
   EmcFixedVector x_hat_ = EmcFixedVector::Zero();
+  EmcFixedVector x_delayed_ = EmcFixedVector::Zero();  ///< x^_D (= x^ without delays)
   int num_states_ = 0;
   std::array<int, kMaxEmcOutputs> steps_since_sample_{};
+  bool history_filled_ = false;
+  DelayLine<double, kMaxCompensatedDelay> commands_;
+  std::array<DelayLine<Sample, kMaxCompensatedDelay>, kMaxEmcOutputs> aligners_;
 };
 
 }  // namespace flemc

@@ -69,11 +69,20 @@ struct MeasuredDerivatives {
   std::span<const int> view() const { return {index.data(), static_cast<size_t>(count)}; }
 };
 
+/// Longest measurement delay a channel compensates [control steps].
+inline constexpr int kMaxCompensatedDelay = 32;
+
 struct EmbeddedModelSpec {
   int chain_order = kMaxChainOrder;
   DisturbanceOrder disturbance_order = DisturbanceOrder::kRandomWalk;
   MeasuredDerivatives measured = MeasuredDerivatives::of(std::array{0});
   double step_s = 0.002;  ///< controller period T [s]
+  /// Output j's samples describe the state delay_steps[j] control steps earlier (sensor
+  /// latency); the predictor compensates it (emc_channel.hpp). In [0, kMaxCompensatedDelay].
+  std::array<int, kMaxEmcOutputs> delay_steps{};
+
+  /// The largest delay over the outputs.
+  int maxDelay() const;
 
   /// nullptr when the spec is consistent, else the violated rule.
   const char* violatedRule() const;
