@@ -1,0 +1,54 @@
+#pragma once
+// What the tuner minimises, independent of any controller: a candidate (parameter values) is
+// scored on a fixed list of scenarios, each giving a finite cost; the scenario costs are then
+// aggregated (mean or max). Each scenario's random numbers are fixed by the scenario itself
+// (common random numbers), so the cost is a deterministic function of the candidate.
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "flemc/optim/parameter_space.hpp"
+
+namespace flemc {
+
+class ThreadPool;
+
+class CostEvaluator {
+ public:
+  virtual ~CostEvaluator() = default;
+  virtual std::size_t scenarioCount() const = 0;
+  virtual std::string scenarioName(std::size_t scenario) const = 0;
+  /// A cheap check before any scenario runs: returns a finite penalty cost when the candidate is
+  /// rejected outright (every scenario then gets this cost), nothing when it must be simulated.
+  virtual std::optional<double> rejectionCost(const ParameterValues& /*candidate*/) const {
+    return std::nullopt;
+  }
+  /// Cost of one scenario: finite, deterministic in (candidate, scenario), and safe to call
+  /// concurrently from several threads for different scenarios.
+  virtual double scenarioCost(const ParameterValues& candidate, std::size_t scenario) const = 0;
+};
+
+enum class CostAggregate { kMean, kMax };
+/// "mean" or "max"; throws std::invalid_argument otherwise.
+CostAggregate parseCostAggregate(std::string_view word);
+std::string_view toString(CostAggregate aggregate);
+
+struct CandidateCost {
+  std::vector<double> scenario_costs;  ///< one per scenario, in the evaluator's order
+  double cost = 0.0;                   ///< aggregate of scenario_costs
+  bool rejected = false;               ///< rejected by the pre-check (no scenario simulated)
+};
+
+/// Aggregates in index order (the same floating-point sum whatever produced the values).
+double aggregateCosts(const std::vector<double>& scenario_costs, CostAggregate aggregate);
+
+/// Scores one candidate: the pre-check, then every scenario on the pool (or serially when pool
+/// is null), then the aggregate. Throws std::logic_error naming the scenario if the evaluator
+/// breaks its contract (a non-finite cost), and rethrows what a scenario throws.
+CandidateCost evaluateCandidate(const CostEvaluator& evaluator, const ParameterValues& candidate,
+                                CostAggregate aggregate, ThreadPool* pool);
+
+}  // namespace flemc

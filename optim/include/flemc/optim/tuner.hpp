@@ -1,0 +1,127 @@
+#pragma once
+// The generic tuner: an NLopt global stage over the unit box of a ParameterSpace, then a local
+// polish from the best point found, under an evaluation budget and a wall-clock budget.
+//
+// Determinism: the cost is a deterministic function of the candidate (common random numbers),
+// NLopt's random generator is seeded with options.seed right before each stage, and every
+// reduction runs in a fixed order, so two runs of one config ask for the same candidates and
+// return the same gains. The wall-clock budget is a safety limit; only the evaluation budget
+// gives a reproducible stopping point.
+//
+// Resume (replay): given the records of an earlier, interrupted run, the tuner restarts the
+// same optimiser with the same seed and answers its first requests from the records instead of
+// evaluating (checking that each requested candidate equals the recorded one bit for bit). The
+// optimiser therefore retraces exactly the same trajectory and continues where the run stopped:
+// an interrupted-then-resumed run ends with the same history and gains as an uninterrupted one.
+
+#include <atomic>
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "flemc/optim/cost_evaluator.hpp"
+#include "flemc/optim/parameter_space.hpp"
+#include "flemc/optim/tune_history.hpp"
+
+namespace flemc {
+
+class ThreadPool;
+
+enum class GlobalAlgorithm { kNone, kCrs2Lm, kIsres, kDirectL, kEsch };
+enum class LocalAlgorithm { kNone, kBobyqa, kSbplx };
+/// NLopt names: "GN_CRS2_LM", "GN_ISRES", "GN_DIRECT_L", "GN_ESCH" or "none".
+GlobalAlgorithm parseGlobalAlgorithm(std::string_view name);
+/// NLopt names: "LN_BOBYQA", "LN_SBPLX" or "none".
+LocalAlgorithm parseLocalAlgorithm(std::string_view name);
+std::string_view toString(GlobalAlgorithm algorithm);
+std::string_view toString(LocalAlgorithm algorithm);
+
+struct TunerOptions {
+  GlobalAlgorithm global_algorithm = GlobalAlgorithm::kCrs2Lm;
+  LocalAlgorithm local_algorithm = LocalAlgorithm::kBobyqa;
+  /// Total evaluations, the initial design included (>= 2).
+  std::size_t max_evaluations = 200;
+  /// Wall-clock limit of the whole run, earlier sessions of a resumed run included [s] (> 0).
+  double max_wall_time_s = 3600.0;
+  /// Share of the evaluations after the initial one given to the global stage, in (0, 1];
+  /// the local stage gets the rest. Ignored when either stage is "none".
+  double global_fraction = 0.7;
+  /// Population of CRS2/ISRES/ESCH; 0 keeps NLopt's default.
+  unsigned population = 0;
+  /// First step of the local stage in unit coordinates (0 < step <= 0.5).
+  double local_initial_step = 0.1;
+  /// The local stage stops when a step changes every unit coordinate by less than this (> 0).
+  double local_xtol = 1e-4;
+  /// Seed of NLopt's random generator (set before each stage).
+  unsigned long seed = 1;
+  CostAggregate aggregate = CostAggregate::kMean;
+  /// Throws std::invalid_argument naming the broken rule.
+  void validate() const;
+};
+
+/// Why the run ended.
+enum class TuneStopReason { kConverged, kEvaluationBudget, kWallTimeBudget, kInterrupted };
+std::string_view toString(TuneStopReason reason);
+
+/// Outcome of one NLopt stage.
+struct StageOutcome {
+  bool ran = false;
+  int nlopt_result = 0;  ///< nlopt_result code (e.g. 5 = MAXEVAL_REACHED, -5 = FORCED_STOP)
+  std::string nlopt_result_name;  ///< NLopt's name of the code ("MAXEVAL_REACHED", ...)
+  std::size_t evaluations = 0;
+};
+
+/// Live state handed to the progress hook after every evaluation.
+struct TuneProgress {
+  std::size_t evaluations = 0;       ///< done so far (replayed ones included)
+  std::size_t replayed = 0;          ///< of which answered from the resumed history
+  std::size_t max_evaluations = 0;
+  double best_cost = 0.0;
+  double elapsed_s = 0.0;            ///< wall time of the run, earlier sessions included
+  double session_elapsed_s = 0.0;    ///< wall time of this session
+  double max_wall_time_s = 0.0;
+  TuneStage stage = TuneStage::kInitial;
+};
+
+struct TuneHooks {
+  /// Called after every evaluation (also replayed ones) in evaluation order. May throw; the
+  /// run then stops and the exception propagates out of runTuner.
+  std::function<void(const EvaluationRecord&, const TuneProgress&)> on_evaluation;
+  /// Polled before every evaluation; when it becomes true the run stops gracefully
+  /// (nlopt force_stop) and returns what it has, with stop reason kInterrupted.
+  const std::atomic<bool>* stop_requested = nullptr;
+};
+
+/// An earlier session to continue (see the replay note at the top of this file).
+struct TuneResume {
+  std::vector<EvaluationRecord> records;
+  double previous_wall_time_s = 0.0;
+};
+
+struct TuneSummary {
+  ParameterValues initial_parameters;
+  CandidateCost initial_cost;
+  ParameterValues best_parameters;
+  CandidateCost best_cost;
+  std::size_t best_evaluation = 0;
+  std::size_t evaluations = 0;        ///< records in history (replayed ones included)
+  std::size_t replayed_evaluations = 0;
+  StageOutcome global;
+  StageOutcome local;
+  TuneStopReason stop_reason = TuneStopReason::kConverged;
+  double wall_time_s = 0.0;           ///< whole run, earlier sessions included
+  double session_wall_time_s = 0.0;
+  std::vector<EvaluationRecord> history;
+};
+
+/// Runs the tuner from `initial` (inside the space's bounds). The pool (may be null: serial)
+/// runs the scenarios of each candidate. Throws std::invalid_argument for bad options, bounds or
+/// a resume history that does not belong to this config; exceptions of the evaluator and hooks
+/// propagate (after NLopt has been stopped cleanly).
+TuneSummary runTuner(const CostEvaluator& evaluator, const ParameterSpace& space,
+                     const ParameterValues& initial, const TunerOptions& options,
+                     ThreadPool* pool, const TuneHooks& hooks = {}, const TuneResume& resume = {});
+
+}  // namespace flemc

@@ -1,0 +1,64 @@
+#include "flemc/optim/cost_evaluator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "flemc/optim/thread_pool.hpp"
+
+namespace flemc {
+
+CostAggregate parseCostAggregate(std::string_view word) {
+  if (word == "mean") return CostAggregate::kMean;
+  if (word == "max") return CostAggregate::kMax;
+  throw std::invalid_argument("unknown aggregate '" + std::string(word) +
+                              "' (expected 'mean' or 'max')");
+}
+
+std::string_view toString(CostAggregate aggregate) {
+  return aggregate == CostAggregate::kMean ? "mean" : "max";
+}
+
+double aggregateCosts(const std::vector<double>& scenario_costs, CostAggregate aggregate) {
+  if (scenario_costs.empty()) throw std::invalid_argument("no scenario costs to aggregate");
+  if (aggregate == CostAggregate::kMax) {
+    return *std::max_element(scenario_costs.begin(), scenario_costs.end());
+  }
+  double sum = 0.0;
+  for (const double c : scenario_costs) sum += c;
+  return sum / static_cast<double>(scenario_costs.size());
+}
+
+CandidateCost evaluateCandidate(const CostEvaluator& evaluator, const ParameterValues& candidate,
+                                CostAggregate aggregate, ThreadPool* pool) {
+  const std::size_t n = evaluator.scenarioCount();
+  if (n == 0) throw std::invalid_argument("the cost evaluator has no scenarios");
+  CandidateCost out;
+  if (const auto penalty = evaluator.rejectionCost(candidate)) {
+    if (!std::isfinite(*penalty)) {
+      throw std::logic_error("the pre-check returned a non-finite rejection cost");
+    }
+    out.scenario_costs.assign(n, *penalty);
+    out.rejected = true;
+  } else {
+    out.scenario_costs.assign(n, 0.0);
+    const auto job = [&](std::size_t i) {
+      out.scenario_costs[i] = evaluator.scenarioCost(candidate, i);
+    };
+    if (pool != nullptr) {
+      pool->parallelFor(n, job);
+    } else {
+      for (std::size_t i = 0; i < n; ++i) job(i);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!std::isfinite(out.scenario_costs[i])) {
+        throw std::logic_error("scenario '" + evaluator.scenarioName(i) +
+                               "' returned a non-finite cost");
+      }
+    }
+  }
+  out.cost = aggregateCosts(out.scenario_costs, aggregate);
+  return out;
+}
+
+}  // namespace flemc

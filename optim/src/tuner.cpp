@@ -1,0 +1,364 @@
+#include "flemc/optim/tuner.hpp"
+
+#include <nlopt.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+
+#include "flemc/optim/thread_pool.hpp"
+
+namespace flemc {
+
+namespace {
+
+struct GlobalName {
+  GlobalAlgorithm algorithm;
+  std::string_view name;
+  nlopt_algorithm nlopt;
+};
+constexpr GlobalName kGlobalNames[] = {
+    {GlobalAlgorithm::kNone, "none", NLOPT_NUM_ALGORITHMS},
+    {GlobalAlgorithm::kCrs2Lm, "GN_CRS2_LM", NLOPT_GN_CRS2_LM},
+    {GlobalAlgorithm::kIsres, "GN_ISRES", NLOPT_GN_ISRES},
+    {GlobalAlgorithm::kDirectL, "GN_DIRECT_L", NLOPT_GN_DIRECT_L},
+    {GlobalAlgorithm::kEsch, "GN_ESCH", NLOPT_GN_ESCH},
+};
+struct LocalName {
+  LocalAlgorithm algorithm;
+  std::string_view name;
+  nlopt_algorithm nlopt;
+};
+constexpr LocalName kLocalNames[] = {
+    {LocalAlgorithm::kNone, "none", NLOPT_NUM_ALGORITHMS},
+    {LocalAlgorithm::kBobyqa, "LN_BOBYQA", NLOPT_LN_BOBYQA},
+    {LocalAlgorithm::kSbplx, "LN_SBPLX", NLOPT_LN_SBPLX},
+};
+
+template <typename Table>
+std::string namesOf(const Table& table) {
+  std::string out;
+  for (const auto& e : table) out += (out.empty() ? "" : ", ") + std::string(e.name);
+  return out;
+}
+
+nlopt_algorithm toNlopt(GlobalAlgorithm a) {
+  for (const auto& e : kGlobalNames) {
+    if (e.algorithm == a) return e.nlopt;
+  }
+  return NLOPT_NUM_ALGORITHMS;
+}
+nlopt_algorithm toNlopt(LocalAlgorithm a) {
+  for (const auto& e : kLocalNames) {
+    if (e.algorithm == a) return e.nlopt;
+  }
+  return NLOPT_NUM_ALGORITHMS;
+}
+
+using Clock = std::chrono::steady_clock;
+
+/// Requests past a stage's evaluation share tolerated before the stage is force-stopped (an
+/// algorithm that never checks maxeval would otherwise ask forever).
+constexpr std::size_t kMaxOverBudgetRequests = 16;
+
+/// Owns an nlopt_opt.
+struct NloptDeleter {
+  void operator()(nlopt_opt opt) const { nlopt_destroy(opt); }
+};
+using NloptHandle = std::unique_ptr<std::remove_pointer_t<nlopt_opt>, NloptDeleter>;
+
+/// State of one tuning session; the NLopt objective is a member function.
+class TuneRun {
+ public:
+  TuneRun(const CostEvaluator& evaluator, const ParameterSpace& space,
+          const TunerOptions& options, ThreadPool* pool, const TuneHooks& hooks,
+          const TuneResume& resume)
+      : evaluator_(evaluator),
+        space_(space),
+        options_(options),
+        pool_(pool),
+        hooks_(hooks),
+        resume_(resume),
+        start_(Clock::now()) {}
+
+  TuneSummary run(const ParameterValues& initial);
+
+ private:
+  static double objective(unsigned n, const double* x, double* grad, void* data);
+  /// Evaluates (or replays) one candidate given in unit coordinates (and, for the initial design,
+  /// its exact physical values); false when the run must stop instead.
+  bool evaluate(const std::vector<double>& unit, double& cost_out,
+                const ParameterValues* exact = nullptr);
+  bool mustStop();
+  double sessionElapsed() const {
+    return std::chrono::duration<double>(Clock::now() - start_).count();
+  }
+  double elapsed() const { return resume_.previous_wall_time_s + sessionElapsed(); }
+  StageOutcome runStage(nlopt_algorithm algorithm, TuneStage stage, std::size_t budget,
+                        std::vector<double>& unit);
+
+  const CostEvaluator& evaluator_;
+  const ParameterSpace& space_;
+  const TunerOptions& options_;
+  ThreadPool* pool_;
+  const TuneHooks& hooks_;
+  const TuneResume& resume_;
+  Clock::time_point start_;
+
+  TuneSummary summary_;
+  std::vector<double> best_unit_;
+  TuneStage stage_ = TuneStage::kInitial;
+  nlopt_opt current_ = nullptr;
+  std::size_t stage_evaluations_ = 0;
+  std::size_t stage_budget_ = 0;
+  std::size_t over_budget_requests_ = 0;
+  std::exception_ptr error_;
+  bool stopped_ = false;
+};
+
+bool TuneRun::mustStop() {
+  if (stopped_) return true;
+  if (hooks_.stop_requested != nullptr && hooks_.stop_requested->load()) {
+    summary_.stop_reason = TuneStopReason::kInterrupted;
+    stopped_ = true;
+  } else if (summary_.history.size() >= options_.max_evaluations) {
+    summary_.stop_reason = TuneStopReason::kEvaluationBudget;
+    stopped_ = true;
+  } else if (summary_.history.size() >= std::max<std::size_t>(1, resume_.records.size()) &&
+             elapsed() >= options_.max_wall_time_s) {
+    // The initial design is always evaluated (the summary reports its cost), and replayed
+    // evaluations are never cut by the clock, so a resume retraces the whole record.
+    summary_.stop_reason = TuneStopReason::kWallTimeBudget;
+    stopped_ = true;
+  }
+  return stopped_;
+}
+
+bool TuneRun::evaluate(const std::vector<double>& unit, double& cost_out,
+                       const ParameterValues* exact) {
+  if (mustStop()) return false;
+  EvaluationRecord record;
+  record.evaluation = summary_.history.size();
+  record.stage = stage_;
+  record.parameters = exact != nullptr ? *exact : space_.fromUnit(unit);
+  if (record.evaluation < resume_.records.size()) {
+    const auto& stored = resume_.records[record.evaluation];
+    if (stored.parameters != record.parameters || stored.stage != record.stage) {
+      throw std::invalid_argument(
+          "resume: evaluation " + std::to_string(record.evaluation) +
+          " of the stored history differs from what the optimiser asks now; the config "
+          "(algorithm, budgets, bounds, seed or initial design) changed since that run");
+    }
+    record = stored;
+    ++summary_.replayed_evaluations;
+  } else {
+    record.cost = evaluateCandidate(evaluator_, record.parameters, options_.aggregate, pool_);
+    const double previous_best =
+        summary_.history.empty() ? std::numeric_limits<double>::infinity()
+                                 : summary_.history.back().best_cost;
+    record.best_cost = std::min(previous_best, record.cost.cost);
+  }
+  // Strictly lower only: ties keep the earlier candidate (deterministic).
+  if (summary_.history.empty() || record.cost.cost < summary_.best_cost.cost) {
+    summary_.best_cost = record.cost;
+    summary_.best_parameters = record.parameters;
+    summary_.best_evaluation = record.evaluation;
+    best_unit_ = unit;
+  }
+  summary_.history.push_back(record);
+  ++stage_evaluations_;
+  if (hooks_.on_evaluation) {
+    TuneProgress p;
+    p.evaluations = summary_.history.size();
+    p.replayed = summary_.replayed_evaluations;
+    p.max_evaluations = options_.max_evaluations;
+    p.best_cost = summary_.best_cost.cost;
+    p.elapsed_s = elapsed();
+    p.session_elapsed_s = sessionElapsed();
+    p.max_wall_time_s = options_.max_wall_time_s;
+    p.stage = stage_;
+    hooks_.on_evaluation(summary_.history.back(), p);
+  }
+  cost_out = record.cost.cost;
+  return true;
+}
+
+double TuneRun::objective(unsigned n, const double* x, double* /*grad*/, void* data) {
+  auto& self = *static_cast<TuneRun*>(data);
+  // Nothing may propagate through NLopt's C code: park the exception and stop the optimiser.
+  double cost = self.summary_.best_cost.cost;
+  try {
+    if (self.stage_evaluations_ >= self.stage_budget_) {
+      // Some algorithms (CRS2's reflection + mutation pair) ask once more before they check
+      // maxeval. Such a request is answered "infinitely bad" without an evaluation, so the stage
+      // ends with NLopt's own MAXEVAL_REACHED and the history stays within the budget.
+      if (++self.over_budget_requests_ > kMaxOverBudgetRequests) nlopt_force_stop(self.current_);
+      return HUGE_VAL;
+    }
+    if (!self.evaluate(std::vector<double>(x, x + n), cost)) nlopt_force_stop(self.current_);
+  } catch (...) {
+    self.error_ = std::current_exception();
+    self.stopped_ = true;
+    nlopt_force_stop(self.current_);
+  }
+  return cost;
+}
+
+StageOutcome TuneRun::runStage(nlopt_algorithm algorithm, TuneStage stage, std::size_t budget,
+                               std::vector<double>& unit) {
+  StageOutcome out;
+  if (budget == 0 || mustStop()) return out;
+  const unsigned n = static_cast<unsigned>(space_.size());
+  NloptHandle opt(nlopt_create(algorithm, n));
+  if (!opt) throw std::runtime_error("NLopt could not create the optimiser");
+  const std::vector<double> lower(n, 0.0);
+  const std::vector<double> upper(n, 1.0);
+  nlopt_set_lower_bounds(opt.get(), lower.data());
+  nlopt_set_upper_bounds(opt.get(), upper.data());
+  nlopt_set_min_objective(opt.get(), &TuneRun::objective, this);
+  nlopt_set_maxeval(opt.get(), static_cast<int>(budget));
+  if (stage == TuneStage::kGlobal) {
+    if (options_.population > 0) nlopt_set_population(opt.get(), options_.population);
+  } else {
+    const std::vector<double> step(n, options_.local_initial_step);
+    nlopt_set_initial_step(opt.get(), step.data());
+    nlopt_set_xtol_abs1(opt.get(), options_.local_xtol);
+  }
+  stage_ = stage;
+  stage_evaluations_ = 0;
+  stage_budget_ = budget;
+  over_budget_requests_ = 0;
+  current_ = opt.get();
+  nlopt_srand(options_.seed);
+  double minimum = 0.0;
+  const nlopt_result result = nlopt_optimize(opt.get(), unit.data(), &minimum);
+  current_ = nullptr;
+  if (error_) std::rethrow_exception(error_);
+  out.ran = true;
+  out.nlopt_result = static_cast<int>(result);
+  out.nlopt_result_name = nlopt_result_to_string(result);
+  out.evaluations = stage_evaluations_;
+  if (result < 0 && result != NLOPT_FORCED_STOP && result != NLOPT_ROUNDOFF_LIMITED) {
+    throw std::runtime_error("NLopt failed in the " + std::string(toString(stage)) +
+                             " stage: " + out.nlopt_result_name);
+  }
+  return out;
+}
+
+TuneSummary TuneRun::run(const ParameterValues& initial) {
+  options_.validate();
+  if (space_.empty()) throw std::invalid_argument("tune: no parameters to tune");
+  space_.checkInside(initial);
+  if (evaluator_.scenarioCount() == 0) throw std::invalid_argument("tune: no scenarios");
+  summary_.initial_parameters = initial;
+  summary_.stop_reason = TuneStopReason::kConverged;
+
+  std::vector<double> unit = space_.toUnit(initial);
+  stage_ = TuneStage::kInitial;
+  stage_budget_ = 1;
+  stage_evaluations_ = 0;
+  double cost = 0.0;
+  if (!evaluate(unit, cost, &initial)) {
+    throw std::invalid_argument("tune: the run stopped before the initial design was evaluated");
+  }
+  summary_.initial_cost = summary_.history.front().cost;
+
+  const bool has_global = options_.global_algorithm != GlobalAlgorithm::kNone;
+  const bool has_local = options_.local_algorithm != LocalAlgorithm::kNone;
+  const std::size_t after_initial = options_.max_evaluations - 1;
+  std::size_t global_budget = 0;
+  if (has_global) {
+    global_budget = has_local ? static_cast<std::size_t>(std::llround(
+                                    options_.global_fraction * static_cast<double>(after_initial)))
+                              : after_initial;
+    global_budget = std::min(global_budget, after_initial);
+    summary_.global = runStage(toNlopt(options_.global_algorithm), TuneStage::kGlobal,
+                               global_budget, unit);
+  }
+  if (has_local) {
+    unit = best_unit_;
+    const std::size_t used = summary_.history.size();
+    const std::size_t left = options_.max_evaluations > used ? options_.max_evaluations - used : 0;
+    summary_.local = runStage(toNlopt(options_.local_algorithm), TuneStage::kLocal, left, unit);
+  }
+  if (!stopped_ && summary_.history.size() >= options_.max_evaluations) {
+    summary_.stop_reason = TuneStopReason::kEvaluationBudget;
+  }
+  summary_.evaluations = summary_.history.size();
+  summary_.session_wall_time_s = sessionElapsed();
+  summary_.wall_time_s = elapsed();
+  return std::move(summary_);
+}
+
+}  // namespace
+
+GlobalAlgorithm parseGlobalAlgorithm(std::string_view name) {
+  for (const auto& e : kGlobalNames) {
+    if (e.name == name) return e.algorithm;
+  }
+  throw std::invalid_argument("unknown global algorithm '" + std::string(name) + "' (expected " +
+                              namesOf(kGlobalNames) + ")");
+}
+
+LocalAlgorithm parseLocalAlgorithm(std::string_view name) {
+  for (const auto& e : kLocalNames) {
+    if (e.name == name) return e.algorithm;
+  }
+  throw std::invalid_argument("unknown local algorithm '" + std::string(name) + "' (expected " +
+                              namesOf(kLocalNames) + ")");
+}
+
+std::string_view toString(GlobalAlgorithm algorithm) {
+  for (const auto& e : kGlobalNames) {
+    if (e.algorithm == algorithm) return e.name;
+  }
+  return "?";
+}
+
+std::string_view toString(LocalAlgorithm algorithm) {
+  for (const auto& e : kLocalNames) {
+    if (e.algorithm == algorithm) return e.name;
+  }
+  return "?";
+}
+
+std::string_view toString(TuneStopReason reason) {
+  switch (reason) {
+    case TuneStopReason::kConverged: return "converged";
+    case TuneStopReason::kEvaluationBudget: return "evaluation_budget";
+    case TuneStopReason::kWallTimeBudget: return "wall_time_budget";
+    case TuneStopReason::kInterrupted: return "interrupted";
+  }
+  return "?";
+}
+
+void TunerOptions::validate() const {
+  const auto fail = [](const std::string& rule) { throw std::invalid_argument("tune: " + rule); };
+  if (global_algorithm == GlobalAlgorithm::kNone && local_algorithm == LocalAlgorithm::kNone) {
+    fail("the global and the local algorithm are both 'none'");
+  }
+  if (max_evaluations < 2) fail("max_evaluations must be at least 2 (the initial design + one)");
+  if (!(max_wall_time_s > 0.0) || !std::isfinite(max_wall_time_s)) {
+    fail("max_wall_time_s must be a positive number of seconds");
+  }
+  if (!(global_fraction > 0.0 && global_fraction <= 1.0)) {
+    fail("global_fraction must be in (0, 1]");
+  }
+  if (!(local_initial_step > 0.0 && local_initial_step <= 0.5)) {
+    fail("local_initial_step must be in (0, 0.5] (unit coordinates)");
+  }
+  if (!(local_xtol > 0.0) || !std::isfinite(local_xtol)) fail("local_xtol must be positive");
+}
+
+TuneSummary runTuner(const CostEvaluator& evaluator, const ParameterSpace& space,
+                     const ParameterValues& initial, const TunerOptions& options,
+                     ThreadPool* pool, const TuneHooks& hooks, const TuneResume& resume) {
+  TuneRun run(evaluator, space, options, pool, hooks, resume);
+  return run.run(initial);
+}
+
+}  // namespace flemc

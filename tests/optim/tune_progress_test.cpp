@@ -1,0 +1,89 @@
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <sstream>
+
+#include "flemc/optim/interrupt.hpp"
+#include "flemc/optim/tune_progress.hpp"
+
+namespace flemc {
+namespace {
+
+TuneProgress progressAt(std::size_t evaluations, double session_s) {
+  TuneProgress p;
+  p.evaluations = evaluations;
+  p.max_evaluations = 100;
+  p.best_cost = 0.125;
+  p.elapsed_s = session_s;
+  p.session_elapsed_s = session_s;
+  p.max_wall_time_s = 1000.0;
+  p.stage = TuneStage::kGlobal;
+  return p;
+}
+
+TEST(TuneProgress, RemainingTimeFromRateAndClock) {
+  // 20 evaluations in 10 s -> 80 left at 0.5 s each = 40 s.
+  EXPECT_DOUBLE_EQ(estimateRemainingTime(progressAt(20, 10.0)), 40.0);
+  // The clock budget is the tighter bound.
+  auto p = progressAt(20, 10.0);
+  p.max_wall_time_s = 25.0;
+  EXPECT_DOUBLE_EQ(estimateRemainingTime(p), 15.0);
+  // Replayed evaluations do not count toward the rate: 10 fresh in 10 s -> 1 s each.
+  p = progressAt(20, 10.0);
+  p.replayed = 10;
+  EXPECT_DOUBLE_EQ(estimateRemainingTime(p), 80.0);
+  p.replayed = 20;
+  EXPECT_LT(estimateRemainingTime(p), 0.0);  // unknown
+}
+
+TEST(TuneProgress, LineShowsEvaluationsBestElapsedAndRemaining) {
+  EXPECT_EQ(formatProgressLine(progressAt(20, 10.0)),
+            "eval 20/100  best 0.125  elapsed 10.0 s  left ~40 s  (global)");
+}
+
+TEST(TuneProgress, PlainModePrintsPeriodicLines) {
+  std::ostringstream out;
+  ProgressOptions options;
+  options.plain_period_s = 5.0;
+  ProgressReporter reporter(out, options);
+  for (int i = 1; i <= 20; ++i) reporter.update(progressAt(i, 1.0 * i));  // one per second
+  reporter.finish();
+  const std::string text = out.str();
+  EXPECT_EQ(text.find('\r'), std::string::npos);
+  // First update (1 s), then 6, 11, 16 s, then the final line.
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 5) << text;
+  EXPECT_NE(text.find("tune: eval 20/100"), std::string::npos);
+}
+
+TEST(TuneProgress, LiveModeRewritesOneLine) {
+  std::ostringstream out;
+  ProgressOptions options;
+  options.live = true;
+  ProgressReporter reporter(out, options);
+  for (int i = 1; i <= 10; ++i) reporter.update(progressAt(i, 0.5 * i));
+  reporter.finish();
+  const std::string text = out.str();
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1);
+  EXPECT_EQ(text.back(), '\n');
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\r'), 11);
+  EXPECT_THROW(ProgressReporter(out, ProgressOptions{false, 0.0, 0.0}), std::invalid_argument);
+}
+
+TEST(TuneInterrupt, SignalRaisesTheFlagInsteadOfKilling) {
+  {
+    ScopedInterruptHandler handler;
+    EXPECT_FALSE(ScopedInterruptHandler::flag().load());
+    std::raise(SIGTERM);
+    EXPECT_TRUE(ScopedInterruptHandler::flag().load());
+    EXPECT_EQ(ScopedInterruptHandler::signalNumber(), SIGTERM);
+  }
+  {
+    ScopedInterruptHandler handler;  // a new scope starts with the flag down
+    EXPECT_FALSE(ScopedInterruptHandler::flag().load());
+    std::raise(SIGINT);
+    EXPECT_TRUE(ScopedInterruptHandler::flag().load());
+  }
+}
+
+}  // namespace
+}  // namespace flemc

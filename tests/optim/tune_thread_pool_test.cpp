@@ -1,0 +1,110 @@
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "flemc/optim/cost_evaluator.hpp"
+#include "flemc/optim/thread_pool.hpp"
+#include "optim/tune_test_functions.hpp"
+
+namespace flemc {
+namespace {
+
+TEST(TuneThreadPool, RunsEveryIndexExactlyOnce) {
+  for (const std::size_t threads : {1u, 2u, 3u, 5u}) {
+    ThreadPool pool(threads);
+    EXPECT_EQ(pool.threadCount(), threads);
+    for (int round = 0; round < 20; ++round) {
+      const std::size_t n = 1 + static_cast<std::size_t>(round) * 3;
+      std::vector<std::atomic<int>> hits(n);
+      pool.parallelFor(n, [&](std::size_t i) { hits[i].fetch_add(1); });
+      for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(hits[i].load(), 1) << i;
+    }
+  }
+}
+
+TEST(TuneThreadPool, RethrowsTheLowestIndexExceptionAfterAllRan) {
+  for (const std::size_t threads : {1u, 3u}) {
+    ThreadPool pool(threads);
+    std::atomic<int> ran{0};
+    try {
+      pool.parallelFor(10, [&](std::size_t i) {
+        ran.fetch_add(1);
+        if (i == 7 || i == 3) throw std::runtime_error(test::numbered("job ", i));
+      });
+      FAIL() << "no exception";
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "job 3");
+    }
+    EXPECT_EQ(ran.load(), 10);
+    // The pool is still usable afterwards.
+    std::atomic<int> again{0};
+    pool.parallelFor(4, [&](std::size_t) { again.fetch_add(1); });
+    EXPECT_EQ(again.load(), 4);
+  }
+}
+
+TEST(TuneThreadPool, ParallelCandidateCostIsBitIdenticalToSerial) {
+  const test::AnalyticEvaluator evaluator(test::TestFunction::kRosenbrock, {0.3, -0.7, 0.1}, 13);
+  ThreadPool serial(1);
+  ThreadPool parallel(4);
+  for (int k = 0; k < 50; ++k) {
+    const double t = 0.013 * k;
+    const ParameterValues p{std::exp(t), std::exp(-t) * 0.7, 1.0 + t};
+    for (const auto aggregate : {CostAggregate::kMean, CostAggregate::kMax}) {
+      const auto a = evaluateCandidate(evaluator, p, aggregate, &serial);
+      const auto b = evaluateCandidate(evaluator, p, aggregate, &parallel);
+      const auto c = evaluateCandidate(evaluator, p, aggregate, nullptr);
+      ASSERT_EQ(a.scenario_costs, b.scenario_costs);
+      ASSERT_EQ(a.scenario_costs, c.scenario_costs);
+      // Exact equality on purpose: the reduction order is fixed.
+      ASSERT_EQ(a.cost, b.cost);
+      ASSERT_EQ(a.cost, c.cost);
+    }
+  }
+}
+
+TEST(TuneCostEvaluator, AggregatesAndRejects) {
+  EXPECT_DOUBLE_EQ(aggregateCosts({1.0, 2.0, 6.0}, CostAggregate::kMean), 3.0);
+  EXPECT_DOUBLE_EQ(aggregateCosts({1.0, 7.0, 6.0}, CostAggregate::kMax), 7.0);
+  EXPECT_THROW(aggregateCosts({}, CostAggregate::kMean), std::invalid_argument);
+  EXPECT_EQ(parseCostAggregate("max"), CostAggregate::kMax);
+  EXPECT_THROW(parseCostAggregate("median"), std::invalid_argument);
+
+  struct Rejecting : test::AnalyticEvaluator {
+    using AnalyticEvaluator::AnalyticEvaluator;
+    std::optional<double> rejectionCost(const ParameterValues& p) const override {
+      if (p[0] > 10.0) return 1e3;
+      return std::nullopt;
+    }
+  };
+  const Rejecting evaluator(test::TestFunction::kQuadratic, {0.0}, 3);
+  const auto rejected = evaluateCandidate(evaluator, {20.0}, CostAggregate::kMean, nullptr);
+  EXPECT_TRUE(rejected.rejected);
+  EXPECT_EQ(rejected.scenario_costs, (std::vector<double>{1e3, 1e3, 1e3}));
+  EXPECT_EQ(evaluator.calls(), 0u);  // nothing simulated
+  const auto kept = evaluateCandidate(evaluator, {2.0}, CostAggregate::kMean, nullptr);
+  EXPECT_FALSE(kept.rejected);
+  EXPECT_EQ(evaluator.calls(), 3u);
+}
+
+TEST(TuneCostEvaluator, NonFiniteScenarioCostIsAContractViolation) {
+  struct Broken : test::AnalyticEvaluator {
+    using AnalyticEvaluator::AnalyticEvaluator;
+    double scenarioCost(const ParameterValues&, std::size_t s) const override {
+      return s == 1 ? NAN : 1.0;
+    }
+  };
+  const Broken evaluator(test::TestFunction::kQuadratic, {0.0}, 3);
+  try {
+    evaluateCandidate(evaluator, {1.0}, CostAggregate::kMean, nullptr);
+    FAIL();
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'s1'"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace flemc

@@ -1,0 +1,300 @@
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <stdexcept>
+
+#include "flemc/optim/thread_pool.hpp"
+#include "flemc/optim/tune_history.hpp"
+#include "flemc/optim/tuner.hpp"
+#include "optim/tune_test_functions.hpp"
+
+namespace flemc {
+namespace {
+
+using test::AnalyticEvaluator;
+using test::TestFunction;
+
+// The local stage stops on an xtol of 1e-7 in unit coordinates (the log10 range is 4 decades),
+// but along Rosenbrock's flat valley a cost gap of 1e-8 still allows ~2e-4 in log10 units.
+constexpr double kLog10Tol = 1e-3;
+// Cost above the known minimum after a converged run (quadratic growth from 1e-4).
+constexpr double kCostTol = 1e-6;
+
+ParameterValues startPoint(std::size_t n) { return ParameterValues(n, 5.0); }
+
+TunerOptions baseOptions() {
+  TunerOptions o;
+  o.max_evaluations = 120;
+  o.local_xtol = 1e-7;
+  o.seed = 42;
+  return o;
+}
+
+void expectSameHistory(const TuneSummary& a, const TuneSummary& b) {
+  ASSERT_EQ(a.history.size(), b.history.size());
+  for (std::size_t i = 0; i < a.history.size(); ++i) {
+    ASSERT_EQ(a.history[i].parameters, b.history[i].parameters) << "evaluation " << i;
+    ASSERT_EQ(a.history[i].cost.scenario_costs, b.history[i].cost.scenario_costs) << i;
+    ASSERT_EQ(a.history[i].cost.cost, b.history[i].cost.cost) << i;
+    ASSERT_EQ(a.history[i].best_cost, b.history[i].best_cost) << i;
+    ASSERT_EQ(a.history[i].stage, b.history[i].stage) << i;
+  }
+  EXPECT_EQ(a.best_parameters, b.best_parameters);
+  EXPECT_EQ(a.best_cost.cost, b.best_cost.cost);
+  EXPECT_EQ(a.global.nlopt_result, b.global.nlopt_result);
+  EXPECT_EQ(a.local.nlopt_result, b.local.nlopt_result);
+}
+
+TEST(TuneTuner, ConvergesOnShiftedRosenbrockInLogSpace) {
+  const AnalyticEvaluator evaluator(TestFunction::kRosenbrock, {0.6, -0.4}, 4);
+  const auto space = test::logSpace(2);
+  auto options = baseOptions();
+  options.max_evaluations = 800;
+  ThreadPool pool(2);
+  const auto s = runTuner(evaluator, space, startPoint(2), options, &pool);
+  EXPECT_LT(s.best_cost.cost - evaluator.minimumMeanCost(), kCostTol);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_NEAR(std::log10(s.best_parameters[i]), evaluator.optimum()[i], kLog10Tol) << i;
+  }
+  EXPECT_TRUE(s.global.ran);
+  EXPECT_TRUE(s.local.ran);
+  EXPECT_EQ(s.evaluations, s.history.size());
+  EXPECT_LT(s.best_cost.cost, 0.01 * s.initial_cost.cost);
+  EXPECT_EQ(s.history.front().stage, TuneStage::kInitial);
+  EXPECT_EQ(s.initial_parameters, startPoint(2));
+}
+
+TEST(TuneTuner, EveryGlobalAlgorithmWithEitherPolishFindsTheQuadraticMinimum) {
+  const AnalyticEvaluator evaluator(TestFunction::kQuadratic, {0.5, -1.0, 1.2}, 3);
+  const auto space = test::logSpace(3);
+  for (const auto global : {GlobalAlgorithm::kCrs2Lm, GlobalAlgorithm::kIsres,
+                            GlobalAlgorithm::kDirectL, GlobalAlgorithm::kEsch}) {
+    for (const auto local : {LocalAlgorithm::kBobyqa, LocalAlgorithm::kSbplx}) {
+      auto options = baseOptions();
+      options.global_algorithm = global;
+      options.local_algorithm = local;
+      options.max_evaluations = 500;
+      const auto s = runTuner(evaluator, space, startPoint(3), options, nullptr);
+      const std::string what = std::string(toString(global)) + "+" + std::string(toString(local));
+      EXPECT_LT(s.best_cost.cost - evaluator.minimumMeanCost(), kCostTol) << what;
+      EXPECT_LE(s.evaluations, options.max_evaluations) << what;
+    }
+  }
+}
+
+TEST(TuneTuner, LocalOnlyConvergesAndSaysSo) {
+  const AnalyticEvaluator evaluator(TestFunction::kQuadratic, {0.5, -1.0}, 2);
+  auto options = baseOptions();
+  options.global_algorithm = GlobalAlgorithm::kNone;
+  options.max_evaluations = 1000;
+  const auto s = runTuner(evaluator, test::logSpace(2), startPoint(2), options, nullptr);
+  EXPECT_FALSE(s.global.ran);
+  EXPECT_TRUE(s.local.ran);
+  EXPECT_EQ(s.stop_reason, TuneStopReason::kConverged);
+  EXPECT_LT(s.evaluations, options.max_evaluations);
+  EXPECT_EQ(s.local.nlopt_result_name, "XTOL_REACHED");
+  EXPECT_LT(s.best_cost.cost - evaluator.minimumMeanCost(), kCostTol);
+}
+
+TEST(TuneTuner, TwoRunsOfOneConfigGiveTheSameGains) {
+  const AnalyticEvaluator evaluator(TestFunction::kRosenbrock, {0.6, -0.4, 0.2}, 3);
+  const auto space = test::logSpace(3);
+  for (const auto global : {GlobalAlgorithm::kCrs2Lm, GlobalAlgorithm::kIsres,
+                            GlobalAlgorithm::kEsch}) {
+    auto options = baseOptions();
+    options.global_algorithm = global;
+    const auto a = runTuner(evaluator, space, startPoint(3), options, nullptr);
+    const auto b = runTuner(evaluator, space, startPoint(3), options, nullptr);
+    expectSameHistory(a, b);
+    // The seed matters for a stochastic algorithm (otherwise the test above proves nothing).
+    options.seed = 43;
+    const auto c = runTuner(evaluator, space, startPoint(3), options, nullptr);
+    EXPECT_NE(a.history[5].parameters, c.history[5].parameters) << toString(global);
+  }
+}
+
+TEST(TuneTuner, SerialAndParallelRunsAreBitIdentical) {
+  const AnalyticEvaluator evaluator(TestFunction::kRosenbrock, {0.6, -0.4, 0.2}, 7);
+  const auto space = test::logSpace(3);
+  ThreadPool serial(1);
+  ThreadPool parallel(3);
+  const auto a = runTuner(evaluator, space, startPoint(3), baseOptions(), &serial);
+  const auto b = runTuner(evaluator, space, startPoint(3), baseOptions(), &parallel);
+  expectSameHistory(a, b);
+}
+
+TEST(TuneTuner, EvaluationBudgetIsSplitAndHonoured) {
+  const AnalyticEvaluator evaluator(TestFunction::kRosenbrock, {0.6, -0.4, 0.2}, 2);
+  auto options = baseOptions();
+  options.max_evaluations = 37;
+  const auto s = runTuner(evaluator, test::logSpace(3), startPoint(3), options, nullptr);
+  EXPECT_EQ(s.evaluations, 37u);
+  EXPECT_EQ(s.stop_reason, TuneStopReason::kEvaluationBudget);
+  EXPECT_EQ(s.global.evaluations, 25u);  // round(0.7 * 36)
+  EXPECT_EQ(s.global.nlopt_result_name, "MAXEVAL_REACHED");
+  EXPECT_EQ(s.local.evaluations, 11u);
+  EXPECT_EQ(evaluator.calls(), 37u * 2u);  // every evaluation ran both scenarios once
+  // best_cost in the history is the running minimum.
+  double best = s.history.front().cost.cost;
+  for (const auto& r : s.history) {
+    best = std::min(best, r.cost.cost);
+    ASSERT_EQ(r.best_cost, best);
+  }
+  EXPECT_EQ(s.best_cost.cost, best);
+  EXPECT_EQ(s.history[s.best_evaluation].cost.cost, best);
+}
+
+TEST(TuneTuner, WallClockBudgetStopsAfterTheInitialDesign) {
+  const AnalyticEvaluator evaluator(TestFunction::kQuadratic, {0.0, 0.0}, 2);
+  auto options = baseOptions();
+  options.max_wall_time_s = 1e-12;  // already spent once the initial design is evaluated
+  const auto s = runTuner(evaluator, test::logSpace(2), startPoint(2), options, nullptr);
+  EXPECT_EQ(s.evaluations, 1u);
+  EXPECT_EQ(s.stop_reason, TuneStopReason::kWallTimeBudget);
+  EXPECT_EQ(s.best_parameters, startPoint(2));
+}
+
+TEST(TuneTuner, StopFlagInterruptsAndKeepsTheBestSoFar) {
+  const AnalyticEvaluator evaluator(TestFunction::kRosenbrock, {0.6, -0.4}, 2);
+  std::atomic<bool> stop{false};
+  TuneHooks hooks;
+  hooks.stop_requested = &stop;
+  hooks.on_evaluation = [&](const EvaluationRecord& r, const TuneProgress& p) {
+    EXPECT_EQ(p.evaluations, r.evaluation + 1);
+    if (p.evaluations == 10) stop = true;
+  };
+  const auto s = runTuner(evaluator, test::logSpace(2), startPoint(2), baseOptions(), nullptr, hooks);
+  EXPECT_EQ(s.stop_reason, TuneStopReason::kInterrupted);
+  EXPECT_EQ(s.evaluations, 10u);
+  EXPECT_EQ(s.global.nlopt_result_name, "FORCED_STOP");
+  EXPECT_FALSE(s.local.ran);
+  EXPECT_EQ(s.best_cost.cost, s.history.back().best_cost);
+}
+
+/// Interrupts a run after `stop_after` evaluations, then resumes it from its records (through
+/// the CSV text, as `--resume` does) and checks it ends exactly like an uninterrupted run.
+void expectResumeEquivalence(const TunerOptions& options, std::size_t stop_after) {
+  const AnalyticEvaluator evaluator(TestFunction::kRosenbrock, {0.6, -0.4, 0.2}, 3);
+  const auto space = test::logSpace(3);
+  const auto full = runTuner(evaluator, space, startPoint(3), options, nullptr);
+  ASSERT_GT(full.evaluations, stop_after);
+
+  std::atomic<bool> stop{false};
+  TuneHooks hooks;
+  hooks.stop_requested = &stop;
+  hooks.on_evaluation = [&](const EvaluationRecord&, const TuneProgress& p) {
+    if (p.evaluations == stop_after) stop = true;
+  };
+  const auto part = runTuner(evaluator, space, startPoint(3), options, nullptr, hooks);
+  ASSERT_EQ(part.evaluations, stop_after);
+  ASSERT_EQ(part.stop_reason, TuneStopReason::kInterrupted);
+
+  const std::vector<std::string> names{"s0", "s1", "s2"};
+  TuneResume resume;
+  resume.records = parseHistoryCsv(formatHistoryCsv(space, names, part.history), space, names, "h");
+  resume.previous_wall_time_s = part.wall_time_s;
+  const std::size_t calls_before = evaluator.calls();
+  const auto resumed = runTuner(evaluator, space, startPoint(3), options, nullptr, {}, resume);
+  expectSameHistory(full, resumed);
+  EXPECT_EQ(resumed.replayed_evaluations, stop_after);
+  // Replayed evaluations were not simulated again.
+  EXPECT_EQ(evaluator.calls() - calls_before, 3 * (full.evaluations - stop_after));
+}
+
+TEST(TuneTuner, ResumeAfterInterruptRetracesTheSameRun) {
+  for (const auto global : {GlobalAlgorithm::kCrs2Lm, GlobalAlgorithm::kIsres,
+                            GlobalAlgorithm::kDirectL, GlobalAlgorithm::kEsch}) {
+    for (const auto local : {LocalAlgorithm::kBobyqa, LocalAlgorithm::kSbplx}) {
+      SCOPED_TRACE(std::string(toString(global)) + "+" + std::string(toString(local)));
+      auto options = baseOptions();
+      options.global_algorithm = global;
+      options.local_algorithm = local;
+      expectResumeEquivalence(options, 1);    // right after the initial design
+      expectResumeEquivalence(options, 40);   // in the global stage
+      expectResumeEquivalence(options, 100);  // in the local stage
+    }
+  }
+}
+
+TEST(TuneTuner, ResumeWithAChangedConfigIsRefused) {
+  const AnalyticEvaluator evaluator(TestFunction::kRosenbrock, {0.6, -0.4}, 2);
+  const auto space = test::logSpace(2);
+  auto options = baseOptions();
+  options.max_evaluations = 30;
+  TuneResume resume;
+  resume.records = runTuner(evaluator, space, startPoint(2), options, nullptr).history;
+  options.seed = 7;
+  options.max_evaluations = 60;
+  try {
+    runTuner(evaluator, space, startPoint(2), options, nullptr, {}, resume);
+    FAIL() << "a history from another seed was replayed";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("resume"), std::string::npos) << e.what();
+  }
+  // A different initial design is caught at evaluation 0.
+  EXPECT_THROW(runTuner(evaluator, space, ParameterValues{4.0, 5.0}, options, nullptr, {}, resume),
+               std::invalid_argument);
+}
+
+TEST(TuneTuner, HookExceptionsPropagateAfterAStop) {
+  const AnalyticEvaluator evaluator(TestFunction::kQuadratic, {0.0, 0.0}, 2);
+  TuneHooks hooks;
+  hooks.on_evaluation = [](const EvaluationRecord& r, const TuneProgress&) {
+    if (r.evaluation == 5) throw std::runtime_error("disk full");
+  };
+  EXPECT_THROW(runTuner(evaluator, test::logSpace(2), startPoint(2), baseOptions(), nullptr, hooks),
+               std::runtime_error);
+}
+
+TEST(TuneTuner, BadInputIsRefusedWithAClearMessage) {
+  const AnalyticEvaluator evaluator(TestFunction::kQuadratic, {0.0, 0.0}, 2);
+  const auto space = test::logSpace(2);
+  const auto expectRule = [&](TunerOptions o, const std::string& words) {
+    try {
+      o.validate();
+      FAIL() << "accepted: " << words;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  };
+  auto o = baseOptions();
+  o.max_evaluations = 0;
+  expectRule(o, "max_evaluations");
+  o = baseOptions();
+  o.max_wall_time_s = 0.0;
+  expectRule(o, "max_wall_time_s");
+  o = baseOptions();
+  o.global_algorithm = GlobalAlgorithm::kNone;
+  o.local_algorithm = LocalAlgorithm::kNone;
+  expectRule(o, "both 'none'");
+  o = baseOptions();
+  o.global_fraction = 0.0;
+  expectRule(o, "global_fraction");
+  o = baseOptions();
+  o.local_initial_step = 0.9;
+  expectRule(o, "local_initial_step");
+
+  EXPECT_THROW(runTuner(evaluator, space, {500.0, 1.0}, baseOptions(), nullptr),
+               std::invalid_argument);
+  EXPECT_THROW(runTuner(evaluator, ParameterSpace{}, {}, baseOptions(), nullptr),
+               std::invalid_argument);
+  const AnalyticEvaluator no_scenarios(TestFunction::kQuadratic, {0.0, 0.0}, 0);
+  EXPECT_THROW(runTuner(no_scenarios, space, startPoint(2), baseOptions(), nullptr),
+               std::invalid_argument);
+
+  EXPECT_EQ(parseGlobalAlgorithm("GN_DIRECT_L"), GlobalAlgorithm::kDirectL);
+  EXPECT_EQ(parseLocalAlgorithm("LN_SBPLX"), LocalAlgorithm::kSbplx);
+  try {
+    parseGlobalAlgorithm("GN_MLSL");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("GN_CRS2_LM, GN_ISRES, GN_DIRECT_L, GN_ESCH"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(parseLocalAlgorithm("LN_COBYLA"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace flemc
