@@ -1,0 +1,42 @@
+#pragma once
+// summary.yaml of a tuning run: per tuned controller the outcome (evaluations, wall time, stop
+// reason, NLopt result codes of both stages) and the initial and tuned design with their cost
+// on the training scenarios and on the held-out validation scenarios.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "flemc/optim/cost_evaluator.hpp"
+#include "flemc/optim/parameter_space.hpp"
+#include "flemc/optim/tuner.hpp"
+
+namespace flemc {
+
+struct ControllerTuneReport {
+  std::string controller;  ///< "fl_emc" or "se3"
+  ParameterSpace space;
+  GlobalAlgorithm global_algorithm = GlobalAlgorithm::kCrs2Lm;
+  LocalAlgorithm local_algorithm = LocalAlgorithm::kBobyqa;
+  CostAggregate aggregate = CostAggregate::kMean;
+  TuneSummary summary;
+  std::vector<std::string> training_scenarios;
+  std::vector<std::string> validation_scenarios;
+  std::optional<CandidateCost> validation_initial;  ///< absent when there are no validation scenarios
+  std::optional<CandidateCost> validation_tuned;
+};
+
+/// Run states written into summary.yaml.
+enum class TuneRunStatus { kRunning, kFinished, kInterrupted };
+std::string_view toString(TuneRunStatus status);
+
+/// The whole summary.yaml text.
+std::string formatTuneSummaryYaml(const std::vector<ControllerTuneReport>& reports,
+                                  TuneRunStatus status);
+
+/// Wall time [s] an earlier summary.yaml records for `controller` (0 when the file, the
+/// controller or the key is missing). Throws std::invalid_argument if the text is not YAML.
+double previousTuneWallTime(std::string_view summary_yaml, std::string_view controller);
+
+}  // namespace flemc

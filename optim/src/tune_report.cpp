@@ -1,0 +1,126 @@
+#include "flemc/optim/tune_report.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <stdexcept>
+
+#include "flemc/optim/text_io.hpp"
+
+namespace flemc {
+
+std::string_view toString(TuneRunStatus status) {
+  switch (status) {
+    case TuneRunStatus::kRunning: return "running";
+    case TuneRunStatus::kFinished: return "finished";
+    case TuneRunStatus::kInterrupted: return "interrupted";
+  }
+  return "?";
+}
+
+namespace {
+
+void emitNumber(YAML::Emitter& out, std::string_view key, double value) {
+  out << YAML::Key << std::string(key) << YAML::Value << formatExact(value);
+}
+
+void emitParameters(YAML::Emitter& out, const ParameterSpace& space, const ParameterValues& v) {
+  out << YAML::Key << "parameters" << YAML::Value << YAML::BeginMap;
+  for (std::size_t i = 0; i < space.size() && i < v.size(); ++i) {
+    emitNumber(out, space.spec(i).name, v[i]);
+  }
+  out << YAML::EndMap;
+}
+
+void emitScenarioCosts(YAML::Emitter& out, std::string_view key,
+                       const std::vector<std::string>& names, const CandidateCost& initial,
+                       const CandidateCost& tuned) {
+  out << YAML::Key << std::string(key) << YAML::Value << YAML::BeginMap;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    out << YAML::Key << names[i] << YAML::Value << YAML::Flow << YAML::BeginMap;
+    emitNumber(out, "initial", initial.scenario_costs.at(i));
+    emitNumber(out, "tuned", tuned.scenario_costs.at(i));
+    out << YAML::EndMap;
+  }
+  out << YAML::EndMap;
+}
+
+void emitStage(YAML::Emitter& out, std::string_view key, std::string_view algorithm,
+               const StageOutcome& stage) {
+  out << YAML::Key << std::string(key) << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "algorithm" << YAML::Value << std::string(algorithm);
+  out << YAML::Key << "ran" << YAML::Value << stage.ran;
+  if (stage.ran) {
+    out << YAML::Key << "nlopt_result" << YAML::Value << stage.nlopt_result;
+    out << YAML::Key << "nlopt_result_name" << YAML::Value << stage.nlopt_result_name;
+    out << YAML::Key << "evaluations" << YAML::Value << stage.evaluations;
+  }
+  out << YAML::EndMap;
+}
+
+double ratio(double tuned, double initial) { return initial > 0.0 ? tuned / initial : 0.0; }
+
+}  // namespace
+
+std::string formatTuneSummaryYaml(const std::vector<ControllerTuneReport>& reports,
+                                  TuneRunStatus status) {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "status" << YAML::Value << std::string(toString(status));
+  out << YAML::Key << "controllers" << YAML::Value << YAML::BeginMap;
+  for (const auto& r : reports) {
+    const auto& s = r.summary;
+    out << YAML::Key << r.controller << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "stop_reason" << YAML::Value << std::string(toString(s.stop_reason));
+    out << YAML::Key << "evaluations" << YAML::Value << s.evaluations;
+    out << YAML::Key << "replayed_evaluations" << YAML::Value << s.replayed_evaluations;
+    emitNumber(out, "wall_time_s", s.wall_time_s);
+    out << YAML::Key << "aggregate" << YAML::Value << std::string(toString(r.aggregate));
+    emitStage(out, "global", toString(r.global_algorithm), s.global);
+    emitStage(out, "local", toString(r.local_algorithm), s.local);
+
+    const bool has_validation = r.validation_initial && r.validation_tuned;
+    out << YAML::Key << "initial" << YAML::Value << YAML::BeginMap;
+    emitParameters(out, r.space, s.initial_parameters);
+    emitNumber(out, "training_cost", s.initial_cost.cost);
+    if (has_validation) emitNumber(out, "validation_cost", r.validation_initial->cost);
+    out << YAML::EndMap;
+
+    out << YAML::Key << "tuned" << YAML::Value << YAML::BeginMap;
+    emitParameters(out, r.space, s.best_parameters);
+    out << YAML::Key << "best_evaluation" << YAML::Value << s.best_evaluation;
+    emitNumber(out, "training_cost", s.best_cost.cost);
+    if (has_validation) emitNumber(out, "validation_cost", r.validation_tuned->cost);
+    emitNumber(out, "training_ratio", ratio(s.best_cost.cost, s.initial_cost.cost));
+    if (has_validation) {
+      emitNumber(out, "validation_ratio",
+                 ratio(r.validation_tuned->cost, r.validation_initial->cost));
+    }
+    out << YAML::EndMap;
+
+    emitScenarioCosts(out, "training", r.training_scenarios, s.initial_cost, s.best_cost);
+    if (has_validation) {
+      emitScenarioCosts(out, "validation", r.validation_scenarios, *r.validation_initial,
+                        *r.validation_tuned);
+    }
+    out << YAML::EndMap;
+  }
+  out << YAML::EndMap;
+  out << YAML::EndMap;
+  if (!out.good()) throw std::logic_error("summary.yaml emitter: " + out.GetLastError());
+  return std::string(out.c_str()) + "\n";
+}
+
+double previousTuneWallTime(std::string_view summary_yaml, std::string_view controller) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(summary_yaml));
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(std::string("summary.yaml: ") + e.what());
+  }
+  if (!root.IsMap()) return 0.0;
+  const auto node = root["controllers"][std::string(controller)]["wall_time_s"];
+  if (!node || !node.IsScalar()) return 0.0;
+  return parseExact(node.Scalar(), "summary.yaml wall_time_s");
+}
+
+}  // namespace flemc
