@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "flemc/core/config_rules.hpp"
 #include "flemc/optim/text_io.hpp"
 
 namespace flemc {
@@ -43,7 +44,7 @@ std::string historyCsvRow(const EvaluationRecord& r) {
   line += toString(r.stage);
   const auto field = [&line](double value) {
     line += ',';
-    line += formatExact(value);
+    line += formatConfigNumber(value);
   };
   for (const double p : r.parameters) field(p);
   for (const double c : r.cost.scenario_costs) field(c);

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "flemc/core/atomic_file.hpp"
 #include "flemc/optim/text_io.hpp"
 
 namespace flemc {

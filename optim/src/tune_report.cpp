@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "flemc/core/config_rules.hpp"
 #include "flemc/optim/text_io.hpp"
 
 namespace flemc {
@@ -20,7 +21,7 @@ std::string_view toString(TuneRunStatus status) {
 namespace {
 
 void emitNumber(YAML::Emitter& out, std::string_view key, double value) {
-  out << YAML::Key << std::string(key) << YAML::Value << formatExact(value);
+  out << YAML::Key << std::string(key) << YAML::Value << formatConfigNumber(value);
 }
 
 void emitParameters(YAML::Emitter& out, const ParameterSpace& space, const ParameterValues& v) {

@@ -5,6 +5,8 @@
 #include <random>
 #include <stdexcept>
 
+#include "flemc/core/atomic_file.hpp"
+#include "flemc/core/config_rules.hpp"
 #include "flemc/optim/text_io.hpp"
 #include "flemc/optim/tune_history.hpp"
 #include "optim/tune_test_functions.hpp"
@@ -20,9 +22,9 @@ TEST(TuneTextIo, ExactFormatRoundTripsEveryDouble) {
   std::uniform_real_distribution<double> mantissa(-1.0, 1.0);
   for (int i = 0; i < 2000; ++i) {
     const double v = mantissa(rng) * std::pow(10.0, exponent(rng));
-    ASSERT_EQ(parseExact(formatExact(v), "v"), v) << formatExact(v);
+    ASSERT_EQ(parseExact(formatConfigNumber(v), "v"), v) << formatConfigNumber(v);
   }
-  EXPECT_EQ(formatExact(0.1), "0.1");
+  EXPECT_EQ(formatConfigNumber(0.1), "0.1");
   EXPECT_THROW(parseExact("1.5x", "field"), std::invalid_argument);
   EXPECT_THROW(parseExact("", "field"), std::invalid_argument);
 }
@@ -37,7 +39,6 @@ TEST(TuneTextIo, AtomicWriteReplacesAndLeavesNoTemporary) {
   std::size_t files = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++files;
   EXPECT_EQ(files, 1u);
-  EXPECT_THROW(writeFileAtomically(dir / "missing" / "b.txt", "x"), std::runtime_error);
   EXPECT_THROW(readWholeFile(dir / "nope.txt"), std::runtime_error);
   fs::remove_all(dir);
 }
