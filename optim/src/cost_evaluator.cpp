@@ -9,15 +9,12 @@
 namespace flemc {
 
 CostAggregate parseCostAggregate(std::string_view word) {
-  if (word == "mean") return CostAggregate::kMean;
-  if (word == "max") return CostAggregate::kMax;
-  throw std::invalid_argument("unknown aggregate '" + std::string(word) +
-                              "' (expected 'mean' or 'max')");
+  if (const auto aggregate = enumFromName<CostAggregate>(word)) return *aggregate;
+  throw std::invalid_argument("unknown aggregate '" + std::string(word) + "' (expected " +
+                              enumChoices<CostAggregate>() + ")");
 }
 
-std::string_view toString(CostAggregate aggregate) {
-  return aggregate == CostAggregate::kMean ? "mean" : "max";
-}
+std::string_view toString(CostAggregate aggregate) { return enumName(aggregate); }
 
 double aggregateCosts(const std::vector<double>& scenario_costs, CostAggregate aggregate) {
   if (scenario_costs.empty()) throw std::invalid_argument("no scenario costs to aggregate");

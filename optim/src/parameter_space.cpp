@@ -8,15 +8,12 @@
 namespace flemc {
 
 ParameterScale parseParameterScale(std::string_view word) {
-  if (word == "linear") return ParameterScale::kLinear;
-  if (word == "log") return ParameterScale::kLog;
-  throw std::invalid_argument("unknown parameter scale '" + std::string(word) +
-                              "' (expected 'log' or 'linear')");
+  if (const auto scale = enumFromName<ParameterScale>(word)) return *scale;
+  throw std::invalid_argument("unknown parameter scale '" + std::string(word) + "' (expected " +
+                              enumChoices<ParameterScale>() + ")");
 }
 
-std::string_view toString(ParameterScale scale) {
-  return scale == ParameterScale::kLog ? "log" : "linear";
-}
+std::string_view toString(ParameterScale scale) { return enumName(scale); }
 
 void ParameterSpec::validate() const {
   const auto fail = [&](const std::string& rule) {

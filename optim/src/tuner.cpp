@@ -16,45 +16,21 @@ namespace flemc {
 
 namespace {
 
-struct GlobalName {
-  GlobalAlgorithm algorithm;
-  std::string_view name;
-  nlopt_algorithm nlopt;
-};
-constexpr GlobalName kGlobalNames[] = {
-    {GlobalAlgorithm::kNone, "none", NLOPT_NUM_ALGORITHMS},
-    {GlobalAlgorithm::kCrs2Lm, "GN_CRS2_LM", NLOPT_GN_CRS2_LM},
-    {GlobalAlgorithm::kIsres, "GN_ISRES", NLOPT_GN_ISRES},
-    {GlobalAlgorithm::kDirectL, "GN_DIRECT_L", NLOPT_GN_DIRECT_L},
-    {GlobalAlgorithm::kEsch, "GN_ESCH", NLOPT_GN_ESCH},
-};
-struct LocalName {
-  LocalAlgorithm algorithm;
-  std::string_view name;
-  nlopt_algorithm nlopt;
-};
-constexpr LocalName kLocalNames[] = {
-    {LocalAlgorithm::kNone, "none", NLOPT_NUM_ALGORITHMS},
-    {LocalAlgorithm::kBobyqa, "LN_BOBYQA", NLOPT_LN_BOBYQA},
-    {LocalAlgorithm::kSbplx, "LN_SBPLX", NLOPT_LN_SBPLX},
-};
-
-template <typename Table>
-std::string namesOf(const Table& table) {
-  std::string out;
-  for (const auto& e : table) out += (out.empty() ? "" : ", ") + std::string(e.name);
-  return out;
-}
-
 nlopt_algorithm toNlopt(GlobalAlgorithm a) {
-  for (const auto& e : kGlobalNames) {
-    if (e.algorithm == a) return e.nlopt;
+  switch (a) {
+    case GlobalAlgorithm::kCrs2Lm: return NLOPT_GN_CRS2_LM;
+    case GlobalAlgorithm::kIsres: return NLOPT_GN_ISRES;
+    case GlobalAlgorithm::kDirectL: return NLOPT_GN_DIRECT_L;
+    case GlobalAlgorithm::kEsch: return NLOPT_GN_ESCH;
+    case GlobalAlgorithm::kNone: break;
   }
   return NLOPT_NUM_ALGORITHMS;
 }
 nlopt_algorithm toNlopt(LocalAlgorithm a) {
-  for (const auto& e : kLocalNames) {
-    if (e.algorithm == a) return e.nlopt;
+  switch (a) {
+    case LocalAlgorithm::kBobyqa: return NLOPT_LN_BOBYQA;
+    case LocalAlgorithm::kSbplx: return NLOPT_LN_SBPLX;
+    case LocalAlgorithm::kNone: break;
   }
   return NLOPT_NUM_ALGORITHMS;
 }
@@ -297,34 +273,19 @@ TuneSummary TuneRun::run(const ParameterValues& initial) {
 }  // namespace
 
 GlobalAlgorithm parseGlobalAlgorithm(std::string_view name) {
-  for (const auto& e : kGlobalNames) {
-    if (e.name == name) return e.algorithm;
-  }
+  if (const auto a = enumFromName<GlobalAlgorithm>(name)) return *a;
   throw std::invalid_argument("unknown global algorithm '" + std::string(name) + "' (expected " +
-                              namesOf(kGlobalNames) + ")");
+                              enumChoices<GlobalAlgorithm>() + ")");
 }
 
 LocalAlgorithm parseLocalAlgorithm(std::string_view name) {
-  for (const auto& e : kLocalNames) {
-    if (e.name == name) return e.algorithm;
-  }
+  if (const auto a = enumFromName<LocalAlgorithm>(name)) return *a;
   throw std::invalid_argument("unknown local algorithm '" + std::string(name) + "' (expected " +
-                              namesOf(kLocalNames) + ")");
+                              enumChoices<LocalAlgorithm>() + ")");
 }
 
-std::string_view toString(GlobalAlgorithm algorithm) {
-  for (const auto& e : kGlobalNames) {
-    if (e.algorithm == algorithm) return e.name;
-  }
-  return "?";
-}
-
-std::string_view toString(LocalAlgorithm algorithm) {
-  for (const auto& e : kLocalNames) {
-    if (e.algorithm == algorithm) return e.name;
-  }
-  return "?";
-}
+std::string_view toString(GlobalAlgorithm algorithm) { return enumName(algorithm); }
+std::string_view toString(LocalAlgorithm algorithm) { return enumName(algorithm); }
 
 std::string_view toString(TuneStopReason reason) {
   switch (reason) {

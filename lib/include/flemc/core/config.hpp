@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "flemc/core/config_reader.hpp"
+#include "flemc/core/tune_config.hpp"
 #include "flemc/core/vehicle.hpp"
 #include "flemc/core/vehicle_config.hpp"
 
@@ -17,6 +18,7 @@ namespace flemc {
 
 struct Config {
   Vehicle vehicle;
+  TuneConfig tune;
 
   template <class V>
   void visit(V& v) {
@@ -24,6 +26,8 @@ struct Config {
             "the vehicle: these keys, a preset name (crazyflie | hummingbird | iris) or vehicle "
             "file path, or {preset: NAME, <key>: <override>, ...}",
             Required{});
+    v.field("tune", tune, "gain tuning (flemc tune): algorithms, budgets, parameters, cost, "
+            "training and validation scenarios");
   }
 };
 

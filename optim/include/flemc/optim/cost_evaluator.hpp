@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "flemc/core/tune_config.hpp"  // CostAggregate
 #include "flemc/optim/parameter_space.hpp"
 
 namespace flemc {
@@ -31,7 +32,6 @@ class CostEvaluator {
   virtual double scenarioCost(const ParameterValues& candidate, std::size_t scenario) const = 0;
 };
 
-enum class CostAggregate { kMean, kMax };
 /// "mean" or "max"; throws std::invalid_argument otherwise.
 CostAggregate parseCostAggregate(std::string_view word);
 std::string_view toString(CostAggregate aggregate);

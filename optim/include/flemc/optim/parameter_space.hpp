@@ -9,9 +9,9 @@
 #include <string_view>
 #include <vector>
 
-namespace flemc {
+#include "flemc/core/tune_config.hpp"  // ParameterScale
 
-enum class ParameterScale { kLinear, kLog };
+namespace flemc {
 
 /// "linear" or "log"; throws std::invalid_argument naming the accepted words otherwise.
 ParameterScale parseParameterScale(std::string_view word);

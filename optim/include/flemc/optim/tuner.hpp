@@ -21,6 +21,7 @@
 #include <string_view>
 #include <vector>
 
+#include "flemc/core/tune_config.hpp"  // GlobalAlgorithm, LocalAlgorithm
 #include "flemc/optim/cost_evaluator.hpp"
 #include "flemc/optim/parameter_space.hpp"
 #include "flemc/optim/tune_history.hpp"
@@ -29,8 +30,6 @@ namespace flemc {
 
 class ThreadPool;
 
-enum class GlobalAlgorithm { kNone, kCrs2Lm, kIsres, kDirectL, kEsch };
-enum class LocalAlgorithm { kNone, kBobyqa, kSbplx };
 /// NLopt names: "GN_CRS2_LM", "GN_ISRES", "GN_DIRECT_L", "GN_ESCH" or "none".
 GlobalAlgorithm parseGlobalAlgorithm(std::string_view name);
 /// NLopt names: "LN_BOBYQA", "LN_SBPLX" or "none".

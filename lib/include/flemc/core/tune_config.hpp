@@ -1,0 +1,199 @@
+#pragma once
+// The `tune:` configuration section: which controller to tune, the NLopt stages and budgets,
+// the searched parameters with their bounds, the cost weights, and the training and held-out
+// validation scenarios. Plain data (config structs, config_types.hpp); the tuner itself lives in
+// optim/ (flemc/optim/tuner.hpp), which also names the parameters each controller offers.
+//
+//   tune:
+//     controller: fl_emc               # fl_emc | se3 | both
+//     algorithm: GN_CRS2_LM            # global stage
+//     local_algorithm: LN_BOBYQA       # local polish
+//     max_evaluations: 150
+//     max_wall_time: 55                # [s]
+//     parameters:
+//       fl_emc:
+//         - {name: horizontal_control_bandwidth, lower: 0.3, upper: 6}
+//     training: [{name: hover_wind, wind: {mean: [2, 0, 0]}, seed: 11}]
+//     validation: [{name: hover_wind_v, wind: {mean: [0, 2.5, 0]}, seed: 21}]
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "flemc/core/config_rules.hpp"
+#include "flemc/core/config_types.hpp"
+#include "flemc/core/scenario.hpp"
+
+namespace flemc {
+
+/// NLopt global algorithms the tuner offers (or none: local polish only).
+enum class GlobalAlgorithm { kNone, kCrs2Lm, kIsres, kDirectL, kEsch };
+/// NLopt local (derivative-free) algorithms for the polish (or none: global stage only).
+enum class LocalAlgorithm { kNone, kBobyqa, kSbplx };
+/// How a searched number maps to the optimiser's unit interval.
+enum class ParameterScale { kLinear, kLog };
+/// How scenario costs combine into one cost.
+enum class CostAggregate { kMean, kMax };
+/// Which controller(s) a tune run tunes.
+enum class TunedController { kFlEmc, kSe3, kBoth };
+
+template <>
+struct EnumNames<GlobalAlgorithm> {
+  static constexpr std::array<std::pair<GlobalAlgorithm, std::string_view>, 5> kNames{
+      {{GlobalAlgorithm::kCrs2Lm, "GN_CRS2_LM"},
+       {GlobalAlgorithm::kIsres, "GN_ISRES"},
+       {GlobalAlgorithm::kDirectL, "GN_DIRECT_L"},
+       {GlobalAlgorithm::kEsch, "GN_ESCH"},
+       {GlobalAlgorithm::kNone, "none"}}};
+};
+template <>
+struct EnumNames<LocalAlgorithm> {
+  static constexpr std::array<std::pair<LocalAlgorithm, std::string_view>, 3> kNames{
+      {{LocalAlgorithm::kBobyqa, "LN_BOBYQA"},
+       {LocalAlgorithm::kSbplx, "LN_SBPLX"},
+       {LocalAlgorithm::kNone, "none"}}};
+};
+template <>
+struct EnumNames<ParameterScale> {
+  static constexpr std::array<std::pair<ParameterScale, std::string_view>, 2> kNames{
+      {{ParameterScale::kLog, "log"}, {ParameterScale::kLinear, "linear"}}};
+};
+template <>
+struct EnumNames<CostAggregate> {
+  static constexpr std::array<std::pair<CostAggregate, std::string_view>, 2> kNames{
+      {{CostAggregate::kMean, "mean"}, {CostAggregate::kMax, "max"}}};
+};
+template <>
+struct EnumNames<TunedController> {
+  static constexpr std::array<std::pair<TunedController, std::string_view>, 3> kNames{
+      {{TunedController::kFlEmc, "fl_emc"},
+       {TunedController::kSe3, "se3"},
+       {TunedController::kBoth, "both"}}};
+};
+
+/// One searched number: a name the controller offers, bounds, and the scale of the search.
+/// Its starting value is the controller section's value (which must lie inside the bounds).
+struct TuneParameterConfig {
+  std::string name;
+  double lower = 0.0;
+  double upper = 0.0;
+  ParameterScale scale = ParameterScale::kLog;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("name", name, "parameter name (flemc tune --list-parameters shows them)",
+            NonEmpty{}, Required{});
+    v.field("lower", lower, "lower bound, in the parameter's unit", Required{});
+    v.field("upper", upper, "upper bound, in the parameter's unit", Required{});
+    v.field("scale", scale, "search scale; log needs positive bounds");
+  }
+  /// lower < upper; positive bounds on a log scale.
+  void check(const CheckContext& c) const;
+};
+
+/// The searched parameters per controller. An empty list keeps that controller's defaults.
+struct TuneParameterSets {
+  std::vector<TuneParameterConfig> fl_emc;
+  std::vector<TuneParameterConfig> se3;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("fl_emc", fl_emc, "FL-EMC numbers to search; empty = the default set");
+    v.field("se3", se3, "SE(3) gains to search; empty = the default set");
+  }
+  /// No name twice in one list.
+  void check(const CheckContext& c) const;
+};
+
+/// Cost of one scenario run (every term dimensionless):
+///   position * rms_position_error + yaw * rms_yaw_error + effort * rms_torque
+///   + saturation * saturation_fraction,
+/// and for a run that diverged at t of duration T instead
+///   divergence + divergence_slope * (1 - t / T)   (earlier divergence costs more).
+struct TuneCostConfig {
+  double position_per_m = 10.0;     ///< weight of the RMS position error [1/m]
+  double yaw_per_rad = 1.0;         ///< weight of the RMS yaw error [1/rad]
+  double effort_per_Nm = 0.0;       ///< weight of the RMS body torque [1/(N m)]
+  double saturation = 1.0;          ///< weight of the saturated fraction of control steps [-]
+  double divergence = 100.0;        ///< cost of a run that diverged at its very end [-]
+  double divergence_slope = 100.0;  ///< extra cost of a run that diverged at t = 0 [-]
+
+  template <class V>
+  void visit(V& v) {
+    v.field("position", position_per_m, "weight of the RMS position error [1/m]",
+            NonNegative{});
+    v.field("yaw", yaw_per_rad, "weight of the RMS yaw error [1/rad]", NonNegative{});
+    v.field("effort", effort_per_Nm, "weight of the RMS body torque [1/(N m)]", NonNegative{});
+    v.field("saturation", saturation, "weight of the fraction of saturated control steps",
+            NonNegative{});
+    v.field("divergence", divergence,
+            "cost of a diverged run (plus divergence_slope x the share of the run it missed)",
+            Positive{});
+    v.field("divergence_slope", divergence_slope,
+            "extra cost of diverging at t = 0 over diverging at the end", NonNegative{});
+  }
+};
+
+struct TuneConfig {
+  TunedController controller = TunedController::kFlEmc;
+  GlobalAlgorithm algorithm = GlobalAlgorithm::kCrs2Lm;
+  LocalAlgorithm local_algorithm = LocalAlgorithm::kBobyqa;
+  int max_evaluations = 200;        ///< per tuned controller, the initial design included
+  double max_wall_time_s = 600.0;   ///< per tuned controller [s]
+  double global_fraction = 0.7;     ///< share of the evaluations for the global stage
+  int population = 0;               ///< CRS2/ISRES/ESCH population; 0 = NLopt's default
+  double local_initial_step = 0.1;  ///< first local step, in unit coordinates
+  double local_xtol = 1e-4;         ///< local stop: step below this in unit coordinates
+  std::uint64_t seed = 1;           ///< NLopt's random seed
+  int threads = 0;                  ///< scenario threads; 0 = one per core
+  CostAggregate aggregate = CostAggregate::kMean;
+  TuneCostConfig cost;
+  TuneParameterSets parameters;
+  std::vector<Scenario> training;
+  std::vector<Scenario> validation;
+  double progress_period_s = 10.0;  ///< between two progress lines when not on a terminal [s]
+  int checkpoint_every = 10;        ///< history.csv and gains.yaml are rewritten this often
+
+  template <class V>
+  void visit(V& v) {
+    v.field("controller", controller, "controller(s) to tune");
+    v.field("algorithm", algorithm, "NLopt global stage (none: local polish only)");
+    v.field("local_algorithm", local_algorithm, "NLopt local polish (none: global stage only)");
+    v.field("max_evaluations", max_evaluations,
+            "evaluation budget per controller, the initial design included", AtLeast{2.0});
+    v.field("max_wall_time", max_wall_time_s, "wall-clock budget per controller [s]",
+            Positive{});
+    v.field("global_fraction", global_fraction,
+            "share of the evaluations the global stage gets (the polish gets the rest)",
+            Above{0.0}, InRange{0.0, 1.0});
+    v.field("population", population, "population of CRS2/ISRES/ESCH; 0 = NLopt's default",
+            NonNegative{});
+    v.field("local_initial_step", local_initial_step,
+            "first step of the polish, as a share of each parameter's (log) range", Above{0.0},
+            InRange{0.0, 0.5});
+    v.field("local_xtol", local_xtol,
+            "the polish stops when a step moves every parameter by less than this share of its "
+            "range",
+            Positive{});
+    v.field("seed", seed, "seed of NLopt's random generator (same seed, same gains)");
+    v.field("threads", threads, "threads running the scenarios of a candidate; 0 = all cores",
+            NonNegative{});
+    v.field("aggregate", aggregate, "how scenario costs combine");
+    v.field("cost", cost, "weights of the scenario cost");
+    v.field("parameters", parameters, "the searched numbers and their bounds");
+    v.field("training", training, "scenarios the cost is computed on");
+    v.field("validation", validation,
+            "held-out scenarios (other seeds, winds): reported, never optimised on");
+    v.field("progress_period", progress_period_s,
+            "seconds between progress lines when stdout is not a terminal", Positive{});
+    v.field("checkpoint_every", checkpoint_every,
+            "evaluations between two rewrites of history.csv and the best gains", AtLeast{1.0});
+  }
+  /// Scenario names unique within training and within validation.
+  void check(const CheckContext& c) const;
+};
+
+}  // namespace flemc
