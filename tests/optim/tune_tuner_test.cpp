@@ -289,7 +289,7 @@ TEST(TuneTuner, BadInputIsRefusedWithAClearMessage) {
     parseGlobalAlgorithm("GN_MLSL");
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("GN_CRS2_LM, GN_ISRES, GN_DIRECT_L, GN_ESCH"),
+    EXPECT_NE(std::string(e.what()).find("GN_CRS2_LM | GN_ISRES | GN_DIRECT_L | GN_ESCH | none"),
               std::string::npos)
         << e.what();
   }
