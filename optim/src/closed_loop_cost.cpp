@@ -1,0 +1,65 @@
+#include "flemc/optim/closed_loop_cost.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace flemc {
+
+double runCost(const SimulationMetrics& m, double planned_duration_s, const TuneCostConfig& w) {
+  const double performance = w.position_per_m * m.rms_position_error_m +
+                             w.yaw_per_rad * m.rms_yaw_error_rad +
+                             w.effort_per_Nm * m.rms_torque_Nm + w.saturation * m.saturation_fraction;
+  if (!m.diverged && std::isfinite(performance)) return performance;
+  double missed = 1.0;  // share of the planned run it did not fly
+  if (m.diverged && planned_duration_s > 0.0 && std::isfinite(m.diverged_at_s)) {
+    missed = std::clamp(1.0 - m.diverged_at_s / planned_duration_s, 0.0, 1.0);
+  }
+  return w.divergence + w.divergence_slope * missed;
+}
+
+double unstableDesignCost(double spectral_radius, const TuneCostConfig& w) {
+  const double excess = std::isfinite(spectral_radius)
+                            ? std::clamp(spectral_radius - 1.0, 0.0, 1.0)
+                            : 1.0;
+  return w.divergence + w.divergence_slope * (1.0 + excess);
+}
+
+ClosedLoopCostEvaluator::ClosedLoopCostEvaluator(const TunableController& design,
+                                                 const TunedParameters& tuned,
+                                                 const Vehicle& vehicle,
+                                                 const FlatReference& reference,
+                                                 std::vector<Scenario> scenarios,
+                                                 const TuneCostConfig& weights)
+    : design_(design),
+      tuned_(tuned),
+      vehicle_(vehicle),
+      reference_(reference),
+      scenarios_(std::move(scenarios)),
+      weights_(weights) {
+  if (scenarios_.empty()) throw std::invalid_argument("the scenario list is empty");
+  for (const auto& s : scenarios_) s.validate();
+}
+
+std::optional<double> ClosedLoopCostEvaluator::rejectionCost(const ParameterValues& c) const {
+  const std::vector<double> full = tuned_.fullValues(c);
+  const auto rho = design_.linearSpectralRadius(full);
+  if (rho && !(*rho < 1.0)) return unstableDesignCost(*rho, weights_);
+  return std::nullopt;
+}
+
+SimulationResult ClosedLoopCostEvaluator::simulate(const ParameterValues& c,
+                                                   std::size_t scenario) const {
+  const std::vector<double> full = tuned_.fullValues(c);
+  const auto controller = design_.make(full);
+  ClosedLoopSimulator simulator(vehicle_, scenarios_.at(scenario));
+  return simulator.run(*controller, reference_);
+}
+
+double ClosedLoopCostEvaluator::scenarioCost(const ParameterValues& c, std::size_t scenario) const {
+  const Scenario& s = scenarios_.at(scenario);
+  const double planned_s = s.duration_s > 0.0 ? s.duration_s : reference_.duration_s();
+  return runCost(simulate(c, scenario).metrics, planned_s, weights_);
+}
+
+}  // namespace flemc

@@ -1,0 +1,63 @@
+#include "flemc/optim/tunable_controller.hpp"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace flemc {
+
+TunedParameters::TunedParameters(const TunableController& design,
+                                 const std::vector<TuneParameterConfig>& chosen) {
+  const auto& offered = design.parameters();
+  for (const auto& p : offered) base_.push_back(p.value);
+  const auto findOffered = [&](const std::string& name) {
+    for (std::size_t i = 0; i < offered.size(); ++i) {
+      if (offered[i].name == name) return i;
+    }
+    std::string known;
+    for (const auto& p : offered) known += (known.empty() ? "" : ", ") + p.name;
+    throw std::invalid_argument("tune.parameters." + std::string(design.name()) +
+                                ": unknown parameter '" + name + "' (known: " + known + ")");
+  };
+  std::vector<ParameterSpec> specs;
+  if (chosen.empty()) {
+    for (std::size_t i = 0; i < offered.size(); ++i) {
+      if (!offered[i].tuned_by_default) continue;
+      specs.push_back({offered[i].name, offered[i].lower, offered[i].upper, offered[i].scale});
+      full_index_.push_back(i);
+    }
+  } else {
+    for (const auto& c : chosen) {
+      full_index_.push_back(findOffered(c.name));
+      specs.push_back({c.name, c.lower, c.upper, c.scale});
+    }
+  }
+  try {
+    space_ = ParameterSpace(specs);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("tune.parameters." + std::string(design.name()) + ": " + e.what());
+  }
+  for (std::size_t i = 0; i < full_index_.size(); ++i) {
+    const double v = base_[full_index_[i]];
+    const auto& s = space_.spec(i);
+    if (!(v >= s.lower && v <= s.upper)) {
+      std::ostringstream m;
+      m << "tune.parameters." << design.name() << ": the initial value of '" << s.name
+        << "' (controller." << design.name() << ") is " << v << ", outside its bounds ["
+        << s.lower << ", " << s.upper << "]";
+      throw std::invalid_argument(m.str());
+    }
+    initial_.push_back(v);
+  }
+}
+
+std::vector<double> TunedParameters::fullValues(const ParameterValues& values) const {
+  if (values.size() != full_index_.size()) {
+    throw std::invalid_argument("expected " + std::to_string(full_index_.size()) +
+                                " tuned values, got " + std::to_string(values.size()));
+  }
+  std::vector<double> full = base_;
+  for (std::size_t i = 0; i < values.size(); ++i) full[full_index_[i]] = values[i];
+  return full;
+}
+
+}  // namespace flemc

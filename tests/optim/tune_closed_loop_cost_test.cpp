@@ -1,0 +1,208 @@
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <stdexcept>
+
+#include "core/sim_test_controller.hpp"
+#include "flemc/core/hover_reference.hpp"
+#include "flemc/optim/closed_loop_cost.hpp"
+#include "flemc/optim/thread_pool.hpp"
+#include "flemc/optim/tuner.hpp"
+
+namespace flemc {
+namespace {
+
+/// The simulator's PD test controller as a tunable design: position bandwidth w [rad/s] and
+/// damping ratio z give kp = w^2, kd = 2 z w. Its "linear check" declares w above
+/// kUnstableBandwidth unstable (rho = w / kUnstableBandwidth), to exercise the rejection path.
+class PdDesign final : public TunableController {
+ public:
+  static constexpr double kUnstableBandwidth = 12.0;  // [rad/s]
+  explicit PdDesign(const Vehicle& vehicle, double w = 1.0, double z = 0.3) : vehicle_(vehicle) {
+    parameters_ = {{"position_bandwidth", "position loop bandwidth [rad/s]", w, 0.5, 20.0,
+                    ParameterScale::kLog, true},
+                   {"damping", "position loop damping ratio [-]", z, 0.1, 2.0,
+                    ParameterScale::kLog, true},
+                   {"velocity_filter", "velocity filter weight [-]", 0.5, 0.05, 1.0,
+                    ParameterScale::kLinear, false}};
+  }
+  std::string_view name() const override { return "pd"; }
+  const std::vector<TunableParameter>& parameters() const override { return parameters_; }
+  std::optional<double> linearSpectralRadius(std::span<const double> v) const override {
+    return v[0] / kUnstableBandwidth;
+  }
+  std::unique_ptr<Controller> make(std::span<const double> v) const override {
+    made_.fetch_add(1);
+    testing::TestControllerGains g;
+    g.kp_per_s2 = v[0] * v[0];
+    g.kd_per_s = 2.0 * v[1] * v[0];
+    g.velocity_filter = v[2];
+    return std::make_unique<testing::TestController>(vehicle_, g);
+  }
+  std::size_t made() const { return made_.load(); }
+
+ private:
+  Vehicle vehicle_;
+  std::vector<TunableParameter> parameters_;
+  mutable std::atomic<std::size_t> made_{0};
+};
+
+Vehicle hummingbird() {
+  Vehicle v;
+  v.rotors = makeRotorLayout(RotorLayout::kX, 0.17);
+  v.rotor_drag_per_s = Vec3(0.3, 0.3, 0.1).asDiagonal();  // so that wind acts on the vehicle
+  return v;
+}
+
+std::vector<Scenario> hoverScenarios() {
+  std::vector<Scenario> list;
+  for (int i = 0; i < 3; ++i) {
+    Scenario s;
+    s.name = "hover_" + std::to_string(i);
+    s.duration_s = 3.0;
+    s.seed = 100 + static_cast<std::uint64_t>(i);
+    s.initial_error.position_W_m = Vec3(0.1, -0.05 * i, 0.05);
+    s.wind.mean_W_m_s = Vec3(1.0 * i, 0.5, 0.0);
+    s.wind.turbulence.intensity_m_s = Vec3::Constant(0.1);
+    list.push_back(s);
+  }
+  return list;
+}
+
+TEST(TuneRunCost, WeightedSumOfTheMetrics) {
+  SimulationMetrics m;
+  m.rms_position_error_m = 0.2;
+  m.rms_yaw_error_rad = 0.1;
+  m.rms_torque_Nm = 0.05;
+  m.saturation_fraction = 0.25;
+  TuneCostConfig w;
+  w.position_per_m = 10.0;
+  w.yaw_per_rad = 2.0;
+  w.effort_per_Nm = 4.0;
+  w.saturation = 1.0;
+  EXPECT_DOUBLE_EQ(runCost(m, 5.0, w), 2.0 + 0.2 + 0.2 + 0.25);
+}
+
+TEST(TuneRunCost, DivergenceIsFiniteAndGraded) {
+  TuneCostConfig w;
+  SimulationMetrics m;
+  m.diverged = true;
+  m.diverged_at_s = 1.0;
+  const double early = runCost(m, 4.0, w);
+  m.diverged_at_s = 3.0;
+  const double late = runCost(m, 4.0, w);
+  EXPECT_GT(early, late);
+  EXPECT_DOUBLE_EQ(early, w.divergence + 0.75 * w.divergence_slope);
+  m.diverged_at_s = 0.0;
+  EXPECT_DOUBLE_EQ(runCost(m, 4.0, w), w.divergence + w.divergence_slope);
+  // A diverged run costs more than a poor but finished one with the defaults.
+  SimulationMetrics poor;
+  poor.rms_position_error_m = 4.0;  // just under the default divergence bound of 5 m
+  EXPECT_LT(runCost(poor, 4.0, w), late);
+  // Non-finite metrics never leak out.
+  SimulationMetrics bad;
+  bad.rms_position_error_m = NAN;
+  EXPECT_DOUBLE_EQ(runCost(bad, 4.0, w), w.divergence + w.divergence_slope);
+  bad.diverged = true;
+  bad.diverged_at_s = INFINITY;
+  EXPECT_TRUE(std::isfinite(runCost(bad, 4.0, w)));
+}
+
+TEST(TuneRunCost, UnstableDesignsCostMoreThanAnyDivergenceAndPointBack) {
+  TuneCostConfig w;
+  const double at_zero = w.divergence + w.divergence_slope;
+  EXPECT_GE(unstableDesignCost(1.0, w), at_zero);
+  EXPECT_GT(unstableDesignCost(1.5, w), unstableDesignCost(1.1, w));
+  EXPECT_EQ(unstableDesignCost(5.0, w), unstableDesignCost(2.0, w));
+  EXPECT_TRUE(std::isfinite(unstableDesignCost(NAN, w)));
+}
+
+TEST(TuneTunedParameters, DefaultSetChosenSetAndErrors) {
+  const PdDesign design(hummingbird(), 2.0, 0.5);
+  const TunedParameters defaults(design, {});
+  EXPECT_EQ(defaults.space().names(), (std::vector<std::string>{"position_bandwidth", "damping"}));
+  EXPECT_EQ(defaults.initial(), (ParameterValues{2.0, 0.5}));
+  EXPECT_EQ(defaults.fullValues({3.0, 0.7}), (std::vector<double>{3.0, 0.7, 0.5}));
+
+  const TunedParameters chosen(design, {{"velocity_filter", 0.1, 0.9, ParameterScale::kLinear}});
+  EXPECT_EQ(chosen.fullValues({0.25}), (std::vector<double>{2.0, 0.5, 0.25}));
+
+  try {
+    TunedParameters(design, {{"kp", 1.0, 2.0, ParameterScale::kLog}});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("unknown parameter 'kp'"), std::string::npos) << m;
+    EXPECT_NE(m.find("position_bandwidth, damping, velocity_filter"), std::string::npos) << m;
+  }
+  try {
+    TunedParameters(design, {{"position_bandwidth", 5.0, 10.0, ParameterScale::kLog}});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("outside its bounds"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(TunedParameters(design, {{"damping", -1.0, 1.0, ParameterScale::kLog}}),
+               std::invalid_argument);
+}
+
+TEST(TuneClosedLoopCost, DeterministicAndBitIdenticalOnThePool) {
+  const Vehicle vehicle = hummingbird();
+  const PdDesign design(vehicle);
+  const TunedParameters tuned(design, {});
+  const HoverReference reference(Vec3(0.0, 0.0, 1.0), 0.3, 3.0);
+  const ClosedLoopCostEvaluator evaluator(design, tuned, vehicle, reference, hoverScenarios(), {});
+  ThreadPool serial(1);
+  ThreadPool parallel(3);
+  const ParameterValues x{3.0, 0.8};
+  const auto a = evaluateCandidate(evaluator, x, CostAggregate::kMean, &serial);
+  const auto b = evaluateCandidate(evaluator, x, CostAggregate::kMean, &parallel);
+  const auto c = evaluateCandidate(evaluator, x, CostAggregate::kMean, &parallel);
+  EXPECT_EQ(a.scenario_costs, b.scenario_costs);
+  EXPECT_EQ(b.scenario_costs, c.scenario_costs);
+  EXPECT_EQ(a.cost, b.cost);
+  // Different scenarios (seeds, winds) give different costs: each uses its own noise.
+  EXPECT_NE(a.scenario_costs[0], a.scenario_costs[1]);
+  EXPECT_EQ(evaluator.scenarioName(2), "hover_2");
+  for (const double cost : a.scenario_costs) EXPECT_LT(cost, TuneCostConfig{}.divergence);
+}
+
+TEST(TuneClosedLoopCost, PreCheckRejectsWithoutSimulating) {
+  const Vehicle vehicle = hummingbird();
+  const PdDesign design(vehicle);
+  const TunedParameters tuned(design, {});
+  const HoverReference reference(Vec3(0.0, 0.0, 1.0), 0.0, 3.0);
+  const ClosedLoopCostEvaluator evaluator(design, tuned, vehicle, reference, hoverScenarios(), {});
+  const auto rejected = evaluateCandidate(evaluator, {15.0, 0.8}, CostAggregate::kMean, nullptr);
+  EXPECT_TRUE(rejected.rejected);
+  EXPECT_EQ(design.made(), 0u);
+  EXPECT_DOUBLE_EQ(rejected.cost, unstableDesignCost(15.0 / PdDesign::kUnstableBandwidth, {}));
+  EXPECT_THROW(ClosedLoopCostEvaluator(design, tuned, vehicle, reference, {}, {}),
+               std::invalid_argument);
+}
+
+TEST(TuneClosedLoopCost, TuningAPoorDesignHalvesTheCostAndHoldsOnHeldOutScenarios) {
+  const Vehicle vehicle = hummingbird();
+  const PdDesign design(vehicle, 0.5, 1.5);  // slow and over-damped, but stable
+  const TunedParameters tuned(design, {});
+  const HoverReference reference(Vec3(0.0, 0.0, 1.0), 0.0, 3.0);
+  const ClosedLoopCostEvaluator training(design, tuned, vehicle, reference, hoverScenarios(), {});
+  auto held_out = hoverScenarios();
+  for (auto& s : held_out) {
+    s.seed += 1000;
+    s.wind.mean_W_m_s = -s.wind.mean_W_m_s;
+    s.name += "_validation";
+  }
+  const ClosedLoopCostEvaluator validation(design, tuned, vehicle, reference, held_out, {});
+  ThreadPool pool(2);
+  TunerOptions options;
+  options.max_evaluations = 60;
+  const auto s = runTuner(training, tuned.space(), tuned.initial(), options, &pool);
+  EXPECT_LE(s.best_cost.cost, 0.5 * s.initial_cost.cost);
+  const double before = evaluateCandidate(validation, tuned.initial(), CostAggregate::kMean, &pool).cost;
+  const double after = evaluateCandidate(validation, s.best_parameters, CostAggregate::kMean, &pool).cost;
+  EXPECT_LE(after, 0.6 * before);
+}
+
+}  // namespace
+}  // namespace flemc
