@@ -33,6 +33,12 @@ void TuneParameterSets::check(const CheckContext& c) const {
 }
 
 void TuneConfig::check(const CheckContext& c) const {
+  for (std::size_t i = 0; i < controllers.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      c.require(controllers[i] != controllers[j], elementKeyPath("controllers", i),
+                "controller '" + std::string(enumName(controllers[i])) + "' is listed twice");
+    }
+  }
   const auto name = [](const Scenario& s) { return s.name; };
   requireUniqueNames(c, training, "training", name, "scenario");
   requireUniqueNames(c, validation, "validation", name, "scenario");

@@ -43,16 +43,22 @@ ClosedLoopCostEvaluator::ClosedLoopCostEvaluator(const TunableController& design
 
 std::optional<double> ClosedLoopCostEvaluator::rejectionCost(const ParameterValues& c) const {
   const std::vector<double> full = tuned_.fullValues(c);
-  const auto rho = design_.linearSpectralRadius(full);
-  if (rho && !(*rho < 1.0)) return unstableDesignCost(*rho, weights_);
+  // The worst scenario decides (rates and sensors differ between scenarios).
+  std::optional<double> worst;
+  for (const auto& s : scenarios_) {
+    const auto rho = design_.linearSpectralRadius(full, s);
+    if (rho && (!worst || !(*rho <= *worst))) worst = rho;  // a NaN radius wins (unstable)
+  }
+  if (worst && !(*worst < 1.0)) return unstableDesignCost(*worst, weights_);
   return std::nullopt;
 }
 
 SimulationResult ClosedLoopCostEvaluator::simulate(const ParameterValues& c,
                                                    std::size_t scenario) const {
   const std::vector<double> full = tuned_.fullValues(c);
-  const auto controller = design_.make(full);
-  ClosedLoopSimulator simulator(vehicle_, scenarios_.at(scenario));
+  const Scenario& s = scenarios_.at(scenario);
+  const auto controller = design_.make(full, s);
+  ClosedLoopSimulator simulator(vehicle_, s);
   return simulator.run(*controller, reference_);
 }
 

@@ -29,10 +29,11 @@ class PdDesign final : public TunableController {
   }
   std::string_view name() const override { return "pd"; }
   const std::vector<TunableParameter>& parameters() const override { return parameters_; }
-  std::optional<double> linearSpectralRadius(std::span<const double> v) const override {
+  std::optional<double> linearSpectralRadius(std::span<const double> v,
+                                             const Scenario&) const override {
     return v[0] / kUnstableBandwidth;
   }
-  std::unique_ptr<Controller> make(std::span<const double> v) const override {
+  std::unique_ptr<Controller> make(std::span<const double> v, const Scenario&) const override {
     made_.fetch_add(1);
     testing::TestControllerGains g;
     g.kp_per_s2 = v[0] * v[0];

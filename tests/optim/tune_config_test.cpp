@@ -25,7 +25,7 @@ std::string errorOf(const std::string& tune_section) {
 
 TEST(TuneConfig, ReadsEveryKey) {
   const Config c = load(
-      "  controller: both\n"
+      "  controllers: [fl_emc, se3]\n"
       "  algorithm: GN_DIRECT_L\n"
       "  local_algorithm: LN_SBPLX\n"
       "  max_evaluations: 40\n"
@@ -42,7 +42,7 @@ TEST(TuneConfig, ReadsEveryKey) {
       "  validation:\n"
       "    - {name: hover_v, duration: 2, seed: 4}\n");
   const TuneConfig& t = c.tune;
-  EXPECT_EQ(t.controller, TunedController::kBoth);
+  EXPECT_EQ(t.controllers, (std::vector<ControllerKind>{ControllerKind::kFlEmc, ControllerKind::kSe3}));
   EXPECT_EQ(t.algorithm, GlobalAlgorithm::kDirectL);
   EXPECT_EQ(t.local_algorithm, LocalAlgorithm::kSbplx);
   EXPECT_EQ(t.max_evaluations, 40);
@@ -81,6 +81,10 @@ TEST(TuneConfig, BadInputNamesKeyAndLine) {
   expectIn(m, "tune.max_wall_time");
   m = errorOf("  training: [{name: a}, {name: a}]\n");
   expectIn(m, "tune.training[1].name");
+  m = errorOf("  controllers: [se3, se3]\n");
+  expectIn(m, "tune.controllers[1]");
+  m = errorOf("  controllers: []\n");
+  expectIn(m, "tune.controllers");
   m = errorOf("  max_evals: 3\n");
   expectIn(m, "max_evals");
 }

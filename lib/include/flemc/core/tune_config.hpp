@@ -5,7 +5,7 @@
 // optim/ (flemc/optim/tuner.hpp), which also names the parameters each controller offers.
 //
 //   tune:
-//     controller: fl_emc               # fl_emc | se3 | both
+//     controllers: [fl_emc]            # fl_emc, se3 or both (each tuned on its own)
 //     algorithm: GN_CRS2_LM            # global stage
 //     local_algorithm: LN_BOBYQA       # local polish
 //     max_evaluations: 150
@@ -26,6 +26,7 @@
 #include "flemc/core/config_rules.hpp"
 #include "flemc/core/config_types.hpp"
 #include "flemc/core/scenario.hpp"
+#include "flemc/core/simulation_config.hpp"  // ControllerKind
 
 namespace flemc {
 
@@ -37,8 +38,6 @@ enum class LocalAlgorithm { kNone, kBobyqa, kSbplx };
 enum class ParameterScale { kLinear, kLog };
 /// How scenario costs combine into one cost.
 enum class CostAggregate { kMean, kMax };
-/// Which controller(s) a tune run tunes.
-enum class TunedController { kFlEmc, kSe3, kBoth };
 
 template <>
 struct EnumNames<GlobalAlgorithm> {
@@ -65,13 +64,6 @@ template <>
 struct EnumNames<CostAggregate> {
   static constexpr std::array<std::pair<CostAggregate, std::string_view>, 2> kNames{
       {{CostAggregate::kMean, "mean"}, {CostAggregate::kMax, "max"}}};
-};
-template <>
-struct EnumNames<TunedController> {
-  static constexpr std::array<std::pair<TunedController, std::string_view>, 3> kNames{
-      {{TunedController::kFlEmc, "fl_emc"},
-       {TunedController::kSe3, "se3"},
-       {TunedController::kBoth, "both"}}};
 };
 
 /// One searched number: a name the controller offers, bounds, and the scale of the search.
@@ -138,7 +130,7 @@ struct TuneCostConfig {
 };
 
 struct TuneConfig {
-  TunedController controller = TunedController::kFlEmc;
+  std::vector<ControllerKind> controllers{ControllerKind::kFlEmc};
   GlobalAlgorithm algorithm = GlobalAlgorithm::kCrs2Lm;
   LocalAlgorithm local_algorithm = LocalAlgorithm::kBobyqa;
   int max_evaluations = 200;        ///< per tuned controller, the initial design included
@@ -159,7 +151,8 @@ struct TuneConfig {
 
   template <class V>
   void visit(V& v) {
-    v.field("controller", controller, "controller(s) to tune");
+    v.field("controllers", controllers,
+            "controllers to tune, each on its own: fl_emc, se3 or both", NonEmpty{});
     v.field("algorithm", algorithm, "NLopt global stage (none: local polish only)");
     v.field("local_algorithm", local_algorithm, "NLopt local polish (none: global stage only)");
     v.field("max_evaluations", max_evaluations,
@@ -192,7 +185,7 @@ struct TuneConfig {
     v.field("checkpoint_every", checkpoint_every,
             "evaluations between two rewrites of history.csv and the best gains", AtLeast{1.0});
   }
-  /// Scenario names unique within training and within validation.
+  /// No controller twice; scenario names unique within training and within validation.
   void check(const CheckContext& c) const;
 };
 

@@ -41,6 +41,8 @@ class ClosedLoopCostEvaluator final : public CostEvaluator {
 
   std::size_t scenarioCount() const override { return scenarios_.size(); }
   std::string scenarioName(std::size_t i) const override { return scenarios_.at(i).name; }
+  /// Rejects when the design's linear check finds any scenario unstable (the worst radius sets
+  /// the cost, unstableDesignCost).
   std::optional<double> rejectionCost(const ParameterValues& candidate) const override;
   double scenarioCost(const ParameterValues& candidate, std::size_t scenario) const override;
 

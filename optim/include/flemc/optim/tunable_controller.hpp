@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "flemc/core/control_interface.hpp"
+#include "flemc/core/scenario.hpp"
 #include "flemc/core/tune_config.hpp"
 #include "flemc/optim/parameter_space.hpp"
 
@@ -35,13 +36,16 @@ class TunableController {
   /// Every number offered, in a fixed order; values are the current design.
   virtual const std::vector<TunableParameter>& parameters() const = 0;
   /// Cheap pre-check before any simulation: the largest per-step spectral radius of the
-  /// linearised closed loop with these values (same order as parameters()); >= 1 is unstable.
-  /// nullopt when the design has no such check.
-  virtual std::optional<double> linearSpectralRadius(std::span<const double> /*values*/) const {
+  /// linearised closed loop with these values (same order as parameters()) under the scenario's
+  /// rates and sensors; >= 1 is unstable. nullopt when the design has no such check.
+  virtual std::optional<double> linearSpectralRadius(std::span<const double> /*values*/,
+                                                     const Scenario& /*scenario*/) const {
     return std::nullopt;
   }
-  /// A new controller with these values. Must be safe to call from several threads at once.
-  virtual std::unique_ptr<Controller> make(std::span<const double> values) const = 0;
+  /// A new controller with these values for the scenario (its controller rate). Must be safe to
+  /// call from several threads at once.
+  virtual std::unique_ptr<Controller> make(std::span<const double> values,
+                                           const Scenario& scenario) const = 0;
 };
 
 /// The searched subset of a design's parameters: the space the optimiser sees and the map
