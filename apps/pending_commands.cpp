@@ -9,10 +9,6 @@ void registerPlanCommand(CLI::App& app) {
   registerPendingCommand(app, "plan", "Plan a snap-continuous trajectory through waypoints",
                          "issue 3");
 }
-void registerTuneCommand(CLI::App& app) {
-  registerPendingCommand(app, "tune", "Auto-tune controller gains against simulated scenarios",
-                         "issue 5");
-}
 void registerIdentifyCommand(CLI::App& app) {
   registerPendingCommand(app, "identify", "Identify vehicle parameters from flight logs",
                          "issue 6");

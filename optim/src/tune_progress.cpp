@@ -44,7 +44,7 @@ ProgressReporter::ProgressReporter(std::ostream& out, const ProgressOptions& opt
 }
 
 void ProgressReporter::print() {
-  const std::string line = "tune: " + formatProgressLine(last_);
+  const std::string line = options_.label + ": " + formatProgressLine(last_);
   if (options_.live) {
     // Pad with spaces so a shorter line fully covers the previous one.
     out_ << '\r' << line << std::string(last_width_ > line.size() ? last_width_ - line.size() : 0, ' ');

@@ -111,6 +111,23 @@ std::string formatTuneSummaryYaml(const std::vector<ControllerTuneReport>& repor
   return std::string(out.c_str()) + "\n";
 }
 
+TuneSummary summarizeRecords(const std::vector<EvaluationRecord>& records, double wall_time_s) {
+  if (records.empty()) throw std::invalid_argument("summarizeRecords: no records");
+  TuneSummary s;
+  s.initial_parameters = records.front().parameters;
+  s.initial_cost = records.front().cost;
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < records.size(); ++i) {
+    if (records[i].cost.cost < records[best].cost.cost) best = i;
+  }
+  s.best_parameters = records[best].parameters;
+  s.best_cost = records[best].cost;
+  s.best_evaluation = best;
+  s.evaluations = records.size();
+  s.wall_time_s = wall_time_s;
+  return s;
+}
+
 double previousTuneWallTime(std::string_view summary_yaml, std::string_view controller) {
   YAML::Node root;
   try {

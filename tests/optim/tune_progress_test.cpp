@@ -44,6 +44,7 @@ TEST(TuneProgress, LineShowsEvaluationsBestElapsedAndRemaining) {
 TEST(TuneProgress, PlainModePrintsPeriodicLines) {
   std::ostringstream out;
   ProgressOptions options;
+  options.label = "tune se3";
   options.plain_period_s = 5.0;
   ProgressReporter reporter(out, options);
   for (int i = 1; i <= 20; ++i) reporter.update(progressAt(i, 1.0 * i));  // one per second
@@ -52,7 +53,7 @@ TEST(TuneProgress, PlainModePrintsPeriodicLines) {
   EXPECT_EQ(text.find('\r'), std::string::npos);
   // First update (1 s), then 6, 11, 16 s, then the final line.
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 5) << text;
-  EXPECT_NE(text.find("tune: eval 20/100"), std::string::npos);
+  EXPECT_NE(text.find("tune se3: eval 20/100"), std::string::npos);
 }
 
 TEST(TuneProgress, LiveModeRewritesOneLine) {
@@ -66,7 +67,9 @@ TEST(TuneProgress, LiveModeRewritesOneLine) {
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1);
   EXPECT_EQ(text.back(), '\n');
   EXPECT_EQ(std::count(text.begin(), text.end(), '\r'), 11);
-  EXPECT_THROW(ProgressReporter(out, ProgressOptions{false, 0.0, 0.0}), std::invalid_argument);
+  ProgressOptions bad;
+  bad.live_period_s = 0.0;
+  EXPECT_THROW(ProgressReporter(out, bad), std::invalid_argument);
 }
 
 TEST(TuneInterrupt, SignalRaisesTheFlagInsteadOfKilling) {

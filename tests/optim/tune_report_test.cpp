@@ -83,3 +83,24 @@ TEST(TuneReport, SummaryYamlHoldsCostsCodesAndWallTime) {
 
 }  // namespace
 }  // namespace flemc
+
+namespace flemc {
+namespace {
+
+TEST(TuneReport, SummaryOfRecordsMatchesTheTuner) {
+  const test::AnalyticEvaluator evaluator(test::TestFunction::kRosenbrock, {0.6, -0.4}, 2);
+  TunerOptions tuner;
+  tuner.max_evaluations = 50;
+  const auto s = runTuner(evaluator, test::logSpace(2), {5.0, 5.0}, tuner, nullptr);
+  const auto r = summarizeRecords(s.history, 3.5);
+  EXPECT_EQ(r.best_parameters, s.best_parameters);
+  EXPECT_EQ(r.best_cost.cost, s.best_cost.cost);
+  EXPECT_EQ(r.best_evaluation, s.best_evaluation);
+  EXPECT_EQ(r.initial_cost.cost, s.initial_cost.cost);
+  EXPECT_EQ(r.evaluations, 50u);
+  EXPECT_EQ(r.wall_time_s, 3.5);
+  EXPECT_THROW(summarizeRecords({}, 0.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace flemc

@@ -35,6 +35,11 @@ std::string_view toString(TuneRunStatus status);
 std::string formatTuneSummaryYaml(const std::vector<ControllerTuneReport>& reports,
                                   TuneRunStatus status);
 
+/// A summary of a run still in progress (or killed), from its records: the initial design is
+/// record 0, the best the first record with the lowest cost; stages and stop reason stay unset.
+/// Throws std::invalid_argument when there are no records.
+TuneSummary summarizeRecords(const std::vector<EvaluationRecord>& records, double wall_time_s);
+
 /// Wall time [s] an earlier summary.yaml records for `controller` (0 when the file, the
 /// controller or the key is missing). Throws std::invalid_argument if the text is not YAML.
 double previousTuneWallTime(std::string_view summary_yaml, std::string_view controller);

@@ -1,0 +1,316 @@
+// flemc tune CONFIG -o DIR | --resume DIR: tunes the controllers of the config's tune: section
+// against the simulated closed loop. Writes DIR/gains.yaml (the controller: section with the
+// tuned values), DIR/history.csv (history_<controller>.csv when several are tuned) and
+// DIR/summary.yaml; all rewritten atomically at checkpoints, so an interrupted run leaves its
+// history and best gains so far. --resume replays the stored history (the optimiser retraces
+// the same trajectory without simulating) and continues.
+#include <unistd.h>
+
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cli.hpp"
+#include "commands.hpp"
+#include "flemc/core/atomic_file.hpp"
+#include "flemc/core/config.hpp"
+#include "flemc/optim/closed_loop_cost.hpp"
+#include "flemc/optim/controller_designs.hpp"
+#include "flemc/optim/interrupt.hpp"
+#include "flemc/optim/text_io.hpp"
+#include "flemc/optim/thread_pool.hpp"
+#include "flemc/optim/tune_history.hpp"
+#include "flemc/optim/tune_progress.hpp"
+#include "flemc/optim/tune_recorder.hpp"
+#include "flemc/optim/tune_report.hpp"
+#include "flemc/optim/tuner.hpp"
+#include "simulation_setup.hpp"
+
+namespace flemc::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TuneCliOptions {
+  std::string config_file;
+  std::string out_dir = "out/tune";
+  std::string resume_dir;
+  int threads = -1;  ///< -1: the config's tune.threads
+  bool list_parameters = false;
+};
+
+/// Digits of the figures printed for reading (files carry exact values).
+constexpr int kPrintDigits = 4;
+
+std::string shortNumber(double x) {
+  std::ostringstream s;
+  s << std::setprecision(kPrintDigits) << x;
+  return s.str();
+}
+
+/// Everything needed to tune one controller.
+struct Session {
+  ControllerKind kind = ControllerKind::kFlEmc;
+  std::string name;
+  std::unique_ptr<TunableController> design;
+  std::unique_ptr<TunedParameters> tuned;
+  std::unique_ptr<ClosedLoopCostEvaluator> training;
+  std::unique_ptr<ClosedLoopCostEvaluator> validation;  ///< null without validation scenarios
+  fs::path history_path;
+  ControllerTuneReport report;  ///< filled as the run proceeds
+  bool started = false;
+  bool finished = false;
+};
+
+TunerOptions tunerOptions(const TuneConfig& t) {
+  TunerOptions o;
+  o.global_algorithm = t.algorithm;
+  o.local_algorithm = t.local_algorithm;
+  o.max_evaluations = static_cast<std::size_t>(t.max_evaluations);
+  o.max_wall_time_s = t.max_wall_time_s;
+  o.global_fraction = t.global_fraction;
+  o.population = static_cast<unsigned>(t.population);
+  o.local_initial_step = t.local_initial_step;
+  o.local_xtol = t.local_xtol;
+  o.seed = static_cast<unsigned long>(t.seed);
+  o.aggregate = t.aggregate;
+  return o;
+}
+
+std::vector<std::string> scenarioNames(const std::vector<Scenario>& scenarios) {
+  std::vector<std::string> names;
+  for (const auto& s : scenarios) names.push_back(s.name);
+  return names;
+}
+
+/// Rethrows user-input problems found while setting up as exit-code-2 errors.
+template <class F>
+auto asUsageError(const std::string& what, F&& f) {
+  try {
+    return f();
+  } catch (const std::invalid_argument& e) {
+    throw CommandError(kExitUsageError, "tune: " + what + e.what());
+  }
+}
+
+/// Writes gains.yaml and summary.yaml from the sessions' current state.
+void writeCheckpoint(const Config& config, const fs::path& out_dir,
+                     const std::vector<Session>& sessions, TuneRunStatus status) {
+  std::vector<DesignValues> designs;
+  std::vector<ControllerTuneReport> reports;
+  for (const auto& s : sessions) {
+    if (!s.started || s.report.summary.evaluations == 0) continue;
+    designs.push_back({s.kind, s.tuned->fullValues(s.report.summary.best_parameters)});
+    reports.push_back(s.report);
+  }
+  if (reports.empty()) return;
+  writeFileAtomically(out_dir / "gains.yaml", tunedControllerYaml(config, designs));
+  writeFileAtomically(out_dir / "summary.yaml", formatTuneSummaryYaml(reports, status));
+}
+
+void listParameters(const std::vector<Session>& sessions) {
+  for (const auto& s : sessions) {
+    std::cout << s.name << ":\n";
+    for (const auto& p : s.design->parameters()) {
+      std::cout << "  " << std::left << std::setw(40) << p.name << " value " << std::setw(10)
+                << shortNumber(p.value) << " default bounds [" << shortNumber(p.lower) << ", "
+                << shortNumber(p.upper) << "] " << toString(p.scale)
+                << (p.tuned_by_default ? ", tuned by default" : "") << "\n      "
+                << p.description << "\n";
+    }
+  }
+}
+
+void printOutcome(const Session& s) {
+  const auto& r = s.report;
+  const auto& sum = r.summary;
+  std::cout << s.name << ": training cost " << shortNumber(sum.initial_cost.cost) << " -> "
+            << shortNumber(sum.best_cost.cost) << " ("
+            << shortNumber(sum.best_cost.cost / sum.initial_cost.cost) << " x)";
+  if (r.validation_initial && r.validation_tuned) {
+    std::cout << ", validation " << shortNumber(r.validation_initial->cost) << " -> "
+              << shortNumber(r.validation_tuned->cost) << " ("
+              << shortNumber(r.validation_tuned->cost / r.validation_initial->cost) << " x)";
+  }
+  std::cout << "; " << sum.evaluations << " evaluations";
+  if (sum.replayed_evaluations > 0) std::cout << " (" << sum.replayed_evaluations << " replayed)";
+  std::cout << ", " << shortNumber(sum.wall_time_s) << " s, " << toString(sum.stop_reason);
+  if (sum.global.ran) std::cout << ", global " << sum.global.nlopt_result_name;
+  if (sum.local.ran) std::cout << ", local " << sum.local.nlopt_result_name;
+  std::cout << "\n";
+}
+
+void runTune(const TuneCliOptions& cli) {
+  const bool resuming = !cli.resume_dir.empty();
+  const fs::path out_dir(resuming ? cli.resume_dir : cli.out_dir);
+  const Config config = loadConfigFile(cli.config_file);
+  const TuneConfig& tune = config.tune;
+  const fs::path config_dir = fs::absolute(cli.config_file).parent_path();
+
+  if (!cli.list_parameters && tune.training.empty()) {
+    throw CommandError(kExitUsageError, "tune: " + cli.config_file +
+                                            ": tune.training: the training scenario list is "
+                                            "empty (name at least one scenario)");
+  }
+
+  std::vector<Session> sessions;
+  for (const ControllerKind kind : tune.controllers) {
+    Session s;
+    s.kind = kind;
+    s.name = std::string(enumName(kind));
+    s.design = makeTunableController(kind, config);
+    sessions.push_back(std::move(s));
+  }
+  if (cli.list_parameters) {
+    listParameters(sessions);
+    return;
+  }
+  const TunerOptions options = tunerOptions(tune);
+  asUsageError("", [&] { options.validate(); });
+  const std::unique_ptr<FlatReference> reference = makeSimulationReference(config, config_dir);
+
+  const bool several = sessions.size() > 1;
+  for (auto& s : sessions) {
+    const auto& chosen =
+        s.kind == ControllerKind::kFlEmc ? tune.parameters.fl_emc : tune.parameters.se3;
+    s.tuned = asUsageError("", [&] { return std::make_unique<TunedParameters>(*s.design, chosen); });
+    s.training = asUsageError("tune.training: ", [&] {
+      return std::make_unique<ClosedLoopCostEvaluator>(*s.design, *s.tuned, config.vehicle,
+                                                       *reference, tune.training, tune.cost);
+    });
+    if (!tune.validation.empty()) {
+      s.validation = asUsageError("tune.validation: ", [&] {
+        return std::make_unique<ClosedLoopCostEvaluator>(*s.design, *s.tuned, config.vehicle,
+                                                         *reference, tune.validation, tune.cost);
+      });
+    }
+    s.history_path = out_dir / (several ? "history_" + s.name + ".csv" : "history.csv");
+    s.report.controller = s.name;
+    s.report.space = s.tuned->space();
+    s.report.global_algorithm = options.global_algorithm;
+    s.report.local_algorithm = options.local_algorithm;
+    s.report.aggregate = options.aggregate;
+    s.report.training_scenarios = scenarioNames(tune.training);
+    s.report.validation_scenarios = scenarioNames(tune.validation);
+  }
+
+  std::error_code ec;
+  if (resuming && !fs::is_directory(out_dir)) {
+    throw CommandError(kExitUsageError, "tune: --resume " + out_dir.string() +
+                                            ": no such folder (start with -o)");
+  }
+  fs::create_directories(out_dir, ec);
+  if (ec) {
+    throw CommandError(kExitRuntimeFailure,
+                       "tune: cannot create " + out_dir.string() + ": " + ec.message());
+  }
+  std::string previous_summary;
+  if (resuming && fs::exists(out_dir / "summary.yaml")) {
+    previous_summary = readWholeFile(out_dir / "summary.yaml");
+  }
+
+  const int threads = cli.threads >= 0 ? cli.threads : tune.threads;
+  ThreadPool pool(static_cast<std::size_t>(threads));
+  const bool terminal = ::isatty(STDOUT_FILENO) == 1;
+  std::cout << "flemc tune: " << sessions.size() << " controller(s), " << tune.training.size()
+            << " training and " << tune.validation.size() << " validation scenario(s), "
+            << pool.threadCount() << " thread(s), budget " << tune.max_evaluations
+            << " evaluations / " << shortNumber(tune.max_wall_time_s) << " s per controller\n";
+
+  ScopedInterruptHandler interrupt;
+  for (auto& s : sessions) {
+    TuneResume resume;
+    if (resuming && fs::exists(s.history_path)) {
+      resume.records = asUsageError("--resume: ", [&] {
+        return parseHistoryCsv(readWholeFile(s.history_path), s.tuned->space(),
+                               scenarioNames(tune.training), s.history_path.string());
+      });
+      if (!previous_summary.empty()) {
+        resume.previous_wall_time_s = asUsageError(
+            "--resume: ", [&] { return previousTuneWallTime(previous_summary, s.name); });
+      }
+    }
+    s.started = true;
+    ProgressOptions progress_options;
+    progress_options.label = "tune " + s.name;
+    progress_options.live = terminal;
+    progress_options.plain_period_s = tune.progress_period_s;
+    ProgressReporter progress(std::cout, progress_options);
+    double last_elapsed_s = resume.previous_wall_time_s;
+    RecorderOptions recorder_options;
+    recorder_options.flush_every_evaluations = static_cast<std::size_t>(tune.checkpoint_every);
+    TuneRecorder recorder(
+        s.history_path, s.tuned->space(), scenarioNames(tune.training), recorder_options,
+        [&](const std::vector<EvaluationRecord>& records) {
+          s.report.summary = summarizeRecords(records, last_elapsed_s);
+          writeCheckpoint(config, out_dir, sessions, TuneRunStatus::kRunning);
+        });
+    TuneHooks hooks;
+    hooks.stop_requested = &ScopedInterruptHandler::flag();
+    hooks.on_evaluation = [&](const EvaluationRecord& record, const TuneProgress& p) {
+      last_elapsed_s = p.elapsed_s;
+      recorder.record(record, p);
+      progress.update(p);
+    };
+    TuneSummary summary =
+        asUsageError("", [&] {
+          return runTuner(*s.training, s.tuned->space(), s.tuned->initial(), options, &pool,
+                          hooks, resume);
+        });
+    progress.finish();
+    recorder.flush();  // the whole history (its hook writes a provisional summary)
+    s.report.summary = std::move(summary);
+    if (s.report.summary.stop_reason == TuneStopReason::kInterrupted) {
+      writeCheckpoint(config, out_dir, sessions, TuneRunStatus::kInterrupted);
+      throw CommandError(kExitRuntimeFailure,
+                         "tune: interrupted after " + std::to_string(s.report.summary.evaluations) +
+                             " evaluations of " + s.name + "; the best gains so far are in " +
+                             (out_dir / "gains.yaml").string() + "; continue with: flemc tune " +
+                             cli.config_file + " --resume " + out_dir.string());
+    }
+    if (s.validation) {
+      s.report.validation_initial =
+          evaluateCandidate(*s.validation, s.tuned->initial(), options.aggregate, &pool);
+      s.report.validation_tuned = evaluateCandidate(*s.validation, s.report.summary.best_parameters,
+                                                    options.aggregate, &pool);
+    }
+    s.finished = true;
+    printOutcome(s);
+    writeCheckpoint(config, out_dir, sessions, TuneRunStatus::kRunning);
+  }
+  writeCheckpoint(config, out_dir, sessions, TuneRunStatus::kFinished);
+  std::cout << "wrote " << (out_dir / "gains.yaml").string() << ", "
+            << (out_dir / "summary.yaml").string() << " and the history\n";
+}
+
+}  // namespace
+
+void registerTuneCommand(CLI::App& app) {
+  auto options = std::make_shared<TuneCliOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "tune", "Auto-tune controller gains against simulated scenarios (the config's tune: section)");
+  sub->add_option("config", options->config_file, "Config file with a tune: section")
+      ->required()
+      ->check(CLI::ExistingFile);
+  CLI::Option* out = sub->add_option("-o,--out", options->out_dir,
+                                     "Output folder: gains.yaml, history.csv, summary.yaml")
+                         ->capture_default_str();
+  sub->add_option("--resume", options->resume_dir,
+                  "Continue an interrupted run in DIR (replays its history.csv)")
+      ->type_name("DIR")
+      ->excludes(out);
+  sub->add_option("--threads", options->threads,
+                  "Threads for the scenarios of a candidate (default: tune.threads; 0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_flag("--list-parameters", options->list_parameters,
+                "Print the numbers each controller offers to the tuner and exit");
+  sub->callback([options] { runTune(*options); });
+}
+
+}  // namespace flemc::cli
