@@ -2,16 +2,46 @@
 
 #include <stdexcept>
 
+#include "flemc/core/config_writer.hpp"
+#include "flemc/optim/fl_emc_tunable.hpp"
+#include "flemc/optim/se3_tunable.hpp"
+
 namespace flemc {
 
-std::unique_ptr<TunableController> makeTunableController(ControllerKind kind,
-                                                         const Config& /*config*/) {
-  throw std::runtime_error("controller " + std::string(enumName(kind)) +
-                           " is not available yet (issue 4, control)");
+namespace {
+
+// The configured designs. The config has no controller: section yet (issue 4, control): the
+// controllers' defaults stand in for it until it lands.
+FlEmcOptions configuredFlEmc(const Config& /*config*/) { return FlEmcOptions{}; }
+Se3Options configuredSe3(const Config& /*config*/) { return Se3Options{}; }
+
+}  // namespace
+
+std::unique_ptr<TunableController> makeTunableController(ControllerKind kind, const Config& config) {
+  switch (kind) {
+    case ControllerKind::kFlEmc:
+      return std::make_unique<FlEmcTunable>(configuredFlEmc(config), config.vehicle);
+    case ControllerKind::kSe3:
+      return std::make_unique<Se3Tunable>(configuredSe3(config), config.vehicle);
+  }
+  throw std::logic_error("makeTunableController: unknown controller kind");
 }
 
-std::string tunedControllerYaml(const Config& /*config*/, const std::vector<DesignValues>& /*designs*/) {
-  throw std::runtime_error("the controller section is not available yet (issue 4, control)");
+std::string tunedControllerYaml(const Config& config, const std::vector<DesignValues>& designs) {
+  FlEmcOptions fl_emc = configuredFlEmc(config);
+  Se3Options se3 = configuredSe3(config);
+  for (const auto& d : designs) {
+    if (d.kind == ControllerKind::kFlEmc) {
+      fl_emc = FlEmcTunable(fl_emc, config.vehicle).optionsWith(d.values);
+    } else {
+      se3 = Se3Tunable(se3, config.vehicle).optionsWith(d.values);
+    }
+  }
+  ConfigWriter writer;
+  writer.addComment("flemc tune: the controller: section with the tuned values", 0);
+  writer.writeField("fl_emc", fl_emc, "FL-EMC design (controller.fl_emc)", 0);
+  writer.writeField("se3", se3, "SE(3) baseline gains (controller.se3)", 0);
+  return writer.str();
 }
 
 }  // namespace flemc

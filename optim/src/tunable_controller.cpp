@@ -33,6 +33,7 @@ TunedParameters::TunedParameters(const TunableController& design,
   }
   try {
     space_ = ParameterSpace(specs);
+    design.checkTunable(space_.names());
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("tune.parameters." + std::string(design.name()) + ": " + e.what());
   }

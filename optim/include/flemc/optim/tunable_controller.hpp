@@ -35,6 +35,9 @@ class TunableController {
   virtual std::string_view name() const = 0;
   /// Every number offered, in a fixed order; values are the current design.
   virtual const std::vector<TunableParameter>& parameters() const = 0;
+  /// Throws std::invalid_argument when these parameters cannot be tuned in the current design
+  /// (e.g. an explicit setting would override them). Called once per run.
+  virtual void checkTunable(const std::vector<std::string>& /*tuned_names*/) const {}
   /// Cheap pre-check before any simulation: the largest per-step spectral radius of the
   /// linearised closed loop with these values (same order as parameters()) under the scenario's
   /// rates and sensors; >= 1 is unstable. nullopt when the design has no such check.
@@ -54,7 +57,8 @@ class TunedParameters {
  public:
   /// From the config's list (empty: the design's default set with its default bounds). Throws
   /// std::invalid_argument for an unknown name (listing the known ones), bounds the space
-  /// rejects, or a design value outside the bounds given for it.
+  /// rejects, a design value outside the bounds given for it, or what design.checkTunable
+  /// refuses.
   TunedParameters(const TunableController& design, const std::vector<TuneParameterConfig>& chosen);
 
   const ParameterSpace& space() const { return space_; }

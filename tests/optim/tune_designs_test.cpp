@@ -1,0 +1,154 @@
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "flemc/core/config.hpp"
+#include "flemc/core/config_reader.hpp"
+#include "flemc/core/hover_reference.hpp"
+#include "flemc/optim/closed_loop_cost.hpp"
+#include "flemc/optim/controller_designs.hpp"
+#include "flemc/optim/fl_emc_tunable.hpp"
+#include "flemc/optim/se3_tunable.hpp"
+
+namespace flemc {
+namespace {
+
+Config hummingbirdConfig() { return loadConfigString("vehicle: hummingbird\n", "test.yaml"); }
+
+std::vector<double> valuesOf(const TunableController& design) {
+  std::vector<double> v;
+  for (const auto& p : design.parameters()) v.push_back(p.value);
+  return v;
+}
+
+std::size_t indexOf(const TunableController& design, const std::string& name) {
+  const auto& p = design.parameters();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p[i].name == name) return i;
+  }
+  ADD_FAILURE() << "no parameter " << name;
+  return 0;
+}
+
+Scenario hoverScenario() {
+  Scenario s;
+  s.name = "hover";
+  s.duration_s = 3.0;
+  s.initial_error.position_W_m = Vec3(0.2, -0.1, 0.1);
+  return s;
+}
+
+TEST(TuneDesigns, FlEmcOffersItsBandwidthsByConfigKey) {
+  const Config config = hummingbirdConfig();
+  FlEmcOptions options;
+  options.vertical.predictor.bandwidth_hz = 7.0;
+  const FlEmcTunable design(options, config.vehicle);
+  const TunedParameters defaults(design, {});
+  EXPECT_EQ(defaults.space().names(),
+            (std::vector<std::string>{"horizontal.control.bandwidth",
+                                      "horizontal.predictor.bandwidth",
+                                      "vertical.control.bandwidth", "vertical.predictor.bandwidth",
+                                      "yaw.control.bandwidth", "yaw.predictor.bandwidth"}));
+  EXPECT_EQ(defaults.initial()[3], 7.0);
+  auto values = valuesOf(design);
+  values[indexOf(design, "yaw.predictor.spread")] = 1.5;
+  values[indexOf(design, "horizontal.control.bandwidth")] = 0.7;
+  const FlEmcOptions o = design.optionsWith(values);
+  EXPECT_EQ(o.yaw.predictor.spread, 1.5);
+  EXPECT_EQ(o.horizontal.control.bandwidth_hz, 0.7);
+  EXPECT_EQ(o.vertical.predictor.bandwidth_hz, 7.0);
+  EXPECT_EQ(o.disturbance_order, options.disturbance_order);
+}
+
+TEST(TuneDesigns, FlEmcRefusesToTuneAnOverriddenLoop) {
+  const Config config = hummingbirdConfig();
+  FlEmcOptions options;
+  options.yaw.control.complementary_eigenvalues = {0.02, 0.03};
+  const FlEmcTunable design(options, config.vehicle);
+  try {
+    TunedParameters(design, {{"yaw.control.bandwidth", 0.5, 5.0, ParameterScale::kLog}});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("yaw.control.complementary_eigenvalues"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(
+      TunedParameters(design, {{"yaw.predictor.bandwidth", 0.5, 20.0, ParameterScale::kLog}}));
+}
+
+TEST(TuneDesigns, FlEmcPreCheckSeesTheRotorLag) {
+  const Config config = hummingbirdConfig();
+  const FlEmcTunable design(FlEmcOptions{}, config.vehicle);
+  const Scenario scenario = hoverScenario();
+  auto values = valuesOf(design);
+  const auto nominal = design.linearSpectralRadius(values, scenario);
+  ASSERT_TRUE(nominal.has_value());
+  EXPECT_LT(*nominal, 1.0);
+  // A control law far faster than the rotors can follow is unstable in the linear check.
+  values[indexOf(design, "horizontal.control.bandwidth")] = 5.0;
+  EXPECT_GE(*design.linearSpectralRadius(values, scenario), 1.0);
+  // ...and the same bandwidth with instantaneous rotors is fine.
+  Scenario ideal = scenario;
+  ideal.mismatch.motor_time_constant_scale = 0.0;
+  EXPECT_LT(*design.linearSpectralRadius(values, ideal), 1.0);
+}
+
+TEST(TuneDesigns, BothDesignsFlyTheirDefaultsAndPlugIntoTheCost) {
+  const Config config = hummingbirdConfig();
+  const HoverReference reference(Vec3(0.0, 0.0, 1.0), 0.2, 3.0);
+  for (const auto kind : {ControllerKind::kFlEmc, ControllerKind::kSe3}) {
+    const auto design = makeTunableController(kind, config);
+    const TunedParameters tuned(*design, {});
+    const ClosedLoopCostEvaluator evaluator(*design, tuned, config.vehicle, reference,
+                                            {hoverScenario()}, {});
+    const auto result = evaluator.simulate(tuned.initial(), 0);
+    EXPECT_FALSE(result.metrics.diverged) << design->name();
+    EXPECT_LT(evaluator.scenarioCost(tuned.initial(), 0), TuneCostConfig{}.divergence)
+        << design->name();
+  }
+}
+
+TEST(TuneDesigns, Se3OffersLeesGains) {
+  const Config config = hummingbirdConfig();
+  const Se3Tunable design(Se3Options{}, config.vehicle);
+  const TunedParameters defaults(design, {});
+  EXPECT_EQ(defaults.space().names(),
+            (std::vector<std::string>{"kx", "kv", "kR", "kOmega", "ki"}));
+  auto values = valuesOf(design);
+  values[indexOf(design, "kR")] = 250.0;
+  EXPECT_EQ(design.optionsWith(values).kR_per_s2, 250.0);
+  EXPECT_FALSE(design.linearSpectralRadius(values, hoverScenario()).has_value());
+}
+
+/// The two sections of gains.yaml, read back with the config reader.
+struct GainsFile {
+  FlEmcOptions fl_emc;
+  Se3Options se3;
+  template <class V>
+  void visit(V& v) {
+    v.field("fl_emc", fl_emc, "");
+    v.field("se3", se3, "");
+  }
+};
+
+TEST(TuneDesigns, GainsYamlReadsBackWithTheTunedValues) {
+  const Config config = hummingbirdConfig();
+  const auto fl = makeTunableController(ControllerKind::kFlEmc, config);
+  const auto se3 = makeTunableController(ControllerKind::kSe3, config);
+  auto fl_values = valuesOf(*fl);
+  fl_values[indexOf(*fl, "vertical.control.bandwidth")] = 0.123456789012345;
+  auto se3_values = valuesOf(*se3);
+  se3_values[indexOf(*se3, "kx")] = 31.0 / 3.0;
+  const std::string yaml = tunedControllerYaml(
+      config, {{ControllerKind::kFlEmc, fl_values}, {ControllerKind::kSe3, se3_values}});
+  GainsFile back;
+  ConfigReader reader;
+  reader.readString(yaml, "gains.yaml", back);
+  EXPECT_EQ(back.fl_emc.vertical.control.bandwidth_hz, 0.123456789012345);
+  EXPECT_EQ(back.se3.kx_per_s2, 31.0 / 3.0);
+  EXPECT_EQ(back.se3.kv_per_s, Se3Options{}.kv_per_s);
+}
+
+}  // namespace
+}  // namespace flemc
