@@ -121,8 +121,8 @@ void listParameters(const std::vector<Session>& sessions) {
       std::cout << "  " << std::left << std::setw(40) << p.name << " value " << std::setw(10)
                 << shortNumber(p.value) << " default bounds [" << shortNumber(p.lower) << ", "
                 << shortNumber(p.upper) << "] " << toString(p.scale)
-                << (p.tuned_by_default ? ", tuned by default" : "") << "\n      "
-                << p.description << "\n";
+                << (p.tuned_by_default ? ", tuned by default" : "") << "\n      " << p.description
+                << "\n";
     }
   }
 }
@@ -179,7 +179,8 @@ void runTune(const TuneCliOptions& cli) {
   for (auto& s : sessions) {
     const auto& chosen =
         s.kind == ControllerKind::kFlEmc ? tune.parameters.fl_emc : tune.parameters.se3;
-    s.tuned = asUsageError("", [&] { return std::make_unique<TunedParameters>(*s.design, chosen); });
+    s.tuned =
+        asUsageError("", [&] { return std::make_unique<TunedParameters>(*s.design, chosen); });
     s.training = asUsageError("tune.training: ", [&] {
       return std::make_unique<ClosedLoopCostEvaluator>(*s.design, *s.tuned, config.vehicle,
                                                        *reference, tune.training, tune.cost);
@@ -202,8 +203,8 @@ void runTune(const TuneCliOptions& cli) {
 
   std::error_code ec;
   if (resuming && !fs::is_directory(out_dir)) {
-    throw CommandError(kExitUsageError, "tune: --resume " + out_dir.string() +
-                                            ": no such folder (start with -o)");
+    throw CommandError(kExitUsageError,
+                       "tune: --resume " + out_dir.string() + ": no such folder (start with -o)");
   }
   fs::create_directories(out_dir, ec);
   if (ec) {
@@ -245,12 +246,11 @@ void runTune(const TuneCliOptions& cli) {
     double last_elapsed_s = resume.previous_wall_time_s;
     RecorderOptions recorder_options;
     recorder_options.flush_every_evaluations = static_cast<std::size_t>(tune.checkpoint_every);
-    TuneRecorder recorder(
-        s.history_path, s.tuned->space(), scenarioNames(tune.training), recorder_options,
-        [&](const std::vector<EvaluationRecord>& records) {
-          s.report.summary = summarizeRecords(records, last_elapsed_s);
-          writeCheckpoint(config, out_dir, sessions, TuneRunStatus::kRunning);
-        });
+    TuneRecorder recorder(s.history_path, s.tuned->space(), scenarioNames(tune.training),
+                          recorder_options, [&](const std::vector<EvaluationRecord>& records) {
+                            s.report.summary = summarizeRecords(records, last_elapsed_s);
+                            writeCheckpoint(config, out_dir, sessions, TuneRunStatus::kRunning);
+                          });
     TuneHooks hooks;
     hooks.stop_requested = &ScopedInterruptHandler::flag();
     hooks.on_evaluation = [&](const EvaluationRecord& record, const TuneProgress& p) {
@@ -258,11 +258,10 @@ void runTune(const TuneCliOptions& cli) {
       recorder.record(record, p);
       progress.update(p);
     };
-    TuneSummary summary =
-        asUsageError("", [&] {
-          return runTuner(*s.training, s.tuned->space(), s.tuned->initial(), options, &pool,
-                          hooks, resume);
-        });
+    TuneSummary summary = asUsageError("", [&] {
+      return runTuner(*s.training, s.tuned->space(), s.tuned->initial(), options, &pool, hooks,
+                      resume);
+    });
     progress.finish();
     recorder.flush();  // the whole history (its hook writes a provisional summary)
     s.report.summary = std::move(summary);
@@ -279,6 +278,12 @@ void runTune(const TuneCliOptions& cli) {
           evaluateCandidate(*s.validation, s.tuned->initial(), options.aggregate, &pool);
       s.report.validation_tuned = evaluateCandidate(*s.validation, s.report.summary.best_parameters,
                                                     options.aggregate, &pool);
+      const auto before = s.validation->simulateAll(s.tuned->initial(), &pool);
+      const auto after = s.validation->simulateAll(s.report.summary.best_parameters, &pool);
+      for (std::size_t i = 0; i < before.size(); ++i) {
+        s.report.validation_metrics.push_back(
+            {tune.validation[i].name, before[i].metrics, after[i].metrics});
+      }
     }
     s.finished = true;
     printOutcome(s);
@@ -294,7 +299,8 @@ void runTune(const TuneCliOptions& cli) {
 void registerTuneCommand(CLI::App& app) {
   auto options = std::make_shared<TuneCliOptions>();
   CLI::App* sub = app.add_subcommand(
-      "tune", "Auto-tune controller gains against simulated scenarios (the config's tune: section)");
+      "tune",
+      "Auto-tune controller gains against simulated scenarios (the config's tune: section)");
   sub->add_option("config", options->config_file, "Config file with a tune: section")
       ->required()
       ->check(CLI::ExistingFile);

@@ -9,6 +9,11 @@ void TuneParameterConfig::check(const CheckContext& c) const {
   c.require(scale != ParameterScale::kLog || lower > 0.0, "lower",
             "parameter '" + name + "': a log-scale parameter needs a positive lower bound, got " +
                 formatConfigNumber(lower) + " (use scale: linear)");
+  c.require(!initial || (*initial >= lower && *initial <= upper), "initial",
+            "parameter '" + name + "': initial value " +
+                (initial ? formatConfigNumber(*initial) : std::string()) +
+                " is outside the bounds [" + formatConfigNumber(lower) + ", " +
+                formatConfigNumber(upper) + "]");
 }
 
 namespace {

@@ -4,12 +4,14 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "flemc/optim/thread_pool.hpp"
+
 namespace flemc {
 
 double runCost(const SimulationMetrics& m, double planned_duration_s, const TuneCostConfig& w) {
-  const double performance = w.position_per_m * m.rms_position_error_m +
-                             w.yaw_per_rad * m.rms_yaw_error_rad +
-                             w.effort_per_Nm * m.rms_torque_Nm + w.saturation * m.saturation_fraction;
+  const double performance =
+      w.position_per_m * m.rms_position_error_m + w.yaw_per_rad * m.rms_yaw_error_rad +
+      w.effort_per_Nm * m.rms_torque_Nm + w.saturation * m.saturation_fraction;
   if (!m.diverged && std::isfinite(performance)) return performance;
   double missed = 1.0;  // share of the planned run it did not fly
   if (m.diverged && planned_duration_s > 0.0 && std::isfinite(m.diverged_at_s)) {
@@ -19,18 +21,14 @@ double runCost(const SimulationMetrics& m, double planned_duration_s, const Tune
 }
 
 double unstableDesignCost(double spectral_radius, const TuneCostConfig& w) {
-  const double excess = std::isfinite(spectral_radius)
-                            ? std::clamp(spectral_radius - 1.0, 0.0, 1.0)
-                            : 1.0;
+  const double excess =
+      std::isfinite(spectral_radius) ? std::clamp(spectral_radius - 1.0, 0.0, 1.0) : 1.0;
   return w.divergence + w.divergence_slope * (1.0 + excess);
 }
 
-ClosedLoopCostEvaluator::ClosedLoopCostEvaluator(const TunableController& design,
-                                                 const TunedParameters& tuned,
-                                                 const Vehicle& vehicle,
-                                                 const FlatReference& reference,
-                                                 std::vector<Scenario> scenarios,
-                                                 const TuneCostConfig& weights)
+ClosedLoopCostEvaluator::ClosedLoopCostEvaluator(
+    const TunableController& design, const TunedParameters& tuned, const Vehicle& vehicle,
+    const FlatReference& reference, std::vector<Scenario> scenarios, const TuneCostConfig& weights)
     : design_(design),
       tuned_(tuned),
       vehicle_(vehicle),
@@ -60,6 +58,18 @@ SimulationResult ClosedLoopCostEvaluator::simulate(const ParameterValues& c,
   const auto controller = design_.make(full, s);
   ClosedLoopSimulator simulator(vehicle_, s);
   return simulator.run(*controller, reference_);
+}
+
+std::vector<SimulationResult> ClosedLoopCostEvaluator::simulateAll(const ParameterValues& c,
+                                                                   ThreadPool* pool) const {
+  std::vector<SimulationResult> results(scenarios_.size());
+  const auto job = [&](std::size_t i) { results[i] = simulate(c, i); };
+  if (pool != nullptr) {
+    pool->parallelFor(results.size(), job);
+  } else {
+    for (std::size_t i = 0; i < results.size(); ++i) job(i);
+  }
+  return results;
 }
 
 double ClosedLoopCostEvaluator::scenarioCost(const ParameterValues& c, std::size_t scenario) const {

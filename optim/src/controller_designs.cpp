@@ -17,7 +17,8 @@ Se3Options configuredSe3(const Config& /*config*/) { return Se3Options{}; }
 
 }  // namespace
 
-std::unique_ptr<TunableController> makeTunableController(ControllerKind kind, const Config& config) {
+std::unique_ptr<TunableController> makeTunableController(ControllerKind kind,
+                                                         const Config& config) {
   switch (kind) {
     case ControllerKind::kFlEmc:
       return std::make_unique<FlEmcTunable>(configuredFlEmc(config), config.vehicle);

@@ -77,7 +77,8 @@ void FlEmcTunable::checkTunable(const std::vector<std::string>& tuned) const {
     for (std::size_t i = 0; i < parameters_.size(); ++i) {
       if (parameters_[i].name != name) continue;
       const std::size_t loop_index = i / kValuesPerLoop;
-      const PoleSet& poles = loopOf(options_, loop_index / kLoops.size(), loop_index % kLoops.size());
+      const PoleSet& poles =
+          loopOf(options_, loop_index / kLoops.size(), loop_index % kLoops.size());
       if (!poles.complementary_eigenvalues.empty()) {
         throw std::invalid_argument(
             "'" + name + "' cannot be tuned while controller.fl_emc." +

@@ -61,8 +61,8 @@ std::size_t ParameterSpace::index(std::string_view name) const {
   }
   std::string known;
   for (const auto& s : specs_) known += (known.empty() ? "" : ", ") + s.name;
-  throw std::invalid_argument("unknown parameter '" + std::string(name) + "' (known: " +
-                              (known.empty() ? "none" : known) + ")");
+  throw std::invalid_argument("unknown parameter '" + std::string(name) +
+                              "' (known: " + (known.empty() ? "none" : known) + ")");
 }
 
 void ParameterSpace::checkInside(const ParameterValues& values) const {

@@ -43,8 +43,8 @@ Se3Tunable::Se3Tunable(const Se3Options& options, const Vehicle& vehicle)
 
 Se3Options Se3Tunable::optionsWith(std::span<const double> values) const {
   if (values.size() != kGains.size()) {
-    throw std::invalid_argument("se3: expected " + std::to_string(kGains.size()) +
-                                " values, got " + std::to_string(values.size()));
+    throw std::invalid_argument("se3: expected " + std::to_string(kGains.size()) + " values, got " +
+                                std::to_string(values.size()));
   }
   Se3Options o = options_;
   for (std::size_t i = 0; i < kGains.size(); ++i) o.*(kGains[i].member) = values[i];

@@ -19,16 +19,19 @@ TunedParameters::TunedParameters(const TunableController& design,
                                 ": unknown parameter '" + name + "' (known: " + known + ")");
   };
   std::vector<ParameterSpec> specs;
+  std::vector<std::optional<double>> starts;
   if (chosen.empty()) {
     for (std::size_t i = 0; i < offered.size(); ++i) {
       if (!offered[i].tuned_by_default) continue;
       specs.push_back({offered[i].name, offered[i].lower, offered[i].upper, offered[i].scale});
       full_index_.push_back(i);
+      starts.emplace_back();
     }
   } else {
     for (const auto& c : chosen) {
       full_index_.push_back(findOffered(c.name));
       specs.push_back({c.name, c.lower, c.upper, c.scale});
+      starts.push_back(c.initial);
     }
   }
   try {
@@ -38,13 +41,14 @@ TunedParameters::TunedParameters(const TunableController& design,
     throw std::invalid_argument("tune.parameters." + std::string(design.name()) + ": " + e.what());
   }
   for (std::size_t i = 0; i < full_index_.size(); ++i) {
-    const double v = base_[full_index_[i]];
     const auto& s = space_.spec(i);
+    if (starts[i]) base_[full_index_[i]] = *starts[i];
+    const double v = base_[full_index_[i]];
     if (!(v >= s.lower && v <= s.upper)) {
       std::ostringstream m;
-      m << "tune.parameters." << design.name() << ": the initial value of '" << s.name
-        << "' (controller." << design.name() << ") is " << v << ", outside its bounds ["
-        << s.lower << ", " << s.upper << "]";
+      m << "tune.parameters." << design.name() << ": the initial value of '" << s.name << "' ("
+        << (starts[i] ? "its initial key" : "controller." + std::string(design.name())) << ") is "
+        << v << ", outside its bounds [" << s.lower << ", " << s.upper << "]";
       throw std::invalid_argument(m.str());
     }
     initial_.push_back(v);

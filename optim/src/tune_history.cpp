@@ -9,9 +9,12 @@ namespace flemc {
 
 std::string_view toString(TuneStage stage) {
   switch (stage) {
-    case TuneStage::kInitial: return "initial";
-    case TuneStage::kGlobal: return "global";
-    case TuneStage::kLocal: return "local";
+    case TuneStage::kInitial:
+      return "initial";
+    case TuneStage::kGlobal:
+      return "global";
+    case TuneStage::kLocal:
+      return "local";
   }
   return "?";
 }
@@ -99,9 +102,10 @@ std::vector<EvaluationRecord> parseHistoryCsv(std::string_view text, const Param
     const std::string where = std::string(source) + ":" + std::to_string(line_number);
     if (line_number == 1) {
       if (line != header) {
-        throw std::invalid_argument(where + ": the history's columns do not match this config "
-                                    "(expected '" + header + "', found '" + std::string(line) +
-                                    "')");
+        throw std::invalid_argument(where +
+                                    ": the history's columns do not match this config "
+                                    "(expected '" +
+                                    header + "', found '" + std::string(line) + "')");
       }
       continue;
     }
@@ -129,8 +133,7 @@ std::vector<EvaluationRecord> parseHistoryCsv(std::string_view text, const Param
       r.parameters.push_back(parseExact(fields[f], where + " " + space.spec(i).name));
     }
     for (std::size_t i = 0; i < n_scenarios; ++i, ++f) {
-      r.cost.scenario_costs.push_back(
-          parseExact(fields[f], where + " cost_" + scenario_names[i]));
+      r.cost.scenario_costs.push_back(parseExact(fields[f], where + " cost_" + scenario_names[i]));
     }
     r.cost.cost = parseExact(fields[f++], where + " cost");
     if (fields[f] != "0" && fields[f] != "1") {

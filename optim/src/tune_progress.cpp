@@ -19,7 +19,8 @@ double estimateRemainingTime(const TuneProgress& p) {
   const std::size_t fresh = p.evaluations - std::min(p.replayed, p.evaluations);
   if (fresh == 0) return -1.0;
   const std::size_t left = p.max_evaluations - std::min(p.evaluations, p.max_evaluations);
-  const double by_rate = static_cast<double>(left) * p.session_elapsed_s / static_cast<double>(fresh);
+  const double by_rate =
+      static_cast<double>(left) * p.session_elapsed_s / static_cast<double>(fresh);
   return std::min(by_clock, by_rate);
 }
 
@@ -47,7 +48,8 @@ void ProgressReporter::print() {
   const std::string line = options_.label + ": " + formatProgressLine(last_);
   if (options_.live) {
     // Pad with spaces so a shorter line fully covers the previous one.
-    out_ << '\r' << line << std::string(last_width_ > line.size() ? last_width_ - line.size() : 0, ' ');
+    out_ << '\r' << line
+         << std::string(last_width_ > line.size() ? last_width_ - line.size() : 0, ' ');
     last_width_ = line.size();
   } else {
     out_ << line << '\n';

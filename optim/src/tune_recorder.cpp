@@ -15,8 +15,8 @@ void RecorderOptions::validate() const {
 }
 
 TuneRecorder::TuneRecorder(std::filesystem::path history_path, ParameterSpace space,
-                           std::vector<std::string> scenario_names,
-                           const RecorderOptions& options, FlushHook on_flush)
+                           std::vector<std::string> scenario_names, const RecorderOptions& options,
+                           FlushHook on_flush)
     : path_(std::move(history_path)),
       space_(std::move(space)),
       scenario_names_(std::move(scenario_names)),

@@ -11,9 +11,12 @@ namespace flemc {
 
 std::string_view toString(TuneRunStatus status) {
   switch (status) {
-    case TuneRunStatus::kRunning: return "running";
-    case TuneRunStatus::kFinished: return "finished";
-    case TuneRunStatus::kInterrupted: return "interrupted";
+    case TuneRunStatus::kRunning:
+      return "running";
+    case TuneRunStatus::kFinished:
+      return "finished";
+    case TuneRunStatus::kInterrupted:
+      return "interrupted";
   }
   return "?";
 }
@@ -54,6 +57,30 @@ void emitStage(YAML::Emitter& out, std::string_view key, std::string_view algori
     out << YAML::Key << "nlopt_result" << YAML::Value << stage.nlopt_result;
     out << YAML::Key << "nlopt_result_name" << YAML::Value << stage.nlopt_result_name;
     out << YAML::Key << "evaluations" << YAML::Value << stage.evaluations;
+  }
+  out << YAML::EndMap;
+}
+
+void emitMetrics(YAML::Emitter& out, const std::vector<ScenarioComparison>& rows) {
+  out << YAML::Key << "validation_metrics" << YAML::Value << YAML::BeginMap;
+  for (const auto& r : rows) {
+    out << YAML::Key << r.scenario << YAML::Value << YAML::BeginMap;
+    const auto pair = [&](std::string_view key, double initial, double tuned) {
+      out << YAML::Key << std::string(key) << YAML::Value << YAML::Flow << YAML::BeginMap;
+      emitNumber(out, "initial", initial);
+      emitNumber(out, "tuned", tuned);
+      out << YAML::EndMap;
+    };
+    pair("rms_position_error_m", r.initial.rms_position_error_m, r.tuned.rms_position_error_m);
+    pair("max_position_error_m", r.initial.max_position_error_m, r.tuned.max_position_error_m);
+    pair("rms_yaw_error_rad", r.initial.rms_yaw_error_rad, r.tuned.rms_yaw_error_rad);
+    pair("saturation_fraction", r.initial.saturation_fraction, r.tuned.saturation_fraction);
+    pair("rms_torque_Nm", r.initial.rms_torque_Nm, r.tuned.rms_torque_Nm);
+    out << YAML::Key << "diverged" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    out << YAML::Key << "initial" << YAML::Value << r.initial.diverged;
+    out << YAML::Key << "tuned" << YAML::Value << r.tuned.diverged;
+    out << YAML::EndMap;
+    out << YAML::EndMap;
   }
   out << YAML::EndMap;
 }
@@ -103,6 +130,7 @@ std::string formatTuneSummaryYaml(const std::vector<ControllerTuneReport>& repor
       emitScenarioCosts(out, "validation", r.validation_scenarios, *r.validation_initial,
                         *r.validation_tuned);
     }
+    if (!r.validation_metrics.empty()) emitMetrics(out, r.validation_metrics);
     out << YAML::EndMap;
   }
   out << YAML::EndMap;

@@ -18,19 +18,27 @@ namespace {
 
 nlopt_algorithm toNlopt(GlobalAlgorithm a) {
   switch (a) {
-    case GlobalAlgorithm::kCrs2Lm: return NLOPT_GN_CRS2_LM;
-    case GlobalAlgorithm::kIsres: return NLOPT_GN_ISRES;
-    case GlobalAlgorithm::kDirectL: return NLOPT_GN_DIRECT_L;
-    case GlobalAlgorithm::kEsch: return NLOPT_GN_ESCH;
-    case GlobalAlgorithm::kNone: break;
+    case GlobalAlgorithm::kCrs2Lm:
+      return NLOPT_GN_CRS2_LM;
+    case GlobalAlgorithm::kIsres:
+      return NLOPT_GN_ISRES;
+    case GlobalAlgorithm::kDirectL:
+      return NLOPT_GN_DIRECT_L;
+    case GlobalAlgorithm::kEsch:
+      return NLOPT_GN_ESCH;
+    case GlobalAlgorithm::kNone:
+      break;
   }
   return NLOPT_NUM_ALGORITHMS;
 }
 nlopt_algorithm toNlopt(LocalAlgorithm a) {
   switch (a) {
-    case LocalAlgorithm::kBobyqa: return NLOPT_LN_BOBYQA;
-    case LocalAlgorithm::kSbplx: return NLOPT_LN_SBPLX;
-    case LocalAlgorithm::kNone: break;
+    case LocalAlgorithm::kBobyqa:
+      return NLOPT_LN_BOBYQA;
+    case LocalAlgorithm::kSbplx:
+      return NLOPT_LN_SBPLX;
+    case LocalAlgorithm::kNone:
+      break;
   }
   return NLOPT_NUM_ALGORITHMS;
 }
@@ -50,9 +58,8 @@ using NloptHandle = std::unique_ptr<std::remove_pointer_t<nlopt_opt>, NloptDelet
 /// State of one tuning session; the NLopt objective is a member function.
 class TuneRun {
  public:
-  TuneRun(const CostEvaluator& evaluator, const ParameterSpace& space,
-          const TunerOptions& options, ThreadPool* pool, const TuneHooks& hooks,
-          const TuneResume& resume)
+  TuneRun(const CostEvaluator& evaluator, const ParameterSpace& space, const TunerOptions& options,
+          ThreadPool* pool, const TuneHooks& hooks, const TuneResume& resume)
       : evaluator_(evaluator),
         space_(space),
         options_(options),
@@ -133,9 +140,8 @@ bool TuneRun::evaluate(const std::vector<double>& unit, double& cost_out,
     ++summary_.replayed_evaluations;
   } else {
     record.cost = evaluateCandidate(evaluator_, record.parameters, options_.aggregate, pool_);
-    const double previous_best =
-        summary_.history.empty() ? std::numeric_limits<double>::infinity()
-                                 : summary_.history.back().best_cost;
+    const double previous_best = summary_.history.empty() ? std::numeric_limits<double>::infinity()
+                                                          : summary_.history.back().best_cost;
     record.best_cost = std::min(previous_best, record.cost.cost);
   }
   // Strictly lower only: ties keep the earlier candidate (deterministic).
@@ -252,8 +258,8 @@ TuneSummary TuneRun::run(const ParameterValues& initial) {
                                     options_.global_fraction * static_cast<double>(after_initial)))
                               : after_initial;
     global_budget = std::min(global_budget, after_initial);
-    summary_.global = runStage(toNlopt(options_.global_algorithm), TuneStage::kGlobal,
-                               global_budget, unit);
+    summary_.global =
+        runStage(toNlopt(options_.global_algorithm), TuneStage::kGlobal, global_budget, unit);
   }
   if (has_local) {
     unit = best_unit_;
@@ -289,10 +295,14 @@ std::string_view toString(LocalAlgorithm algorithm) { return enumName(algorithm)
 
 std::string_view toString(TuneStopReason reason) {
   switch (reason) {
-    case TuneStopReason::kConverged: return "converged";
-    case TuneStopReason::kEvaluationBudget: return "evaluation_budget";
-    case TuneStopReason::kWallTimeBudget: return "wall_time_budget";
-    case TuneStopReason::kInterrupted: return "interrupted";
+    case TuneStopReason::kConverged:
+      return "converged";
+    case TuneStopReason::kEvaluationBudget:
+      return "evaluation_budget";
+    case TuneStopReason::kWallTimeBudget:
+      return "wall_time_budget";
+    case TuneStopReason::kInterrupted:
+      return "interrupted";
   }
   return "?";
 }
@@ -316,8 +326,8 @@ void TunerOptions::validate() const {
 }
 
 TuneSummary runTuner(const CostEvaluator& evaluator, const ParameterSpace& space,
-                     const ParameterValues& initial, const TunerOptions& options,
-                     ThreadPool* pool, const TuneHooks& hooks, const TuneResume& resume) {
+                     const ParameterValues& initial, const TunerOptions& options, ThreadPool* pool,
+                     const TuneHooks& hooks, const TuneResume& resume) {
   TuneRun run(evaluator, space, options, pool, hooks, resume);
   return run.run(initial);
 }

@@ -9,6 +9,7 @@
 #include "flemc/optim/closed_loop_cost.hpp"
 #include "flemc/optim/thread_pool.hpp"
 #include "flemc/optim/tuner.hpp"
+#include "optim/tune_test_functions.hpp"
 
 namespace flemc {
 namespace {
@@ -20,12 +21,12 @@ class PdDesign final : public TunableController {
  public:
   static constexpr double kUnstableBandwidth = 12.0;  // [rad/s]
   explicit PdDesign(const Vehicle& vehicle, double w = 1.0, double z = 0.3) : vehicle_(vehicle) {
-    parameters_ = {{"position_bandwidth", "position loop bandwidth [rad/s]", w, 0.5, 20.0,
-                    ParameterScale::kLog, true},
-                   {"damping", "position loop damping ratio [-]", z, 0.1, 2.0,
-                    ParameterScale::kLog, true},
-                   {"velocity_filter", "velocity filter weight [-]", 0.5, 0.05, 1.0,
-                    ParameterScale::kLinear, false}};
+    parameters_ = {
+        {"position_bandwidth", "position loop bandwidth [rad/s]", w, 0.5, 20.0,
+         ParameterScale::kLog, true},
+        {"damping", "position loop damping ratio [-]", z, 0.1, 2.0, ParameterScale::kLog, true},
+        {"velocity_filter", "velocity filter weight [-]", 0.5, 0.05, 1.0, ParameterScale::kLinear,
+         false}};
   }
   std::string_view name() const override { return "pd"; }
   const std::vector<TunableParameter>& parameters() const override { return parameters_; }
@@ -126,11 +127,16 @@ TEST(TuneTunedParameters, DefaultSetChosenSetAndErrors) {
   EXPECT_EQ(defaults.initial(), (ParameterValues{2.0, 0.5}));
   EXPECT_EQ(defaults.fullValues({3.0, 0.7}), (std::vector<double>{3.0, 0.7, 0.5}));
 
-  const TunedParameters chosen(design, {{"velocity_filter", 0.1, 0.9, ParameterScale::kLinear}});
+  const TunedParameters chosen(
+      design, {test::parameter("velocity_filter", 0.1, 0.9, ParameterScale::kLinear)});
   EXPECT_EQ(chosen.fullValues({0.25}), (std::vector<double>{2.0, 0.5, 0.25}));
+  // An initial value in the config overrides the design's as the starting point.
+  const TunedParameters started(design,
+                                {test::parameter("damping", 0.1, 2.0, ParameterScale::kLog, 1.25)});
+  EXPECT_EQ(started.initial(), (ParameterValues{1.25}));
 
   try {
-    TunedParameters(design, {{"kp", 1.0, 2.0, ParameterScale::kLog}});
+    TunedParameters(design, {test::parameter("kp", 1.0, 2.0, ParameterScale::kLog)});
     FAIL();
   } catch (const std::invalid_argument& e) {
     const std::string m = e.what();
@@ -138,13 +144,15 @@ TEST(TuneTunedParameters, DefaultSetChosenSetAndErrors) {
     EXPECT_NE(m.find("position_bandwidth, damping, velocity_filter"), std::string::npos) << m;
   }
   try {
-    TunedParameters(design, {{"position_bandwidth", 5.0, 10.0, ParameterScale::kLog}});
+    TunedParameters(design,
+                    {test::parameter("position_bandwidth", 5.0, 10.0, ParameterScale::kLog)});
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("outside its bounds"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(TunedParameters(design, {{"damping", -1.0, 1.0, ParameterScale::kLog}}),
-               std::invalid_argument);
+  EXPECT_THROW(
+      TunedParameters(design, {test::parameter("damping", -1.0, 1.0, ParameterScale::kLog)}),
+      std::invalid_argument);
 }
 
 TEST(TuneClosedLoopCost, DeterministicAndBitIdenticalOnThePool) {
@@ -200,8 +208,10 @@ TEST(TuneClosedLoopCost, TuningAPoorDesignHalvesTheCostAndHoldsOnHeldOutScenario
   options.max_evaluations = 60;
   const auto s = runTuner(training, tuned.space(), tuned.initial(), options, &pool);
   EXPECT_LE(s.best_cost.cost, 0.5 * s.initial_cost.cost);
-  const double before = evaluateCandidate(validation, tuned.initial(), CostAggregate::kMean, &pool).cost;
-  const double after = evaluateCandidate(validation, s.best_parameters, CostAggregate::kMean, &pool).cost;
+  const double before =
+      evaluateCandidate(validation, tuned.initial(), CostAggregate::kMean, &pool).cost;
+  const double after =
+      evaluateCandidate(validation, s.best_parameters, CostAggregate::kMean, &pool).cost;
   EXPECT_LE(after, 0.6 * before);
 }
 

@@ -1,10 +1,11 @@
 // flemc tune end to end: files, exit codes, determinism, interrupt and resume.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <chrono>
 #include <cstdlib>
@@ -14,14 +15,12 @@
 #include <string>
 #include <thread>
 
-#include <yaml-cpp/yaml.h>
-
 #include "flemc/core/config.hpp"
 #include "flemc/core/config_reader.hpp"
 #include "flemc/core/fl_emc_options.hpp"
 #include "flemc/core/se3_controller.hpp"
-#include "flemc/optim/tune_history.hpp"
 #include "flemc/optim/text_io.hpp"
+#include "flemc/optim/tune_history.hpp"
 
 extern char** environ;
 
@@ -37,17 +36,24 @@ std::string tuneConfig(const std::string& controllers, int max_evaluations,
          "simulation:\n"
          "  hover: {position: [0, 0, 1], yaw: 0.1, duration: 2}\n"
          "tune:\n"
-         "  controllers: " + controllers + "\n"
-         "  max_evaluations: " + std::to_string(max_evaluations) + "\n"
+         "  controllers: " +
+         controllers +
+         "\n"
+         "  max_evaluations: " +
+         std::to_string(max_evaluations) +
+         "\n"
          "  checkpoint_every: 5\n"
-         "  threads: 2\n" + extra +
+         "  threads: 2\n" +
+         extra +
          "  training:\n"
          "    - {name: wind, initial_error: {position: [0.2, -0.1, 0.1]}, wind: {mean: [2, 0, 0]}, "
          "seed: 11}\n"
-         "    - {name: mass, initial_error: {position: [-0.1, 0.2, 0]}, mismatch: {mass_scale: 1.15}, "
+         "    - {name: mass, initial_error: {position: [-0.1, 0.2, 0]}, mismatch: {mass_scale: "
+         "1.15}, "
          "seed: 12}\n"
          "  validation:\n"
-         "    - {name: wind_v, initial_error: {position: [0.1, 0.2, -0.1]}, wind: {mean: [0, 2, 0]}, "
+         "    - {name: wind_v, initial_error: {position: [0.1, 0.2, -0.1]}, wind: {mean: [0, 2, "
+         "0]}, "
          "seed: 21}\n";
 }
 
@@ -124,6 +130,8 @@ TEST_F(TuneCommand, WritesGainsHistoryAndSummary) {
   EXPECT_EQ(fl["evaluations"].as<int>(), 24);
   EXPECT_EQ(fl["global"]["nlopt_result_name"].as<std::string>(), "MAXEVAL_REACHED");
   EXPECT_TRUE(fl["tuned"]["validation_cost"]);
+  EXPECT_GT(fl["validation_metrics"]["wind_v"]["rms_position_error_m"]["tuned"].as<double>(), 0.0);
+  EXPECT_FALSE(fl["validation_metrics"]["wind_v"]["diverged"]["tuned"].as<bool>());
   EXPECT_LE(fl["tuned"]["training_cost"].as<double>(), fl["initial"]["training_cost"].as<double>());
   // The tuned parameters in the summary are the ones in gains.yaml.
   EXPECT_EQ(fl["tuned"]["parameters"]["horizontal.predictor.bandwidth"].as<double>(),

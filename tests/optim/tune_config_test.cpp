@@ -36,13 +36,14 @@ TEST(TuneConfig, ReadsEveryKey) {
       "  parameters:\n"
       "    fl_emc:\n"
       "      - {name: a, lower: 0.5, upper: 5}\n"
-      "      - {name: b, lower: -1, upper: 1, scale: linear}\n"
+      "      - {name: b, lower: -1, upper: 1, scale: linear, initial: 0.5}\n"
       "  training:\n"
       "    - {name: hover, duration: 2, seed: 3}\n"
       "  validation:\n"
       "    - {name: hover_v, duration: 2, seed: 4}\n");
   const TuneConfig& t = c.tune;
-  EXPECT_EQ(t.controllers, (std::vector<ControllerKind>{ControllerKind::kFlEmc, ControllerKind::kSe3}));
+  EXPECT_EQ(t.controllers,
+            (std::vector<ControllerKind>{ControllerKind::kFlEmc, ControllerKind::kSe3}));
   EXPECT_EQ(t.algorithm, GlobalAlgorithm::kDirectL);
   EXPECT_EQ(t.local_algorithm, LocalAlgorithm::kSbplx);
   EXPECT_EQ(t.max_evaluations, 40);
@@ -54,6 +55,8 @@ TEST(TuneConfig, ReadsEveryKey) {
   ASSERT_EQ(t.parameters.fl_emc.size(), 2u);
   EXPECT_EQ(t.parameters.fl_emc[1].scale, ParameterScale::kLinear);
   EXPECT_EQ(t.parameters.fl_emc[0].scale, ParameterScale::kLog);
+  EXPECT_FALSE(t.parameters.fl_emc[0].initial.has_value());
+  EXPECT_EQ(t.parameters.fl_emc[1].initial, 0.5);
   ASSERT_EQ(t.training.size(), 1u);
   EXPECT_EQ(t.training[0].seed, 3u);
   EXPECT_EQ(t.validation[0].name, "hover_v");
@@ -72,9 +75,12 @@ TEST(TuneConfig, BadInputNamesKeyAndLine) {
   m = errorOf("  parameters:\n    se3:\n      - {name: kx, lower: 0, upper: 1}\n");
   expectIn(m, "tune.parameters.se3[0].lower");
   expectIn(m, "log-scale");
-  m = errorOf("  parameters:\n    se3:\n      - {name: kx, lower: 1, upper: 2}\n"
-              "      - {name: kx, lower: 1, upper: 3}\n");
+  m = errorOf(
+      "  parameters:\n    se3:\n      - {name: kx, lower: 1, upper: 2}\n"
+      "      - {name: kx, lower: 1, upper: 3}\n");
   expectIn(m, "listed twice");
+  m = errorOf("  parameters:\n    se3:\n      - {name: kx, lower: 1, upper: 2, initial: 3}\n");
+  expectIn(m, "tune.parameters.se3[0].initial");
   m = errorOf("  max_evaluations: 0\n");
   expectIn(m, "tune.max_evaluations");
   m = errorOf("  max_wall_time: 0\n");
@@ -92,7 +98,11 @@ TEST(TuneConfig, BadInputNamesKeyAndLine) {
 TEST(TuneConfig, DefaultsRoundTripThroughYaml) {
   Config c;
   c.tune.max_evaluations = 77;
-  c.tune.parameters.se3.push_back({"kx", 1.0, 20.0, ParameterScale::kLog});
+  TuneParameterConfig kx;
+  kx.name = "kx";
+  kx.lower = 1.0;
+  kx.upper = 20.0;
+  c.tune.parameters.se3.push_back(kx);
   const Config back = loadConfigString(configToYaml(c), "round.yaml");
   EXPECT_EQ(back.tune.max_evaluations, 77);
   ASSERT_EQ(back.tune.parameters.se3.size(), 1u);

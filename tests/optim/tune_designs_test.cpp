@@ -9,6 +9,7 @@
 #include "flemc/optim/controller_designs.hpp"
 #include "flemc/optim/fl_emc_tunable.hpp"
 #include "flemc/optim/se3_tunable.hpp"
+#include "optim/tune_test_functions.hpp"
 
 namespace flemc {
 namespace {
@@ -44,11 +45,11 @@ TEST(TuneDesigns, FlEmcOffersItsBandwidthsByConfigKey) {
   options.vertical.predictor.bandwidth_hz = 7.0;
   const FlEmcTunable design(options, config.vehicle);
   const TunedParameters defaults(design, {});
-  EXPECT_EQ(defaults.space().names(),
-            (std::vector<std::string>{"horizontal.control.bandwidth",
-                                      "horizontal.predictor.bandwidth",
-                                      "vertical.control.bandwidth", "vertical.predictor.bandwidth",
-                                      "yaw.control.bandwidth", "yaw.predictor.bandwidth"}));
+  EXPECT_EQ(
+      defaults.space().names(),
+      (std::vector<std::string>{"horizontal.control.bandwidth", "horizontal.predictor.bandwidth",
+                                "vertical.control.bandwidth", "vertical.predictor.bandwidth",
+                                "yaw.control.bandwidth", "yaw.predictor.bandwidth"}));
   EXPECT_EQ(defaults.initial()[3], 7.0);
   auto values = valuesOf(design);
   values[indexOf(design, "yaw.predictor.spread")] = 1.5;
@@ -66,15 +67,16 @@ TEST(TuneDesigns, FlEmcRefusesToTuneAnOverriddenLoop) {
   options.yaw.control.complementary_eigenvalues = {0.02, 0.03};
   const FlEmcTunable design(options, config.vehicle);
   try {
-    TunedParameters(design, {{"yaw.control.bandwidth", 0.5, 5.0, ParameterScale::kLog}});
+    TunedParameters(design,
+                    {test::parameter("yaw.control.bandwidth", 0.5, 5.0, ParameterScale::kLog)});
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("yaw.control.complementary_eigenvalues"),
               std::string::npos)
         << e.what();
   }
-  EXPECT_NO_THROW(
-      TunedParameters(design, {{"yaw.predictor.bandwidth", 0.5, 20.0, ParameterScale::kLog}}));
+  EXPECT_NO_THROW(TunedParameters(
+      design, {test::parameter("yaw.predictor.bandwidth", 0.5, 20.0, ParameterScale::kLog)}));
 }
 
 TEST(TuneDesigns, FlEmcPreCheckSeesTheRotorLag) {
@@ -113,8 +115,7 @@ TEST(TuneDesigns, Se3OffersLeesGains) {
   const Config config = hummingbirdConfig();
   const Se3Tunable design(Se3Options{}, config.vehicle);
   const TunedParameters defaults(design, {});
-  EXPECT_EQ(defaults.space().names(),
-            (std::vector<std::string>{"kx", "kv", "kR", "kOmega", "ki"}));
+  EXPECT_EQ(defaults.space().names(), (std::vector<std::string>{"kx", "kv", "kR", "kOmega", "ki"}));
   auto values = valuesOf(design);
   values[indexOf(design, "kR")] = 250.0;
   EXPECT_EQ(design.optionsWith(values).kR_per_s2, 250.0);

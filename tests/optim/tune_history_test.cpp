@@ -1,3 +1,5 @@
+#include "flemc/optim/tune_history.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +10,6 @@
 #include "flemc/core/atomic_file.hpp"
 #include "flemc/core/config_rules.hpp"
 #include "flemc/optim/text_io.hpp"
-#include "flemc/optim/tune_history.hpp"
 #include "optim/tune_test_functions.hpp"
 
 namespace flemc {

@@ -67,8 +67,8 @@ TEST(TuneParameterSpace, RejectsNonPositiveLogBounds) {
 TEST(TuneParameterSpace, RejectsNonFiniteEmptyAndDuplicate) {
   EXPECT_THROW(ParameterSpace({{"a", 1.0, INFINITY, ParameterScale::kLog}}), std::invalid_argument);
   EXPECT_THROW(ParameterSpace({{"", 1.0, 2.0, ParameterScale::kLog}}), std::invalid_argument);
-  EXPECT_THROW(ParameterSpace({{"a", 1.0, 2.0, ParameterScale::kLog},
-                               {"a", 1.0, 3.0, ParameterScale::kLog}}),
+  EXPECT_THROW(ParameterSpace(
+                   {{"a", 1.0, 2.0, ParameterScale::kLog}, {"a", 1.0, 3.0, ParameterScale::kLog}}),
                std::invalid_argument);
 }
 

@@ -1,10 +1,11 @@
+#include "flemc/optim/tune_progress.hpp"
+
 #include <gtest/gtest.h>
 
 #include <csignal>
 #include <sstream>
 
 #include "flemc/optim/interrupt.hpp"
-#include "flemc/optim/tune_progress.hpp"
 
 namespace flemc {
 namespace {

@@ -1,12 +1,12 @@
-#include <gtest/gtest.h>
+#include "flemc/optim/tune_report.hpp"
 
+#include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
 
 #include "flemc/optim/text_io.hpp"
 #include "flemc/optim/tune_recorder.hpp"
-#include "flemc/optim/tune_report.hpp"
 #include "optim/tune_test_functions.hpp"
 
 namespace flemc {
@@ -25,14 +25,14 @@ TEST(TuneRecorder, FlushesAParseableHistoryWhileRunning) {
   options.flush_every_evaluations = 7;
   options.flush_period_s = 1e9;  // count-driven only in this test
   std::vector<std::size_t> flushed_sizes;
-  TuneRecorder recorder(dir / "history.csv", space, names, options,
-                        [&](const std::vector<EvaluationRecord>& r) {
-                          flushed_sizes.push_back(r.size());
-                          // What is on disk at each flush is complete and parseable.
-                          const auto back = parseHistoryCsv(readWholeFile(dir / "history.csv"),
-                                                            space, names, "history.csv");
-                          EXPECT_EQ(back.size(), r.size());
-                        });
+  TuneRecorder recorder(
+      dir / "history.csv", space, names, options, [&](const std::vector<EvaluationRecord>& r) {
+        flushed_sizes.push_back(r.size());
+        // What is on disk at each flush is complete and parseable.
+        const auto back =
+            parseHistoryCsv(readWholeFile(dir / "history.csv"), space, names, "history.csv");
+        EXPECT_EQ(back.size(), r.size());
+      });
   TuneHooks hooks;
   hooks.on_evaluation = [&](const EvaluationRecord& r, const TuneProgress& p) {
     recorder.record(r, p);

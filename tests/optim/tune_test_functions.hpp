@@ -7,10 +7,12 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "flemc/core/tune_config.hpp"
 #include "flemc/optim/cost_evaluator.hpp"
 #include "flemc/optim/parameter_space.hpp"
 
@@ -20,6 +22,19 @@ namespace flemc::test {
 inline std::string numbered(std::string prefix, std::size_t number) {
   prefix += std::to_string(number);
   return prefix;
+}
+
+/// A tune.parameters entry.
+inline TuneParameterConfig parameter(std::string name, double lower, double upper,
+                                     ParameterScale scale = ParameterScale::kLog,
+                                     std::optional<double> initial = std::nullopt) {
+  TuneParameterConfig p;
+  p.name = std::move(name);
+  p.lower = lower;
+  p.upper = upper;
+  p.scale = scale;
+  p.initial = initial;
+  return p;
 }
 
 /// Log-scale parameters p0..p(n-1) in [1e-2, 1e2].
@@ -36,8 +51,7 @@ enum class TestFunction { kQuadratic, kRosenbrock };
 class AnalyticEvaluator : public CostEvaluator {
  public:
   /// optimum_log10[i] is log10 of the minimising value of parameter i.
-  AnalyticEvaluator(TestFunction function, std::vector<double> optimum_log10,
-                    std::size_t scenarios)
+  AnalyticEvaluator(TestFunction function, std::vector<double> optimum_log10, std::size_t scenarios)
       : function_(function), optimum_(std::move(optimum_log10)) {
     for (std::size_t s = 0; s < scenarios; ++s) {
       std::mt19937_64 rng(1000 + s);  // the scenario's seed

@@ -100,8 +100,8 @@ TEST(TuneTuner, LocalOnlyConvergesAndSaysSo) {
 TEST(TuneTuner, TwoRunsOfOneConfigGiveTheSameGains) {
   const AnalyticEvaluator evaluator(TestFunction::kRosenbrock, {0.6, -0.4, 0.2}, 3);
   const auto space = test::logSpace(3);
-  for (const auto global : {GlobalAlgorithm::kCrs2Lm, GlobalAlgorithm::kIsres,
-                            GlobalAlgorithm::kEsch}) {
+  for (const auto global :
+       {GlobalAlgorithm::kCrs2Lm, GlobalAlgorithm::kIsres, GlobalAlgorithm::kEsch}) {
     auto options = baseOptions();
     options.global_algorithm = global;
     const auto a = runTuner(evaluator, space, startPoint(3), options, nullptr);
@@ -164,7 +164,8 @@ TEST(TuneTuner, StopFlagInterruptsAndKeepsTheBestSoFar) {
     EXPECT_EQ(p.evaluations, r.evaluation + 1);
     if (p.evaluations == 10) stop = true;
   };
-  const auto s = runTuner(evaluator, test::logSpace(2), startPoint(2), baseOptions(), nullptr, hooks);
+  const auto s =
+      runTuner(evaluator, test::logSpace(2), startPoint(2), baseOptions(), nullptr, hooks);
   EXPECT_EQ(s.stop_reason, TuneStopReason::kInterrupted);
   EXPECT_EQ(s.evaluations, 10u);
   EXPECT_EQ(s.global.nlopt_result_name, "FORCED_STOP");

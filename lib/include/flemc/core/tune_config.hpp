@@ -18,6 +18,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -67,22 +68,26 @@ struct EnumNames<CostAggregate> {
 };
 
 /// One searched number: a name the controller offers, bounds, and the scale of the search.
-/// Its starting value is the controller section's value (which must lie inside the bounds).
+/// The search starts at `initial` when given, else at the controller section's value (either
+/// must lie inside the bounds).
 struct TuneParameterConfig {
   std::string name;
   double lower = 0.0;
   double upper = 0.0;
   ParameterScale scale = ParameterScale::kLog;
+  std::optional<double> initial;
 
   template <class V>
   void visit(V& v) {
-    v.field("name", name, "parameter name (flemc tune --list-parameters shows them)",
-            NonEmpty{}, Required{});
+    v.field("name", name, "parameter name (flemc tune --list-parameters shows them)", NonEmpty{},
+            Required{});
     v.field("lower", lower, "lower bound, in the parameter's unit", Required{});
     v.field("upper", upper, "upper bound, in the parameter's unit", Required{});
     v.field("scale", scale, "search scale; log needs positive bounds");
+    v.field("initial", initial,
+            "starting value of the search (default: the controller section's value)");
   }
-  /// lower < upper; positive bounds on a log scale.
+  /// lower < upper; positive bounds on a log scale; initial inside the bounds.
   void check(const CheckContext& c) const;
 };
 
@@ -115,8 +120,7 @@ struct TuneCostConfig {
 
   template <class V>
   void visit(V& v) {
-    v.field("position", position_per_m, "weight of the RMS position error [1/m]",
-            NonNegative{});
+    v.field("position", position_per_m, "weight of the RMS position error [1/m]", NonNegative{});
     v.field("yaw", yaw_per_rad, "weight of the RMS yaw error [1/rad]", NonNegative{});
     v.field("effort", effort_per_Nm, "weight of the RMS body torque [1/(N m)]", NonNegative{});
     v.field("saturation", saturation, "weight of the fraction of saturated control steps",
@@ -151,17 +155,16 @@ struct TuneConfig {
 
   template <class V>
   void visit(V& v) {
-    v.field("controllers", controllers,
-            "controllers to tune, each on its own: fl_emc, se3 or both", NonEmpty{});
+    v.field("controllers", controllers, "controllers to tune, each on its own: fl_emc, se3 or both",
+            NonEmpty{});
     v.field("algorithm", algorithm, "NLopt global stage (none: local polish only)");
     v.field("local_algorithm", local_algorithm, "NLopt local polish (none: global stage only)");
     v.field("max_evaluations", max_evaluations,
             "evaluation budget per controller, the initial design included", AtLeast{2.0});
-    v.field("max_wall_time", max_wall_time_s, "wall-clock budget per controller [s]",
-            Positive{});
+    v.field("max_wall_time", max_wall_time_s, "wall-clock budget per controller [s]", Positive{});
     v.field("global_fraction", global_fraction,
-            "share of the evaluations the global stage gets (the polish gets the rest)",
-            Above{0.0}, InRange{0.0, 1.0});
+            "share of the evaluations the global stage gets (the polish gets the rest)", Above{0.0},
+            InRange{0.0, 1.0});
     v.field("population", population, "population of CRS2/ISRES/ESCH; 0 = NLopt's default",
             NonNegative{});
     v.field("local_initial_step", local_initial_step,

@@ -48,6 +48,9 @@ class ClosedLoopCostEvaluator final : public CostEvaluator {
 
   /// The full simulation result of one scenario (for reports and tests).
   SimulationResult simulate(const ParameterValues& candidate, std::size_t scenario) const;
+  /// Every scenario's result, on the pool (serially when null), in scenario order.
+  std::vector<SimulationResult> simulateAll(const ParameterValues& candidate,
+                                            ThreadPool* pool) const;
   const std::vector<Scenario>& scenarios() const { return scenarios_; }
 
  private:

@@ -62,7 +62,8 @@ class TunedParameters {
   TunedParameters(const TunableController& design, const std::vector<TuneParameterConfig>& chosen);
 
   const ParameterSpace& space() const { return space_; }
-  /// The design's values for the searched parameters (the starting point).
+  /// The starting point: each searched parameter's `initial` from the config, else the
+  /// design's value.
   const ParameterValues& initial() const { return initial_; }
   /// The design's full value list with the searched ones replaced by `values`.
   std::vector<double> fullValues(const ParameterValues& values) const;
@@ -70,8 +71,9 @@ class TunedParameters {
  private:
   ParameterSpace space_;
   ParameterValues initial_;
-  std::vector<std::size_t> full_index_;  ///< searched parameter i is design parameter full_index_[i]
-  std::vector<double> base_;             ///< the design's values
+  std::vector<std::size_t>
+      full_index_;            ///< searched parameter i is design parameter full_index_[i]
+  std::vector<double> base_;  ///< the design's values
 };
 
 }  // namespace flemc

@@ -25,7 +25,7 @@ struct EvaluationRecord {
   TuneStage stage = TuneStage::kInitial;
   ParameterValues parameters;  ///< physical values
   CandidateCost cost;
-  double best_cost = 0.0;      ///< lowest aggregate cost up to and including this evaluation
+  double best_cost = 0.0;  ///< lowest aggregate cost up to and including this evaluation
 };
 
 /// The CSV header for a space and scenario list.

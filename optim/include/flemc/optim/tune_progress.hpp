@@ -11,10 +11,10 @@
 namespace flemc {
 
 struct ProgressOptions {
-  std::string label = "tune";      ///< printed before each line ("tune fl_emc")
-  bool live = false;               ///< rewrite one line in place (stdout is a terminal)
-  double live_period_s = 0.2;      ///< least time between two live redraws [s]
-  double plain_period_s = 10.0;    ///< time between two plain lines [s]
+  std::string label = "tune";    ///< printed before each line ("tune fl_emc")
+  bool live = false;             ///< rewrite one line in place (stdout is a terminal)
+  double live_period_s = 0.2;    ///< least time between two live redraws [s]
+  double plain_period_s = 10.0;  ///< time between two plain lines [s]
   /// Throws std::invalid_argument naming the broken rule (periods must be positive).
   void validate() const;
 };

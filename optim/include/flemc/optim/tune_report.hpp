@@ -8,11 +8,19 @@
 #include <string_view>
 #include <vector>
 
+#include "flemc/core/closed_loop.hpp"
 #include "flemc/optim/cost_evaluator.hpp"
 #include "flemc/optim/parameter_space.hpp"
 #include "flemc/optim/tuner.hpp"
 
 namespace flemc {
+
+/// Metrics of one validation scenario flown with the initial and the tuned design.
+struct ScenarioComparison {
+  std::string scenario;
+  SimulationMetrics initial;
+  SimulationMetrics tuned;
+};
 
 struct ControllerTuneReport {
   std::string controller;  ///< "fl_emc" or "se3"
@@ -23,8 +31,10 @@ struct ControllerTuneReport {
   TuneSummary summary;
   std::vector<std::string> training_scenarios;
   std::vector<std::string> validation_scenarios;
-  std::optional<CandidateCost> validation_initial;  ///< absent when there are no validation scenarios
+  std::optional<CandidateCost>
+      validation_initial;  ///< absent when there are no validation scenarios
   std::optional<CandidateCost> validation_tuned;
+  std::vector<ScenarioComparison> validation_metrics;  ///< empty when not computed
 };
 
 /// Run states written into summary.yaml.

@@ -74,12 +74,12 @@ struct StageOutcome {
 
 /// Live state handed to the progress hook after every evaluation.
 struct TuneProgress {
-  std::size_t evaluations = 0;       ///< done so far (replayed ones included)
-  std::size_t replayed = 0;          ///< of which answered from the resumed history
+  std::size_t evaluations = 0;  ///< done so far (replayed ones included)
+  std::size_t replayed = 0;     ///< of which answered from the resumed history
   std::size_t max_evaluations = 0;
   double best_cost = 0.0;
-  double elapsed_s = 0.0;            ///< wall time of the run, earlier sessions included
-  double session_elapsed_s = 0.0;    ///< wall time of this session
+  double elapsed_s = 0.0;          ///< wall time of the run, earlier sessions included
+  double session_elapsed_s = 0.0;  ///< wall time of this session
   double max_wall_time_s = 0.0;
   TuneStage stage = TuneStage::kInitial;
 };
@@ -105,12 +105,12 @@ struct TuneSummary {
   ParameterValues best_parameters;
   CandidateCost best_cost;
   std::size_t best_evaluation = 0;
-  std::size_t evaluations = 0;        ///< records in history (replayed ones included)
+  std::size_t evaluations = 0;  ///< records in history (replayed ones included)
   std::size_t replayed_evaluations = 0;
   StageOutcome global;
   StageOutcome local;
   TuneStopReason stop_reason = TuneStopReason::kConverged;
-  double wall_time_s = 0.0;           ///< whole run, earlier sessions included
+  double wall_time_s = 0.0;  ///< whole run, earlier sessions included
   double session_wall_time_s = 0.0;
   std::vector<EvaluationRecord> history;
 };
@@ -120,7 +120,7 @@ struct TuneSummary {
 /// a resume history that does not belong to this config; exceptions of the evaluator and hooks
 /// propagate (after NLopt has been stopped cleanly).
 TuneSummary runTuner(const CostEvaluator& evaluator, const ParameterSpace& space,
-                     const ParameterValues& initial, const TunerOptions& options,
-                     ThreadPool* pool, const TuneHooks& hooks = {}, const TuneResume& resume = {});
+                     const ParameterValues& initial, const TunerOptions& options, ThreadPool* pool,
+                     const TuneHooks& hooks = {}, const TuneResume& resume = {});
 
 }  // namespace flemc
