@@ -5,10 +5,6 @@
 
 namespace flemc::cli {
 
-void registerTuneCommand(CLI::App& app) {
-  registerPendingCommand(app, "tune", "Auto-tune controller gains against simulated scenarios",
-                         "issue 5");
-}
 void registerIdentifyCommand(CLI::App& app) {
   registerPendingCommand(app, "identify", "Identify vehicle parameters from flight logs",
                          "issue 6");

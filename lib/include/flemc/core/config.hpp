@@ -13,6 +13,7 @@
 #include "flemc/core/controller_config.hpp"
 #include "flemc/core/plan_config.hpp"
 #include "flemc/core/simulation_config.hpp"
+#include "flemc/core/tune_config.hpp"
 #include "flemc/core/vehicle.hpp"
 #include "flemc/core/vehicle_config.hpp"
 
@@ -23,6 +24,7 @@ struct Config {
   PlanConfig plan;
   ControllerConfig controller;
   SimulationConfig simulation;
+  TuneConfig tune;
 
   template <class V>
   void visit(V& v) {
@@ -35,6 +37,8 @@ struct Config {
             "controller gains and options: these keys, or a gains file path (gains.yaml from "
             "`flemc tune`), or {preset: FILE, <key>: <override>, ...}");
     v.field("simulation", simulation, "closed-loop simulation: controllers, reference, scenarios");
+    v.field("tune", tune, "gain tuning (flemc tune): algorithms, budgets, parameters, cost, "
+            "training and validation scenarios");
   }
 };
 
