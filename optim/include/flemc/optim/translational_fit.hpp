@@ -1,0 +1,105 @@
+#pragma once
+// Fits the translational model (translational_model.hpp) to a flight log: thrust map, battery
+// scaling, axial-inflow thrust loss, rotor drag, accelerometer bias, constant wind, motor lag.
+//
+// Stage 1, equation error: specific force measured (accelerometer in B, or an estimator's
+// acceleration in W) against the model evaluated on measured velocity and lag-filtered rotor
+// inputs; the motor time constant is found by a golden-section search around inner Ceres solves.
+// Stage 2, output error by multiple shooting: the log is cut into windows; in each the velocity
+// (and the lag states) are integrated with RK4 from a free initial velocity, the predicted
+// velocity and specific force are compared with the measured ones, and continuity defects tie
+// consecutive windows. Robust loss, parameter bounds, uncertainty from ceres::Covariance.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "flemc/optim/identification_data.hpp"
+#include "flemc/optim/parameter_uncertainty.hpp"
+#include "flemc/optim/translational_model.hpp"
+
+namespace flemc {
+
+enum class RobustLoss { kNone, kHuber, kCauchy };
+
+/// Which frame the specific-force measurement is in.
+enum class SpecificForceSource { kBody, kWorld, kNone };
+
+struct TranslationalFitOptions {
+  /// Thrust polynomial coefficients c0..c3 that are fitted (others held at 0). For rotor speeds
+  /// the physical map is k_f Omega^2: only c2.
+  std::array<bool, 4> thrust_terms{false, false, true, false};
+  bool battery_scaling = false;     ///< fit k_V (needs battery voltage)
+  bool axial_inflow_loss = false;   ///< fit k_a
+  std::array<bool, 3> drag{true, true, true};  ///< fit D_xx, D_yy, D_zz
+  bool accel_bias = true;           ///< fit the accelerometer bias (needs body-frame specific force)
+  bool wind = false;                ///< fit a constant wind (needs velocity and enough heading change)
+  bool motor_lag = true;            ///< fit tau in the thrust path (rotor commands only)
+  double motor_tau_min_s = 0.005;   ///< search range for tau [s]
+  double motor_tau_max_s = 0.2;
+  double motor_tau_initial_s = 0.03;  ///< used when lag is not fitted but still applied (0 = none)
+  /// Specific-force axes used in the residual (e.g. only z when horizontal attitude is unknown).
+  std::array<bool, 3> specific_force_axes{true, true, true};
+  bool output_error = true;         ///< run stage 2 (needs velocity)
+  double window_s = 1.0;            ///< multiple-shooting window length [s]
+  double lag_warmup_s = 0.3;        ///< lag states integrated this long before each window [s]
+  double velocity_noise_mps = 0.02;  ///< residual scale of velocity [m/s]
+  double specific_force_noise_mps2 = 0.1;  ///< residual scale of specific force [m/s^2]
+  double continuity_noise_mps = 0.002;     ///< scale of window-continuity defects [m/s]
+  RobustLoss loss = RobustLoss::kHuber;
+  double loss_scale = 3.0;          ///< robust-loss knee in units of the residual scale
+  int max_iterations = 50;
+  UncertaintyOptions uncertainty;
+  void validate() const;
+};
+
+/// Everything the translational fit returns.
+struct TranslationalFitResult {
+  std::array<double, kNumTranslationParams> theta{};  ///< fitted parameters (layout order)
+  std::array<bool, kNumTranslationParams> fitted{};   ///< which entries were free
+  TranslationModelConstants constants;
+  SpecificForceSource source = SpecificForceSource::kBody;
+  UncertaintySummary uncertainty;
+  double equation_error_cost = 0.0;
+  double output_error_cost = 0.0;
+  int equation_error_iterations = 0;
+  int output_error_iterations = 0;
+  int windows = 0;
+  bool output_error_used = false;
+  bool converged = false;
+  std::string ceres_report;  ///< Ceres BriefReport of the last stage
+  std::vector<std::string> warnings;
+  /// k_f / m [1/(kg (rad/s)^2) * N] when the rotor input is rotor speed (c2 / input_scale^2).
+  double thrustCoefficientPerMass() const;
+};
+
+/// Lag-filtered normalised rotor inputs x_i (exact first-order response to a piecewise-linear
+/// input); tau <= 0 returns the inputs unfiltered. Restarted at every index in `restarts`.
+std::vector<Vec4> laggedInputs(const IdentificationData& data, double input_scale, double tau_s);
+
+/// Fits on the airborne samples of `data` (which must have attitude, rotor inputs and a
+/// specific-force measurement; velocity for drag, wind and output error).
+TranslationalFitResult fitTranslational(const IdentificationData& data,
+                                        const TranslationalFitOptions& options);
+
+/// Model specific force at every sample, in the frame of the result's measurement (B or W),
+/// including the accelerometer bias when the frame is B. Uses measured velocity.
+std::vector<Vec3> predictSpecificForce(const IdentificationData& data,
+                                       const TranslationalFitResult& fit);
+
+/// Measured specific force in the frame the fit used.
+std::vector<Vec3> measuredSpecificForce(const IdentificationData& data,
+                                        const TranslationalFitResult& fit);
+
+/// k-step open-loop velocity prediction from measured velocity at each start sample, with the
+/// fitted model (RK4 on the sample grid); returns the error v_pred - v_meas at the horizon for
+/// every start where the horizon stays inside one airborne segment.
+std::vector<Vec3> openLoopVelocityErrors(const IdentificationData& data,
+                                         const TranslationalFitResult& fit, int steps);
+
+/// The naive hover-thrust baseline: f_B = [0, 0, hover] with hover the mean measured body-z
+/// specific force, no drag, no lag. Returned as a fit result so the same predictors apply.
+TranslationalFitResult hoverBaseline(const IdentificationData& fit_data,
+                                     SpecificForceSource source);
+
+}  // namespace flemc

@@ -1,0 +1,597 @@
+#include "flemc/optim/translational_fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numeric>
+#include <stdexcept>
+
+#include <ceres/ceres.h>
+
+namespace flemc {
+namespace {
+
+constexpr std::array<const char*, kNumTranslationParams> kNames{
+    "thrust_c0_mps2", "thrust_c1_mps2", "thrust_c2_mps2", "thrust_c3_mps2",
+    "battery_gain_per_V", "axial_thrust_loss_s_per_m", "drag_x_per_s", "drag_y_per_s",
+    "drag_z_per_s", "accel_bias_x_mps2", "accel_bias_y_mps2", "accel_bias_z_mps2",
+    "wind_x_mps", "wind_y_mps", "wind_z_mps", "motor_time_constant_s"};
+
+/// Bounds that keep the fit physical [units of each parameter].
+constexpr double kMaxDragPerS = 5.0;
+constexpr double kMaxAxialLossSPerM = 0.2;
+constexpr double kMaxBatteryGainPerV = 1.0;
+constexpr double kMaxAccelBiasMps2 = 2.0;
+constexpr double kMaxWindMps = 30.0;
+/// A step longer than this multiple of the median step ends a fit segment.
+constexpr double kSegmentGapFactor = 3.0;
+/// Golden-section iterations for the motor time constant (range shrinks by 0.618 each).
+constexpr int kTauSearchIterations = 18;
+
+/// Exact first-order lag over one step of length h for an input linear from u0 to u1.
+template <class T>
+T lagStep(const T& x0, double u0, double u1, double h, const T& tau) {
+  using std::exp;
+  const T e = exp(-h / tau);
+  const double slope = (u1 - u0) / h;
+  return u1 - slope * tau + (x0 - u0 + slope * tau) * e;
+}
+
+/// Robust loss applied per residual component: r -> r sqrt(rho(r^2) / r^2), so that a sum of
+/// squares of the returned values equals the robust cost (Ceres applies its losses per block,
+/// which for a whole window would down-weight the window instead of the outlier).
+template <class T>
+T robustify(const T& r, RobustLoss loss, double knee) {
+  using std::log;
+  using std::sqrt;
+  const T s = r * r;
+  const double k2 = knee * knee;
+  switch (loss) {
+    case RobustLoss::kHuber:
+      if (s <= T(k2)) return r;
+      return r * sqrt((2.0 * knee * sqrt(s) - k2) / s);
+    case RobustLoss::kCauchy: {
+      const T z = s / k2;
+      if (z < T(1e-8)) return r * (1.0 - 0.25 * z);
+      return r * sqrt(log(1.0 + z) / z);
+    }
+    case RobustLoss::kNone:
+      break;
+  }
+  return r;
+}
+
+/// Per-sample arrays the fits read (shared, immutable during a solve).
+struct Prepared {
+  std::vector<Mat3> R;      ///< R_WB at samples
+  std::vector<Mat3> R_mid;  ///< R_WB at step midpoints (slerp)
+  std::vector<Vec4> u;      ///< normalised rotor input (command or speed)
+  std::vector<double> V;    ///< battery voltage
+  std::vector<double> h;    ///< step to the next sample [s]
+  std::vector<Vec3> v;      ///< measured velocity
+  std::vector<Vec3> f;      ///< measured specific force in the fit frame
+  std::vector<std::array<std::size_t, 2>> segments;
+  TranslationModelConstants c;
+  SpecificForceSource source = SpecificForceSource::kBody;
+  std::array<bool, 3> axes{true, true, true};
+  RobustLoss loss = RobustLoss::kNone;
+  double knee = 3.0;
+  template <class T>
+  T robust(const T& r) const { return robustify(r, loss, knee); }
+};
+
+Prepared prepare(const IdentificationData& d, const TranslationModelConstants& c,
+                 SpecificForceSource source, const std::array<bool, 3>& axes) {
+  Prepared p;
+  const std::size_t n = d.size();
+  p.c = c;
+  p.source = source;
+  p.axes = axes;
+  p.R.resize(n);
+  p.R_mid.resize(n);
+  p.u.resize(n);
+  p.V.resize(n);
+  p.h.resize(n);
+  p.v = d.v_W;
+  p.f = source == SpecificForceSource::kWorld ? d.f_W : d.f_B;
+  for (std::size_t i = 0; i < n; ++i) {
+    p.R[i] = d.q_WB[i].toRotationMatrix();
+    p.R_mid[i] = i + 1 < n ? d.q_WB[i].slerp(0.5, d.q_WB[i + 1]).toRotationMatrix() : p.R[i];
+    p.u[i] = d.rotor_input[i] / c.input_scale;
+    p.V[i] = d.has.battery ? d.battery_V[i] : c.battery_ref_V;
+    p.h[i] = i + 1 < n ? d.t_s[i + 1] - d.t_s[i] : 0.0;
+  }
+  std::vector<double> steps(p.h.begin(), p.h.end() - (n > 0 ? 1 : 0));
+  double median_h = 0.0;
+  if (!steps.empty()) {
+    std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2),
+                     steps.end());
+    median_h = steps[steps.size() / 2];
+  }
+  IdentificationData mask_only;
+  mask_only.airborne = d.airborne;
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    if (p.h[i] > kSegmentGapFactor * median_h) mask_only.airborne[i] = 0;
+  }
+  mask_only.t_s = d.t_s;
+  p.segments = airborneSegments(mask_only, 2);
+  return p;
+}
+
+/// Equation error at one sample with fixed lagged inputs.
+struct SpecificForceResidual {
+  const Prepared* p;
+  std::size_t i;
+  Vec4 x;
+  double inv_sigma;
+  template <class T>
+  bool operator()(const T* theta, T* r) const {
+    const Vec3T<T> fB = specificForceB(theta, p->R[i], Vec3T<T>(p->v[i].cast<T>()),
+                                       Vec4T<T>(x.cast<T>()), p->V[i], p->c);
+    const Vec3T<T> pred = (p->source == SpecificForceSource::kWorld
+                               ? Vec3T<T>(p->R[i].cast<T>() * fB)
+                               : fB) +
+                          accelBias(theta);
+    for (int a = 0; a < 3; ++a) r[a] = p->axes[a] ? p->robust(T((pred[a] - p->f[i][a]) * inv_sigma)) : T(0.0);
+    return true;
+  }
+};
+
+/// One multiple-shooting window [begin, end), integrated to `end` (continuity) when
+/// `has_next`, warm-up of the lag states from `warm`.
+struct WindowResidual {
+  const Prepared* p;
+  std::size_t warm, begin, end;
+  bool has_next;
+  bool lag;
+  double inv_sigma_v, inv_sigma_f, inv_sigma_c;
+  int numResiduals() const { return static_cast<int>(6 * (end - begin) + 3); }
+
+  template <class T>
+  Vec3T<T> accel(const T* theta, const Mat3& R, const Vec3T<T>& v, const Vec4T<T>& x,
+                 double V) const {
+    return R.cast<T>() * specificForceB(theta, R, v, x, V, p->c) + gravityW().cast<T>();
+  }
+
+  template <class T>
+  bool operator()(const T* theta, const T* v_begin, const T* next, T* r) const {
+    const T tau = theta[kMotorTau];
+    Vec4T<T> x = p->u[warm].cast<T>();
+    for (std::size_t k = warm; k < begin; ++k) {
+      for (int i = 0; i < 4; ++i) {
+        x[i] = lag ? lagStep(x[i], p->u[k][i], p->u[k + 1][i], p->h[k], tau) : T(p->u[k + 1][i]);
+      }
+    }
+    if (!lag) x = p->u[begin].cast<T>();
+    Vec3T<T> v(v_begin[0], v_begin[1], v_begin[2]);
+    const std::size_t last = has_next ? end : end - 1;
+    int out = 0;
+    for (std::size_t k = begin;; ++k) {
+      if (k < end) {
+        const Vec3T<T> fB = specificForceB(theta, p->R[k], v, x, p->V[k], p->c);
+        const Vec3T<T> pred = (p->source == SpecificForceSource::kWorld
+                                   ? Vec3T<T>(p->R[k].cast<T>() * fB)
+                                   : fB) +
+                              accelBias(theta);
+        for (int a = 0; a < 3; ++a) {
+          r[out++] = p->robust(T((v[a] - p->v[k][a]) * inv_sigma_v));
+          r[out++] = p->axes[a] ? p->robust(T((pred[a] - p->f[k][a]) * inv_sigma_f)) : T(0.0);
+        }
+      }
+      if (k == last) break;
+      // RK4 on v; lag states exact at the stage times.
+      const double h = p->h[k];
+      Vec4T<T> x_mid, x_end;
+      for (int i = 0; i < 4; ++i) {
+        const double u_mid = 0.5 * (p->u[k][i] + p->u[k + 1][i]);
+        x_mid[i] = lag ? lagStep(x[i], p->u[k][i], u_mid, 0.5 * h, tau) : T(u_mid);
+        x_end[i] = lag ? lagStep(x[i], p->u[k][i], p->u[k + 1][i], h, tau) : T(p->u[k + 1][i]);
+      }
+      const double V_mid = 0.5 * (p->V[k] + p->V[k + 1]);
+      const Vec3T<T> k1 = accel(theta, p->R[k], v, x, p->V[k]);
+      const Vec3T<T> k2 = accel(theta, p->R_mid[k], Vec3T<T>(v + 0.5 * h * k1), x_mid, V_mid);
+      const Vec3T<T> k3 = accel(theta, p->R_mid[k], Vec3T<T>(v + 0.5 * h * k2), x_mid, V_mid);
+      const Vec3T<T> k4 = accel(theta, p->R[k + 1], Vec3T<T>(v + h * k3), x_end, p->V[k + 1]);
+      v += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+      x = x_end;
+    }
+    for (int a = 0; a < 3; ++a) r[out++] = has_next ? T((v[a] - next[a]) * inv_sigma_c) : T(0.0);
+    return true;
+  }
+};
+
+[[maybe_unused]] ceres::LossFunction* makeLoss(RobustLoss loss, double scale) {
+  switch (loss) {
+    case RobustLoss::kHuber:
+      return new ceres::HuberLoss(scale);
+    case RobustLoss::kCauchy:
+      return new ceres::CauchyLoss(scale);
+    case RobustLoss::kNone:
+      break;
+  }
+  return nullptr;
+}
+
+void applyBounds(ceres::Problem& problem, double* theta, const std::array<bool, kNumTranslationParams>& fitted,
+                 const TranslationalFitOptions& o) {
+  auto bound = [&](int i, double lo, double hi) {
+    if (!fitted[static_cast<std::size_t>(i)]) return;
+    problem.SetParameterLowerBound(theta, i, lo);
+    problem.SetParameterUpperBound(theta, i, hi);
+  };
+  for (int a = 0; a < 3; ++a) {
+    bound(kDragX + a, 0.0, kMaxDragPerS);
+    bound(kAccelBiasX + a, -kMaxAccelBiasMps2, kMaxAccelBiasMps2);
+    bound(kWindX + a, -kMaxWindMps, kMaxWindMps);
+  }
+  bound(kAxialLoss, 0.0, kMaxAxialLossSPerM);
+  bound(kBatteryGain, -kMaxBatteryGainPerV, kMaxBatteryGainPerV);
+  bound(kMotorTau, o.motor_tau_min_s, o.motor_tau_max_s);
+}
+
+void setSubset(ceres::Problem& problem, double* theta,
+               const std::array<bool, kNumTranslationParams>& free) {
+  std::vector<int> constant;
+  for (int i = 0; i < kNumTranslationParams; ++i) {
+    if (!free[static_cast<std::size_t>(i)]) constant.push_back(i);
+  }
+  if (static_cast<int>(constant.size()) == kNumTranslationParams) {
+    problem.SetParameterBlockConstant(theta);
+  } else if (!constant.empty()) {
+    problem.SetManifold(theta, new ceres::SubsetManifold(kNumTranslationParams, constant));
+  }
+}
+
+ceres::Solver::Options solverOptions(int max_iterations) {
+  ceres::Solver::Options s;
+  s.linear_solver_type = ceres::DENSE_QR;
+  s.max_num_iterations = max_iterations;
+  s.function_tolerance = 1e-10;
+  s.parameter_tolerance = 1e-10;
+  s.num_threads = 1;
+  return s;
+}
+
+std::vector<Vec4> laggedNormalised(const Prepared& p, double tau) {
+  const std::size_t n = p.u.size();
+  std::vector<Vec4> x(n);
+  if (n == 0) return x;
+  x[0] = p.u[0];
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    if (tau <= 0.0 || p.h[k] <= 0.0) {
+      x[k + 1] = p.u[k + 1];
+      continue;
+    }
+    for (int i = 0; i < 4; ++i) x[k + 1][i] = lagStep(x[k][i], p.u[k][i], p.u[k + 1][i], p.h[k], tau);
+  }
+  // Restart at segment starts (the lag state is unknown after a gap).
+  for (const auto& s : p.segments) x[s[0]] = p.u[s[0]];
+  return x;
+}
+
+struct EquationErrorOutcome {
+  double cost = 0.0;
+  int iterations = 0;
+  std::string report;
+};
+
+/// Solves the equation-error problem for a fixed tau (theta updated in place).
+EquationErrorOutcome solveEquationError(const Prepared& p, double tau, double* theta,
+                                        const std::array<bool, kNumTranslationParams>& fitted,
+                                        const TranslationalFitOptions& o) {
+  const std::vector<Vec4> x = laggedNormalised(p, p.c.lag_in_thrust_path ? tau : 0.0);
+  ceres::Problem::Options popt;
+  ceres::Problem problem(popt);
+  problem.AddParameterBlock(theta, kNumTranslationParams);
+  for (const auto& s : p.segments) {
+    for (std::size_t i = s[0]; i < s[1]; ++i) {
+      auto* cost = new ceres::AutoDiffCostFunction<SpecificForceResidual, 3, kNumTranslationParams>(
+          new SpecificForceResidual{&p, i, x[i], 1.0 / o.specific_force_noise_mps2});
+      problem.AddResidualBlock(cost, nullptr, theta);
+    }
+  }
+  std::array<bool, kNumTranslationParams> free = fitted;
+  free[kMotorTau] = false;
+  setSubset(problem, theta, free);
+  applyBounds(problem, theta, free, o);
+  ceres::Solver::Summary summary;
+  ceres::Solve(solverOptions(o.max_iterations), &problem, &summary);
+  return {summary.final_cost, static_cast<int>(summary.iterations.size()), summary.BriefReport()};
+}
+
+}  // namespace
+
+std::string_view translationParamName(int index) {
+  return kNames.at(static_cast<std::size_t>(index));
+}
+
+void TranslationalFitOptions::validate() const {
+  auto positive = [](double v, const char* what) {
+    if (!(v > 0.0)) throw std::invalid_argument(std::string("identify: ") + what + " must be > 0");
+  };
+  positive(motor_tau_min_s, "motor_tau_min_s");
+  if (!(motor_tau_max_s > motor_tau_min_s)) {
+    throw std::invalid_argument("identify: motor_tau_max_s must be > motor_tau_min_s");
+  }
+  if (!(motor_tau_initial_s >= 0.0)) {
+    throw std::invalid_argument("identify: motor_tau_initial_s must be >= 0");
+  }
+  positive(window_s, "window_s");
+  if (!(lag_warmup_s >= 0.0)) throw std::invalid_argument("identify: lag_warmup_s must be >= 0");
+  positive(velocity_noise_mps, "velocity_noise_mps");
+  positive(specific_force_noise_mps2, "specific_force_noise_mps2");
+  positive(continuity_noise_mps, "continuity_noise_mps");
+  positive(loss_scale, "loss_scale");
+  if (max_iterations < 1) throw std::invalid_argument("identify: max_iterations must be >= 1");
+  if (std::none_of(thrust_terms.begin(), thrust_terms.end(), [](bool b) { return b; })) {
+    throw std::invalid_argument("identify: thrust_terms must enable at least one coefficient");
+  }
+  if (std::none_of(specific_force_axes.begin(), specific_force_axes.end(), [](bool b) { return b; })) {
+    throw std::invalid_argument("identify: specific_force_axes must enable at least one axis");
+  }
+  uncertainty.validate();
+}
+
+double TranslationalFitResult::thrustCoefficientPerMass() const {
+  return theta[kThrustC2] / (constants.input_scale * constants.input_scale);
+}
+
+std::vector<Vec4> laggedInputs(const IdentificationData& data, double input_scale, double tau_s) {
+  TranslationModelConstants c;
+  c.input_scale = input_scale;
+  const Prepared p = prepare(data, c, SpecificForceSource::kNone, {true, true, true});
+  return laggedNormalised(p, tau_s);
+}
+
+TranslationalFitResult fitTranslational(const IdentificationData& data,
+                                        const TranslationalFitOptions& o) {
+  o.validate();
+  TranslationalFitResult res;
+  if (!data.has.attitude) throw std::invalid_argument("identify: translational fit needs attitude");
+  if (!data.has.rotor_input) {
+    throw std::invalid_argument("identify: translational fit needs rotor speeds or commands");
+  }
+  res.source = data.has.specific_force_B   ? SpecificForceSource::kBody
+               : data.has.specific_force_W ? SpecificForceSource::kWorld
+                                           : SpecificForceSource::kNone;
+  if (res.source == SpecificForceSource::kNone) {
+    throw std::invalid_argument(
+        "identify: translational fit needs a specific-force signal (accelerometer, or an "
+        "estimator's acceleration)");
+  }
+  const bool commands = data.rotor_input_kind == RotorInputKind::kNormalisedCommand;
+  // Normalise the rotor input by its airborne mean so the coefficients are O(hover/4).
+  double mean_input = 0.0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    if (!data.airborne[i]) continue;
+    mean_input += data.rotor_input[i].mean();
+    ++count;
+  }
+  if (count < 10) {
+    throw std::invalid_argument("identify: fewer than 10 airborne samples (" +
+                                std::to_string(count) + "); nothing to fit");
+  }
+  mean_input /= static_cast<double>(count);
+  res.constants.input_scale = commands ? 1.0 : std::max(mean_input, 1e-9);
+  res.constants.lag_in_thrust_path = commands;
+  if (data.has.battery) {
+    double vsum = 0.0;
+    for (std::size_t i = 0; i < data.size(); ++i) {
+      if (data.airborne[i]) vsum += data.battery_V[i];
+    }
+    res.constants.battery_ref_V = vsum / static_cast<double>(count);
+  }
+  Prepared p = prepare(data, res.constants, res.source, o.specific_force_axes);
+  p.loss = o.loss;
+  p.knee = o.loss_scale;
+  if (p.segments.empty()) throw std::invalid_argument("identify: no airborne segment to fit");
+
+  auto& fit = res.fitted;
+  fit.fill(false);
+  for (int k = 0; k < 4; ++k) fit[static_cast<std::size_t>(kThrustC0 + k)] = o.thrust_terms[static_cast<std::size_t>(k)];
+  fit[kBatteryGain] = o.battery_scaling && data.has.battery;
+  if (o.battery_scaling && !data.has.battery) res.warnings.push_back("battery_scaling requested but the log has no battery voltage; not fitted");
+  fit[kAxialLoss] = o.axial_inflow_loss && data.has.velocity;
+  const bool vel = data.has.velocity;
+  for (int a = 0; a < 3; ++a) {
+    fit[static_cast<std::size_t>(kDragX + a)] = o.drag[static_cast<std::size_t>(a)] && vel;
+    fit[static_cast<std::size_t>(kAccelBiasX + a)] = o.accel_bias && o.specific_force_axes[static_cast<std::size_t>(a)];
+    fit[static_cast<std::size_t>(kWindX + a)] = o.wind && vel;
+  }
+  if (!vel) res.warnings.push_back("the log has no velocity: drag, wind and output error are not fitted");
+  fit[kMotorTau] = o.motor_lag && commands;
+
+  // Initial guess: the highest enabled thrust term carries the mean thrust.
+  auto& th = res.theta;
+  th.fill(0.0);
+  th[kMotorTau] = fit[kMotorTau] ? std::sqrt(o.motor_tau_min_s * o.motor_tau_max_s)
+                                 : (commands ? o.motor_tau_initial_s : 0.0);
+  double mean_fz = 0.0, mean_xk = 0.0;
+  int top = 0;
+  for (int k = 3; k >= 0; --k) {
+    if (o.thrust_terms[static_cast<std::size_t>(k)]) { top = k; break; }
+  }
+  for (const auto& s : p.segments) {
+    for (std::size_t i = s[0]; i < s[1]; ++i) {
+      mean_fz += p.f[i].norm();
+      for (int r = 0; r < 4; ++r) mean_xk += std::pow(p.u[i][r], top);
+    }
+  }
+  th[static_cast<std::size_t>(kThrustC0 + top)] = mean_fz / std::max(mean_xk, 1e-12);
+
+  // Stage 1: equation error, golden-section search over tau when the lag is fitted.
+  EquationErrorOutcome eq;
+  if (fit[kMotorTau]) {
+    const double gr = (std::sqrt(5.0) - 1.0) / 2.0;
+    double a = std::log(o.motor_tau_min_s), b = std::log(o.motor_tau_max_s);
+    auto evaluate = [&](double log_tau, std::array<double, kNumTranslationParams>& t) {
+      return solveEquationError(p, std::exp(log_tau), t.data(), fit, o);
+    };
+    double c1 = b - gr * (b - a), c2 = a + gr * (b - a);
+    auto t1 = th, t2 = th;
+    EquationErrorOutcome e1 = evaluate(c1, t1), e2 = evaluate(c2, t2);
+    for (int it = 0; it < kTauSearchIterations; ++it) {
+      if (e1.cost < e2.cost) {
+        b = c2; c2 = c1; e2 = e1; t2 = t1;
+        c1 = b - gr * (b - a);
+        t1 = t2;
+        e1 = evaluate(c1, t1);
+      } else {
+        a = c1; c1 = c2; e1 = e2; t1 = t2;
+        c2 = a + gr * (b - a);
+        t2 = t1;
+        e2 = evaluate(c2, t2);
+      }
+    }
+    if (e1.cost < e2.cost) { th = t1; th[kMotorTau] = std::exp(c1); eq = e1; }
+    else { th = t2; th[kMotorTau] = std::exp(c2); eq = e2; }
+  } else {
+    eq = solveEquationError(p, th[kMotorTau], th.data(), fit, o);
+  }
+  res.equation_error_cost = eq.cost;
+  res.equation_error_iterations = eq.iterations;
+  res.ceres_report = "equation error: " + eq.report;
+
+  // Stage 2: output error by multiple shooting (or the equation-error problem again, with tau
+  // fixed, when there is no velocity) - the final problem also gives the covariance.
+  ceres::Problem problem;
+  problem.AddParameterBlock(th.data(), kNumTranslationParams);
+  std::vector<std::array<double, 3>> v0;
+  std::array<double, 3> unused_next{0.0, 0.0, 0.0};  // continuity target of a last window
+  std::vector<std::array<std::size_t, 2>> windows;
+  const bool output_error = o.output_error && vel;
+  if (output_error) {
+    for (const auto& s : p.segments) {
+      std::size_t b = s[0];
+      while (b + 1 < s[1]) {
+        std::size_t e = b;
+        const double t_end = data.t_s[b] + o.window_s;
+        while (e < s[1] && data.t_s[e] < t_end) ++e;
+        if (s[1] - e < 2) e = s[1];  // do not leave a one-sample tail
+        windows.push_back({b, e});
+        b = e;
+      }
+    }
+    v0.resize(windows.size());
+    problem.AddParameterBlock(unused_next.data(), 3);
+    problem.SetParameterBlockConstant(unused_next.data());
+    for (std::size_t w = 0; w < windows.size(); ++w) {
+      const Vec3& v = p.v[windows[w][0]];
+      v0[w] = {v.x(), v.y(), v.z()};
+    }
+    for (std::size_t w = 0; w < windows.size(); ++w) {
+      const std::size_t b = windows[w][0], e = windows[w][1];
+      const bool has_next = w + 1 < windows.size() && windows[w + 1][0] == e;
+      std::size_t warm = b;
+      // Warm up inside the same segment only.
+      std::size_t seg_begin = b;
+      for (const auto& s : p.segments) {
+        if (b >= s[0] && b < s[1]) seg_begin = s[0];
+      }
+      while (warm > seg_begin && data.t_s[b] - data.t_s[warm - 1] <= o.lag_warmup_s) --warm;
+      auto* functor = new WindowResidual{&p, warm, b, e, has_next, p.c.lag_in_thrust_path && th[kMotorTau] > 0.0,
+                                         1.0 / o.velocity_noise_mps, 1.0 / o.specific_force_noise_mps2,
+                                         1.0 / o.continuity_noise_mps};
+      auto* cost = new ceres::AutoDiffCostFunction<WindowResidual, ceres::DYNAMIC, kNumTranslationParams, 3, 3>(
+          functor, functor->numResiduals());
+      double* next = has_next ? v0[w + 1].data() : unused_next.data();
+      problem.AddResidualBlock(cost, nullptr, th.data(), v0[w].data(), next);
+    }
+    res.windows = static_cast<int>(windows.size());
+  } else {
+    const std::vector<Vec4> x = laggedNormalised(p, p.c.lag_in_thrust_path ? th[kMotorTau] : 0.0);
+    for (const auto& s : p.segments) {
+      for (std::size_t i = s[0]; i < s[1]; ++i) {
+        auto* cost = new ceres::AutoDiffCostFunction<SpecificForceResidual, 3, kNumTranslationParams>(
+            new SpecificForceResidual{&p, i, x[i], 1.0 / o.specific_force_noise_mps2});
+        problem.AddResidualBlock(cost, nullptr, th.data());
+      }
+    }
+    fit[kMotorTau] = false;  // found by the search; its uncertainty needs the output-error stage
+  }
+  setSubset(problem, th.data(), fit);
+  applyBounds(problem, th.data(), fit, o);
+  ceres::Solver::Options sopt = solverOptions(o.max_iterations);
+  sopt.linear_solver_type = output_error ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::DENSE_QR;
+  ceres::Solver::Summary summary;
+  ceres::Solve(sopt, &problem, &summary);
+  res.output_error_used = output_error;
+  res.output_error_cost = summary.final_cost;
+  res.output_error_iterations = static_cast<int>(summary.iterations.size());
+  res.converged = summary.termination_type == ceres::CONVERGENCE;
+  res.ceres_report += std::string("\n") + (output_error ? "output error: " : "final: ") + summary.BriefReport();
+  if (!summary.IsSolutionUsable()) res.warnings.push_back("Ceres: " + summary.message);
+
+  std::vector<std::string> names(kNames.begin(), kNames.end());
+  std::vector<bool> fixed(kNumTranslationParams);
+  for (int i = 0; i < kNumTranslationParams; ++i) fixed[static_cast<std::size_t>(i)] = !fit[static_cast<std::size_t>(i)];
+  res.uncertainty = analyseUncertainty(problem, th.data(), names, fixed, o.uncertainty);
+  return res;
+}
+
+std::vector<Vec3> predictSpecificForce(const IdentificationData& data,
+                                       const TranslationalFitResult& fit) {
+  const Prepared p = prepare(data, fit.constants, fit.source, {true, true, true});
+  const std::vector<Vec4> x = laggedNormalised(p, fit.constants.lag_in_thrust_path ? fit.theta[kMotorTau] : 0.0);
+  std::vector<Vec3> out(data.size());
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    const Vec3 fB = specificForceB(fit.theta.data(), p.R[i], p.v[i], x[i], p.V[i], p.c);
+    out[i] = (fit.source == SpecificForceSource::kWorld ? Vec3(p.R[i] * fB) : fB) +
+             accelBias(fit.theta.data());
+  }
+  return out;
+}
+
+std::vector<Vec3> measuredSpecificForce(const IdentificationData& data,
+                                        const TranslationalFitResult& fit) {
+  return fit.source == SpecificForceSource::kWorld ? data.f_W : data.f_B;
+}
+
+std::vector<Vec3> openLoopVelocityErrors(const IdentificationData& data,
+                                         const TranslationalFitResult& fit, int steps) {
+  std::vector<Vec3> errors;
+  if (!data.has.velocity || steps < 1) return errors;
+  const Prepared p = prepare(data, fit.constants, fit.source, {true, true, true});
+  const std::vector<Vec4> x = laggedNormalised(p, fit.constants.lag_in_thrust_path ? fit.theta[kMotorTau] : 0.0);
+  const double* th = fit.theta.data();
+  auto accel = [&](const Mat3& R, const Vec3& v, const Vec4& xx, double V) {
+    return Vec3(R * specificForceB(th, R, v, xx, V, p.c) + gravityW());
+  };
+  const std::size_t K = static_cast<std::size_t>(steps);
+  for (const auto& s : p.segments) {
+    for (std::size_t b = s[0]; b + K < s[1]; b += K) {
+      Vec3 v = p.v[b];
+      for (std::size_t k = b; k < b + K; ++k) {
+        const double h = p.h[k];
+        const Vec4 x_mid = 0.5 * (x[k] + x[k + 1]);
+        const double V_mid = 0.5 * (p.V[k] + p.V[k + 1]);
+        const Vec3 k1 = accel(p.R[k], v, x[k], p.V[k]);
+        const Vec3 k2 = accel(p.R_mid[k], v + 0.5 * h * k1, x_mid, V_mid);
+        const Vec3 k3 = accel(p.R_mid[k], v + 0.5 * h * k2, x_mid, V_mid);
+        const Vec3 k4 = accel(p.R[k + 1], v + h * k3, x[k + 1], p.V[k + 1]);
+        v += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+      }
+      errors.push_back(v - p.v[b + K]);
+    }
+  }
+  return errors;
+}
+
+TranslationalFitResult hoverBaseline(const IdentificationData& fit_data, SpecificForceSource source) {
+  TranslationalFitResult base;
+  base.source = source;
+  base.theta.fill(0.0);
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < fit_data.size(); ++i) {
+    if (!fit_data.airborne[i]) continue;
+    sum += (source == SpecificForceSource::kWorld ? fit_data.f_W[i] : fit_data.f_B[i]).norm();
+    ++n;
+  }
+  base.theta[kThrustC0] = n > 0 ? sum / static_cast<double>(4 * n) : kGravity / 4.0;
+  base.constants.lag_in_thrust_path = false;
+  return base;
+}
+
+}  // namespace flemc
