@@ -34,7 +34,7 @@ bool finiteRow(const IdentificationData& d, std::size_t i) {
   if (h.specific_force_W) ok = ok && d.f_W[i].allFinite();
   if (h.angular_acceleration_B) ok = ok && d.dw_B[i].allFinite();
   if (h.rotor_input) ok = ok && d.rotor_input[i].allFinite();
-  if (h.rotor_speed) ok = ok && d.rotor_speed_rad_s[i].allFinite();
+  if (h.rotor_command) ok = ok && d.rotor_command[i].allFinite();
   if (h.battery) ok = ok && std::isfinite(d.battery_V[i]);
   return ok;
 }
@@ -58,7 +58,7 @@ void IdentificationData::resize(std::size_t n) {
   f_W.resize(n, Vec3::Zero());
   dw_B.resize(n, Vec3::Zero());
   rotor_input.resize(n, Vec4::Zero());
-  rotor_speed_rad_s.resize(n, Vec4::Zero());
+  rotor_command.resize(n, Vec4::Zero());
   battery_V.resize(n, 0.0);
   airborne.resize(n, char{1});
 }
@@ -76,7 +76,7 @@ IdentificationData IdentificationData::slice(std::size_t begin, std::size_t end)
   out.f_W = sliceOf(f_W, begin, end);
   out.dw_B = sliceOf(dw_B, begin, end);
   out.rotor_input = sliceOf(rotor_input, begin, end);
-  out.rotor_speed_rad_s = sliceOf(rotor_speed_rad_s, begin, end);
+  out.rotor_command = sliceOf(rotor_command, begin, end);
   out.battery_V = sliceOf(battery_V, begin, end);
   out.airborne = sliceOf(airborne, begin, end);
   return out;
@@ -133,7 +133,7 @@ DataQualityReport sanitize(IdentificationData& data, const SanitizeOptions& opti
   keepRows(data.f_W, keep);
   keepRows(data.dw_B, keep);
   keepRows(data.rotor_input, keep);
-  keepRows(data.rotor_speed_rad_s, keep);
+  keepRows(data.rotor_command, keep);
   keepRows(data.battery_V, keep);
   keepRows(data.airborne, keep);
   for (Quat& q : data.q_WB) q.normalize();

@@ -26,7 +26,9 @@ constexpr double kMaxWindMps = 30.0;
 /// A step longer than this multiple of the median step ends a fit segment.
 constexpr double kSegmentGapFactor = 3.0;
 /// Golden-section iterations for the motor time constant (range shrinks by 0.618 each).
-constexpr int kTauSearchIterations = 18;
+constexpr int kTauSearchIterations = 14;
+/// About this many samples are used per inner solve of the tau search.
+constexpr std::size_t kTauSearchSamples = 1500;
 
 /// Exact first-order lag over one step of length h for an input linear from u0 to u1.
 template <class T>
@@ -126,10 +128,10 @@ struct SpecificForceResidual {
   double inv_sigma;
   template <class T>
   bool operator()(const T* theta, T* r) const {
-    const Vec3T<T> fB = specificForceB(theta, p->R[i], Vec3T<T>(p->v[i].cast<T>()),
+    const Vec3T<T> fB = specificForceB(theta, p->R[i], Vec3T<T>(p->v[i].template cast<T>()),
                                        Vec4T<T>(x.cast<T>()), p->V[i], p->c);
     const Vec3T<T> pred = (p->source == SpecificForceSource::kWorld
-                               ? Vec3T<T>(p->R[i].cast<T>() * fB)
+                               ? rotateToWorld(p->R[i], fB)
                                : fB) +
                           accelBias(theta);
     for (int a = 0; a < 3; ++a) r[a] = p->axes[a] ? p->robust(T((pred[a] - p->f[i][a]) * inv_sigma)) : T(0.0);
@@ -150,7 +152,9 @@ struct WindowResidual {
   template <class T>
   Vec3T<T> accel(const T* theta, const Mat3& R, const Vec3T<T>& v, const Vec4T<T>& x,
                  double V) const {
-    return R.cast<T>() * specificForceB(theta, R, v, x, V, p->c) + gravityW().cast<T>();
+    Vec3T<T> a = rotateToWorld(R, specificForceB(theta, R, v, x, V, p->c));
+    a.z() -= kGravity;
+    return a;
   }
 
   template <class T>
@@ -170,11 +174,11 @@ struct WindowResidual {
       if (k < end) {
         const Vec3T<T> fB = specificForceB(theta, p->R[k], v, x, p->V[k], p->c);
         const Vec3T<T> pred = (p->source == SpecificForceSource::kWorld
-                                   ? Vec3T<T>(p->R[k].cast<T>() * fB)
+                                   ? rotateToWorld(p->R[k], fB)
                                    : fB) +
                               accelBias(theta);
         for (int a = 0; a < 3; ++a) {
-          r[out++] = p->robust(T((v[a] - p->v[k][a]) * inv_sigma_v));
+          r[out++] = p->axes[a] ? p->robust(T((v[a] - p->v[k][a]) * inv_sigma_v)) : T(0.0);
           r[out++] = p->axes[a] ? p->robust(T((pred[a] - p->f[k][a]) * inv_sigma_f)) : T(0.0);
         }
       }
@@ -195,7 +199,7 @@ struct WindowResidual {
       v += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
       x = x_end;
     }
-    for (int a = 0; a < 3; ++a) r[out++] = has_next ? T((v[a] - next[a]) * inv_sigma_c) : T(0.0);
+    for (int a = 0; a < 3; ++a) r[out++] = has_next ?  p->axes[a] ? T((v[a] - next[a]) * inv_sigma_c) : T(0.0) : T(0.0);
     return true;
   }
 };
@@ -278,13 +282,13 @@ struct EquationErrorOutcome {
 /// Solves the equation-error problem for a fixed tau (theta updated in place).
 EquationErrorOutcome solveEquationError(const Prepared& p, double tau, double* theta,
                                         const std::array<bool, kNumTranslationParams>& fitted,
-                                        const TranslationalFitOptions& o) {
+                                        const TranslationalFitOptions& o, std::size_t stride) {
   const std::vector<Vec4> x = laggedNormalised(p, p.c.lag_in_thrust_path ? tau : 0.0);
   ceres::Problem::Options popt;
   ceres::Problem problem(popt);
   problem.AddParameterBlock(theta, kNumTranslationParams);
   for (const auto& s : p.segments) {
-    for (std::size_t i = s[0]; i < s[1]; ++i) {
+    for (std::size_t i = s[0]; i < s[1]; i += stride) {
       auto* cost = new ceres::AutoDiffCostFunction<SpecificForceResidual, 3, kNumTranslationParams>(
           new SpecificForceResidual{&p, i, x[i], 1.0 / o.specific_force_noise_mps2});
       problem.AddResidualBlock(cost, nullptr, theta);
@@ -422,11 +426,15 @@ TranslationalFitResult fitTranslational(const IdentificationData& data,
 
   // Stage 1: equation error, golden-section search over tau when the lag is fitted.
   EquationErrorOutcome eq;
+  // The search runs on a thinned sample set (the lag filter still sees every sample).
+  std::size_t airborne_samples = 0;
+  for (const auto& s : p.segments) airborne_samples += s[1] - s[0];
+  const std::size_t search_stride = std::max<std::size_t>(1, airborne_samples / kTauSearchSamples);
   if (fit[kMotorTau]) {
     const double gr = (std::sqrt(5.0) - 1.0) / 2.0;
     double a = std::log(o.motor_tau_min_s), b = std::log(o.motor_tau_max_s);
     auto evaluate = [&](double log_tau, std::array<double, kNumTranslationParams>& t) {
-      return solveEquationError(p, std::exp(log_tau), t.data(), fit, o);
+      return solveEquationError(p, std::exp(log_tau), t.data(), fit, o, search_stride);
     };
     double c1 = b - gr * (b - a), c2 = a + gr * (b - a);
     auto t1 = th, t2 = th;
@@ -444,10 +452,11 @@ TranslationalFitResult fitTranslational(const IdentificationData& data,
         e2 = evaluate(c2, t2);
       }
     }
-    if (e1.cost < e2.cost) { th = t1; th[kMotorTau] = std::exp(c1); eq = e1; }
-    else { th = t2; th[kMotorTau] = std::exp(c2); eq = e2; }
+    th = e1.cost < e2.cost ? t1 : t2;
+    th[kMotorTau] = std::exp(e1.cost < e2.cost ? c1 : c2);
+    eq = solveEquationError(p, th[kMotorTau], th.data(), fit, o, 1);
   } else {
-    eq = solveEquationError(p, th[kMotorTau], th.data(), fit, o);
+    eq = solveEquationError(p, th[kMotorTau], th.data(), fit, o, 1);
   }
   res.equation_error_cost = eq.cost;
   res.equation_error_iterations = eq.iterations;

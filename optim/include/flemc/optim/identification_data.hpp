@@ -29,7 +29,7 @@ struct SignalPresence {
   bool specific_force_W = false;  ///< specific force in W (from an estimator's acceleration)
   bool angular_acceleration_B = false;  ///< logged body angular acceleration
   bool rotor_input = false;     ///< rotor speeds or commands
-  bool rotor_speed = false;     ///< measured rotor speeds in addition to commands (canonical logs)
+  bool rotor_command = false;   ///< commanded rotor speeds beside measured ones (motor-lag fit)
   bool battery = false;         ///< battery voltage
   bool airborne_flag = false;   ///< a land detector's verdict
 };
@@ -44,7 +44,7 @@ struct IdentificationData {
   std::vector<Vec3> f_W;                  ///< specific force in W [m/s^2] (a_W - g_W)
   std::vector<Vec3> dw_B;                 ///< logged angular acceleration in B [rad/s^2]
   std::vector<Vec4> rotor_input;          ///< rotor speeds [rad/s] or commands [0, 1]
-  std::vector<Vec4> rotor_speed_rad_s;    ///< measured rotor speeds when commands are the input
+  std::vector<Vec4> rotor_command;        ///< commanded rotor speeds [rad/s] when speeds are the input
   std::vector<double> battery_V;          ///< battery voltage [V]
   std::vector<char> airborne;             ///< 1 where the vehicle flies (land detector or thresholds)
   RotorInputKind rotor_input_kind = RotorInputKind::kRotorSpeed;

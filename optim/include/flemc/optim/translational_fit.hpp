@@ -38,7 +38,8 @@ struct TranslationalFitOptions {
   double motor_tau_min_s = 0.005;   ///< search range for tau [s]
   double motor_tau_max_s = 0.2;
   double motor_tau_initial_s = 0.03;  ///< used when lag is not fitted but still applied (0 = none)
-  /// Specific-force axes used in the residual (e.g. only z when horizontal attitude is unknown).
+  /// Axes used in the residuals, in the measurement frame for specific force and in W for
+  /// velocity (e.g. only z when the log lacks part of the attitude).
   std::array<bool, 3> specific_force_axes{true, true, true};
   bool output_error = true;         ///< run stage 2 (needs velocity)
   double window_s = 1.0;            ///< multiple-shooting window length [s]

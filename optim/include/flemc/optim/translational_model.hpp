@@ -53,6 +53,20 @@ using Vec3T = Eigen::Matrix<T, 3, 1>;
 template <class T>
 using Vec4T = Eigen::Matrix<T, 4, 1>;
 
+/// R^T v and R v for a double rotation and a (possibly autodiff) vector, without casting R.
+template <class T>
+Vec3T<T> rotateToBody(const Mat3& R, const Vec3T<T>& v) {
+  Vec3T<T> out;
+  for (int a = 0; a < 3; ++a) out[a] = R(0, a) * v[0] + R(1, a) * v[1] + R(2, a) * v[2];
+  return out;
+}
+template <class T>
+Vec3T<T> rotateToWorld(const Mat3& R, const Vec3T<T>& v) {
+  Vec3T<T> out;
+  for (int a = 0; a < 3; ++a) out[a] = R(a, 0) * v[0] + R(a, 1) * v[1] + R(a, 2) * v[2];
+  return out;
+}
+
 /// Collective thrust per unit mass zeta [m/s^2] from the normalised rotor inputs x.
 template <class T>
 T collectiveThrustPerMass(const T* theta, const Vec4T<T>& x, double battery_V, const T& v_axial,
@@ -72,8 +86,7 @@ T collectiveThrustPerMass(const T* theta, const Vec4T<T>& x, double battery_V, c
 template <class T>
 Vec3T<T> specificForceB(const T* theta, const Mat3& R_WB, const Vec3T<T>& v_W,
                         const Vec4T<T>& x, double battery_V, const TranslationModelConstants& c) {
-  const Vec3T<T> wind(theta[kWindX], theta[kWindY], theta[kWindZ]);
-  const Vec3T<T> v_B = R_WB.transpose().cast<T>() * (v_W - wind);
+  const Vec3T<T> v_B = rotateToBody(R_WB, Vec3T<T>(v_W - Vec3T<T>(theta[kWindX], theta[kWindY], theta[kWindZ])));
   const T zeta = collectiveThrustPerMass(theta, x, battery_V, v_B.z(), c);
   Vec3T<T> f;
   for (int a = 0; a < 3; ++a) f[a] = -theta[kDragX + a] * v_B[a];
