@@ -1,0 +1,59 @@
+#pragma once
+// Rotational identification: inertia diagonal and the drag-torque ratio k_m/k_f from
+//   J dw_B/dt + w_B x (J w_B) = tau_B,   tau_B = sum_i [p_yi T_i, -p_xi T_i, -s_i kappa T_i]
+// with rotor thrusts T_i = m * (per-rotor thrust map of the translational fit) [N], rotor hub
+// positions p_i and spins s_i from the vehicle, and kappa = k_m / k_f [m]. Equation error on
+// angular acceleration (logged, or central differences of the gyro), Ceres, covariance. The gyro
+// bias comes from attitude increments (integrated gyro vs measured attitude), a linear fit.
+// When the torque scale is unknown (no mass), J is identified per unit mass (J/m, m^2).
+
+#include <array>
+#include <vector>
+
+#include "flemc/core/vehicle.hpp"
+#include "flemc/optim/identification_data.hpp"
+#include "flemc/optim/parameter_uncertainty.hpp"
+#include "flemc/optim/translational_fit.hpp"
+
+namespace flemc {
+
+enum RotationParam : int { kInertiaX = 0, kInertiaY, kInertiaZ, kMomentConstant, kNumRotationParams };
+
+struct RotationalFitOptions {
+  bool fit_moment_constant = false;  ///< else kappa is held at the prior vehicle's k_m / k_f
+  bool fit_inertia_z = true;
+  bool gyro_bias = true;
+  double angular_acceleration_noise_radps2 = 1.0;  ///< residual scale [rad/s^2]
+  double gyro_bias_window_s = 0.2;                 ///< attitude-increment window [s]
+  int max_iterations = 50;
+  UncertaintyOptions uncertainty;
+  void validate() const;
+};
+
+struct RotationalFitResult {
+  std::array<double, kNumRotationParams> theta{};  ///< J_xx, J_yy, J_zz [kg m^2], kappa [m]
+  std::array<bool, kNumRotationParams> fitted{};
+  Vec3 gyro_bias_radps = Vec3::Zero();
+  bool gyro_bias_fitted = false;
+  Vec3 gyro_bias_std_radps = Vec3::Zero();
+  double mass_kg = 1.0;       ///< torque scale used
+  UncertaintySummary uncertainty;
+  std::string ceres_report;
+  std::vector<std::string> warnings;
+};
+
+/// Angular acceleration per sample: logged when present, else central differences of the gyro.
+std::vector<Vec3> angularAcceleration(const IdentificationData& data);
+
+/// Fits on the airborne samples. `thrust` gives the per-rotor thrust map; `prior` the geometry,
+/// the initial inertia and kappa; mass_kg the torque scale.
+RotationalFitResult fitRotational(const IdentificationData& data,
+                                  const TranslationalFitResult& thrust, const Vehicle& prior,
+                                  double mass_kg, const RotationalFitOptions& options);
+
+/// Predicted angular acceleration per sample with the fitted model.
+std::vector<Vec3> predictAngularAcceleration(const IdentificationData& data,
+                                             const TranslationalFitResult& thrust,
+                                             const Vehicle& prior, const RotationalFitResult& fit);
+
+}  // namespace flemc

@@ -1,0 +1,201 @@
+#include "flemc/optim/rotational_fit.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+#include <ceres/ceres.h>
+
+namespace flemc {
+namespace {
+
+constexpr std::array<const char*, kNumRotationParams> kNames{
+    "inertia_xx_kgm2", "inertia_yy_kgm2", "inertia_zz_kgm2", "moment_constant_m"};
+
+/// Per-rotor thrust [N] at every sample from the translational fit's map.
+std::vector<Vec4> rotorThrusts(const IdentificationData& d, const TranslationalFitResult& t,
+                               double mass_kg) {
+  const std::vector<Vec4> x =
+      laggedInputs(d, t.constants.input_scale, t.constants.lag_in_thrust_path ? t.theta[kMotorTau] : 0.0);
+  std::vector<Vec4> out(d.size());
+  const double* th = t.theta.data();
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const double V = d.has.battery ? d.battery_V[i] : t.constants.battery_ref_V;
+    const Vec3 v_B = d.q_WB[i].toRotationMatrix().transpose() *
+                     (d.v_W[i] - Vec3(th[kWindX], th[kWindY], th[kWindZ]));
+    const double battery = 1.0 + th[kBatteryGain] * (V - t.constants.battery_ref_V);
+    const double inflow = 1.0 - th[kAxialLoss] * std::abs(v_B.z());
+    for (int r = 0; r < 4; ++r) {
+      const double u = x[i][r];
+      out[i][r] = mass_kg * battery * inflow *
+                  (th[kThrustC0] + u * (th[kThrustC1] + u * (th[kThrustC2] + u * th[kThrustC3])));
+    }
+  }
+  return out;
+}
+
+struct Geometry {
+  std::array<Vec3, 4> p;
+  std::array<double, 4> spin;
+};
+
+Geometry geometryOf(const Vehicle& v) {
+  Geometry g;
+  for (int i = 0; i < 4; ++i) {
+    g.p[static_cast<std::size_t>(i)] = v.rotors[static_cast<std::size_t>(i)].position_B;
+    g.spin[static_cast<std::size_t>(i)] = static_cast<double>(static_cast<int>(v.rotors[static_cast<std::size_t>(i)].spin));
+  }
+  return g;
+}
+
+template <class T>
+Eigen::Matrix<T, 3, 1> bodyTorque(const Geometry& g, const Vec4& thrust, const T& kappa) {
+  Eigen::Matrix<T, 3, 1> tau = Eigen::Matrix<T, 3, 1>::Zero();
+  for (std::size_t i = 0; i < 4; ++i) {
+    tau[0] += T(g.p[i].y() * thrust[static_cast<Eigen::Index>(i)]);
+    tau[1] += T(-g.p[i].x() * thrust[static_cast<Eigen::Index>(i)]);
+    tau[2] += -g.spin[i] * kappa * thrust[static_cast<Eigen::Index>(i)];
+  }
+  return tau;
+}
+
+struct AngularAccelerationResidual {
+  const Geometry* g;
+  Vec3 w, dw;
+  Vec4 thrust;
+  double inv_sigma;
+  template <class T>
+  bool operator()(const T* theta, T* r) const {
+    const Eigen::Matrix<T, 3, 1> J(theta[kInertiaX], theta[kInertiaY], theta[kInertiaZ]);
+    const Eigen::Matrix<T, 3, 1> tau = bodyTorque(*g, thrust, theta[kMomentConstant]);
+    const Eigen::Matrix<T, 3, 1> Jw = J.cwiseProduct(w.cast<T>());
+    const Eigen::Matrix<T, 3, 1> gyro = w.cast<T>().cross(Jw);
+    for (int a = 0; a < 3; ++a) r[a] = ((tau[a] - gyro[a]) / J[a] - dw[a]) * inv_sigma;
+    return true;
+  }
+};
+
+}  // namespace
+
+void RotationalFitOptions::validate() const {
+  if (!(angular_acceleration_noise_radps2 > 0.0)) {
+    throw std::invalid_argument("identify: angular_acceleration_noise must be > 0");
+  }
+  if (!(gyro_bias_window_s > 0.0)) throw std::invalid_argument("identify: gyro_bias_window_s must be > 0");
+  if (max_iterations < 1) throw std::invalid_argument("identify: max_iterations must be >= 1");
+  uncertainty.validate();
+}
+
+std::vector<Vec3> angularAcceleration(const IdentificationData& d) {
+  if (d.has.angular_acceleration_B) return d.dw_B;
+  std::vector<Vec3> out(d.size(), Vec3::Zero());
+  for (std::size_t i = 1; i + 1 < d.size(); ++i) {
+    out[i] = (d.w_B[i + 1] - d.w_B[i - 1]) / (d.t_s[i + 1] - d.t_s[i - 1]);
+  }
+  if (d.size() > 1) {
+    out.front() = out[1];
+    out.back() = out[d.size() - 2];
+  }
+  return out;
+}
+
+RotationalFitResult fitRotational(const IdentificationData& data, const TranslationalFitResult& thrust,
+                                  const Vehicle& prior, double mass_kg,
+                                  const RotationalFitOptions& o) {
+  o.validate();
+  if (!data.has.body_rate) throw std::invalid_argument("identify: rotational fit needs body rates");
+  RotationalFitResult res;
+  res.mass_kg = mass_kg;
+  const Geometry g = geometryOf(prior);
+  const std::vector<Vec4> T = rotorThrusts(data, thrust, mass_kg);
+  const std::vector<Vec3> dw = angularAcceleration(data);
+
+  // Gyro bias from attitude increments: log(R_k^T R_k+N) = sum (w - b) h to first order.
+  if (o.gyro_bias && data.has.attitude) {
+    Vec3 sum = Vec3::Zero();
+    double time = 0.0;
+    std::vector<Vec3> per_window;
+    const auto segments = airborneSegments(data, 3);
+    for (const auto& s : segments) {
+      std::size_t b = s[0];
+      while (b + 1 < s[1]) {
+        std::size_t e = b;
+        Vec3 integral = Vec3::Zero();
+        while (e + 1 < s[1] && data.t_s[e] - data.t_s[b] < o.gyro_bias_window_s) {
+          integral += 0.5 * (data.w_B[e] + data.w_B[e + 1]) * (data.t_s[e + 1] - data.t_s[e]);
+          ++e;
+        }
+        const double span = data.t_s[e] - data.t_s[b];
+        if (span <= 0.0) break;
+        const Eigen::AngleAxisd delta(data.q_WB[b].conjugate() * data.q_WB[e]);
+        const Vec3 measured = delta.angle() * delta.axis();
+        sum += integral - measured;
+        time += span;
+        per_window.push_back((integral - measured) / span);
+        b = e;
+      }
+    }
+    if (time > 0.0 && per_window.size() > 2) {
+      res.gyro_bias_radps = sum / time;
+      Vec3 var = Vec3::Zero();
+      for (const Vec3& w : per_window) var += (w - res.gyro_bias_radps).cwiseAbs2();
+      const double n = static_cast<double>(per_window.size());
+      res.gyro_bias_std_radps = (var / (n - 1.0) / n).cwiseSqrt();
+      res.gyro_bias_fitted = true;
+    }
+  }
+
+  auto& th = res.theta;
+  th = {prior.inertia_kgm2(0, 0) * mass_kg / prior.mass_kg, prior.inertia_kgm2(1, 1) * mass_kg / prior.mass_kg,
+        prior.inertia_kgm2(2, 2) * mass_kg / prior.mass_kg,
+        prior.drag_torque_coefficient / prior.thrust_coefficient};
+  res.fitted = {true, true, o.fit_inertia_z, o.fit_moment_constant};
+  ceres::Problem problem;
+  problem.AddParameterBlock(th.data(), kNumRotationParams);
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    if (!data.airborne[i]) continue;
+    auto* cost = new ceres::AutoDiffCostFunction<AngularAccelerationResidual, 3, kNumRotationParams>(
+        new AngularAccelerationResidual{&g, data.w_B[i] - res.gyro_bias_radps, dw[i], T[i],
+                                        1.0 / o.angular_acceleration_noise_radps2});
+    problem.AddResidualBlock(cost, new ceres::HuberLoss(3.0), th.data());
+    ++count;
+  }
+  if (count < 10) throw std::invalid_argument("identify: fewer than 10 airborne samples for the rotational fit");
+  std::vector<int> constant;
+  for (int i = 0; i < kNumRotationParams; ++i) {
+    if (!res.fitted[static_cast<std::size_t>(i)]) constant.push_back(i);
+  }
+  if (!constant.empty()) problem.SetManifold(th.data(), new ceres::SubsetManifold(kNumRotationParams, constant));
+  for (int i = 0; i < 3; ++i) problem.SetParameterLowerBound(th.data(), i, 1e-12);
+  problem.SetParameterLowerBound(th.data(), kMomentConstant, 0.0);
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = o.max_iterations;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  res.ceres_report = summary.BriefReport();
+  if (!summary.IsSolutionUsable()) res.warnings.push_back("Ceres (rotational): " + summary.message);
+  std::vector<std::string> names(kNames.begin(), kNames.end());
+  std::vector<bool> fixed(kNumRotationParams);
+  for (int i = 0; i < kNumRotationParams; ++i) fixed[static_cast<std::size_t>(i)] = !res.fitted[static_cast<std::size_t>(i)];
+  res.uncertainty = analyseUncertainty(problem, th.data(), names, fixed, o.uncertainty);
+  return res;
+}
+
+std::vector<Vec3> predictAngularAcceleration(const IdentificationData& data,
+                                             const TranslationalFitResult& thrust,
+                                             const Vehicle& prior, const RotationalFitResult& fit) {
+  const Geometry g = geometryOf(prior);
+  const std::vector<Vec4> T = rotorThrusts(data, thrust, fit.mass_kg);
+  std::vector<Vec3> out(data.size());
+  const Vec3 J(fit.theta[kInertiaX], fit.theta[kInertiaY], fit.theta[kInertiaZ]);
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    const Vec3 w = data.w_B[i] - fit.gyro_bias_radps;
+    const Vec3 tau = bodyTorque(g, T[i], fit.theta[kMomentConstant]);
+    out[i] = (tau - w.cross(J.cwiseProduct(w))).cwiseQuotient(J);
+  }
+  return out;
+}
+
+}  // namespace flemc
