@@ -86,18 +86,24 @@ DisturbanceChannelModel fitDisturbanceChannel(const std::vector<double>& r,
   m.white_noise_sigma = std::sqrt(std::max(c0 - var_d, 0.0));
   const double tau = rho < 1.0 ? -T / std::log(rho) : INFINITY;
   if (tau > options.random_walk_fraction * duration) {
-    // Random walk: the increments' variance (less the white part's 2 sigma_n^2) per second.
-    double s = 0.0;
-    std::size_t c = 0;
+    // Random walk plus white noise n: increments D_i = w_i + n_i+1 - n_i have
+    // var(D) = q T + 2 s_n^2 and cov(D_i, D_i+1) = -s_n^2.
+    double s = 0.0, s1 = 0.0;
+    std::size_t c = 0, c1n = 0;
     for (std::size_t i = 0; i + 1 < n; ++i) {
       if (!mask[i] || !mask[i + 1]) continue;
       const double d = r[i + 1] - r[i];
       s += d * d;
       ++c;
+      if (i + 2 < n && mask[i + 2]) {
+        s1 += d * (r[i + 2] - r[i + 1]);
+        ++c1n;
+      }
     }
-    const double inc_var = std::max(s / static_cast<double>(std::max<std::size_t>(c, 1)) -
-                                        2.0 * m.white_noise_sigma * m.white_noise_sigma,
-                                    0.0);
+    const double noise_var = std::max(-s1 / static_cast<double>(std::max<std::size_t>(c1n, 1)), 0.0);
+    m.white_noise_sigma = std::sqrt(noise_var);
+    const double inc_var =
+        std::max(s / static_cast<double>(std::max<std::size_t>(c, 1)) - 2.0 * noise_var, 0.0);
     m.kind = DisturbanceKind::kRandomWalk;
     m.intensity = inc_var / T;
     m.discrete_pole = 1.0;
