@@ -16,10 +16,6 @@ void registerTuneCommand(CLI::App& app) {
   registerPendingCommand(app, "tune", "Auto-tune controller gains against simulated scenarios",
                          "issue 5");
 }
-void registerIdentifyCommand(CLI::App& app) {
-  registerPendingCommand(app, "identify", "Identify vehicle parameters from flight logs",
-                         "issue 6");
-}
 void registerDemoCommand(CLI::App& app) {
   registerPendingCommand(app, "demo",
                          "Run the whole pipeline on a config (default data/configs/demo.yaml)",

@@ -26,9 +26,11 @@ constexpr double kMaxWindMps = 30.0;
 /// A step longer than this multiple of the median step ends a fit segment.
 constexpr double kSegmentGapFactor = 3.0;
 /// Golden-section iterations for the motor time constant (range shrinks by 0.618 each).
-constexpr int kTauSearchIterations = 14;
+constexpr int kTauSearchIterations = 11;
 /// About this many samples are used per inner solve of the tau search.
 constexpr std::size_t kTauSearchSamples = 1500;
+/// Relative cost change that ends an inner solve of the tau search.
+constexpr double kSearchFunctionTolerance = 1e-7;
 
 /// Exact first-order lag over one step of length h for an input linear from u0 to u1.
 template <class T>
@@ -233,6 +235,20 @@ void applyBounds(ceres::Problem& problem, double* theta, const std::array<bool, 
   bound(kMotorTau, o.motor_tau_min_s, o.motor_tau_max_s);
 }
 
+/// Clamps free parameters into the bounds of applyBounds().
+void clampToBounds(std::array<double, kNumTranslationParams>& th,
+                   const std::array<bool, kNumTranslationParams>& fitted,
+                   const TranslationalFitOptions& o) {
+  ceres::Problem probe;
+  probe.AddParameterBlock(th.data(), kNumTranslationParams);
+  applyBounds(probe, th.data(), fitted, o);
+  for (int i = 0; i < kNumTranslationParams; ++i) {
+    th[static_cast<std::size_t>(i)] =
+        std::clamp(th[static_cast<std::size_t>(i)], probe.GetParameterLowerBound(th.data(), i),
+                   probe.GetParameterUpperBound(th.data(), i));
+  }
+}
+
 void setSubset(ceres::Problem& problem, double* theta,
                const std::array<bool, kNumTranslationParams>& free) {
   std::vector<int> constant;
@@ -282,7 +298,9 @@ struct EquationErrorOutcome {
 /// Solves the equation-error problem for a fixed tau (theta updated in place).
 EquationErrorOutcome solveEquationError(const Prepared& p, double tau, double* theta,
                                         const std::array<bool, kNumTranslationParams>& fitted,
-                                        const TranslationalFitOptions& o, std::size_t stride) {
+                                        const TranslationalFitOptions& o, std::size_t stride,
+                                        bool search) {
+  // The search only ranks tau values: a looser tolerance suffices there.
   const std::vector<Vec4> x = laggedNormalised(p, p.c.lag_in_thrust_path ? tau : 0.0);
   ceres::Problem::Options popt;
   ceres::Problem problem(popt);
@@ -297,9 +315,12 @@ EquationErrorOutcome solveEquationError(const Prepared& p, double tau, double* t
   std::array<bool, kNumTranslationParams> free = fitted;
   free[kMotorTau] = false;
   setSubset(problem, theta, free);
-  applyBounds(problem, theta, free, o);
+  // No bounds here: projected steps stall Levenberg-Marquardt on this nearly linear problem;
+  // the result is clamped into the bounds before the bounded final stage.
+  ceres::Solver::Options so = solverOptions(o.max_iterations);
+  if (search) so.function_tolerance = kSearchFunctionTolerance;
   ceres::Solver::Summary summary;
-  ceres::Solve(solverOptions(o.max_iterations), &problem, &summary);
+  ceres::Solve(so, &problem, &summary);
   return {summary.final_cost, static_cast<int>(summary.iterations.size()), summary.BriefReport()};
 }
 
@@ -386,6 +407,7 @@ TranslationalFitResult fitTranslational(const IdentificationData& data,
     }
     res.constants.battery_ref_V = vsum / static_cast<double>(count);
   }
+  res.axes = o.specific_force_axes;
   Prepared p = prepare(data, res.constants, res.source, o.specific_force_axes);
   p.loss = o.loss;
   p.knee = o.loss_scale;
@@ -434,7 +456,7 @@ TranslationalFitResult fitTranslational(const IdentificationData& data,
     const double gr = (std::sqrt(5.0) - 1.0) / 2.0;
     double a = std::log(o.motor_tau_min_s), b = std::log(o.motor_tau_max_s);
     auto evaluate = [&](double log_tau, std::array<double, kNumTranslationParams>& t) {
-      return solveEquationError(p, std::exp(log_tau), t.data(), fit, o, search_stride);
+      return solveEquationError(p, std::exp(log_tau), t.data(), fit, o, search_stride, true);
     };
     double c1 = b - gr * (b - a), c2 = a + gr * (b - a);
     auto t1 = th, t2 = th;
@@ -454,10 +476,11 @@ TranslationalFitResult fitTranslational(const IdentificationData& data,
     }
     th = e1.cost < e2.cost ? t1 : t2;
     th[kMotorTau] = std::exp(e1.cost < e2.cost ? c1 : c2);
-    eq = solveEquationError(p, th[kMotorTau], th.data(), fit, o, 1);
+    eq = e1.cost < e2.cost ? e1 : e2;  // stage 2 refines on all samples
   } else {
-    eq = solveEquationError(p, th[kMotorTau], th.data(), fit, o, 1);
+    eq = solveEquationError(p, th[kMotorTau], th.data(), fit, o, 1, false);
   }
+  clampToBounds(th, fit, o);
   res.equation_error_cost = eq.cost;
   res.equation_error_iterations = eq.iterations;
   res.ceres_report = "equation error: " + eq.report;
@@ -517,6 +540,7 @@ TranslationalFitResult fitTranslational(const IdentificationData& data,
         problem.AddResidualBlock(cost, nullptr, th.data());
       }
     }
+    res.motor_tau_searched = fit[kMotorTau];
     fit[kMotorTau] = false;  // found by the search; its uncertainty needs the output-error stage
   }
   setSubset(problem, th.data(), fit);

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "flemc/core/config_reader.hpp"
+#include "flemc/core/identify_config.hpp"
 #include "flemc/core/vehicle.hpp"
 #include "flemc/core/vehicle_config.hpp"
 
@@ -17,6 +18,7 @@ namespace flemc {
 
 struct Config {
   Vehicle vehicle;
+  IdentifyConfig identify;
 
   template <class V>
   void visit(V& v) {
@@ -24,6 +26,7 @@ struct Config {
             "the vehicle: these keys, a preset name (crazyflie | hummingbird | iris) or vehicle "
             "file path, or {preset: NAME, <key>: <override>, ...}",
             Required{});
+    v.field("identify", identify, "identification from a flight log (flemc identify)");
   }
 };
 

@@ -60,12 +60,14 @@ struct TranslationalFitResult {
   std::array<bool, kNumTranslationParams> fitted{};   ///< which entries were free
   TranslationModelConstants constants;
   SpecificForceSource source = SpecificForceSource::kBody;
+  std::array<bool, 3> axes{true, true, true};  ///< residual axes the fit used
   UncertaintySummary uncertainty;
   double equation_error_cost = 0.0;
   double output_error_cost = 0.0;
   int equation_error_iterations = 0;
   int output_error_iterations = 0;
   int windows = 0;
+  bool motor_tau_searched = false;  ///< tau came from the equation-error search (no std dev)
   bool output_error_used = false;
   bool converged = false;
   std::string ceres_report;  ///< Ceres BriefReport of the last stage

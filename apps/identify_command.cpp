@@ -1,0 +1,86 @@
+// flemc identify CONFIG -o DIR: identify the vehicle from the log named in the config's
+// `identify:` section; writes DIR/vehicle.yaml, DIR/identification.yaml, DIR/residuals.csv.
+// The logic is flemc::runIdentification() in optim/; this file parses options and prints.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "cli.hpp"
+#include "commands.hpp"
+#include "flemc/core/config.hpp"
+#include "flemc/core/csv_table.hpp"
+#include "flemc/optim/identification.hpp"
+
+namespace flemc::cli {
+
+namespace {
+
+struct IdentifyArgs {
+  std::string config;
+  std::string out_dir = "out/identify";
+};
+
+void printSummary(const IdentificationSummary& s, const std::string& dir) {
+  std::printf("identify: %s\n", s.log.source.c_str());
+  std::printf("  rows %zu used %zu, airborne %zu (fit %zu, validation %zu), %.3f s\n",
+              s.log.quality.rows_in, s.log.quality.rows_out, s.airborne_samples, s.fit_samples,
+              s.validation_samples, s.wall_time_s);
+  for (const auto& p : s.translational.uncertainty.parameters) {
+    if (p.fixed) continue;
+    if (p.identifiable) {
+      std::printf("  %-28s %12.6g +- %.3g\n", p.name.c_str(), p.value, p.std_dev);
+    } else {
+      std::printf("  %-28s %12.6g (not identifiable from this log)\n", p.name.c_str(), p.value);
+    }
+  }
+  if (s.has_rotational) {
+    for (const auto& p : s.rotational.uncertainty.parameters) {
+      if (p.fixed) continue;
+      std::printf("  %-28s %12.6g +- %.3g%s\n", p.name.c_str(), p.value, p.std_dev,
+                  p.identifiable ? "" : " (not identifiable)");
+    }
+  }
+  const char* ax = "xyz";
+  std::printf("  held-out specific force     R2 model / hover baseline\n");
+  for (int a = 0; a < 3; ++a) {
+    if (!s.translational.axes[static_cast<std::size_t>(a)]) continue;
+    const auto& m = s.validation.specific_force[static_cast<std::size_t>(a)];
+    const auto& b = s.validation.specific_force_baseline[static_cast<std::size_t>(a)];
+    std::printf("    %c: %8.4f / %8.4f  (rmse %.4g / %.4g m/s^2)\n", ax[a], m.r2, b.r2, m.rmse, b.rmse);
+  }
+  std::printf("  open-loop velocity error after %.3g s: %.4g m/s (baseline %.4g m/s)\n",
+              s.validation.open_loop_horizon_s, s.validation.open_loop_velocity_rmse_mps,
+              s.validation.open_loop_velocity_rmse_baseline_mps);
+  for (const auto& w : s.warnings) std::printf("  warning: %s\n", w.c_str());
+  std::printf("  wrote %s/{vehicle.yaml, identification.yaml, residuals.csv}\n", dir.c_str());
+}
+
+}  // namespace
+
+void registerIdentifyCommand(CLI::App& app) {
+  auto args = std::make_shared<IdentifyArgs>();
+  CLI::App* cmd = app.add_subcommand("identify", "Identify vehicle parameters from a flight log");
+  cmd->add_option("CONFIG", args->config, "config with vehicle: (prior) and identify: sections")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--out", args->out_dir, "output folder")->capture_default_str();
+  cmd->callback([args]() {
+    const Config config = loadConfigFile(args->config);
+    const std::filesystem::path base = std::filesystem::path(args->config).parent_path();
+    IdentificationSummary summary;
+    try {
+      summary = runIdentification(config.identify, config.vehicle, base);
+    } catch (const CsvError& e) {  // bad log content or a column the map names is missing
+      throw CommandError(kExitUsageError, std::string("flemc identify: ") + e.what());
+    } catch (const std::invalid_argument& e) {
+      throw CommandError(kExitUsageError, std::string("flemc identify: ") + e.what());
+    } catch (const std::exception& e) {
+      throw CommandError(kExitRuntimeFailure, std::string("flemc identify: ") + e.what());
+    }
+    writeIdentificationOutputs(summary, args->out_dir);
+    printSummary(summary, args->out_dir);
+  });
+}
+
+}  // namespace flemc::cli

@@ -1,0 +1,69 @@
+#pragma once
+// The identify pipeline: read a log (canonical CSV, PX4 ULog, or a foreign CSV through the
+// column map), clean it, select airborne data, split fit/validation, fit the translational and
+// rotational models, estimate the residual disturbance, validate against the hover baseline,
+// and write vehicle.yaml, identification.yaml and residuals.csv.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "flemc/core/identify_config.hpp"
+#include "flemc/core/vehicle.hpp"
+#include "flemc/optim/column_map.hpp"
+#include "flemc/optim/disturbance_model.hpp"
+#include "flemc/optim/identification_data.hpp"
+#include "flemc/optim/rotational_fit.hpp"
+#include "flemc/optim/translational_fit.hpp"
+#include "flemc/optim/validation.hpp"
+
+namespace flemc {
+
+/// Fit options of the translational stage from the config section.
+TranslationalFitOptions translationalOptionsFrom(const IdentifyConfig& config);
+/// Column map from the config section (throws std::invalid_argument naming the key).
+ColumnMap columnMapFrom(const ColumnMapConfig& config);
+
+/// Loaded, cleaned data with what was done to it.
+struct LoadedLog {
+  IdentificationData data;
+  DataQualityReport quality;
+  std::string source;
+  std::vector<std::string> warnings;
+};
+
+/// Reads and sanitises a log as the config says; fills the airborne mask (land detector or
+/// thresholds) and cuts it at gaps. Throws with a clear message on unreadable input.
+LoadedLog loadIdentificationLog(const IdentifyConfig& config, const std::filesystem::path& log);
+
+struct IdentificationSummary {
+  LoadedLog log;
+  std::size_t airborne_samples = 0;
+  std::size_t fit_samples = 0;
+  std::size_t validation_samples = 0;
+  double mass_kg = 0.0;
+  TranslationalFitResult translational;
+  bool has_rotational = false;
+  RotationalFitResult rotational;
+  ValidationMetrics validation;
+  std::vector<DisturbanceChannelModel> disturbance;
+  Vehicle vehicle;  ///< the prior with every identified value replaced
+  std::vector<std::string> warnings;
+  double wall_time_s = 0.0;
+  std::vector<std::string> residual_names;
+  std::vector<std::vector<double>> residual_columns;
+};
+
+/// Runs the pipeline. `base_dir` resolves relative log paths (the config file's folder).
+IdentificationSummary runIdentification(const IdentifyConfig& config, const Vehicle& prior,
+                                        const std::filesystem::path& base_dir);
+
+/// identification.yaml text: parameters, standard deviations, warnings, metrics, Ceres summary.
+std::string identificationYaml(const IdentificationSummary& summary);
+/// vehicle.yaml text (the vehicle schema) with the standard deviations in a comment block.
+std::string identifiedVehicleYaml(const IdentificationSummary& summary);
+/// Writes the three files into `dir` (created if missing), each through a temporary file.
+void writeIdentificationOutputs(const IdentificationSummary& summary,
+                                const std::filesystem::path& dir);
+
+}  // namespace flemc

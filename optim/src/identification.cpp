@@ -1,0 +1,460 @@
+#include "flemc/optim/identification.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+#include "flemc/core/atomic_file.hpp"
+#include "flemc/core/config_rules.hpp"
+#include "flemc/core/csv_table.hpp"
+#include "flemc/core/flight_log_csv.hpp"
+#include "flemc/core/ulog_flight_log.hpp"
+#include "flemc/core/vehicle_config.hpp"
+
+namespace flemc {
+namespace {
+
+std::array<bool, 3> axesFrom(const std::string& s) {
+  return {s.find('x') != std::string::npos, s.find('y') != std::string::npos,
+          s.find('z') != std::string::npos};
+}
+
+SignalMap signalFrom(const std::optional<SignalColumnsConfig>& c, const std::string& key) {
+  SignalMap s;
+  if (!c) return s;
+  for (const std::string& name : c->columns) {
+    ColumnRef ref;
+    char* end = nullptr;
+    const double value = std::strtod(name.c_str(), &end);
+    if (!name.empty() && end != nullptr && *end == '\0') {
+      ref.constant = value;
+    } else {
+      ref.name = name;
+    }
+    s.columns.push_back(ref);
+  }
+  s.scale = c->scale;
+  s.offset = c->offset;
+  s.frame = c->frame;
+  if (!c->unit.empty()) {
+    try {
+      applyUnit(c->unit, s);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("identify.columns." + key + ".unit: " + e.what());
+    }
+  }
+  return s;
+}
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return ".nan";
+  return formatConfigNumber(v);
+}
+
+/// Residual and model columns for residuals.csv.
+void buildResiduals(IdentificationSummary& s, const SplitData& split,
+                    const std::vector<Vec3>& f_pred, const std::vector<Vec3>& f_meas,
+                    const std::vector<Vec3>* dw_pred, const std::vector<Vec3>* dw_meas) {
+  const IdentificationData& d = s.log.data;
+  const std::size_t n = d.size();
+  s.residual_names = {"t", "fit", "validation"};
+  const char* ax = "xyz";
+  for (int a = 0; a < 3; ++a) s.residual_names.push_back(std::string("f_meas_") + ax[a]);
+  for (int a = 0; a < 3; ++a) s.residual_names.push_back(std::string("f_model_") + ax[a]);
+  for (int a = 0; a < 3; ++a) s.residual_names.push_back(std::string("f_residual_") + ax[a]);
+  if (dw_pred) {
+    for (int a = 0; a < 3; ++a) s.residual_names.push_back(std::string("dw_meas_") + ax[a]);
+    for (int a = 0; a < 3; ++a) s.residual_names.push_back(std::string("dw_model_") + ax[a]);
+  }
+  s.residual_columns.assign(s.residual_names.size(), std::vector<double>(n, 0.0));
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t c = 0;
+    s.residual_columns[c++][i] = d.t_s[i];
+    s.residual_columns[c++][i] = split.fit.airborne[i];
+    s.residual_columns[c++][i] = split.validation.airborne[i];
+    for (int a = 0; a < 3; ++a) s.residual_columns[c++][i] = f_meas[i][a];
+    for (int a = 0; a < 3; ++a) s.residual_columns[c++][i] = f_pred[i][a];
+    for (int a = 0; a < 3; ++a) s.residual_columns[c++][i] = f_meas[i][a] - f_pred[i][a];
+    if (dw_pred) {
+      for (int a = 0; a < 3; ++a) s.residual_columns[c++][i] = (*dw_meas)[i][a];
+      for (int a = 0; a < 3; ++a) s.residual_columns[c++][i] = (*dw_pred)[i][a];
+    }
+  }
+}
+
+void writeParameters(std::ostringstream& y, const UncertaintySummary& u, const std::string& indent) {
+  for (const auto& p : u.parameters) {
+    y << indent << p.name << ": {value: " << num(p.value);
+    if (p.fixed) {
+      y << ", fitted: false}\n";
+      continue;
+    }
+    y << ", std_dev: " << (p.identifiable ? num(p.std_dev) : std::string("null"));
+    if (!p.identifiable) y << ", identifiable: false";
+    y << "}\n";
+  }
+}
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c == '\n' ? ' ' : c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+TranslationalFitOptions translationalOptionsFrom(const IdentifyConfig& c) {
+  TranslationalFitOptions o;
+  o.thrust_terms.fill(false);
+  for (int p : c.thrust_terms) {
+    if (p < 0 || p > 3) throw std::invalid_argument("identify.thrust_terms: powers must be 0..3");
+    o.thrust_terms[static_cast<std::size_t>(p)] = true;
+  }
+  o.battery_scaling = c.battery_scaling;
+  o.axial_inflow_loss = c.axial_inflow_loss;
+  o.drag = axesFrom(c.drag_axes);
+  o.accel_bias = c.accel_bias;
+  o.wind = c.wind;
+  o.motor_lag = c.motor_lag;
+  o.motor_tau_min_s = c.motor_time_constant_range_s.at(0);
+  o.motor_tau_max_s = c.motor_time_constant_range_s.at(1);
+  o.specific_force_axes = axesFrom(c.residual_axes);
+  o.output_error = c.output_error;
+  o.window_s = c.window_s;
+  o.velocity_noise_mps = c.velocity_noise_mps;
+  o.specific_force_noise_mps2 = c.specific_force_noise_mps2;
+  o.loss = c.loss == LossKind::kHuber ? RobustLoss::kHuber
+           : c.loss == LossKind::kCauchy ? RobustLoss::kCauchy
+                                         : RobustLoss::kNone;
+  o.loss_scale = c.loss_scale;
+  o.max_iterations = c.max_iterations;
+  return o;
+}
+
+ColumnMap columnMapFrom(const ColumnMapConfig& c) {
+  ColumnMap m;
+  m.time = signalFrom(c.time, "time");
+  m.position = signalFrom(c.position, "position");
+  m.velocity = signalFrom(c.velocity, "velocity");
+  m.attitude = signalFrom(c.attitude, "attitude");
+  m.body_rate = signalFrom(c.body_rate, "body_rate");
+  m.specific_force = signalFrom(c.specific_force, "specific_force");
+  m.acceleration_world = signalFrom(c.acceleration_world, "acceleration_world");
+  m.angular_acceleration = signalFrom(c.angular_acceleration, "angular_acceleration");
+  m.rotor_input = signalFrom(c.rotor_input, "rotor_input");
+  m.battery_voltage = signalFrom(c.battery_voltage, "battery_voltage");
+  m.landed = signalFrom(c.landed, "landed");
+  m.attitude_form = c.attitude_form == AttitudeColumns::kEulerZyx        ? AttitudeForm::kEulerZyx
+                    : c.attitude_form == AttitudeColumns::kQuaternionXyzw ? AttitudeForm::kQuaternionXyzw
+                                                                          : AttitudeForm::kQuaternionWxyz;
+  m.rotor_input_kind = c.rotor_input_kind == RotorColumns::kRotorSpeed
+                           ? RotorInputKind::kRotorSpeed
+                           : RotorInputKind::kNormalisedCommand;
+  m.validate();
+  return m;
+}
+
+LoadedLog loadIdentificationLog(const IdentifyConfig& c, const std::filesystem::path& path) {
+  LoadedLog out;
+  out.source = path.string();
+  LogFormat format = c.format;
+  if (format == LogFormat::kAuto) {
+    format = path.extension() == ".ulg" ? LogFormat::kUlog
+             : c.columns                 ? LogFormat::kColumnMap
+                                         : LogFormat::kCanonical;
+  }
+  if (format == LogFormat::kColumnMap) {
+    if (!c.columns) throw std::invalid_argument("identify.format is `columns` but identify.columns is missing");
+    const ColumnMap map = columnMapFrom(*c.columns);
+    CsvReadOptions ro;
+    ro.columns = map.sourceColumns();
+    std::sort(ro.columns.begin(), ro.columns.end());
+    ro.columns.erase(std::unique(ro.columns.begin(), ro.columns.end()), ro.columns.end());
+    ro.nan_rows = NanRowPolicy::kDrop;
+    const CsvTable table = readCsvTable(path, ro);
+    if (table.dropped_nan_rows > 0) {
+      out.warnings.push_back("dropped " + std::to_string(table.dropped_nan_rows) +
+                             " CSV rows with missing values");
+    }
+    out.data = identificationDataFromTable(table, map);
+  } else {
+    FlightLog log;
+    if (format == LogFormat::kUlog) {
+      log = readULogFlightLog(path.string());
+    } else {
+      FlightLogCsvOptions fo;
+      fo.nan_rows = NanRowPolicy::kDrop;
+      log = readFlightLogCsv(path, fo);
+    }
+    for (const auto& w : log.warnings) out.warnings.push_back(w);
+    out.data = identificationDataFromFlightLog(log);
+  }
+  SanitizeOptions so;
+  out.quality = sanitize(out.data, so);
+  for (const auto& w : out.quality.warnings) out.warnings.push_back(w);
+  AirborneOptions ao;
+  ao.use_land_detector = c.airborne.use_land_detector;
+  ao.min_altitude_m = c.airborne.min_altitude_m;
+  ao.min_thrust_fraction = c.airborne.min_thrust_fraction;
+  ao.margin_s = c.airborne.margin_s;
+  detectAirborne(out.data, ao);
+  for (std::size_t g : findGaps(out.data.t_s, so.gap_factor)) out.data.airborne[g] = 0;
+  if (out.data.airborneCount() == 0) {
+    throw std::invalid_argument(out.source + ": no airborne data (" + std::to_string(out.data.size()) +
+                                " samples, none airborne by the " +
+                                (out.data.has.airborne_flag ? "land detector" : "airborne thresholds") +
+                                "); nothing to identify");
+  }
+  return out;
+}
+
+IdentificationSummary runIdentification(const IdentifyConfig& c, const Vehicle& prior,
+                                        const std::filesystem::path& base_dir) {
+  const auto t0 = std::chrono::steady_clock::now();
+  IdentificationSummary s;
+  auto resolve = [&](const std::string& p) {
+    const std::filesystem::path path(p);
+    return path.is_absolute() ? path : base_dir / path;
+  };
+  s.log = loadIdentificationLog(c, resolve(c.log));
+  s.warnings = s.log.warnings;
+  s.mass_kg = prior.mass_kg;
+  s.airborne_samples = s.log.data.airborneCount();
+
+  SplitData split;
+  if (c.validation.mode == ValidationMode::kSecondLog) {
+    if (c.validation.log.empty()) throw std::invalid_argument("identify.validation.log: required for mode second_log");
+    split.fit = s.log.data;
+    split.validation = loadIdentificationLog(c, resolve(c.validation.log)).data;
+  } else {
+    SplitOptions so;
+    so.mode = c.validation.mode == ValidationMode::kBlocks       ? SplitMode::kBlocks
+              : c.validation.mode == ValidationMode::kTimeRanges ? SplitMode::kTimeRanges
+                                                                 : SplitMode::kFraction;
+    so.fit_fraction = c.validation.fit_fraction;
+    so.block_s = c.validation.block_s;
+    so.validate_every = c.validation.validate_every;
+    for (const auto& r : c.validation.ranges_s) {
+      if (r.size() != 2) throw std::invalid_argument("identify.validation.ranges: each range is [start, end]");
+      so.validation_ranges_s.push_back({r[0], r[1]});
+    }
+    split = splitForValidation(s.log.data, so);
+  }
+  s.fit_samples = split.fit.airborneCount();
+  s.validation_samples = split.validation.airborneCount();
+  if (s.validation_samples == 0) s.warnings.push_back("no airborne validation samples: validation metrics are empty");
+
+  const TranslationalFitOptions to = translationalOptionsFrom(c);
+  s.translational = fitTranslational(split.fit, to);
+  for (const auto& w : s.translational.warnings) s.warnings.push_back(w);
+  for (const auto& w : s.translational.uncertainty.warnings) s.warnings.push_back(w);
+
+  const auto f_val_pred = predictSpecificForce(split.validation, s.translational);
+  const auto f_val_meas = measuredSpecificForce(split.validation, s.translational);
+  const TranslationalFitResult base = hoverBaseline(split.fit, s.translational.source);
+  const auto f_val_base = predictSpecificForce(split.validation, base);
+  for (int a = 0; a < 3; ++a) {
+    s.validation.specific_force[static_cast<std::size_t>(a)] = channelMetrics(f_val_pred, f_val_meas, split.validation.airborne, a);
+    s.validation.specific_force_baseline[static_cast<std::size_t>(a)] = channelMetrics(f_val_base, f_val_meas, split.validation.airborne, a);
+  }
+  const double step = s.log.quality.median_step_s > 0 ? s.log.quality.median_step_s : 0.01;
+  s.validation.open_loop_steps = std::max(1, static_cast<int>(std::lround(c.validation.open_loop_horizon_s / step)));
+  s.validation.open_loop_horizon_s = s.validation.open_loop_steps * step;
+  auto rms = [](const std::vector<Vec3>& e, const std::array<bool, 3>& axes) {
+    double sum = 0.0;
+    for (const Vec3& v : e) {
+      for (int a = 0; a < 3; ++a) sum += axes[static_cast<std::size_t>(a)] ? v[a] * v[a] : 0.0;
+    }
+    return e.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(e.size()));
+  };
+  const auto ol = openLoopVelocityErrors(split.validation, s.translational, s.validation.open_loop_steps);
+  const auto ol_base = openLoopVelocityErrors(split.validation, base, s.validation.open_loop_steps);
+  s.validation.open_loop_runs = ol.size();
+  s.validation.open_loop_velocity_rmse_mps = rms(ol, to.specific_force_axes);
+  s.validation.open_loop_velocity_rmse_baseline_mps = rms(ol_base, to.specific_force_axes);
+
+  s.vehicle = prior;
+  const auto& th = s.translational.theta;
+  if (s.log.data.rotor_input_kind == RotorInputKind::kRotorSpeed) {
+    s.vehicle.thrust_coefficient = s.translational.thrustCoefficientPerMass() * s.mass_kg;
+  }
+  if (s.translational.fitted[kMotorTau] || s.translational.motor_tau_searched) {
+    s.vehicle.motor_time_constant_up_s = th[kMotorTau];
+    s.vehicle.motor_time_constant_down_s = th[kMotorTau];
+  }
+  for (int a = 0; a < 3; ++a) {
+    if (s.translational.fitted[static_cast<std::size_t>(kDragX + a)]) s.vehicle.rotor_drag_per_s(a, a) = th[static_cast<std::size_t>(kDragX + a)];
+  }
+
+  const std::vector<Vec3> f_all_pred = predictSpecificForce(s.log.data, s.translational);
+  const std::vector<Vec3> f_all_meas = measuredSpecificForce(s.log.data, s.translational);
+  std::vector<Vec3> dw_pred, dw_meas;
+  if (c.rotational && s.log.data.has.body_rate) {
+    RotationalFitOptions ro;
+    ro.fit_moment_constant = c.fit_drag_torque;
+    ro.gyro_bias = c.gyro_bias;
+    ro.angular_acceleration_noise_radps2 = c.angular_acceleration_noise_radps2;
+    ro.max_iterations = c.max_iterations;
+    try {
+      s.rotational = fitRotational(split.fit, s.translational, prior, s.mass_kg, ro);
+      s.has_rotational = true;
+      for (const auto& w : s.rotational.warnings) s.warnings.push_back(w);
+      for (const auto& w : s.rotational.uncertainty.warnings) s.warnings.push_back(w);
+      dw_pred = predictAngularAcceleration(s.log.data, s.translational, prior, s.rotational);
+      dw_meas = angularAcceleration(s.log.data);
+      s.validation.has_angular_acceleration = true;
+      for (int a = 0; a < 3; ++a) {
+        s.validation.angular_acceleration[static_cast<std::size_t>(a)] = channelMetrics(dw_pred, dw_meas, split.validation.airborne, a);
+      }
+      const auto& rt = s.rotational.theta;
+      for (int a = 0; a < 3; ++a) {
+        const auto& p = s.rotational.uncertainty.parameters[static_cast<std::size_t>(a)];
+        if (s.rotational.fitted[static_cast<std::size_t>(a)] && p.identifiable) s.vehicle.inertia_kgm2(a, a) = rt[static_cast<std::size_t>(a)];
+      }
+      if (s.rotational.fitted[kMomentConstant] && s.rotational.uncertainty.parameters[kMomentConstant].identifiable) {
+        s.vehicle.drag_torque_coefficient = rt[kMomentConstant] * s.vehicle.thrust_coefficient;
+      }
+    } catch (const std::invalid_argument& e) {
+      s.warnings.push_back(std::string("rotational fit skipped: ") + e.what());
+    }
+  } else if (c.rotational) {
+    s.warnings.push_back("rotational fit skipped: the log has no body rates");
+  }
+
+  // Disturbance per channel from the fit part's residual.
+  const char* ax = "xyz";
+  std::vector<double> res(s.log.data.size());
+  for (int a = 0; a < 3; ++a) {
+    if (!to.specific_force_axes[static_cast<std::size_t>(a)]) continue;
+    for (std::size_t i = 0; i < res.size(); ++i) res[i] = f_all_meas[i][a] - f_all_pred[i][a];
+    s.disturbance.push_back(fitDisturbanceChannel(res, s.log.data.t_s, split.fit.airborne,
+                                                  std::string("specific_force_") + ax[a], "m/s^2"));
+  }
+  if (s.has_rotational) {
+    for (int a = 0; a < 3; ++a) {
+      for (std::size_t i = 0; i < res.size(); ++i) res[i] = dw_meas[i][a] - dw_pred[i][a];
+      s.disturbance.push_back(fitDisturbanceChannel(res, s.log.data.t_s, split.fit.airborne,
+                                                    std::string("angular_acceleration_") + ax[a], "rad/s^2"));
+    }
+  }
+  buildResiduals(s, split, f_all_pred, f_all_meas, s.has_rotational ? &dw_pred : nullptr,
+                 s.has_rotational ? &dw_meas : nullptr);
+  s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+std::string identificationYaml(const IdentificationSummary& s) {
+  std::ostringstream y;
+  y << "# flemc identify: parameters, standard deviations, warnings, metrics.\n";
+  y << "# A parameter the log does not determine has std_dev: null and identifiable: false.\n";
+  y << "log:\n  source: " << quoted(s.log.source) << "\n";
+  y << "  rows_in: " << s.log.quality.rows_in << "\n  rows_used: " << s.log.quality.rows_out << "\n";
+  y << "  dropped_non_finite: " << s.log.quality.dropped_non_finite << "\n";
+  y << "  dropped_duplicate_time: " << s.log.quality.dropped_duplicate_time << "\n";
+  y << "  dropped_non_monotonic: " << s.log.quality.dropped_non_monotonic << "\n";
+  y << "  gaps: " << s.log.quality.gaps << "\n  median_step_s: " << num(s.log.quality.median_step_s) << "\n";
+  y << "  airborne_samples: " << s.airborne_samples << "\n  fit_samples: " << s.fit_samples
+    << "\n  validation_samples: " << s.validation_samples << "\n";
+  y << "  rotor_input: " << (s.log.data.rotor_input_kind == RotorInputKind::kRotorSpeed ? "rotor_speed" : "command") << "\n";
+  const auto& t = s.translational;
+  y << "translational:\n  specific_force_frame: " << (t.source == SpecificForceSource::kWorld ? "world" : "body") << "\n";
+  y << "  input_scale: " << num(t.constants.input_scale) << "  # rotor input normaliser x = input / input_scale\n";
+  y << "  battery_reference_V: " << num(t.constants.battery_ref_V) << "\n";
+  y << "  mass_kg: " << num(s.mass_kg) << "  # from the prior vehicle\n";
+  if (s.log.data.rotor_input_kind == RotorInputKind::kRotorSpeed) {
+    y << "  thrust_coefficient_per_mass: " << num(t.thrustCoefficientPerMass()) << "  # k_f/m [N/(kg (rad/s)^2)]\n";
+  }
+  y << "  parameters:\n";
+  writeParameters(y, t.uncertainty, "    ");
+  if (t.motor_tau_searched) {
+    y << "  motor_time_constant_search_s: " << num(t.theta[kMotorTau])
+      << "  # 1-D search of the equation error (no std_dev without output error)\n";
+  }
+  y << "  residual_variance_factor: " << num(t.uncertainty.residual_variance_factor) << "\n";
+  y << "  windows: " << t.windows << "\n  output_error: " << (t.output_error_used ? "true" : "false") << "\n";
+  y << "  converged: " << (t.converged ? "true" : "false") << "\n";
+  y << "  ceres: " << quoted(t.ceres_report) << "\n";
+  if (s.has_rotational) {
+    const auto& r = s.rotational;
+    y << "rotational:\n  parameters:\n";
+    writeParameters(y, r.uncertainty, "    ");
+    y << "  gyro_bias_radps: [" << num(r.gyro_bias_radps.x()) << ", " << num(r.gyro_bias_radps.y()) << ", "
+      << num(r.gyro_bias_radps.z()) << "]\n";
+    y << "  gyro_bias_std_radps: [" << num(r.gyro_bias_std_radps.x()) << ", " << num(r.gyro_bias_std_radps.y())
+      << ", " << num(r.gyro_bias_std_radps.z()) << "]\n";
+    y << "  ceres: " << quoted(r.ceres_report) << "\n";
+  }
+  const char* ax = "xyz";
+  y << "validation:\n  specific_force:\n";
+  for (int a = 0; a < 3; ++a) {
+    if (!s.translational.axes[static_cast<std::size_t>(a)]) continue;
+    const auto& m = s.validation.specific_force[static_cast<std::size_t>(a)];
+    const auto& b = s.validation.specific_force_baseline[static_cast<std::size_t>(a)];
+    y << "    " << ax[a] << ": {rmse: " << num(m.rmse) << ", r2: " << num(m.r2)
+      << ", baseline_rmse: " << num(b.rmse) << ", baseline_r2: " << num(b.r2) << ", samples: " << m.samples << "}\n";
+  }
+  if (s.validation.has_angular_acceleration) {
+    y << "  angular_acceleration:\n";
+    for (int a = 0; a < 3; ++a) {
+      const auto& m = s.validation.angular_acceleration[static_cast<std::size_t>(a)];
+      y << "    " << ax[a] << ": {rmse: " << num(m.rmse) << ", r2: " << num(m.r2) << ", samples: " << m.samples << "}\n";
+    }
+  }
+  y << "  open_loop_velocity:\n    horizon_s: " << num(s.validation.open_loop_horizon_s)
+    << "\n    steps: " << s.validation.open_loop_steps << "\n    runs: " << s.validation.open_loop_runs
+    << "\n    rmse_mps: " << num(s.validation.open_loop_velocity_rmse_mps)
+    << "\n    baseline_rmse_mps: " << num(s.validation.open_loop_velocity_rmse_baseline_mps) << "\n";
+  y << "disturbance:  # residual the model leaves, per channel (EMC embedded-model form)\n";
+  for (const auto& d : s.disturbance) {
+    y << "  " << d.channel << ": {model: " << disturbanceKindName(d.kind) << ", unit: " << quoted(d.unit)
+      << ", sigma: " << num(d.sigma) << ", correlation_time_s: " << num(d.correlation_time_s)
+      << ", intensity: " << num(d.intensity) << ", white_noise_sigma: " << num(d.white_noise_sigma)
+      << ", step_s: " << num(d.step_s) << ", discrete_pole: " << num(d.discrete_pole)
+      << ", discrete_noise_variance: " << num(d.discrete_noise_variance) << "}\n";
+  }
+  y << "warnings:\n";
+  if (s.warnings.empty()) y << "  []\n";
+  for (const auto& w : s.warnings) y << "  - " << quoted(w) << "\n";
+  y << "wall_time_s: " << num(s.wall_time_s) << "\n";
+  return y.str();
+}
+
+std::string identifiedVehicleYaml(const IdentificationSummary& s) {
+  std::ostringstream h;
+  h << "Identified by flemc identify from " << s.log.source << ".\n";
+  h << "Values not identified from this log are the prior vehicle's.\n";
+  h << "Standard deviations (1 sigma):\n";
+  auto line = [&](const ParameterEstimate& p) {
+    if (p.fixed) return;
+    h << "  " << p.name << " = " << num(p.value)
+      << (p.identifiable ? " +- " + num(p.std_dev) : std::string(" (not identifiable from this log)")) << "\n";
+  };
+  for (const auto& p : s.translational.uncertainty.parameters) line(p);
+  if (s.translational.motor_tau_searched) {
+    h << "  motor_time_constant_s = " << num(s.translational.theta[kMotorTau])
+      << " (1-D search of the equation error; no standard deviation without output error)\n";
+  }
+  if (s.has_rotational) {
+    for (const auto& p : s.rotational.uncertainty.parameters) line(p);
+  }
+  if (s.log.data.rotor_input_kind != RotorInputKind::kRotorSpeed) {
+    h << "The log has motor commands, not rotor speeds: thrust_coefficient is the prior's; the\n"
+         "identified command -> thrust map is in identification.yaml.\n";
+  }
+  return vehicleToYaml(s.vehicle, h.str());
+}
+
+void writeIdentificationOutputs(const IdentificationSummary& s, const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir);
+  writeFileAtomically(dir / "vehicle.yaml", identifiedVehicleYaml(s));
+  writeFileAtomically(dir / "identification.yaml", identificationYaml(s));
+  writeCsvTable(dir / "residuals.csv", s.residual_names, s.residual_columns);
+}
+
+}  // namespace flemc

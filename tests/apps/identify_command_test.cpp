@@ -1,0 +1,146 @@
+// `flemc identify CONFIG -o DIR` end to end: outputs usable by the other commands, and bad input
+// (missing columns, duplicate/backwards timestamps, NaN rows, no airborne data) reported
+// clearly with counts, never a crash.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "flemc/core/vehicle_config.hpp"
+
+namespace flemc {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& file) {
+  std::ifstream in(file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+const std::string kCrazyflieLog = std::string(FLEMC_SOURCE_DIR) + "/data/logs/crazyflie-motor_E8_log00.csv";
+
+/// The example Crazyflie config with the log path (and optionally more) replaced.
+std::string crazyflieConfig(const std::string& log, const std::string& airborne = "{min_altitude: 0.1}") {
+  std::string text = slurp(std::string(FLEMC_SOURCE_DIR) + "/data/configs/identify-crazyflie.yaml");
+  auto replaceLine = [&](const std::string& key, const std::string& value) {
+    const auto at = text.find("  " + key + ":");
+    const auto end = text.find('\n', at);
+    text.replace(at, end - at, "  " + key + ": " + value);
+  };
+  replaceLine("log", "'" + log + "'");
+  replaceLine("airborne", airborne);
+  return text;
+}
+
+class IdentifyCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("flemc_identify_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  int run(const std::string& config_text, std::string& err) const {
+    const fs::path config = dir_ / "config.yaml";
+    std::ofstream(config) << config_text;
+    const std::string command = std::string("'") + FLEMC_BINARY + "' identify '" + config.string() +
+                                "' -o '" + (dir_ / "out").string() + "' >'" + (dir_ / "stdout.txt").string() +
+                                "' 2>'" + (dir_ / "stderr.txt").string() + "'";
+    const int status = std::system(command.c_str());
+    err = slurp(dir_ / "stderr.txt");
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  fs::path dir_;
+};
+
+TEST_F(IdentifyCommand, WritesVehicleIdentificationAndResiduals) {
+  std::string err;
+  ASSERT_EQ(run(crazyflieConfig(kCrazyflieLog), err), 0) << err;
+  const fs::path out = dir_ / "out";
+  // vehicle.yaml is a vehicle file the other commands load.
+  const Vehicle v = loadVehicleFile(out / "vehicle.yaml");
+  EXPECT_EQ(v.name, "crazyflie");
+  EXPECT_GT(v.motor_time_constant_up_s, 0.0);
+  const YAML::Node id = YAML::LoadFile((out / "identification.yaml").string());
+  EXPECT_GT(id["validation"]["specific_force"]["z"]["r2"].as<double>(), 0.9);
+  EXPECT_LT(id["validation"]["specific_force"]["z"]["baseline_r2"].as<double>(), 0.1);
+  EXPECT_TRUE(id["translational"]["parameters"]["battery_gain_per_V"]["std_dev"].IsScalar());
+  EXPECT_FALSE(id["translational"]["parameters"]["thrust_c1_mps2"]["identifiable"].as<bool>(true));
+  const std::string residuals = slurp(out / "residuals.csv");
+  EXPECT_EQ(residuals.rfind("t,fit,validation,f_meas_x", 0), 0u);
+  // No temporary files left behind.
+  for (const auto& entry : fs::directory_iterator(out)) {
+    EXPECT_TRUE(entry.path().filename() == "vehicle.yaml" || entry.path().filename() == "identification.yaml" ||
+                entry.path().filename() == "residuals.csv")
+        << entry.path();
+  }
+}
+
+TEST_F(IdentifyCommand, MissingColumnNamesFileAndColumn) {
+  std::string text = crazyflieConfig(kCrazyflieLog);
+  text.replace(text.find("pm.vbatMV"), 9, "pm.vbat_missing");
+  std::string err;
+  EXPECT_EQ(run(text, err), 2);
+  EXPECT_NE(err.find("pm.vbat_missing"), std::string::npos) << err;
+  EXPECT_NE(err.find("crazyflie-motor_E8_log00.csv"), std::string::npos) << err;
+}
+
+TEST_F(IdentifyCommand, BadRowsAreDroppedAndCounted) {
+  // A copy of the log with one duplicate timestamp, one row going back in time, one NaN row.
+  std::ifstream in(kCrazyflieLog);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  ASSERT_GT(lines.size(), 1000u);
+  lines.insert(lines.begin() + 500, lines[500]);                   // duplicate time
+  lines.insert(lines.begin() + 800, lines[700]);                   // backwards in time
+  std::string nan_row = lines[900];
+  nan_row.replace(nan_row.find(','), 1, ",nan,");                 // a NaN in motor.m1
+  nan_row.erase(nan_row.find(",nan,") + 5, nan_row.find(',', nan_row.find(",nan,") + 5) - (nan_row.find(",nan,") + 5) + 1);
+  lines.insert(lines.begin() + 901, nan_row);
+  const fs::path log = dir_ / "bad.csv";
+  {
+    std::ofstream outf(log);
+    for (const auto& l : lines) outf << l << "\n";
+  }
+  std::string text = crazyflieConfig(log.string());
+  text.replace(text.find("pwm.m1_pwm"), 10, "motor.m1");  // the NaN column must be read
+  std::string err;
+  ASSERT_EQ(run(text, err), 0) << err;
+  const YAML::Node id = YAML::LoadFile((dir_ / "out" / "identification.yaml").string());
+  EXPECT_EQ(id["log"]["dropped_duplicate_time"].as<int>(), 1);
+  EXPECT_EQ(id["log"]["dropped_non_monotonic"].as<int>(), 1);
+  bool nan_reported = false;
+  for (const auto& w : id["warnings"]) nan_reported = nan_reported || w.as<std::string>().find("1 CSV rows with missing") != std::string::npos;
+  EXPECT_TRUE(nan_reported);
+}
+
+TEST_F(IdentifyCommand, NoAirborneDataIsAClearError) {
+  std::string err;
+  EXPECT_EQ(run(crazyflieConfig(kCrazyflieLog, "{min_altitude: 100.0}"), err), 2);
+  EXPECT_NE(err.find("no airborne data"), std::string::npos) << err;
+}
+
+TEST_F(IdentifyCommand, UnknownConfigKeyNamesIt) {
+  std::string text = crazyflieConfig(kCrazyflieLog);
+  text += "  no_such_option: 1\n";
+  std::string err;
+  EXPECT_EQ(run(text, err), 2);
+  EXPECT_NE(err.find("no_such_option"), std::string::npos) << err;
+}
+
+}  // namespace
+}  // namespace flemc
