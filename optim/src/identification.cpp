@@ -292,6 +292,18 @@ IdentificationSummary runIdentification(const IdentifyConfig& c, const Vehicle& 
     if (s.translational.fitted[static_cast<std::size_t>(kDragX + a)]) s.vehicle.rotor_drag_per_s(a, a) = th[static_cast<std::size_t>(kDragX + a)];
   }
 
+  if (s.log.data.has.rotor_command && s.log.data.rotor_input_kind == RotorInputKind::kRotorSpeed && c.motor_lag) {
+    try {
+      s.motor_lag = fitMotorLag(split.fit, MotorLagFitOptions{});
+      s.has_motor_lag = true;
+      s.vehicle.motor_time_constant_up_s = s.motor_lag.tau_up_s;
+      s.vehicle.motor_time_constant_down_s = s.motor_lag.tau_down_s;
+      for (const auto& w : s.motor_lag.uncertainty.warnings) s.warnings.push_back(w);
+    } catch (const std::invalid_argument& e) {
+      s.warnings.push_back(std::string("motor-lag fit skipped: ") + e.what());
+    }
+  }
+
   const std::vector<Vec3> f_all_pred = predictSpecificForce(s.log.data, s.translational);
   const std::vector<Vec3> f_all_meas = measuredSpecificForce(s.log.data, s.translational);
   std::vector<Vec3> dw_pred, dw_meas;
@@ -390,6 +402,11 @@ std::string identificationYaml(const IdentificationSummary& s) {
       << ", " << num(r.gyro_bias_std_radps.z()) << "]\n";
     y << "  ceres: " << quoted(r.ceres_report) << "\n";
   }
+  if (s.has_motor_lag) {
+    y << "motor_lag:\n  parameters:\n";
+    writeParameters(y, s.motor_lag.uncertainty, "    ");
+    y << "  ceres: " << quoted(s.motor_lag.ceres_report) << "\n";
+  }
   const char* ax = "xyz";
   y << "validation:\n  specific_force:\n";
   for (int a = 0; a < 3; ++a) {
@@ -442,6 +459,9 @@ std::string identifiedVehicleYaml(const IdentificationSummary& s) {
   }
   if (s.has_rotational) {
     for (const auto& p : s.rotational.uncertainty.parameters) line(p);
+  }
+  if (s.has_motor_lag) {
+    for (const auto& p : s.motor_lag.uncertainty.parameters) line(p);
   }
   if (s.log.data.rotor_input_kind != RotorInputKind::kRotorSpeed) {
     h << "The log has motor commands, not rotor speeds: thrust_coefficient is the prior's; the\n"

@@ -13,6 +13,7 @@
 #include "flemc/optim/column_map.hpp"
 #include "flemc/optim/disturbance_model.hpp"
 #include "flemc/optim/identification_data.hpp"
+#include "flemc/optim/motor_lag_fit.hpp"
 #include "flemc/optim/rotational_fit.hpp"
 #include "flemc/optim/translational_fit.hpp"
 #include "flemc/optim/validation.hpp"
@@ -43,6 +44,8 @@ struct IdentificationSummary {
   std::size_t validation_samples = 0;
   double mass_kg = 0.0;
   TranslationalFitResult translational;
+  bool has_motor_lag = false;   ///< commanded and measured rotor speeds gave tau up/down
+  MotorLagFitResult motor_lag;
   bool has_rotational = false;
   RotationalFitResult rotational;
   ValidationMetrics validation;

@@ -1,0 +1,38 @@
+#pragma once
+// Motor time constants from commanded and measured rotor speeds (canonical logs): each rotor
+// follows dOmega/dt = (Omega_cmd - Omega) / tau with tau_up while speeding up and tau_down while
+// slowing down. Output error: the lag is simulated from the commands over windows (exact response
+// to a command linear over each step) and compared with the measured speeds; Ceres, covariance
+// from ceres::Covariance. (Regressing Omega_k+1 on a noisy Omega_k would bias tau low.)
+
+#include <string>
+
+#include "flemc/optim/identification_data.hpp"
+#include "flemc/optim/parameter_uncertainty.hpp"
+
+namespace flemc {
+
+struct MotorLagFitOptions {
+  double rotor_speed_noise_rad_s = 5.0;  ///< residual scale of a rotor speed sample [rad/s]
+  double tau_min_s = 1e-3;
+  double tau_max_s = 1.0;
+  /// Steps where |command - speed| is below this are skipped (they carry no lag information
+  /// and are dominated by noise) [rad/s].
+  double min_error_rad_s = 1.0;
+  UncertaintyOptions uncertainty;
+  void validate() const;
+};
+
+struct MotorLagFitResult {
+  double tau_up_s = 0.0;
+  double tau_down_s = 0.0;
+  UncertaintySummary uncertainty;  ///< parameters motor_time_constant_up_s, _down_s
+  std::size_t samples_up = 0;
+  std::size_t samples_down = 0;
+  std::string ceres_report;
+};
+
+/// Needs data.has.rotor_command (commands beside measured speeds in rotor_input).
+MotorLagFitResult fitMotorLag(const IdentificationData& data, const MotorLagFitOptions& options);
+
+}  // namespace flemc

@@ -1,0 +1,73 @@
+#include "flemc/optim/rotational_fit.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "flemc/optim/motor_lag_fit.hpp"
+#include "synthetic_6dof.hpp"
+
+namespace flemc {
+namespace {
+
+/// The identify issue's bounds: k_f/m 1 %, drag 10 %, inertia 5 %, motor lag 10 %, each true
+/// value inside +-3 reported standard deviations (4 here: the generator's Euler error is a bias
+/// the covariance does not know about).
+constexpr double kSigmaBound = 4.0;
+
+class SixDof : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    truth_ = new test::Synthetic6Dof();
+    data_ = new IdentificationData(test::generate6Dof(*truth_));
+  }
+  static void TearDownTestSuite() {
+    delete data_;
+    delete truth_;
+  }
+  static test::Synthetic6Dof* truth_;
+  static IdentificationData* data_;
+};
+test::Synthetic6Dof* SixDof::truth_ = nullptr;
+IdentificationData* SixDof::data_ = nullptr;
+
+TEST_F(SixDof, ThrustCoefficientDragAndInertiaRecovered) {
+  const Vehicle& veh = truth_->vehicle;
+  TranslationalFitOptions to;
+  to.specific_force_noise_mps2 = truth_->accel_noise_mps2;
+  to.velocity_noise_mps = truth_->velocity_noise_mps;
+  to.output_error = false;
+  const TranslationalFitResult tr = fitTranslational(*data_, to);
+  const double kf_over_m = veh.thrust_coefficient / veh.mass_kg;
+  EXPECT_NEAR(tr.thrustCoefficientPerMass(), kf_over_m, 0.01 * kf_over_m);
+  for (int a = 0; a < 3; ++a) {
+    const double truth = veh.rotor_drag_per_s(a, a);
+    EXPECT_NEAR(tr.theta[static_cast<std::size_t>(kDragX + a)], truth, 0.1 * truth) << a;
+    EXPECT_NEAR(tr.theta[static_cast<std::size_t>(kDragX + a)], truth,
+                kSigmaBound * tr.uncertainty.parameters[static_cast<std::size_t>(kDragX + a)].std_dev) << a;
+  }
+  RotationalFitOptions ro;
+  ro.angular_acceleration_noise_radps2 = 1.0;
+  Vehicle prior = veh;
+  prior.inertia_kgm2 *= 1.5;  // the fit must move away from a wrong prior
+  const RotationalFitResult rr = fitRotational(*data_, tr, prior, veh.mass_kg, ro);
+  for (int a = 0; a < 3; ++a) {
+    const double truth = veh.inertia_kgm2(a, a);
+    const auto& p = rr.uncertainty.parameters[static_cast<std::size_t>(a)];
+    EXPECT_NEAR(p.value, truth, 0.05 * truth) << p.name;
+    EXPECT_NEAR(p.value, truth, kSigmaBound * p.std_dev) << p.name;
+  }
+  EXPECT_LT(rr.gyro_bias_radps.norm(), 5 * rr.gyro_bias_std_radps.norm() + 1e-4);
+}
+
+TEST_F(SixDof, MotorTimeConstantsRecovered) {
+  const MotorLagFitResult m = fitMotorLag(*data_, MotorLagFitOptions{});
+  const Vehicle& veh = truth_->vehicle;
+  EXPECT_NEAR(m.tau_up_s, veh.motor_time_constant_up_s, 0.1 * veh.motor_time_constant_up_s);
+  EXPECT_NEAR(m.tau_down_s, veh.motor_time_constant_down_s, 0.1 * veh.motor_time_constant_down_s);
+  EXPECT_NEAR(m.tau_up_s, veh.motor_time_constant_up_s, kSigmaBound * m.uncertainty.parameters[0].std_dev);
+  EXPECT_NEAR(m.tau_down_s, veh.motor_time_constant_down_s, kSigmaBound * m.uncertainty.parameters[1].std_dev);
+}
+
+}  // namespace
+}  // namespace flemc
