@@ -314,11 +314,19 @@ IdentificationSummary runIdentification(const IdentifyConfig& c, const Vehicle& 
     ro.angular_acceleration_noise_radps2 = c.angular_acceleration_noise_radps2;
     ro.max_iterations = c.max_iterations;
     try {
-      s.rotational = fitRotational(split.fit, s.translational, prior, s.mass_kg, ro);
+      // Noise-free rotor speeds (simulated from the commands with the fitted lag) as torque
+      // regressors where available: noise in a regressor would bias the inertia up.
+      IdentificationData rot_fit = split.fit;
+      IdentificationData rot_all = s.log.data;
+      if (s.has_motor_lag) {
+        rot_fit.rotor_input = simulateRotorSpeeds(split.fit, s.motor_lag);
+        rot_all.rotor_input = simulateRotorSpeeds(s.log.data, s.motor_lag);
+      }
+      s.rotational = fitRotational(rot_fit, s.translational, prior, s.mass_kg, ro);
       s.has_rotational = true;
       for (const auto& w : s.rotational.warnings) s.warnings.push_back(w);
       for (const auto& w : s.rotational.uncertainty.warnings) s.warnings.push_back(w);
-      dw_pred = predictAngularAcceleration(s.log.data, s.translational, prior, s.rotational);
+      dw_pred = predictAngularAcceleration(rot_all, s.translational, prior, s.rotational);
       dw_meas = angularAcceleration(s.log.data);
       s.validation.has_angular_acceleration = true;
       for (int a = 0; a < 3; ++a) {

@@ -105,3 +105,28 @@ MotorLagFitResult fitMotorLag(const IdentificationData& d, const MotorLagFitOpti
 }
 
 }  // namespace flemc
+
+namespace flemc {
+
+std::vector<Vec4> simulateRotorSpeeds(const IdentificationData& d, const MotorLagFitResult& lag) {
+  std::vector<Vec4> out = d.rotor_input;
+  if (!d.has.rotor_command) return out;
+  for (const auto& s : airborneSegments(d, 2)) {
+    Vec4 x = d.rotor_input[s[0]];
+    out[s[0]] = x;
+    for (std::size_t k = s[0]; k + 1 < s[1]; ++k) {
+      const double h = d.t_s[k + 1] - d.t_s[k];
+      for (int i = 0; i < 4; ++i) {
+        const double c0 = d.rotor_command[k][i];
+        const double c1 = d.rotor_command[k + 1][i];
+        const double tau = c0 > x[i] ? lag.tau_up_s : lag.tau_down_s;
+        const double slope = (c1 - c0) / h;
+        x[i] = c1 - slope * tau + (x[i] - c0 + slope * tau) * std::exp(-h / tau);
+      }
+      out[k + 1] = x;
+    }
+  }
+  return out;
+}
+
+}  // namespace flemc

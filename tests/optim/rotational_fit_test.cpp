@@ -50,7 +50,11 @@ TEST_F(SixDof, ThrustCoefficientDragAndInertiaRecovered) {
   ro.angular_acceleration_noise_radps2 = 1.0;
   Vehicle prior = veh;
   prior.inertia_kgm2 *= 1.5;  // the fit must move away from a wrong prior
-  const RotationalFitResult rr = fitRotational(*data_, tr, prior, veh.mass_kg, ro);
+  // Rotor-speed noise in the torque regressors would bias J up (errors in variables): use the
+  // speeds simulated from the commands with the fitted lag.
+  IdentificationData smooth = *data_;
+  smooth.rotor_input = simulateRotorSpeeds(*data_, fitMotorLag(*data_, MotorLagFitOptions{}));
+  const RotationalFitResult rr = fitRotational(smooth, tr, prior, veh.mass_kg, ro);
   for (int a = 0; a < 3; ++a) {
     const double truth = veh.inertia_kgm2(a, a);
     const auto& p = rr.uncertainty.parameters[static_cast<std::size_t>(a)];

@@ -6,6 +6,7 @@
 // from ceres::Covariance. (Regressing Omega_k+1 on a noisy Omega_k would bias tau low.)
 
 #include <string>
+#include <vector>
 
 #include "flemc/optim/identification_data.hpp"
 #include "flemc/optim/parameter_uncertainty.hpp"
@@ -34,5 +35,14 @@ struct MotorLagFitResult {
 
 /// Needs data.has.rotor_command (commands beside measured speeds in rotor_input).
 MotorLagFitResult fitMotorLag(const IdentificationData& data, const MotorLagFitOptions& options);
+
+}  // namespace flemc
+
+namespace flemc {
+
+/// Rotor speeds simulated from the commands with the fitted lag (restarted from the measured
+/// speed at every airborne segment start): a noise-free stand-in for the measured speeds where
+/// they serve as regressors (measurement noise in a regressor biases a least-squares fit).
+std::vector<Vec4> simulateRotorSpeeds(const IdentificationData& data, const MotorLagFitResult& lag);
 
 }  // namespace flemc
