@@ -216,7 +216,8 @@ IdentificationData identificationDataFromFlightLog(const FlightLog& log) {
   d.has.body_rate = log.has(FlightSignal::kBodyRate);
   d.has.specific_force_B = log.has(FlightSignal::kSpecificForce);
   d.has.battery = log.has(FlightSignal::kBatteryVoltage);
-  d.has.airborne_flag = log.has(FlightSignal::kAirborne);
+  // Only a land detector counts as a verdict; a threshold guess is redone by detectAirborne().
+  d.has.airborne_flag = log.has(FlightSignal::kAirborne) && log.airborne_source == AirborneSource::kLandDetector;
   const bool speeds = log.has(FlightSignal::kRotorSpeed);
   const bool commands = log.has(FlightSignal::kMotorCommand);
   if (speeds || (commands && log.motor_cmd_unit == MotorCommandUnit::kRotorSpeedRadPerS)) {

@@ -347,6 +347,15 @@ IdentificationSummary runIdentification(const IdentifyConfig& c, const Vehicle& 
     s.warnings.push_back("rotational fit skipped: the log has no body rates");
   }
 
+  try {
+    validateVehicle(s.vehicle);
+  } catch (const std::exception& e) {
+    s.warnings.push_back(std::string("identified inertia/drag not physical (") + e.what() +
+                         "); vehicle.yaml keeps the prior's inertia and rotor drag");
+    s.vehicle.inertia_kgm2 = prior.inertia_kgm2;
+    s.vehicle.rotor_drag_per_s = prior.rotor_drag_per_s;
+  }
+
   // Disturbance per channel from the fit part's residual.
   const char* ax = "xyz";
   std::vector<double> res(s.log.data.size());

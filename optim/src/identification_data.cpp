@@ -186,7 +186,7 @@ std::size_t detectAirborne(IdentificationData& data, const AirborneOptions& opti
   data.airborne.resize(n, 1);
   if (data.has.airborne_flag && options.use_land_detector) return data.airborneCount();
   std::vector<char> flying(n, 1);
-  if (data.has.position && n > 0) {
+  if (data.has.position && n > 0 && options.min_altitude_m >= 0.0) {
     const double ground = data.p_W.front().z();
     for (std::size_t i = 0; i < n; ++i) {
       if (data.p_W[i].z() - ground < options.min_altitude_m) flying[i] = 0;

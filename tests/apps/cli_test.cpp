@@ -91,7 +91,7 @@ TEST_F(Cli, UsageErrorsExitWithTwo) {
 }
 
 TEST_F(Cli, PendingCommandsSayNotAvailableAndExitWithOne) {
-  for (const std::string sub : {"plan", "simulate", "tune", "identify", "demo", "log"}) {
+  for (const std::string sub : {"plan", "simulate", "tune", "demo", "log"}) {
     const RunResult r = run(sub + " '" + kDemo + "' -o out");
     EXPECT_EQ(r.exit_code, 1) << sub;
     EXPECT_NE(r.err.find(sub + ": not available yet"), std::string::npos) << r.err;

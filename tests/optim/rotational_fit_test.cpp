@@ -75,3 +75,27 @@ TEST_F(SixDof, MotorTimeConstantsRecovered) {
 
 }  // namespace
 }  // namespace flemc
+
+namespace flemc {
+namespace {
+
+TEST(GyroBias, RecoveredFromAttitudeIncrements) {
+  test::Synthetic6Dof truth;
+  truth.duration_s = 10.0;
+  IdentificationData data = test::generate6Dof(truth);
+  const Vec3 bias(0.02, -0.015, 0.01);  // [rad/s]
+  for (Vec3& w : data.w_B) w += bias;
+  TranslationalFitOptions to;
+  to.output_error = false;
+  const TranslationalFitResult tr = fitTranslational(data, to);
+  const RotationalFitResult rr = fitRotational(data, tr, truth.vehicle, truth.vehicle.mass_kg, RotationalFitOptions{});
+  ASSERT_TRUE(rr.gyro_bias_fitted);
+  for (int a = 0; a < 3; ++a) {
+    // 3 sigma, plus the first-order (small-increment) approximation's share [rad/s].
+    constexpr double kApproximationRadps = 2e-4;
+    EXPECT_NEAR(rr.gyro_bias_radps[a], bias[a], 3.0 * rr.gyro_bias_std_radps[a] + kApproximationRadps) << a;
+  }
+}
+
+}  // namespace
+}  // namespace flemc

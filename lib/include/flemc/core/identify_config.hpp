@@ -89,7 +89,8 @@ struct AirborneConfig {
   template <class V>
   void visit(V& v) {
     v.field("use_land_detector", use_land_detector, "use the log's land detector when it has one");
-    v.field("min_altitude", min_altitude_m, "airborne above the start altitude + this [m]");
+    v.field("min_altitude", min_altitude_m,
+            "airborne above the start altitude + this [m]; negative: no altitude test (a log that starts in the air)");
     v.field("min_thrust_fraction", min_thrust_fraction,
             "and with mean rotor input above this fraction of its 95th percentile", InRange{0.0, 0.99});
     v.field("margin", margin_s, "drop this long around take-off and landing [s]", NonNegative{});
@@ -174,7 +175,9 @@ struct IdentifyConfig {
     v.field("drag_axes", drag_axes, "body axes with linear rotor drag (subset of xyz)");
     v.field("accel_bias", accel_bias, "fit an accelerometer bias");
     v.field("wind", wind, "fit a constant wind");
-    v.field("motor_lag", motor_lag, "fit the motor time constant (command inputs)");
+    v.field("motor_lag", motor_lag,
+            "fit motor time constants: up/down from commanded vs measured rotor speeds when both "
+            "are logged, else one lag in the thrust path of the commands");
     v.field("motor_time_constant_range", motor_time_constant_range_s,
             "[min, max] of the motor time constant [s]", ExactSize{2}, Positive{});
     v.field("residual_axes", residual_axes, "axes used in the residuals (subset of xyz)");

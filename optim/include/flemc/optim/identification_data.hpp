@@ -89,7 +89,7 @@ std::vector<std::size_t> findGaps(const std::vector<double>& t_s, double gap_fac
 /// Thresholds used when the log has no land detector.
 struct AirborneOptions {
   bool use_land_detector = true;     ///< use the log's flag when present
-  double min_altitude_m = 0.1;       ///< above the first sample's altitude [m] (needs position)
+  double min_altitude_m = 0.1;       ///< above the first sample's altitude [m]; < 0 disables
   double min_thrust_fraction = 0.3;  ///< of the log's 95th-percentile rotor input (0 disables)
   double margin_s = 0.2;             ///< also drop this long around every take-off/landing [s]
   void validate() const;

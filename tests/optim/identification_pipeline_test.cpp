@@ -1,0 +1,82 @@
+// The whole pipeline on a canonical flight-log CSV (the format `flemc simulate` writes): a
+// synthetic 6-DOF flight is written with the canonical writer, identified from a wrong prior,
+// and the identified vehicle carries the true values.
+#include "flemc/optim/identification.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "flemc/core/flight_log_csv.hpp"
+#include "flemc/core/vehicle_config.hpp"
+#include "synthetic_6dof.hpp"
+
+namespace flemc {
+namespace {
+
+FlightLog toFlightLog(const IdentificationData& d) {
+  FlightLog log;
+  const Eigen::Index n = static_cast<Eigen::Index>(d.size());
+  log.t_s.resize(n);
+  log.p_W_m.resize(n, 3);
+  log.v_W_mps.resize(n, 3);
+  log.q_WB_wxyz.resize(n, 4);
+  log.w_B_radps.resize(n, 3);
+  log.f_B_mps2.resize(n, 3);
+  log.motor_cmd.resize(n, 4);
+  log.rotor_speed_radps.resize(n, 4);
+  log.motor_cmd_unit = MotorCommandUnit::kRotorSpeedRadPerS;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    log.t_s[i] = d.t_s[k];
+    log.p_W_m.row(i) = d.p_W[k].transpose();
+    log.v_W_mps.row(i) = d.v_W[k].transpose();
+    log.q_WB_wxyz.row(i) << d.q_WB[k].w(), d.q_WB[k].x(), d.q_WB[k].y(), d.q_WB[k].z();
+    log.w_B_radps.row(i) = d.w_B[k].transpose();
+    log.f_B_mps2.row(i) = d.f_B[k].transpose();
+    log.motor_cmd.row(i) = d.rotor_command[k].transpose();
+    log.rotor_speed_radps.row(i) = d.rotor_input[k].transpose();
+  }
+  return log;
+}
+
+TEST(IdentificationPipeline, CanonicalLogToVehicleFile) {
+  test::Synthetic6Dof truth;
+  truth.duration_s = 15.0;
+  const auto dir = std::filesystem::temp_directory_path() / ("flemc_pipeline_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  writeFlightLogCsv(dir / "log.csv", toFlightLog(test::generate6Dof(truth)));
+
+  IdentifyConfig c;
+  c.log = "log.csv";
+  c.airborne.min_altitude_m = -1.0;  // the flight starts in the air
+  c.specific_force_noise_mps2 = truth.accel_noise_mps2;
+  c.velocity_noise_mps = truth.velocity_noise_mps;
+  c.output_error = false;
+  Vehicle prior = truth.vehicle;
+  prior.inertia_kgm2 *= 1.4;
+  prior.thrust_coefficient *= 0.8;
+  prior.rotor_drag_per_s.setZero();
+  prior.motor_time_constant_up_s = prior.motor_time_constant_down_s = 0.02;
+  const IdentificationSummary s = runIdentification(c, prior, dir);
+  ASSERT_TRUE(s.has_rotational);
+  ASSERT_TRUE(s.has_motor_lag);
+  writeIdentificationOutputs(s, dir / "out");
+  const Vehicle v = loadVehicleFile(dir / "out" / "vehicle.yaml");
+  const Vehicle& t = truth.vehicle;
+  // The bounds: k_f (given the mass) 1 %, drag 10 %, inertia 5 %, motor lag 10 %.
+  EXPECT_NEAR(v.thrust_coefficient, t.thrust_coefficient, 0.01 * t.thrust_coefficient);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(v.rotor_drag_per_s(a, a), t.rotor_drag_per_s(a, a), 0.1 * t.rotor_drag_per_s(a, a)) << a;
+    EXPECT_NEAR(v.inertia_kgm2(a, a), t.inertia_kgm2(a, a), 0.05 * t.inertia_kgm2(a, a)) << a;
+  }
+  EXPECT_NEAR(v.motor_time_constant_up_s, t.motor_time_constant_up_s, 0.1 * t.motor_time_constant_up_s);
+  EXPECT_NEAR(v.motor_time_constant_down_s, t.motor_time_constant_down_s, 0.1 * t.motor_time_constant_down_s);
+  EXPECT_GT(s.validation.specific_force[2].r2, 0.95);
+  EXPECT_LT(s.validation.open_loop_velocity_rmse_mps, s.validation.open_loop_velocity_rmse_baseline_mps);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace flemc
