@@ -49,9 +49,13 @@ void printSummary(const IdentificationSummary& s, const std::string& dir) {
     const auto& b = s.validation.specific_force_baseline[static_cast<std::size_t>(a)];
     std::printf("    %c: %8.4f / %8.4f  (rmse %.4g / %.4g m/s^2)\n", ax[a], m.r2, b.r2, m.rmse, b.rmse);
   }
-  std::printf("  open-loop velocity error after %.3g s: %.4g m/s (baseline %.4g m/s)\n",
-              s.validation.open_loop_horizon_s, s.validation.open_loop_velocity_rmse_mps,
-              s.validation.open_loop_velocity_rmse_baseline_mps);
+  if (s.validation.open_loop_runs > 0) {
+    std::printf("  open-loop velocity error after %.3g s: %.4g m/s (baseline %.4g m/s), %zu runs\n",
+                s.validation.open_loop_horizon_s, s.validation.open_loop_velocity_rmse_mps,
+                s.validation.open_loop_velocity_rmse_baseline_mps, s.validation.open_loop_runs);
+  } else {
+    std::printf("  open-loop velocity error: n/a (no validation stretch of %.3g s)\n", s.validation.open_loop_horizon_s);
+  }
   for (const auto& w : s.warnings) std::printf("  warning: %s\n", w.c_str());
   std::printf("  wrote %s/{vehicle.yaml, identification.yaml, residuals.csv}\n", dir.c_str());
 }
