@@ -206,18 +206,6 @@ struct WindowResidual {
   }
 };
 
-[[maybe_unused]] ceres::LossFunction* makeLoss(RobustLoss loss, double scale) {
-  switch (loss) {
-    case RobustLoss::kHuber:
-      return new ceres::HuberLoss(scale);
-    case RobustLoss::kCauchy:
-      return new ceres::CauchyLoss(scale);
-    case RobustLoss::kNone:
-      break;
-  }
-  return nullptr;
-}
-
 void applyBounds(ceres::Problem& problem, double* theta, const std::array<bool, kNumTranslationParams>& fitted,
                  const TranslationalFitOptions& o) {
   auto bound = [&](int i, double lo, double hi) {

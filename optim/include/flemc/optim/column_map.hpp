@@ -4,9 +4,9 @@
 // A column entry may be a number instead of a name: a constant (e.g. a pitch the log lacks).
 //
 // Every value becomes value * scale + offset (per signal; `unit` sets the scale/offset of a
-// named unit: deg, rad, us, ms, s, mV, V, g, pwm_us (1000..2000 us -> 0..1), pwm_u16
-// (0..65535 -> 0..1)). Frames: world vectors `z_up` (flemc W) or `ned`; body vectors `flu` or
-// `frd`; attitude as a quaternion (order wxyz or xyzw, frame z_up/flu or ned/frd) or as Euler
+// named unit: deg, rad, deg_s, rad_s, us, ms, s, mV, V, g, mps2, pwm_us (1000..2000 us -> 0..1),
+// pwm_u16 (0..65535 -> 0..1)). Frames: world vectors `z_up` (flemc W) or `ned`; body vectors `flu` or
+// `frd`; attitude as a quaternion (order wxyz or xyzw; frame z_up, or ned_frd for PX4) or as Euler
 // angles (roll, pitch, yaw) of the ZYX sequence.
 
 #include <optional>

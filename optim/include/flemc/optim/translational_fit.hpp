@@ -77,7 +77,7 @@ struct TranslationalFitResult {
 };
 
 /// Lag-filtered normalised rotor inputs x_i (exact first-order response to a piecewise-linear
-/// input); tau <= 0 returns the inputs unfiltered. Restarted at every index in `restarts`.
+/// input); tau <= 0 returns the inputs unfiltered. Restarted at every airborne segment start.
 std::vector<Vec4> laggedInputs(const IdentificationData& data, double input_scale, double tau_s);
 
 /// Fits on the airborne samples of `data` (which must have attitude, rotor inputs and a
