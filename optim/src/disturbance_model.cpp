@@ -48,6 +48,19 @@ DisturbanceChannelModel fitDisturbanceChannel(const std::vector<double>& r,
     }
   }
   if (m.samples < 10 || steps.empty()) return m;
+  {
+    // Persistence of the increments (white noise alone gives -0.5, a random walk 0, a drift > 0).
+    double s01 = 0.0, s00 = 0.0;
+    for (std::size_t i = 0; i + 2 < n; ++i) {
+      if (!mask[i] || !mask[i + 1] || !mask[i + 2]) continue;
+      const double d0 = r[i + 1] - r[i];
+      const double d1 = r[i + 2] - r[i + 1];
+      s01 += d0 * d1;
+      s00 += d0 * d0;
+    }
+    m.increment_correlation = s00 > 0.0 ? s01 / s00 : 0.0;
+    m.emc_disturbance_order = m.increment_correlation > kDriftIncrementCorrelation ? 2 : 1;
+  }
   mean /= static_cast<double>(m.samples);
   std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
   const double T = steps[steps.size() / 2];

@@ -450,7 +450,9 @@ std::string identificationYaml(const IdentificationSummary& s) {
       << ", sigma: " << num(d.sigma) << ", correlation_time_s: " << num(d.correlation_time_s)
       << ", intensity: " << num(d.intensity) << ", white_noise_sigma: " << num(d.white_noise_sigma)
       << ", step_s: " << num(d.step_s) << ", discrete_pole: " << num(d.discrete_pole)
-      << ", discrete_noise_variance: " << num(d.discrete_noise_variance) << "}\n";
+      << ", discrete_noise_variance: " << num(d.discrete_noise_variance)
+      << ", increment_correlation: " << num(d.increment_correlation)
+      << ", emc_disturbance_order: " << d.emc_disturbance_order << "}\n";
   }
   y << "warnings:\n";
   if (s.warnings.empty()) y << "  []\n";

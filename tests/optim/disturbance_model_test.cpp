@@ -54,3 +54,29 @@ TEST(DisturbanceModel, RandomWalkAndWhiteAreRecognised) {
 
 }  // namespace
 }  // namespace flemc
+
+namespace flemc {
+namespace {
+
+TEST(DisturbanceModel, EmcOrderIsTwoForARandomDriftOneForAWalk) {
+  constexpr double kStep = 0.01;
+  constexpr int kSamples = 20000;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  std::vector<double> walk(kSamples), drift(kSamples), t(kSamples);
+  std::vector<char> mask(kSamples, 1);
+  double w = 0.0, rate = 0.0, x = 0.0;
+  for (int i = 0; i < kSamples; ++i) {
+    w += 0.02 * unit(rng);
+    rate += 0.02 * unit(rng);  // integrated random walk = random drift
+    x += kStep * rate;
+    walk[static_cast<std::size_t>(i)] = w;
+    drift[static_cast<std::size_t>(i)] = x;
+    t[static_cast<std::size_t>(i)] = i * kStep;
+  }
+  EXPECT_EQ(fitDisturbanceChannel(walk, t, mask, "walk", "u").emc_disturbance_order, 1);
+  EXPECT_EQ(fitDisturbanceChannel(drift, t, mask, "drift", "u").emc_disturbance_order, 2);
+}
+
+}  // namespace
+}  // namespace flemc

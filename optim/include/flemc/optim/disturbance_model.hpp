@@ -14,6 +14,9 @@
 
 namespace flemc {
 
+/// Lag-1 correlation of the increments above which a residual looks like a random drift.
+inline constexpr double kDriftIncrementCorrelation = 0.3;
+
 enum class DisturbanceKind { kWhite, kGaussMarkov, kRandomWalk };
 
 struct DisturbanceOptions {
@@ -35,6 +38,11 @@ struct DisturbanceChannelModel {
   double step_s = 0.0;                ///< T of the discrete form (median sample step) [s]
   double discrete_pole = 0.0;         ///< a
   double discrete_noise_variance = 0.0;  ///< var(w_d) [unit^2]
+  /// Order of the EMC embedded disturbance model this channel suggests (DESIGN.md; the FL-EMC
+  /// option disturbance_order): 2 (random drift) when the residual's increments are themselves
+  /// persistent (lag-1 correlation above kDriftIncrementCorrelation), else 1 (random walk).
+  int emc_disturbance_order = 1;
+  double increment_correlation = 0.0;  ///< lag-1 correlation of the residual's increments
   std::size_t samples = 0;
 };
 
