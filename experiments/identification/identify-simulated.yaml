@@ -5,11 +5,12 @@
 # The prior is deliberately the hummingbird preset; the simulated truth may differ from it.
 vehicle: hummingbird
 identify:
-  log: ../../out/sim/excite/fl_emc/log.csv
+  log: ../../out/sim/excite/fl_emc/log.csv  # from simulate-hover-wind.yaml
   airborne: {min_altitude: -1.0}   # a simulated flight starts in the air
   thrust_terms: [2]                # k_f Omega^2
   drag_axes: xyz
   accel_bias: true
+  wind: true                       # constant wind (the simulation has one)
   motor_lag: true                  # tau up/down from commanded vs measured rotor speeds
   specific_force_noise: 0.05       # the experiment's accelerometer noise [m/s^2]
   velocity_noise: 0.01

@@ -289,7 +289,10 @@ IdentificationSummary runIdentification(const IdentifyConfig& c, const Vehicle& 
     s.vehicle.motor_time_constant_down_s = th[kMotorTau];
   }
   for (int a = 0; a < 3; ++a) {
-    if (s.translational.fitted[static_cast<std::size_t>(kDragX + a)]) s.vehicle.rotor_drag_per_s(a, a) = th[static_cast<std::size_t>(kDragX + a)];
+    if (s.translational.fitted[static_cast<std::size_t>(kDragX + a)] &&
+        s.translational.uncertainty.parameters[static_cast<std::size_t>(kDragX + a)].identifiable) {
+      s.vehicle.rotor_drag_per_s(a, a) = th[static_cast<std::size_t>(kDragX + a)];
+    }
   }
 
   if (s.log.data.has.rotor_command && s.log.data.rotor_input_kind == RotorInputKind::kRotorSpeed && c.motor_lag) {

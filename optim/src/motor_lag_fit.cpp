@@ -21,13 +21,14 @@ struct LagWindowResidual {
   std::size_t begin, end;
   int rotor;
   double inv_sigma;
+  bool hold;
   template <class T>
   bool operator()(const T* tau_up, const T* tau_down, T* r) const {
     using std::exp;
     T x = T(d->rotor_input[begin][rotor]);
     for (std::size_t k = begin; k + 1 < end; ++k) {
       const double c0 = d->rotor_command[k][rotor];
-      const double c1 = d->rotor_command[k + 1][rotor];
+      const double c1 = hold ? c0 : d->rotor_command[k + 1][rotor];
       const double h = d->t_s[k + 1] - d->t_s[k];
       const T& tau = c0 > x ? tau_up[0] : tau_down[0];
       const double slope = (c1 - c0) / h;
@@ -74,7 +75,7 @@ MotorLagFitResult fitMotorLag(const IdentificationData& d, const MotorLagFitOpti
       std::size_t e = b;
       while (e < s[1] && d.t_s[e] - d.t_s[b] < kWindowS) ++e;
       for (int i = 0; i < 4; ++i) {
-        auto* f = new LagWindowResidual{&d, b, e, i, 1.0 / o.rotor_speed_noise_rad_s};
+        auto* f = new LagWindowResidual{&d, b, e, i, 1.0 / o.rotor_speed_noise_rad_s, o.command_zero_order_hold};
         problem.AddResidualBlock(
             new ceres::AutoDiffCostFunction<LagWindowResidual, ceres::DYNAMIC, 1, 1>(f, static_cast<int>(e - b - 1)),
             nullptr, &tau_up, &tau_down);
@@ -93,6 +94,7 @@ MotorLagFitResult fitMotorLag(const IdentificationData& d, const MotorLagFitOpti
   res.ceres_report = summary.BriefReport();
   res.tau_up_s = tau_up;
   res.tau_down_s = tau_down;
+  res.command_zero_order_hold = o.command_zero_order_hold;
   for (double* tau : {&tau_up, &tau_down}) {
     UncertaintySummary u = analyseUncertainty(
         problem, tau, {tau == &tau_up ? "motor_time_constant_up_s" : "motor_time_constant_down_s"}, {false},
@@ -118,7 +120,7 @@ std::vector<Vec4> simulateRotorSpeeds(const IdentificationData& d, const MotorLa
       const double h = d.t_s[k + 1] - d.t_s[k];
       for (int i = 0; i < 4; ++i) {
         const double c0 = d.rotor_command[k][i];
-        const double c1 = d.rotor_command[k + 1][i];
+        const double c1 = lag.command_zero_order_hold ? c0 : d.rotor_command[k + 1][i];
         const double tau = c0 > x[i] ? lag.tau_up_s : lag.tau_down_s;
         const double slope = (c1 - c0) / h;
         x[i] = c1 - slope * tau + (x[i] - c0 + slope * tau) * std::exp(-h / tau);

@@ -26,6 +26,8 @@ constexpr double kMaxWindMps = 30.0;
 /// A step longer than this multiple of the median step ends a fit segment.
 constexpr double kSegmentGapFactor = 3.0;
 /// Golden-section iterations for the motor time constant (range shrinks by 0.618 each).
+/// Relative distance to a bound under which a parameter counts as sitting on it.
+constexpr double kAtBoundTolerance = 1e-6;
 constexpr int kTauSearchIterations = 11;
 /// About this many samples are used per inner solve of the tau search.
 constexpr std::size_t kTauSearchSamples = 1500;
@@ -544,10 +546,34 @@ TranslationalFitResult fitTranslational(const IdentificationData& data,
   res.ceres_report += std::string("\n") + (output_error ? "output error: " : "final: ") + summary.BriefReport();
   if (!summary.IsSolutionUsable()) res.warnings.push_back("Ceres: " + summary.message);
 
+  std::vector<int> at_bound;
+  {
+    // A parameter on its bound is not an estimate: say so by name.
+    ceres::Problem probe;
+    probe.AddParameterBlock(th.data(), kNumTranslationParams);
+    applyBounds(probe, th.data(), fit, o);
+    for (int i = 0; i < kNumTranslationParams; ++i) {
+      if (!fit[static_cast<std::size_t>(i)]) continue;
+      for (const double b : {probe.GetParameterLowerBound(th.data(), i), probe.GetParameterUpperBound(th.data(), i)}) {
+        if (std::isfinite(b) && b != 0.0 && std::abs(th[static_cast<std::size_t>(i)] - b) <= kAtBoundTolerance * std::abs(b)) {
+          at_bound.push_back(i);
+          res.warnings.push_back(std::string(kNames[static_cast<std::size_t>(i)]) + " is at its bound " +
+                                 std::to_string(b) +
+                                 ": the log does not support a value inside the bounds (unmodelled "
+                                 "effects, e.g. turbulent wind, or no excitation); it is not an estimate");
+        }
+      }
+    }
+  }
   std::vector<std::string> names(kNames.begin(), kNames.end());
   std::vector<bool> fixed(kNumTranslationParams);
   for (int i = 0; i < kNumTranslationParams; ++i) fixed[static_cast<std::size_t>(i)] = !fit[static_cast<std::size_t>(i)];
   res.uncertainty = analyseUncertainty(problem, th.data(), names, fixed, o.uncertainty);
+  for (int i : at_bound) {
+    auto& p = res.uncertainty.parameters[static_cast<std::size_t>(i)];
+    p.identifiable = false;
+    p.note = "at its bound: not an estimate";
+  }
   return res;
 }
 

@@ -57,28 +57,29 @@ inline IdentificationData generate6Dof(const Synthetic6Dof& s) {
   Quat q = Quat::Identity();
   Vec4 speed = Vec4::Constant(veh.hoverRotorSpeed());
   double t = 0.0;
+  Vec4 cmd = speed;  // held over each sample step: a digital controller at the log rate
   for (int k = 0; k < n; ++k) {
     for (int sub = 0; sub < s.substeps; ++sub) {
       const Mat3 R = q.toRotationMatrix();
-      // Position loop with excitation -> desired thrust direction; yaw excitation.
-      const Vec3 a_exc(3.0 * std::sin(0.7 * t) + 1.5 * std::sin(2.3 * t), 3.0 * std::sin(0.5 * t + 1.0) + 1.5 * std::sin(1.9 * t),
-                       2.0 * std::sin(0.9 * t + 0.3) + 1.0 * std::sin(3.1 * t));
-      const Vec3 a_des = a_exc - 1.5 * v - 0.5 * p;
-      const Vec3 thrust_dir = (a_des - gravityW()).normalized();
-      const double thrust = veh.mass_kg * (a_des - gravityW()).dot(R.col(2));
-      const double yaw = 0.8 * std::sin(0.4 * t);
-      const Vec3 x_c(std::cos(yaw), std::sin(yaw), 0.0);
-      const Vec3 y_d = thrust_dir.cross(x_c).normalized();
-      Mat3 R_d;
-      R_d << y_d.cross(thrust_dir), y_d, thrust_dir;
-      const Mat3 E = R_d.transpose() * R - R.transpose() * R_d;
-      const Vec3 e_R(0.5 * E(2, 1), 0.5 * E(0, 2), 0.5 * E(1, 0));
-      const Vec3 dw_exc(8.0 * std::sin(5.0 * t), 8.0 * std::sin(4.3 * t + 1.0), 4.0 * std::sin(3.7 * t + 2.0));
-      const Vec3 tau_cmd = J * (-60.0 * e_R - 12.0 * w + dw_exc) + w.cross(J * w);
-      Vec4 wrench;
-      wrench << thrust, tau_cmd;
-      Vec4 cmd = (M_inv * wrench).cwiseMax(0.0).cwiseSqrt().cwiseMin(veh.rotor_speed_max_rad_s);
       if (sub == 0) {
+        // Position loop with excitation -> desired thrust direction; yaw excitation.
+        const Vec3 a_exc(3.0 * std::sin(0.7 * t) + 1.5 * std::sin(2.3 * t), 3.0 * std::sin(0.5 * t + 1.0) + 1.5 * std::sin(1.9 * t),
+                         2.0 * std::sin(0.9 * t + 0.3) + 1.0 * std::sin(3.1 * t));
+        const Vec3 a_des = a_exc - 1.5 * v - 0.5 * p;
+        const Vec3 thrust_dir = (a_des - gravityW()).normalized();
+        const double thrust = veh.mass_kg * (a_des - gravityW()).dot(R.col(2));
+        const double yaw = 0.8 * std::sin(0.4 * t);
+        const Vec3 x_c(std::cos(yaw), std::sin(yaw), 0.0);
+        const Vec3 y_d = thrust_dir.cross(x_c).normalized();
+        Mat3 R_d;
+        R_d << y_d.cross(thrust_dir), y_d, thrust_dir;
+        const Mat3 E = R_d.transpose() * R - R.transpose() * R_d;
+        const Vec3 e_R(0.5 * E(2, 1), 0.5 * E(0, 2), 0.5 * E(1, 0));
+        const Vec3 dw_exc(8.0 * std::sin(5.0 * t), 8.0 * std::sin(4.3 * t + 1.0), 4.0 * std::sin(3.7 * t + 2.0));
+        const Vec3 tau_cmd = J * (-60.0 * e_R - 12.0 * w + dw_exc) + w.cross(J * w);
+        Vec4 wrench;
+        wrench << thrust, tau_cmd;
+        cmd = (M_inv * wrench).cwiseMax(0.0).cwiseSqrt().cwiseMin(veh.rotor_speed_max_rad_s);
         const std::size_t i = static_cast<std::size_t>(k);
         const Vec4 tw = M * speed.cwiseAbs2();
         const Vec3 f_B = Vec3(0, 0, tw[0] / veh.mass_kg) - D * R.transpose() * v;
@@ -97,7 +98,7 @@ inline IdentificationData generate6Dof(const Synthetic6Dof& s) {
       const Vec3 dw = J_inv * (tw.tail<3>() - w.cross(J * w));
       for (int r = 0; r < 4; ++r) {
         const double tau = cmd[r] > speed[r] ? veh.motor_time_constant_up_s : veh.motor_time_constant_down_s;
-        speed[r] += dt * (cmd[r] - speed[r]) / tau;
+        speed[r] += (cmd[r] - speed[r]) * (1.0 - std::exp(-dt / tau));  // exact (Euler would shift tau)
       }
       p += dt * v;
       v += dt * acc;

@@ -2,7 +2,7 @@
 // Motor time constants from commanded and measured rotor speeds (canonical logs): each rotor
 // follows dOmega/dt = (Omega_cmd - Omega) / tau with tau_up while speeding up and tau_down while
 // slowing down. Output error: the lag is simulated from the commands over windows (exact response
-// to a command linear over each step) and compared with the measured speeds; Ceres, covariance
+// to a command held, or linear, over each step) and compared with the measured speeds; Ceres, covariance
 // from ceres::Covariance. (Regressing Omega_k+1 on a noisy Omega_k would bias tau low.)
 
 #include <string>
@@ -20,6 +20,10 @@ struct MotorLagFitOptions {
   /// Steps where |command - speed| is below this are skipped (they carry no lag information
   /// and are dominated by noise) [rad/s].
   double min_error_rad_s = 1.0;
+  /// Commands held over each sample step (a digital controller logged at its own rate, as
+  /// `flemc simulate` writes); false: commands linear between samples (controller faster than
+  /// the log).
+  bool command_zero_order_hold = true;
   UncertaintyOptions uncertainty;
   void validate() const;
 };
@@ -28,6 +32,7 @@ struct MotorLagFitResult {
   double tau_up_s = 0.0;
   double tau_down_s = 0.0;
   UncertaintySummary uncertainty;  ///< parameters motor_time_constant_up_s, _down_s
+  bool command_zero_order_hold = true;  ///< the command model used (for simulateRotorSpeeds)
   std::size_t samples_up = 0;
   std::size_t samples_down = 0;
   std::string ceres_report;
