@@ -26,15 +26,4 @@ int run(CLI::App& app, int argc, char** argv) {
   }
 }
 
-CLI::App* registerPendingCommand(CLI::App& app, const std::string& name,
-                                 const std::string& description, const std::string& planned_in) {
-  CLI::App* sub = app.add_subcommand(name, description + " (not available yet)");
-  sub->allow_extras();
-  sub->callback([name, planned_in] {
-    throw CommandError(kExitRuntimeFailure,
-                       name + ": not available yet (" + planned_in + ")");
-  });
-  return sub;
-}
-
 }  // namespace flemc::cli

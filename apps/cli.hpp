@@ -31,9 +31,4 @@ class CommandError : public std::runtime_error {
 /// CLI11 usage errors and flemc::ConfigError -> 2, CommandError -> its code, anything else -> 1.
 int run(CLI::App& app, int argc, char** argv);
 
-/// A sub-command that exists in `flemc --help` but is not implemented yet: it accepts any
-/// arguments, says so on stderr and exits with kExitRuntimeFailure.
-CLI::App* registerPendingCommand(CLI::App& app, const std::string& name,
-                                 const std::string& description, const std::string& planned_in);
-
 }  // namespace flemc::cli

@@ -90,14 +90,6 @@ TEST_F(Cli, UsageErrorsExitWithTwo) {
   EXPECT_EQ(run("config --defaults --check x.yaml").exit_code, 2);
 }
 
-TEST_F(Cli, PendingCommandsSayNotAvailableAndExitWithOne) {
-  for (const std::string sub : {"identify"}) {
-    const RunResult r = run(sub + " '" + kDemo + "' -o out");
-    EXPECT_EQ(r.exit_code, 1) << sub;
-    EXPECT_NE(r.err.find(sub + ": not available yet"), std::string::npos) << r.err;
-  }
-}
-
 TEST_F(Cli, LogSummarisesAUlogAndRejectsAMissingFile) {
   const RunResult ok = run("log '" + std::string(FLEMC_SOURCE_DIR) + "/data/logs/cubeorange-mc-hop.ulg'");
   EXPECT_EQ(ok.exit_code, 0) << ok.err;

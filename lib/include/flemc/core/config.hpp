@@ -11,6 +11,7 @@
 
 #include "flemc/core/config_reader.hpp"
 #include "flemc/core/controller_config.hpp"
+#include "flemc/core/identify_config.hpp"
 #include "flemc/core/plan_config.hpp"
 #include "flemc/core/simulation_config.hpp"
 #include "flemc/core/tune_config.hpp"
@@ -25,6 +26,7 @@ struct Config {
   ControllerConfig controller;
   SimulationConfig simulation;
   TuneConfig tune;
+  IdentifyConfig identify;
 
   template <class V>
   void visit(V& v) {
@@ -39,6 +41,7 @@ struct Config {
     v.field("simulation", simulation, "closed-loop simulation: controllers, reference, scenarios");
     v.field("tune", tune, "gain tuning (flemc tune): algorithms, budgets, parameters, cost, "
             "training and validation scenarios");
+    v.field("identify", identify, "identification from a flight log (flemc identify)");
   }
 };
 

@@ -1,0 +1,53 @@
+#pragma once
+// Motor time constants from commanded and measured rotor speeds (canonical logs): each rotor
+// follows dOmega/dt = (Omega_cmd - Omega) / tau with tau_up while speeding up and tau_down while
+// slowing down. Output error: the lag is simulated from the commands over windows (exact response
+// to a command held, or linear, over each step) and compared with the measured speeds; Ceres, covariance
+// from ceres::Covariance. (Regressing Omega_k+1 on a noisy Omega_k would bias tau low.)
+
+#include <string>
+#include <vector>
+
+#include "flemc/optim/identification_data.hpp"
+#include "flemc/optim/parameter_uncertainty.hpp"
+
+namespace flemc {
+
+struct MotorLagFitOptions {
+  double rotor_speed_noise_rad_s = 5.0;  ///< residual scale of a rotor speed sample [rad/s]
+  double tau_min_s = 1e-3;
+  double tau_max_s = 1.0;
+  /// Steps where |command - speed| is below this are skipped (they carry no lag information
+  /// and are dominated by noise) [rad/s].
+  double min_error_rad_s = 1.0;
+  /// Commands held over each sample step (a digital controller logged at its own rate, as
+  /// `flemc simulate` writes); false: commands linear between samples (controller faster than
+  /// the log).
+  bool command_zero_order_hold = true;
+  UncertaintyOptions uncertainty;
+  void validate() const;
+};
+
+struct MotorLagFitResult {
+  double tau_up_s = 0.0;
+  double tau_down_s = 0.0;
+  UncertaintySummary uncertainty;  ///< parameters motor_time_constant_up_s, _down_s
+  bool command_zero_order_hold = true;  ///< the command model used (for simulateRotorSpeeds)
+  std::size_t samples_up = 0;
+  std::size_t samples_down = 0;
+  std::string ceres_report;
+};
+
+/// Needs data.has.rotor_command (commands beside measured speeds in rotor_input).
+MotorLagFitResult fitMotorLag(const IdentificationData& data, const MotorLagFitOptions& options);
+
+}  // namespace flemc
+
+namespace flemc {
+
+/// Rotor speeds simulated from the commands with the fitted lag (restarted from the measured
+/// speed at every airborne segment start): a noise-free stand-in for the measured speeds where
+/// they serve as regressors (measurement noise in a regressor biases a least-squares fit).
+std::vector<Vec4> simulateRotorSpeeds(const IdentificationData& data, const MotorLagFitResult& lag);
+
+}  // namespace flemc
