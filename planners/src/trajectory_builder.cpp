@@ -1,6 +1,7 @@
 #include "flemc/planners/trajectory_builder.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -8,8 +9,11 @@
 namespace flemc {
 
 namespace {
+// A stream, not operator+ chains: those trip GCC 12's false -Wrestrict positive at -O2.
 std::string point(const Eigen::Vector3d& p) {
-  return "[" + std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " + std::to_string(p.z()) + "]";
+  std::ostringstream out;
+  out << "[" << p.x() << ", " << p.y() << ", " << p.z() << "]";
+  return out.str();
 }
 }  // namespace
 
