@@ -21,7 +21,9 @@ add_library(flemc_warnings INTERFACE)
 target_compile_options(flemc_warnings INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${FLEMC_WERROR}>:-Werror>)
 if(FLEMC_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # -g1 (line tables only) gives sanitizer reports file:line at a fraction of -g's compile time.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+                      -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -41,6 +43,22 @@ add_subdirectory(lib)
 add_subdirectory(planners)
 add_subdirectory(optim)
 add_subdirectory(apps)
+
+# Installation: headers, libraries, the flemc program, presets and configs, and the CMake package
+# (find_package(flemc) -> flemc::core, flemc::planners, flemc::optim). tests/consumer uses it.
+include(CMakePackageConfigHelpers)
+install(DIRECTORY lib/include/ planners/include/ optim/include/
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS flemc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY data/vehicles data/configs DESTINATION ${CMAKE_INSTALL_DATADIR}/flemc/data)
+set(flemc_package_dir ${CMAKE_INSTALL_LIBDIR}/cmake/flemc)
+install(EXPORT flemcTargets NAMESPACE flemc:: DESTINATION ${flemc_package_dir})
+configure_package_config_file(cmake/flemcConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/flemcConfig.cmake INSTALL_DESTINATION ${flemc_package_dir})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/flemcConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flemcConfig.cmake
+        ${CMAKE_CURRENT_BINARY_DIR}/flemcConfigVersion.cmake DESTINATION ${flemc_package_dir})
 
 if(FLEMC_BUILD_TESTS)
   enable_testing()

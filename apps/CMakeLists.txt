@@ -2,4 +2,5 @@ file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(flemc ${app_sources})
 target_link_libraries(flemc PRIVATE flemc::optim flemc::planners flemc::core CLI11::CLI11 flemc_warnings)
 target_compile_definitions(flemc PRIVATE FLEMC_VERSION="${PROJECT_VERSION}"
-  FLEMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  FLEMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FLEMC_INSTALLED_SHARE_DIR="${CMAKE_INSTALL_FULL_DATADIR}/flemc")

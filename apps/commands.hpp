@@ -1,8 +1,12 @@
 #pragma once
-// One registration function per sub-command, each defined in its own apps/<name>_command.cpp
-// (or, until it exists, as a one-line placeholder in apps/pending_commands.cpp).
+// One registration function per sub-command, each defined in its own apps/<name>_command.cpp,
+// and the program assembled from them (flemc_app.cpp).
 
 #include <CLI/CLI.hpp>
+
+#include <memory>
+#include <string>
+#include <vector>
 
 namespace flemc::cli {
 
@@ -13,5 +17,15 @@ void registerIdentifyCommand(CLI::App& app);
 void registerDemoCommand(CLI::App& app);
 void registerConfigCommand(CLI::App& app);
 void registerLogCommand(CLI::App& app);
+
+/// The flemc program: every sub-command registered.
+std::unique_ptr<CLI::App> makeFlemcApp();
+/// `flemc <args>` in this process (what `flemc demo` runs its stages with); the exit code.
+int runFlemc(const std::vector<std::string>& args);
+
+/// The demo config, relative to the source tree or to the installed data folder.
+inline constexpr const char* kDemoConfig = "data/configs/demo.yaml";
+/// <source>/data/configs/demo.yaml when it exists, else the installed copy.
+std::string defaultDemoConfigFile();
 
 }  // namespace flemc::cli

@@ -13,6 +13,9 @@
 #ifndef FLEMC_DEFAULT_DATA_DIR
 #define FLEMC_DEFAULT_DATA_DIR ""
 #endif
+#ifndef FLEMC_INSTALLED_DATA_DIR
+#define FLEMC_INSTALLED_DATA_DIR ""
+#endif
 
 namespace flemc {
 
@@ -69,7 +72,11 @@ std::vector<fs::path> defaultConfigDataDirs() {
     while (std::getline(list, dir, ':'))
       if (!dir.empty()) dirs.emplace_back(dir);
   }
-  if (std::string_view(FLEMC_DEFAULT_DATA_DIR).size() > 0) dirs.emplace_back(FLEMC_DEFAULT_DATA_DIR);
+  // The source tree first (a developer's build), then the installed copy (cmake --install).
+  for (const std::string_view dir : {std::string_view(FLEMC_DEFAULT_DATA_DIR),
+                                     std::string_view(FLEMC_INSTALLED_DATA_DIR)}) {
+    if (!dir.empty()) dirs.emplace_back(dir);
+  }
   return dirs;
 }
 

@@ -18,7 +18,8 @@
 namespace flemc {
 
 /// Folders holding presets (<dir>/vehicles/<name>.yaml): the ':'-separated folders of the
-/// FLEMC_DATA_DIR environment variable, then the source tree's data/ folder.
+/// FLEMC_DATA_DIR environment variable, then the source tree's data/ folder, then the installed
+/// one (<prefix>/share/flemc/data).
 std::vector<std::filesystem::path> defaultConfigDataDirs();
 
 struct ConfigLoadOptions {
