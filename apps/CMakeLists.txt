@@ -1,5 +1,12 @@
+# Figures (apps/figures/): a library of their own so the app tests can check their data.
+file(GLOB figure_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/figures/*.cpp)
+add_library(flemc_figures STATIC ${figure_sources})
+target_include_directories(flemc_figures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(flemc_figures PUBLIC flemc::core CLI11::CLI11 PRIVATE flemc_warnings)
+
 file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(flemc ${app_sources})
-target_link_libraries(flemc PRIVATE flemc::optim flemc::planners flemc::core CLI11::CLI11 flemc_warnings)
+target_link_libraries(flemc PRIVATE flemc_figures flemc::optim flemc::planners flemc::core
+  CLI11::CLI11 flemc_warnings)
 target_compile_definitions(flemc PRIVATE FLEMC_VERSION="${PROJECT_VERSION}"
   FLEMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

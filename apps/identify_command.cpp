@@ -8,6 +8,8 @@
 
 #include "cli.hpp"
 #include "commands.hpp"
+#include "figures/figures.hpp"
+#include "figures/plot_option.hpp"
 #include "flemc/core/config.hpp"
 #include "flemc/core/csv_table.hpp"
 #include "flemc/optim/identification.hpp"
@@ -19,6 +21,7 @@ namespace {
 struct IdentifyArgs {
   std::string config;
   std::string out_dir = "out/identify";
+  bool plot = false;
 };
 
 void printSummary(const IdentificationSummary& s, const std::string& dir) {
@@ -69,6 +72,7 @@ void registerIdentifyCommand(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--out", args->out_dir, "output folder")->capture_default_str();
+  figures::addPlotFlag(*cmd, args->plot);
   cmd->callback([args]() {
     const Config config = loadConfigFile(args->config);
     const std::filesystem::path base = std::filesystem::path(args->config).parent_path();
@@ -84,6 +88,9 @@ void registerIdentifyCommand(CLI::App& app) {
     }
     writeIdentificationOutputs(summary, args->out_dir);
     printSummary(summary, args->out_dir);
+    if (args->plot) {
+      figures::plotOrFail([&] { return figures::writeIdentifyFigures(args->out_dir); });
+    }
   });
 }
 

@@ -8,6 +8,8 @@
 
 #include "cli.hpp"
 #include "commands.hpp"
+#include "figures/figures.hpp"
+#include "figures/plot_option.hpp"
 #include "flemc/core/config.hpp"
 #include "flemc/planners/plan_request.hpp"
 #include "flemc/planners/trajectory_export.hpp"
@@ -19,6 +21,7 @@ namespace {
 struct PlanOptions {
   std::string config_file;
   std::string output_dir;
+  bool plot = false;
 };
 
 void runPlan(const PlanOptions& options) {
@@ -55,6 +58,7 @@ void runPlan(const PlanOptions& options) {
   if (!a.feasibility.feasible) {
     std::cerr << "flemc: warning: the trajectory violates limits: " << a.feasibility.violations() << "\n";
   }
+  if (options.plot) figures::plotOrFail([&] { return figures::writePlanFigures(options.output_dir); });
 }
 
 }  // namespace
@@ -68,6 +72,7 @@ void registerPlanCommand(CLI::App& app) {
   sub->add_option("-o,--output", options->output_dir, "output folder (created if missing)")
       ->required()
       ->type_name("DIR");
+  figures::addPlotFlag(*sub, options->plot);
   sub->callback([options] { runPlan(*options); });
 }
 

@@ -10,6 +10,8 @@
 
 #include "cli.hpp"
 #include "commands.hpp"
+#include "figures/figures.hpp"
+#include "figures/plot_option.hpp"
 #include "flemc/core/atomic_file.hpp"
 #include "flemc/core/closed_loop.hpp"
 #include "flemc/core/config.hpp"
@@ -25,6 +27,7 @@ namespace fs = std::filesystem;
 struct SimulateOptions {
   std::string config_file;
   std::string out_dir = "out/sim";
+  bool plot = false;
 };
 
 void runSimulate(const SimulateOptions& options) {
@@ -57,6 +60,9 @@ void runSimulate(const SimulateOptions& options) {
   std::cout << "wrote " << (out_dir / "metrics.yaml").string();
   if (sim.write_logs) std::cout << " and " << records.size() << " flight logs";
   std::cout << "\n";
+  if (options.plot) {
+    figures::plotOrFail([&] { return figures::writeSimulationFigures(out_dir, &config.vehicle); });
+  }
 }
 
 }  // namespace
@@ -71,6 +77,7 @@ void registerSimulateCommand(CLI::App& app) {
   sub->add_option("-o,--out", options->out_dir,
                   "Output folder: <scenario>/<controller>/log.csv and metrics.yaml")
       ->capture_default_str();
+  figures::addPlotFlag(*sub, options->plot);
   sub->callback([options] { runSimulate(*options); });
 }
 

@@ -18,6 +18,8 @@
 
 #include "cli.hpp"
 #include "commands.hpp"
+#include "figures/figures.hpp"
+#include "figures/plot_option.hpp"
 #include "flemc/core/atomic_file.hpp"
 #include "flemc/core/config.hpp"
 #include "flemc/optim/closed_loop_cost.hpp"
@@ -43,6 +45,7 @@ struct TuneCliOptions {
   std::string resume_dir;
   int threads = -1;  ///< -1: the config's tune.threads
   bool list_parameters = false;
+  bool plot = false;
 };
 
 /// Digits of the figures printed for reading (files carry exact values).
@@ -292,6 +295,7 @@ void runTune(const TuneCliOptions& cli) {
   writeCheckpoint(config, out_dir, sessions, TuneRunStatus::kFinished);
   std::cout << "wrote " << (out_dir / "gains.yaml").string() << ", "
             << (out_dir / "summary.yaml").string() << " and the history\n";
+  if (cli.plot) figures::plotOrFail([&] { return figures::writeTuneFigures(out_dir); });
 }
 
 }  // namespace
@@ -316,6 +320,7 @@ void registerTuneCommand(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   sub->add_flag("--list-parameters", options->list_parameters,
                 "Print the numbers each controller offers to the tuner and exit");
+  figures::addPlotFlag(*sub, options->plot);
   sub->callback([options] { runTune(*options); });
 }
 

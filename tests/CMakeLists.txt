@@ -18,7 +18,7 @@ endfunction()
 flemc_add_test_suite(core flemc::core)
 flemc_add_test_suite(planners flemc::planners NLopt::nlopt PkgConfig::IPOPT)
 flemc_add_test_suite(optim flemc::optim Ceres::ceres NLopt::nlopt)
-flemc_add_test_suite(apps flemc::core)
+flemc_add_test_suite(apps flemc::core flemc_figures)
 # The CLI tests run the flemc executable.
 if(TARGET flemc_apps_tests)
   add_dependencies(flemc_apps_tests flemc)
