@@ -15,6 +15,8 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
+#include <utility>
 #include <sstream>
 #include <system_error>
 
@@ -137,6 +139,35 @@ std::string gnuplotNumber(double value) {
   std::array<char, 32> buffer{};
   const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
   return std::string(buffer.data(), result.ptr);
+}
+
+std::string equalScaleRanges(const std::vector<const std::vector<double>*>& x,
+                             const std::vector<const std::vector<double>*>& y) {
+  constexpr double kMinSpanShare = 0.25;  // of the wider axis: at most 4:1
+  constexpr double kMargin = 0.05;        // share of the span left free on each side
+  constexpr double kMinSpan = 0.1;        // [m]: a single point still gets a panel
+  const auto extent = [](const std::vector<const std::vector<double>*>& series) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const auto* s : series) {
+      for (const double v : *s) {
+        if (std::isnan(v)) continue;
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+    }
+    return std::pair{lo, hi};
+  };
+  const auto [x_lo, x_hi] = extent(x);
+  const auto [y_lo, y_hi] = extent(y);
+  if (!std::isfinite(x_lo) || !std::isfinite(y_lo)) return "set size ratio -1\n";
+  const double widest = std::max({x_hi - x_lo, y_hi - y_lo, kMinSpan});
+  const auto range = [&](const char* axis, double lo, double hi) {
+    const double span = std::max(hi - lo, kMinSpanShare * widest) * (1.0 + 2.0 * kMargin);
+    const double mid = 0.5 * (lo + hi);
+    return std::string("set ") + axis + "range [" + gnuplotNumber(mid - 0.5 * span) + ":" +
+           gnuplotNumber(mid + 0.5 * span) + "]\n";
+  };
+  return range("x", x_lo, x_hi) + range("y", y_lo, y_hi) + "set size ratio -1\n";
 }
 
 std::string shortNumber(double value, int digits) {

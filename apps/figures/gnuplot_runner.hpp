@@ -57,6 +57,11 @@ std::string gnuplotString(std::string_view text);
 std::string gnuplotText(std::string_view text);
 /// A number in the shortest form that reads back to the same double.
 std::string gnuplotNumber(double value);
+/// gnuplot commands for a map view of (x, y) points with equal scales on both axes ("size
+/// ratio -1"); an axis whose span is tiny (a hover, a straight line) is widened to a quarter
+/// of the other's, so the panel stays readable instead of degenerating to a line.
+std::string equalScaleRanges(const std::vector<const std::vector<double>*>& x,
+                             const std::vector<const std::vector<double>*>& y);
 /// A number for reading in a label: `digits` significant digits.
 std::string shortNumber(double value, int digits = 3);
 

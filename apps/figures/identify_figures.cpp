@@ -54,6 +54,9 @@ FigureTable flaggedRows(const CsvTable& r, const std::string& flag, const std::s
                                           : (*sources[c - 2])[i] - (*sources[c - 1])[i]);
     }
   }
+  if (!out.columns[0].empty() && std::isnan(out.columns[0].back())) {
+    for (auto& c : out.columns) c.pop_back();  // no gap after the last stretch
+  }
   return out;
 }
 
@@ -71,6 +74,22 @@ AxisStats residualStats(const FigureTable& t, int axis) {
   }
   s.rms = s.count ? std::sqrt(s.rms / static_cast<double>(s.count)) : 0.0;
   return s;
+}
+
+/// Histogram of one axis's residual as a density over kHistogramBins bins spanning
+/// [-half_span, half_span] [1/(m/s^2)]; residuals outside count in the total, not in a bin.
+std::vector<double> residualDensity(const FigureTable& t, int axis, double half_span) {
+  std::vector<double> density(kHistogramBins, 0.0);
+  const double width = 2.0 * half_span / kHistogramBins;
+  std::size_t count = 0;
+  for (const double v : t.columns[static_cast<std::size_t>(3 * axis + 3)]) {
+    if (std::isnan(v)) continue;
+    ++count;
+    const double bin = std::floor((v + half_span) / width);
+    if (bin >= 0.0 && bin < kHistogramBins) density[static_cast<std::size_t>(bin)] += 1.0;
+  }
+  for (double& d : density) d = count ? d / (static_cast<double>(count) * width) : 0.0;
+  return density;
 }
 
 std::string column(int axis, int which) { return std::to_string(2 + 3 * axis + which); }
@@ -130,10 +149,15 @@ std::vector<Figure> identifyFigures(const fs::path& dir) {
     const AxisStats fs_stats = residualStats(fit, a);
     const AxisStats vs_stats = residualStats(val, a);
     const double rms = std::max(fs_stats.rms, vs_stats.rms);
-    const double width = rms > 0.0 ? 2.0 * kHistogramRmsSpan * rms / kHistogramBins : 1.0;
-    const auto density = [&](const AxisStats& s) {
-      return gnuplotNumber(s.count ? 1.0 / (static_cast<double>(s.count) * width) : 0.0);
-    };
+    const double half_span = rms > 0.0 ? kHistogramRmsSpan * rms : 1.0;
+    FigureTable histogram{"histogram_" + axis + ".csv",
+                          {"residual", "fit_density", "validation_density"},
+                          {{}, residualDensity(fit, a, half_span), residualDensity(val, a, half_span)}};
+    const double width = 2.0 * half_span / kHistogramBins;
+    for (int b = 0; b < kHistogramBins; ++b) histogram.columns[0].push_back(-half_span + (b + 0.5) * width);
+    res_figure.tables.push_back(histogram);
+    const std::string file = gnuplotString(histogram.file_name);
+    const std::string variance = gnuplotNumber(vs_stats.rms * vs_stats.rms);
     res_figure.script +=
         "set title 'residual of f_" + axis + " over time'\nset xlabel 't [s]'\nset ylabel 'f_" +
         axis + " residual [m/s^2]'\nset autoscale xfix\nset offsets 0, 0, graph 0.2, 0\n"
@@ -143,16 +167,12 @@ std::vector<Figure> identifyFigures(const fs::path& dir) {
         "0 with lines ls 9 notitle\n"
         "set title 'histogram of the f_" + axis + " residual'\nset xlabel 'f_" + axis +
         " residual [m/s^2]'\nset ylabel 'density [1/(m/s^2)]'\n"
-        "set xrange [" + gnuplotNumber(-kHistogramRmsSpan * rms) + ":" +
-        gnuplotNumber(kHistogramRmsSpan * rms) + "]\nset offsets 0, 0, graph 0.2, 0\n"
-        "w = " + gnuplotNumber(width) + "\nbin(x) = w * floor(x / w) + w / 2\n"
+        "set xrange [" + gnuplotNumber(-half_span) + ":" + gnuplotNumber(half_span) +
+        "]\nset offsets 0, 0, graph 0.2, 0\nset boxwidth " + gnuplotNumber(width) + "\n"
         "set style fill transparent solid 0.4 noborder\n"
-        "plot 'fit.csv' using (bin($" + column(a, 2) + ")):(" + density(fs_stats) +
-        ") smooth frequency with boxes ls 1 title 'fit part', 'validation.csv' using (bin($" +
-        column(a, 2) + ")):(" + density(vs_stats) +
-        ") smooth frequency with boxes ls 2 title 'held out', "
-        "exp(-x**2 / (2 * " + gnuplotNumber(vs_stats.rms * vs_stats.rms) + ")) / sqrt(2 * pi * " +
-        gnuplotNumber(vs_stats.rms * vs_stats.rms) + ") with lines ls 9 title 'normal, held-out RMS'\n"
+        "plot " + file + " using 1:2 with boxes ls 1 title 'fit part', " + file +
+        " using 1:3 with boxes ls 2 title 'held out', exp(-x**2 / (2 * " + variance +
+        ")) / sqrt(2 * pi * " + variance + ") with lines ls 9 title 'normal, held-out RMS'\n"
         "unset xrange\nset autoscale x\nset style fill empty\n";
   }
   std::vector<Figure> figures{fit_figure, res_figure};

@@ -137,12 +137,13 @@ std::vector<Figure> planFigures(const fs::path& plan_dir) {
       "set multiplot title " + gnuplotText(title) + " font ',14'\n"
       "set palette defined (0 '#2c7bb6', 0.5 '#ffd24d', 1 '#d7191c')\n"
       "set cblabel 'speed [m/s]'\n"
-      "set origin 0,0\nset size 0.5,0.95\nset size ratio -1\n"
+      "set origin 0,0\nset size 0.5,0.95\n" +
+      equalScaleRanges({&path.columns[1]}, {&path.columns[2]}) +
       "set title 'top view'\nset xlabel 'x [m]'\nset ylabel 'y [m]'\n"
       "set key below\n" + waypointLabels(waypoints, 3, 4) +
       "plot 'path.csv' using 2:3:5 with lines lw 3 lc palette title 'path (colour: speed)', " +
       waypointPlot(3, 4) +
-      "unset colorbox\nset size ratio 0\n"
+      "unset colorbox\nset size ratio 0\nset autoscale\n"
       "set origin 0.5,0.475\nset size 0.5,0.475\n"
       "set title 'side view (x-z)'\nset xlabel 'x [m]'\nset ylabel 'z [m]'\nunset key\n"
       "unset label\n" + waypointLabels(waypoints, 3, 5) +

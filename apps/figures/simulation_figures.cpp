@@ -148,13 +148,18 @@ Figure pathFigure(const ScenarioRuns& s) {
     }
     return plot + "\n";
   };
+  std::vector<const std::vector<double>*> xs, ys;
+  for (const auto& run : s.runs) {
+    for (const std::size_t c : {1, 4}) xs.push_back(&run.table.columns[c]);  // px, px_ref
+    for (const std::size_t c : {2, 5}) ys.push_back(&run.table.columns[c]);  // py, py_ref
+  }
   f.script = "set multiplot layout 1,2 title " +
              gnuplotText("Scenario " + s.scenario + ": reference and flown paths") +
              " font ',14'\nset key below\n"
-             "set title 'top view'\nset xlabel 'x [m]'\nset ylabel 'y [m]'\nset size ratio -1\n" +
-             view(2, 3) +
+             "set title 'top view'\nset xlabel 'x [m]'\nset ylabel 'y [m]'\n" +
+             equalScaleRanges(xs, ys) + view(2, 3) +
              "set title 'side view (x-z)'\nset xlabel 'x [m]'\nset ylabel 'z [m]'\n"
-             "set size ratio 0\n" + view(2, 4);
+             "set size ratio 0\nunset key\nset autoscale\n" + view(2, 4);
   return f;
 }
 
