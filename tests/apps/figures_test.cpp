@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -125,9 +126,10 @@ TEST_F(Figures, PlanDataSpeedTiltRatesAndWaypoints) {
     EXPECT_DOUBLE_EQ(w.columns[col(w, "y")][i], 2.0);
   }
   const FigureTable& l = table(figures[1], "limits.csv");
-  // Tilt from the body z axis of R = Rz(yaw) Ry(pitch) Rx(roll): z_B,z = cos(pitch) cos(roll).
+  // Tilt: angle of the body z axis R_WB e3 from the vertical, with the report's
+  // R_WB = Rx(roll) Ry(pitch) Rz(yaw) (README, Conventions): R_WB e3 = Rx(roll) Ry(pitch) e3.
   const double roll = 0.3, pitch = -0.4;
-  const double z_b[3] = {std::cos(roll) * std::sin(pitch), -std::sin(roll),
+  const double z_b[3] = {std::sin(pitch), -std::sin(roll) * std::cos(pitch),
                          std::cos(roll) * std::cos(pitch)};
   const double tilt = std::atan2(std::hypot(z_b[0], z_b[1]), z_b[2]);
   for (std::size_t i = 0; i < l.columns[0].size(); ++i) {
@@ -240,6 +242,18 @@ TEST_F(Figures, PlanPlotEndToEndAndWithoutGnuplot) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err.find("gnuplot"), std::string::npos) << "gnuplot warned: " << r.err;
   for (const char* f : {"plan_path.png", "plan_limits.png"}) EXPECT_TRUE(isPng(out / f)) << f;
+  // The plotted tilt peaks where the planner's own feasibility check says: both sample the
+  // same smooth curve (100 Hz here, ~120 points per segment there), so the peaks agree to the
+  // curvature times the squared sample spacing, well below 1e-3 rad.
+  constexpr double kSampledPeak_rad = 1e-3;
+  const auto figures = planFigures(out);
+  const FigureTable& l = table(figures[1], "limits.csv");
+  const auto& tilt = l.columns[col(l, "tilt")];
+  const std::string summary = slurp(out / "summary.yaml");
+  const std::size_t at = summary.find("max_tilt: {value: ");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_NEAR(*std::max_element(tilt.begin(), tilt.end()), std::stod(summary.substr(at + 18)),
+              kSampledPeak_rad);
 
   const fs::path bare = dir_ / "bare";
   r = run("plan '" + demo + "' -o '" + bare.string() + "' --plot", "PATH=/nonexistent");
