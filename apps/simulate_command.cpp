@@ -25,10 +25,25 @@ namespace fs = std::filesystem;
 struct SimulateOptions {
   std::string config_file;
   std::string out_dir = "out/sim";
+  std::string trajectory_file;  ///< replaces the config's reference when given
+  std::string gains_file;       ///< replaces the config's controller: section when given
 };
 
+/// The config with the command line's overrides applied.
+Config loadWithOverrides(const SimulateOptions& options) {
+  Config config = loadConfigFile(options.config_file);
+  if (!options.trajectory_file.empty()) {
+    // Relative to the working directory (a command-line path), not to the config.
+    config.simulation.trajectory = fs::absolute(options.trajectory_file).string();
+    config.simulation.hover.reset();
+    config.simulation.figure_eight.reset();
+  }
+  if (!options.gains_file.empty()) config.controller = loadControllerFile(options.gains_file);
+  return config;
+}
+
 void runSimulate(const SimulateOptions& options) {
-  const Config config = loadConfigFile(options.config_file);
+  const Config config = loadWithOverrides(options);
   const fs::path config_dir = fs::absolute(options.config_file).parent_path();
   const std::unique_ptr<FlatReference> reference = makeSimulationReference(config, config_dir);
   const fs::path out_dir(options.out_dir);
@@ -40,9 +55,9 @@ void runSimulate(const SimulateOptions& options) {
     ClosedLoopSimulator simulator(config.vehicle, scenario);
     log.reserve(simulator.logRowCount(*reference));
     for (const ControllerKind kind : sim.controllers) {
-      const std::unique_ptr<Controller> controller = makeController(kind, config, scenario);
       SimulationRecord record{scenario.name, std::string(enumName(kind)), {}};
       try {
+        const std::unique_ptr<Controller> controller = makeController(kind, config, scenario);
         record.result = simulator.run(*controller, *reference, sim.write_logs ? &log : nullptr);
       } catch (const std::invalid_argument& e) {
         throw CommandError(kExitUsageError, "simulate: scenario " + scenario.name + ": " + e.what());
@@ -71,6 +86,16 @@ void registerSimulateCommand(CLI::App& app) {
   sub->add_option("-o,--out", options->out_dir,
                   "Output folder: <scenario>/<controller>/log.csv and metrics.yaml")
       ->capture_default_str();
+  sub->add_option("--trajectory", options->trajectory_file,
+                  "Reference: a trajectory.yaml from `flemc plan` (replaces the config's "
+                  "simulation.trajectory, hover, figure_eight or plan: reference)")
+      ->check(CLI::ExistingFile)
+      ->type_name("FILE");
+  sub->add_option("--gains", options->gains_file,
+                  "Controller gains: a gains.yaml from `flemc tune` (replaces the config's "
+                  "controller: section)")
+      ->check(CLI::ExistingFile)
+      ->type_name("FILE");
   sub->callback([options] { runSimulate(*options); });
 }
 

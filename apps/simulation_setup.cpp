@@ -1,14 +1,60 @@
 #include "simulation_setup.hpp"
 
+#include <iostream>
+#include <optional>
+#include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "cli.hpp"
 #include "flemc/core/figure_eight_reference.hpp"
 #include "flemc/core/fl_emc_controller.hpp"
 #include "flemc/core/hover_reference.hpp"
 #include "flemc/core/se3_controller.hpp"
+#include "flemc/planners/plan_request.hpp"
+#include "flemc/planners/trajectory_file.hpp"
 
 namespace flemc::cli {
+
+namespace {
+
+/// A trajectory.yaml written by `flemc plan`.
+std::unique_ptr<FlatReference> trajectoryFileReference(const std::filesystem::path& file) {
+  if (file.extension() != ".yaml" && file.extension() != ".yml") {
+    throw CommandError(kExitUsageError,
+                       "simulation.trajectory: " + file.string() +
+                           ": expected the trajectory.yaml of `flemc plan` (the polynomials; "
+                           "trajectory.csv holds samples, not a reference to fly)");
+  }
+  try {
+    return std::make_unique<PlannedTrajectory>(readTrajectoryYaml(file));
+  } catch (const TrajectoryFileError& e) {
+    throw CommandError(kExitUsageError, std::string("simulation.trajectory: ") + e.what());
+  }
+}
+
+/// The config's plan: section, planned as `flemc plan` would.
+std::unique_ptr<FlatReference> plannedReference(const Config& config) {
+  std::optional<PlanResult> planned;
+  try {
+    const PlanRequest request = planRequestFromConfig(config.plan, config.vehicle);
+    planned = planTrajectory(request, config.vehicle);
+  } catch (const std::invalid_argument& e) {
+    throw CommandError(kExitUsageError, std::string("simulate: plan: ") + e.what());
+  }
+  const AllocationSummary& a = planned->allocation;
+  if (a.status == AllocationStatus::kSolverFailure) {
+    throw CommandError(kExitRuntimeFailure,
+                       "simulate: plan: time allocation failed: " + a.message);
+  }
+  if (!a.feasibility.feasible) {
+    std::cerr << "flemc: warning: the planned reference violates limits: "
+              << a.feasibility.violations() << "\n";
+  }
+  return std::make_unique<PlannedTrajectory>(std::move(planned->trajectory));
+}
+
+}  // namespace
 
 std::unique_ptr<FlatReference> makeSimulationReference(const Config& config,
                                                        const std::filesystem::path& config_dir) {
@@ -22,14 +68,13 @@ std::unique_ptr<FlatReference> makeSimulationReference(const Config& config,
     return std::make_unique<FigureEightReference>(f.center_W_m, f.amplitude_m.head<2>(),
                                                   f.period_s, f.psi_rad, f.duration_s);
   }
-  if (sim.trajectory) {
-    const std::filesystem::path file = config_dir / *sim.trajectory;
-    throw CommandError(kExitUsageError, "simulation.trajectory: reading trajectory files (" +
-                                            file.string() + ") needs the planner (issue 3)");
+  if (sim.trajectory) return trajectoryFileReference(config_dir / *sim.trajectory);
+  if (config.plan.waypoints_m.empty()) {
+    throw CommandError(kExitUsageError,
+                       "simulation: no reference: give simulation.trajectory, hover or "
+                       "figure_eight, or a plan: section with waypoints");
   }
-  throw CommandError(kExitUsageError,
-                     "simulation: no reference: give simulation.trajectory, hover or figure_eight "
-                     "(a plan: section needs the planner, issue 3)");
+  return plannedReference(config);
 }
 
 std::unique_ptr<Controller> makeController(ControllerKind kind, const Config& config,

@@ -12,9 +12,11 @@
 
 namespace flemc::cli {
 
-/// The reference of config.simulation: a hover point, a trajectory file (relative paths
-/// against config_dir), or the config's plan: section. Throws CommandError (exit 2) when the
-/// reference cannot be built from the config.
+/// The reference of config.simulation: a hover point, a figure-eight, a trajectory.yaml from
+/// `flemc plan` (relative paths against config_dir), or, with none of these, the config's plan:
+/// section planned as `flemc plan` does. Throws CommandError: exit 2 when the config or the
+/// trajectory file cannot give a reference (the message names the file or key), 1 when the
+/// planner's solver fails.
 std::unique_ptr<FlatReference> makeSimulationReference(const Config& config,
                                                        const std::filesystem::path& config_dir);
 

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include "flemc/core/normal_form.hpp"
 #include "flemc/core/rotations.hpp"
@@ -86,6 +87,8 @@ void FlEmcController::reset(const FlatReference& reference) {
   zeta_ = std::clamp(zeta_, zeta_min_, zeta_max_);
   zeta_held_ = zeta_;
   R_WB_ = rotationFromEulerXyz(euler_xyz_);
+  extension_history_.fill(ExtensionSample{zeta_, zeta_held_, chi_});
+  extension_newest_ = 0;
   // Until the first valid step, the command that flies the reference's start.
   const MixerResult hover =
       mixer_.mix(vehicle_.mass_kg * zeta_,
@@ -132,6 +135,12 @@ void FlEmcController::seed(const Measurements& m, const Fresh& fresh, const Flat
   if (have_attitude_) x0(0) = y.psi + wrapAngle(euler_xyz_.z() - y.psi);
   channels_[kPsi].reset(channelDesign(kPsi), x0);
   seeded_ = true;
+}
+
+const FlEmcController::ExtensionSample& FlEmcController::extensionAgo(int steps_ago) const {
+  constexpr int kSize = static_cast<int>(std::tuple_size_v<decltype(extension_history_)>);
+  const int k = std::clamp(steps_ago, 0, kSize - 1);
+  return extension_history_[(extension_newest_ - k + kSize) % kSize];
 }
 
 RotorSpeeds FlEmcController::holdLastCommand() {
@@ -233,12 +242,23 @@ RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& 
   // acceleration at t_i has zeta(t_i): the known difference is added to the specific force. Jerk
   // takes that corrected specific force along z_B for zeta (the controller's zeta without an
   // accelerometer) and the controller's chi.
-  const Vec3 f_B =
-      have_accel_ ? Vec3(accel_B_ + Vec3(0.0, 0.0, zeta_ - zeta_held_)) : Vec3(0.0, 0.0, zeta_);
+  // With latency, an output of delay d describes step i - d: the controller's terms come from
+  // the extension history at that step.
+  {
+    constexpr int kSize = static_cast<int>(std::tuple_size_v<decltype(extension_history_)>);
+    extension_newest_ = (extension_newest_ + 1) % kSize;
+    extension_history_[extension_newest_] = ExtensionSample{zeta_, zeta_held_, chi_};
+  }
+  const ExtensionSample& at_accel = extensionAgo(design_.delays().position[2]);
+  const ExtensionSample& at_jerk = extensionAgo(design_.delays().position[3]);
+  const Vec3 f_B = have_accel_
+                       ? Vec3(accel_B_ + Vec3(0.0, 0.0, at_accel.zeta - at_accel.zeta_held))
+                       : Vec3(0.0, 0.0, at_accel.zeta);
   const Vec3 a_measured_W = R_WB_ * f_B + gravityW();
-  const double zeta_for_jerk = f_B.z();
+  const double zeta_for_jerk =
+      have_accel_ ? accel_B_.z() + at_jerk.zeta - at_jerk.zeta_held : at_jerk.zeta;
   const Vec3 s_measured_W =
-      R_WB_ * Vec3(gyro_B_.y() * zeta_for_jerk, -gyro_B_.x() * zeta_for_jerk, chi_);
+      R_WB_ * Vec3(gyro_B_.y() * zeta_for_jerk, -gyro_B_.x() * zeta_for_jerk, at_jerk.chi);
   for (int axis = 0; axis < 3; ++axis) {
     const std::array<double, kPositionChainOrder> value{m.p_W[axis], 0.0, a_measured_W[axis],
                                                         s_measured_W[axis]};

@@ -16,17 +16,34 @@ FlEmcOptions validated(const FlEmcOptions& options, double control_rate_hz) {
                                 std::to_string(control_rate_hz) + " Hz");
   }
   options.validate();
+  const MeasurementLatency& l = options.measurement_latency;
+  const std::pair<const char*, double> latencies[] = {{"position", l.position_s},
+                                                       {"attitude", l.attitude_s},
+                                                       {"gyro", l.gyro_s},
+                                                       {"accelerometer", l.accelerometer_s}};
+  for (const auto& [key, latency_s] : latencies) {
+    const double steps = std::round(latency_s * control_rate_hz);
+    if (steps > kMaxCompensatedDelay) {
+      throw std::invalid_argument(
+          std::string("controller.fl_emc.measurement_latency.") + key + ": " +
+          std::to_string(latency_s) + " s is " + std::to_string(static_cast<long>(steps)) +
+          " control steps at " + std::to_string(control_rate_hz) + " Hz, more than the " +
+          std::to_string(kMaxCompensatedDelay) + " the predictor compensates");
+    }
+  }
   return options;
 }
 
 EmcChannelDesign makeGroup(const ChannelGroupOptions& group, int chain_order,
                            const MeasuredDerivatives& measured, DisturbanceOrder disturbance,
+                           const std::array<int, kMaxChainOrder>& delay_by_derivative,
                            double step_s) {
   EmbeddedModelSpec spec;
   spec.chain_order = chain_order;
   spec.disturbance_order = disturbance;
   spec.measured = measured;
   spec.step_s = step_s;
+  for (int j = 0; j < measured.count; ++j) spec.delay_steps[j] = delay_by_derivative[measured.index[j]];
   const int num_states = chain_order + stateCount(disturbance);
   const auto control = group.control.eigenvalues(chain_order, step_s);
   const auto predictor = group.predictor.eigenvalues(num_states, step_s);
@@ -40,7 +57,23 @@ int steps(double latency_s, double step_s) {
   return static_cast<int>(std::lround(latency_s / step_s));
 }
 
+OutputDelays latencyDelays(const MeasurementLatency& l, double step_s) {
+  return outputDelaySteps(l.position_s, l.attitude_s, l.gyro_s, l.accelerometer_s, step_s);
+}
+
 }  // namespace
+
+OutputDelays outputDelaySteps(double position_latency_s, double attitude_latency_s,
+                              double gyro_latency_s, double accelerometer_latency_s,
+                              double step_s) {
+  const int attitude = steps(attitude_latency_s, step_s);
+  OutputDelays d;
+  d.position = {steps(position_latency_s, step_s), 0,
+                std::max(attitude, steps(accelerometer_latency_s, step_s)),
+                std::max(attitude, steps(gyro_latency_s, step_s))};
+  d.yaw = {attitude, std::max(attitude, steps(gyro_latency_s, step_s)), 0, 0};
+  return d;
+}
 
 const char* describe(ChannelGroup group) {
   switch (group) {
@@ -57,15 +90,16 @@ const char* describe(ChannelGroup group) {
 FlEmcDesign::FlEmcDesign(const FlEmcOptions& options, double control_rate_hz)
     : options_(validated(options, control_rate_hz)),
       step_s_(1.0 / control_rate_hz),
-      groups_{
-          makeGroup(options_.horizontal, kMaxChainOrder,
-                    measuredDerivatives(options_.position_measurements),
-                    options_.disturbanceOrder(), step_s_),
-          makeGroup(options_.vertical, kMaxChainOrder,
-                    measuredDerivatives(options_.position_measurements),
-                    options_.disturbanceOrder(), step_s_),
-          makeGroup(options_.yaw, kYawChainOrder, measuredDerivatives(options_.yaw_measurements),
-                    options_.disturbanceOrder(), step_s_)} {}
+      delays_(latencyDelays(options_.measurement_latency, step_s_)),
+      groups_{makeGroup(options_.horizontal, kMaxChainOrder,
+                        measuredDerivatives(options_.position_measurements),
+                        options_.disturbanceOrder(), delays_.position, step_s_),
+              makeGroup(options_.vertical, kMaxChainOrder,
+                        measuredDerivatives(options_.position_measurements),
+                        options_.disturbanceOrder(), delays_.position, step_s_),
+              makeGroup(options_.yaw, kYawChainOrder,
+                        measuredDerivatives(options_.yaw_measurements),
+                        options_.disturbanceOrder(), delays_.yaw, step_s_)} {}
 
 FlEmcLoopConditions FlEmcLoopConditions::fromScenario(const Scenario& scenario,
                                                       const Vehicle& nominal) {
@@ -95,20 +129,17 @@ FlEmcLoopConditions FlEmcLoopConditions::fromScenario(const Scenario& scenario,
 FlEmcStability checkFlEmcStability(const FlEmcDesign& design,
                                    const FlEmcLoopConditions& conditions) {
   const double T = design.step_s();
-  const int attitude_delay = steps(conditions.attitude_latency_s, T);
   // Outputs by chain derivative (position channels: r, -, a, s; yaw: psi, eta) and the sensor
-  // behind each: its rate, and its latency (derived outputs: the larger of it and the
-  // attitude's, which the controller holds between samples).
+  // behind each: its rate, and its latency (outputDelaySteps).
   const std::array<double, 4> position_rate{
       conditions.position_rate_hz, 0.0, conditions.accelerometer_rate_hz, conditions.gyro_rate_hz};
-  const std::array<int, 4> position_delay{
-      steps(conditions.position_latency_s, T), 0,
-      std::max(attitude_delay, steps(conditions.accelerometer_latency_s, T)),
-      std::max(attitude_delay, steps(conditions.gyro_latency_s, T))};
   const std::array<double, 4> yaw_rate{conditions.attitude_rate_hz, conditions.gyro_rate_hz, 0.0,
                                        0.0};
-  const std::array<int, 4> yaw_delay{
-      attitude_delay, std::max(attitude_delay, steps(conditions.gyro_latency_s, T)), 0, 0};
+  const OutputDelays delays =
+      outputDelaySteps(conditions.position_latency_s, conditions.attitude_latency_s,
+                       conditions.gyro_latency_s, conditions.accelerometer_latency_s, T);
+  const std::array<int, 4>& position_delay = delays.position;
+  const std::array<int, 4>& yaw_delay = delays.yaw;
 
   FlEmcStability result;
   for (int g = 0; g < kNumChannelGroups; ++g) {

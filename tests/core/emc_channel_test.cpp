@@ -219,5 +219,122 @@ TEST(EmcChannel, TracksExactlyWhenTruthIsTheEmbeddedModel) {
   }
 }
 
+TEST(EmcChannel, DelayedPredictorIsTheUndelayedOnePredictedForward) {
+  // Independent computation of the documented latency compensation (emc_channel.hpp), with
+  // dense matrices of the model: a delay-free predictor fed every output's sample D steps after
+  // it describes (D the largest delay; the first D steps: the first command, no sample), then
+  // predicted forward over the last D commands. Different delays per output, a slow position
+  // sensor (gaps, so the scheduled gains are exercised) and an arbitrary command sequence.
+  // Both are the same arithmetic in a different order: agreement to round-off, relative to
+  // the state's size (states are O(1) up to O(T^-3) for the high derivatives).
+  constexpr double kRoundOffRelative = 1e-9;
+  constexpr double kStep = 0.002;
+  constexpr int kSteps = 600;
+  constexpr int kPositionPeriod = 3;
+  for (const Case& c : allCases()) {
+    for (const std::array<int, 4>& delays :
+         {std::array<int, 4>{4, 0, 0, 0}, std::array<int, 4>{2, 5, 1, 0},
+          std::array<int, 4>{0, 3, 3, 0}, std::array<int, 4>{7, 7, 7, 7}}) {
+      const int n = c.chain_order;
+      const int N = n + stateCount(c.disturbance);
+      EmbeddedModelSpec spec = specOf(c, kStep);
+      const int p = spec.measured.count;
+      int D = 0;
+      for (int j = 0; j < p; ++j) {
+        spec.delay_steps[j] = delays[j];
+        D = std::max(D, delays[j]);
+      }
+      const EmcChannelDesign design(spec, std::span(kControl.data(), n),
+                                    std::span(kPredictor.data(), N));
+      const EmbeddedModel& m = design.model();
+      const Eigen::MatrixXd A = m.A;
+      const Eigen::VectorXd B = m.B;
+      // What the outputs describe at step k, and whether output j is sampled then.
+      const auto y = [&](int j, int k) { return std::sin(0.013 * k + j) * (1.0 + j); };
+      const auto sampled = [&](int j, int k) { return j > 0 || k % kPositionPeriod == 0; };
+      const auto w = [&](int k) { return 0.5 * std::cos(0.021 * std::max(k, 0)) + 0.1; };
+
+      EmcChannel channel;
+      EmcVector x0 = EmcVector::Zero(N);
+      x0(0) = 0.2;
+      channel.reset(design, x0);
+      Eigen::VectorXd x_ref = x0;  // the delay-free predictor, D steps behind
+      std::array<int, kMaxEmcOutputs> since{};
+      double worst = 0.0;
+      for (int i = 0; i < kSteps; ++i) {
+        // The channel receives, at step i, output j's sample taken at i - delay_j.
+        EmcOutputVector y_in(p);
+        FreshSamples fresh{};
+        for (int j = 0; j < p; ++j) {
+          const int k = i - delays[j];
+          fresh[j] = k >= 0 && sampled(j, k);
+          y_in(j) = fresh[j] ? y(j, k) : 0.0;
+        }
+        channel.predict(design, w(i), y_in, fresh);
+        // The reference: step i processes what describes i - D.
+        Eigen::VectorXd correction = Eigen::VectorXd::Zero(N);
+        for (int j = 0; j < p; ++j) {
+          ++since[j];
+          const int k = i - D;
+          if (k < 0 || !sampled(j, k)) continue;
+          const double innovation = y(j, k) - x_ref(m.spec.measured.index[j]);
+          correction += Eigen::VectorXd(design.predictorGain(since[j]).col(j)) * innovation;
+          since[j] = 0;
+        }
+        x_ref = A * x_ref + B * w(i - D) + correction;
+        Eigen::VectorXd predicted = x_ref;
+        for (int k = i - D + 1; k <= i; ++k) predicted = A * predicted + B * w(k);
+        for (int s = 0; s < N; ++s) {
+          worst = std::max(worst, std::abs(channel.state()(s) - predicted(s)) /
+                                      std::max(1.0, std::abs(predicted(s))));
+        }
+      }
+      EXPECT_LT(worst, kRoundOffRelative)
+          << "n " << n << " N " << N << " p " << p << " delays " << delays[0] << delays[1]
+          << delays[2];
+    }
+  }
+}
+
+TEST(EmcChannel, CompensatedLatencyConvergesLikeNoLatency) {
+  // Closed loop around the embedded model itself with every output D steps late: with the
+  // compensation the loop is the delay-free one with the predictor D steps behind, so the
+  // initial errors decay as designed and the state converges to round-off like the
+  // delay-free loop (PredictorConvergesOnNoiseFreeData's bound).
+  constexpr double kRoundOff = 1e-13;
+  constexpr double kStep = 0.002;
+  constexpr int kDelay = 6;
+  const double fastest_rate = (1.0 - 0.8) / kStep;
+  for (const Case& c : allCases()) {
+    const int n = c.chain_order;
+    const int N = n + stateCount(c.disturbance);
+    EmbeddedModelSpec spec = specOf(c, kStep);
+    for (int j = 0; j < spec.measured.count; ++j) spec.delay_steps[j] = kDelay;
+    const EmcChannelDesign design(spec, std::span(kControl.data(), n),
+                                  std::span(kClusteredPredictor.data(), N));
+    LinearPlant plant{design.model(), EmcVector::Zero(N)};
+    plant.x(0) = 0.5;
+    plant.x(n) = 0.8;
+    std::vector<EmcOutputVector> outputs;
+    EmcChannel channel;
+    channel.reset(design, EmcVector::Zero(N));
+    for (int i = 0; i < 3000; ++i) {
+      EmcVector x_ref = EmcVector::Zero(n);
+      x_ref(0) = 0.3 * std::sin(0.01 * i);
+      const double w = channel.control(design, x_ref, 0.0);
+      outputs.push_back(plant.outputs());
+      FreshSamples fresh{};
+      for (int j = 0; j < design.model().num_outputs; ++j) fresh[j] = i >= kDelay;
+      channel.predict(design, w, outputs[std::max(i - kDelay, 0)], fresh);
+      plant.step(w);
+    }
+    SCOPED_TRACE(::testing::Message() << "n " << n << " N " << N);
+    for (int k = 0; k < N; ++k) {
+      EXPECT_NEAR(channel.state()(k), plant.x(k), kRoundOff * std::pow(fastest_rate, k))
+          << "state " << k;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace flemc

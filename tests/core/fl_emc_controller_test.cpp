@@ -297,5 +297,58 @@ TEST(FlEmcOptions, ValidationNamesTheKey) {
   EXPECT_THROW(FlEmcController(FlEmcOptions{}, Vehicle{}, 0.0), std::invalid_argument);
 }
 
+TEST(FlEmcClosedLoop, CompensatedSensorLatencyConvergesAsWithoutLatency) {
+  // Truth = the controller's model (ideal scenario), started 0.3 m and 0.2 rad off a hover
+  // point, every sensor late (position 10 ms, attitude 4 ms, gyro 2 ms, accelerometer 6 ms:
+  // 5, 2, 1 and 3 control steps). With the latencies in measurement_latency the predictors run
+  // in the past and predict forward: the transient is the delay-free one shifted by a few
+  // steps, and after it the error is as small as without latency. Uncompensated, the same
+  // latencies are model error the loop has to live with.
+  const Vehicle v;
+  constexpr double kDuration = 10.0;
+  constexpr double kConvergedM = 1e-6;
+  constexpr double kConvergedRad = 1e-6;
+  constexpr double kUncompensatedFactor = 10.0;
+  const HoverReference reference(Vec3(0.0, 0.0, 1.0), 0.0, kDuration);
+  Scenario scenario = testing::idealScenario(kDuration);
+  scenario.initial_error.position_W_m = Vec3(0.3, -0.2, 0.1);
+  scenario.initial_error.attitude_B_rad = Vec3(0.0, 0.0, 0.2);
+  scenario.metrics_start_s = 8.0;
+  const SimulationResult no_latency = fly(FlEmcOptions{}, v, scenario, reference);
+  scenario.sensors.position.latency_s = 0.010;
+  scenario.sensors.attitude.latency_s = 0.004;
+  scenario.sensors.gyro.latency_s = 0.002;
+  scenario.sensors.accelerometer.latency_s = 0.006;
+  const SimulationResult uncompensated = fly(FlEmcOptions{}, v, scenario, reference);
+  FlEmcOptions compensating;
+  compensating.measurement_latency = {0.010, 0.004, 0.002, 0.006};
+  const SimulationResult compensated = fly(compensating, v, scenario, reference);
+  ASSERT_FALSE(no_latency.metrics.diverged);
+  ASSERT_FALSE(compensated.metrics.diverged) << describe(compensated.cause);
+  // Without latency the loop has converged to round-off by 8 s.
+  EXPECT_LT(no_latency.metrics.max_position_error_m, kConvergedM);
+  EXPECT_LT(compensated.metrics.max_position_error_m, kConvergedM);
+  EXPECT_LT(compensated.metrics.rms_yaw_error_rad, kConvergedRad);
+  EXPECT_GT(uncompensated.metrics.max_position_error_m, kUncompensatedFactor *
+                                                            compensated.metrics.max_position_error_m);
+}
+
+TEST(FlEmcOptions, LatencyBeyondTheCompensatedDelayIsRejectedNamingTheKey) {
+  FlEmcOptions options;
+  options.measurement_latency.gyro_s = 0.1;  // 50 steps at 500 Hz
+  try {
+    FlEmcController controller(options, Vehicle{}, 500.0);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("controller.fl_emc.measurement_latency.gyro"),
+              std::string::npos)
+        << e.what();
+  }
+  FlEmcController fine(options, Vehicle{}, 200.0);  // 20 steps at 200 Hz
+  EXPECT_EQ(fine.design().delays().position[3], 20);
+  EXPECT_EQ(fine.design().delays().yaw[1], 20);
+  EXPECT_EQ(fine.design().delays().position[0], 0);
+}
+
 }  // namespace
 }  // namespace flemc

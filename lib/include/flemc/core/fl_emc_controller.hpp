@@ -17,6 +17,10 @@
 //   5. mix [thrust, J^ u] to rotor speeds; the command actually realised (after the mixer and the
 //      clamp) drives the predictors, so saturation does not wind up the disturbance estimates;
 //   6. every predictor advances one step, corrected by the outputs that have a fresh sample.
+// Sensor latency (options.measurement_latency): the channels' predictors run in the past by the
+// delays (emc_channel.hpp); the controller's own terms of a derived output (the thrust step
+// between accelerometer sample and chain, chi in the jerk) are taken from as many steps ago as
+// the output is old, from a short history of the dynamic extension.
 // Outside D (theta^ at +-pi/2, non-finite numbers) the last valid command is held and flagged.
 // update() allocates nothing.
 
@@ -73,6 +77,16 @@ class FlEmcController final : public Controller {
   void seed(const Measurements& m, const Fresh& fresh, const FlatOutputs& reference);
   RotorSpeeds holdLastCommand();
 
+  /// The dynamic extension at one control instant: zeta, chi at t_i and the thrust / m^ held
+  /// over the step before it.
+  struct ExtensionSample {
+    double zeta = kGravity;
+    double zeta_held = kGravity;
+    double chi = 0.0;
+  };
+  /// The sample `steps_ago` control steps before the newest (clamped to the history).
+  const ExtensionSample& extensionAgo(int steps_ago) const;
+
   FlEmcDesign design_;
   Vehicle vehicle_;
   ExtendedModel model_;
@@ -95,6 +109,8 @@ class FlEmcController final : public Controller {
   bool have_accel_ = false;
   RotorSpeeds last_command_ = RotorSpeeds::Zero();
   FlEmcTelemetry telemetry_;
+  std::array<ExtensionSample, kMaxCompensatedDelay + 1> extension_history_{};
+  int extension_newest_ = 0;
 };
 
 }  // namespace flemc

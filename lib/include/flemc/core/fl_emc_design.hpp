@@ -18,19 +18,37 @@ enum class ChannelGroup { kHorizontal = 0, kVertical = 1, kYaw = 2 };
 inline constexpr int kNumChannelGroups = 3;
 const char* describe(ChannelGroup group);
 
+/// Measurement delay [control steps] of every chain derivative a channel group can measure:
+/// position channels r, -, a, s; yaw psi, eta. Derived outputs (acceleration from the
+/// accelerometer and the attitude, jerk and heading rate from the gyro and the attitude) take
+/// the larger delay of their two sensors, because the controller holds the attitude between
+/// samples.
+struct OutputDelays {
+  std::array<int, kMaxChainOrder> position{};
+  std::array<int, kMaxChainOrder> yaw{};
+};
+/// Latencies [s] rounded to steps of step_s.
+OutputDelays outputDelaySteps(double position_latency_s, double attitude_latency_s,
+                              double gyro_latency_s, double accelerometer_latency_s,
+                              double step_s);
+
 class FlEmcDesign {
  public:
-  /// Validates the options (ConfigError naming the key) and control_rate_hz > 0
-  /// (std::invalid_argument), then places K and L for every group.
+  /// Validates the options (ConfigError naming the key), control_rate_hz > 0 and the latencies
+  /// within kMaxCompensatedDelay steps (std::invalid_argument naming the key), then places K and
+  /// L for every group, with the latencies' delays in the channel specs.
   FlEmcDesign(const FlEmcOptions& options, double control_rate_hz);
 
   const EmcChannelDesign& group(ChannelGroup g) const { return groups_[static_cast<int>(g)]; }
   const FlEmcOptions& options() const { return options_; }
   double step_s() const { return step_s_; }
+  /// The compensated delays of options().measurement_latency.
+  const OutputDelays& delays() const { return delays_; }
 
  private:
   FlEmcOptions options_;
   double step_s_;
+  OutputDelays delays_;
   std::array<EmcChannelDesign, kNumChannelGroups> groups_;
 };
 

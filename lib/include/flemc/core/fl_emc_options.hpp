@@ -89,6 +89,28 @@ struct ChannelGroupOptions {
   bool operator==(const ChannelGroupOptions&) const = default;
 };
 
+/// The latency of each sensor as the controller believes it (the controller never reads the
+/// simulated truth's sensor settings): the state predictors run that many control steps in the
+/// past and predict forward over the commands since (emc_channel.hpp), so a known latency costs
+/// no stability. Rounded to control steps; a derived output (acceleration, jerk, heading rate)
+/// takes the larger latency of its sensor and the attitude sensor.
+struct MeasurementLatency {
+  double position_s = 0.0;
+  double attitude_s = 0.0;
+  double gyro_s = 0.0;
+  double accelerometer_s = 0.0;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("position", position_s, "position sensor latency [s]", NonNegative{});
+    v.field("attitude", attitude_s, "attitude sensor latency [s]", NonNegative{});
+    v.field("gyro", gyro_s, "gyro latency [s]", NonNegative{});
+    v.field("accelerometer", accelerometer_s, "accelerometer latency [s]", NonNegative{});
+  }
+
+  bool operator==(const MeasurementLatency&) const = default;
+};
+
 /// Defaults: chosen for the hummingbird at 500 Hz with the default sensors (position 200 Hz,
 /// attitude 500 Hz, accelerometer and gyro 1 kHz) and its rotor lag (12.5/25 ms), on an
 /// aggressive figure-eight with 15 % mass and inertia mismatch, wind and sensor noise: the
@@ -103,6 +125,7 @@ struct FlEmcOptions {
   bool cancel_known_terms = true;
   PositionMeasurementSet position_measurements = PositionMeasurementSet::kPositionAcceleration;
   YawMeasurementSet yaw_measurements = YawMeasurementSet::kAngleRate;
+  MeasurementLatency measurement_latency;
   /// zeta (collective thrust / mass) is kept in [min_thrust_to_weight g, max_thrust_fraction
   /// zeta_max]: positive (FL domain) and below the rotors' limit with room for torque.
   double min_thrust_to_weight = 0.2;
@@ -121,6 +144,8 @@ struct FlEmcOptions {
     v.field("position_measurements", position_measurements,
             "what corrects the position channels' predictors");
     v.field("yaw_measurements", yaw_measurements, "what corrects the yaw predictor");
+    v.field("measurement_latency", measurement_latency,
+            "sensor latencies the predictors compensate, rounded to control steps (at most 32) [s]");
     v.field("min_thrust_to_weight", min_thrust_to_weight,
             "lowest collective thrust, as a fraction of the weight", InRange{0.01, 1.0});
     v.field("max_thrust_fraction", max_thrust_fraction,

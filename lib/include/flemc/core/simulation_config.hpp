@@ -2,7 +2,7 @@
 // The `simulation:` configuration section (what `flemc simulate` runs):
 //   simulation:
 //     controllers: [fl_emc, se3]            # one run per controller and scenario
-//     trajectory: out/plan/trajectory.yaml  # the reference: a file from `flemc plan` (.yaml/.csv)
+//     trajectory: out/plan/trajectory.yaml  # the reference: trajectory.yaml from `flemc plan`
 //     hover: {position: [0, 0, 1], yaw: 0, duration: 10}  # or hold a point
 //     figure_eight: {amplitude: [2, 1, 0], period: 5}     # or an analytic figure-eight
 //                                           # (neither: the config's plan: section)
@@ -67,7 +67,7 @@ struct FigureEightSpec {
 
 struct SimulationConfig {
   std::vector<ControllerKind> controllers{ControllerKind::kFlEmc, ControllerKind::kSe3};
-  /// The reference: a trajectory file written by `flemc plan` (.yaml or .csv, relative to the
+  /// The reference: the trajectory.yaml written by `flemc plan` (relative to the
   /// config's folder), or a hover point; neither: the config's plan: section.
   std::optional<std::string> trajectory;
   std::optional<HoverReferenceSpec> hover;
@@ -80,7 +80,7 @@ struct SimulationConfig {
     v.field("controllers", controllers, "controllers to run side by side: fl_emc, se3",
             NonEmpty{});
     v.field("trajectory", trajectory,
-            "reference: trajectory file from `flemc plan` (.yaml or .csv), relative to this "
+            "reference: trajectory.yaml from `flemc plan`, relative to this "
             "config; neither trajectory nor hover: the config's plan: section",
             NonEmpty{});
     v.field("hover", hover, "reference: hold a point instead of following a trajectory");
