@@ -32,3 +32,35 @@ plan:
     max_body_rate_xy: 4.0    # rad/s
     max_body_rate_z: 1.5     # rad/s
   sample_rate_hz: 100
+
+# Closed loop: FL-EMC beside the SE(3) baseline on the plan above (no reference key: the plan:
+# section is planned), in wind with turbulence, on a truth that is heavier and has more inertia
+# than the vehicle the controllers are built with, through noisy sensors at their own rates.
+# The first scenario's FL-EMC log (out/sim/windy_mismatch/fl_emc/log.csv) is what `flemc
+# identify` fits in the demo. `flemc simulate data/configs/demo.yaml -o out/sim`.
+simulation:
+  controllers: [fl_emc, se3]
+  scenarios:
+    - name: windy_mismatch
+      mismatch: {mass_scale: 1.15, inertia_scale: 1.15}
+      wind:
+        mean: [2.0, 1.0, 0.0]                        # m/s
+        turbulence: {intensity: [0.5, 0.5, 0.25], length_scale: 10}
+      sensors:
+        position: {noise: 0.002}                     # m
+        attitude: {noise: 0.002}                     # rad
+        gyro: {noise: 0.005}                         # rad/s
+        accelerometer: {noise: 0.05}                 # m/s^2
+      seed: 1
+    - name: gusty_heavy
+      mismatch: {mass_scale: 1.2, inertia_scale: 0.85, com_offset: [0.005, -0.005, 0.0]}
+      wind:
+        mean: [-3.0, 0.0, 0.0]
+        turbulence: {intensity: [0.8, 0.8, 0.4], length_scale: 10}
+        gusts: [{start: 4.0, duration: 1.5, amplitude: [0.0, 3.0, 0.0]}]
+      sensors:
+        position: {noise: 0.002}
+        attitude: {noise: 0.002}
+        gyro: {noise: 0.005, bias: [0.002, -0.001, 0.0]}
+        accelerometer: {noise: 0.05}
+      seed: 2

@@ -1,13 +1,16 @@
-# Closed-loop experiment 1: nominal tracking (issue 4, "Quality").
+# Closed-loop experiment 1: nominal tracking of the demo trajectory (issue 4, "Quality").
+# The reference is the plan: section of data/configs/demo.yaml, planned by `flemc plan` and
+# read back from its trajectory.yaml (run.sh does both):
+#   flemc plan data/configs/demo.yaml -o out/closed_loop/plan
+#   flemc simulate experiments/closed_loop/nominal.yaml \
+#       --trajectory out/closed_loop/plan/trajectory.yaml -o out/closed_loop/nominal
 # No noise, no wind, no rotor drag, instantaneous rotors, controller model = truth: FL-EMC must
-# track the flat reference below 1 mm RMS (flat map and controller agree). The second scenario
-# adds the hummingbird's real motor lag (12.5 ms up, 25 ms down), which the controller does not
-# model. The reference is an aggressive analytic figure-eight (4.4 m/s peak, 40 deg peak tilt).
-#   flemc simulate experiments/closed_loop/nominal.yaml -o out/closed_loop/nominal
+# track the flat reference below 1 mm RMS (flat map, planner and controller agree). The second
+# scenario adds the hummingbird's real motor lag (12.5 ms up, 25 ms down), which the controller
+# does not model.
 vehicle: hummingbird
 simulation:
   controllers: [fl_emc, se3]
-  figure_eight: {center: [0, 0, 1.5], amplitude: [2.5, 1.2, 0], period: 5, duration: 15}
   scenarios:
     - name: nominal
       mismatch: {motor_time_constant_scale: 0, rotor_drag_scale: 0}

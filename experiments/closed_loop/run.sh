@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Runs the three closed-loop experiments of issue 4 and checks their quality targets.
+# Runs the three closed-loop experiments of issue 4 and checks their quality targets (the
+# verdicts are printed, not enforced: a FAIL is a measured result to report).
 #   experiments/closed_loop/run.sh [OUT_DIR]      (default out/closed_loop)
 # Uses $FLEMC, else build/apps/flemc (build first: scripts/dev build).
 set -euo pipefail
@@ -8,10 +9,18 @@ root="$(cd "$here/../.." && pwd)"
 flemc="${FLEMC:-$root/build/apps/flemc}"
 out="${1:-$root/out/closed_loop}"
 
-for experiment in nominal hover_wind figure_eight; do
+echo "== plan (the demo trajectory: data/configs/demo.yaml's plan: section)"
+"$flemc" plan "$root/data/configs/demo.yaml" -o "$out/plan"
+echo "== nominal"
+"$flemc" simulate "$here/nominal.yaml" --trajectory "$out/plan/trajectory.yaml" \
+  -o "$out/nominal"
+for experiment in hover_wind figure_eight; do
   echo "== $experiment"
   "$flemc" simulate "$here/$experiment.yaml" -o "$out/$experiment"
 done
+echo "== figure_eight with margin_gains.yaml (FL-EMC gains with more margin; SE(3) unchanged)"
+"$flemc" simulate "$here/figure_eight.yaml" --gains "$here/margin_gains.yaml" \
+  -o "$out/figure_eight_margin"
 
 # rms_position_error_m of <scenario> <controller> in a metrics.yaml written by flemc simulate.
 rms() {
@@ -33,10 +42,12 @@ for s in heavy_wind heavy_wind_noise light_wind_noise; do
   x=$(rms "$h" "$s" fl_emc)
   echo "hover $s, FL-EMC < 1 cm after 5 s:  $x m  $(verdict "$x" 0.01)"
 done
-f="$out/figure_eight/metrics.yaml"
-for s in windy_seed1 windy_seed2 windy_seed3; do
-  a=$(rms "$f" "$s" fl_emc)
-  b=$(rms "$f" "$s" se3)
-  ratio=$(awk -v a="$a" -v b="$b" 'BEGIN { printf "%.3f", a / b }')
-  echo "figure-eight $s, FL-EMC / SE(3) <= 0.5:    $a / $b = $ratio  $(verdict "$ratio" 0.5)"
+for run in figure_eight figure_eight_margin; do
+  f="$out/$run/metrics.yaml"
+  for s in windy_seed1 windy_seed2 windy_seed3; do
+    a=$(rms "$f" "$s" fl_emc)
+    b=$(rms "$f" "$s" se3)
+    ratio=$(awk -v a="$a" -v b="$b" 'BEGIN { printf "%.3f", a / b }')
+    echo "$run $s, FL-EMC / SE(3) <= 0.5:  $a / $b = $ratio  $(verdict "$ratio" 0.5)"
+  done
 done

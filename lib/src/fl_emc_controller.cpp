@@ -7,6 +7,8 @@
 #include <string>
 #include <tuple>
 
+#include <Eigen/Geometry>
+
 #include "flemc/core/normal_form.hpp"
 #include "flemc/core/rotations.hpp"
 
@@ -31,6 +33,25 @@ ExtendedInput decouple(const NormalFormTerms& nf, double zeta, const Vec4& w, bo
   u.u_B = Vec3(-q.y() / zeta, q.x() / zeta, 0.0);
   u.u_B.z() = v_psi - nf.b_psi(0) * u.u_B.x() - nf.b_psi(1) * u.u_B.y();
   return u;
+}
+
+/// The attitude now from a sample age_s old: the predictors compensate the latency of what
+/// they estimate, but the decoupling matrix and the known terms need this step's attitude, so
+/// the held sample is rotated on by the newest body rate over its age (exact for a constant
+/// rate).
+Vec3 attitudeNow(const Mat3& R_WB_sample, const Vec3& euler_xyz_sample, const Vec3& w_B,
+                 double age_s) {
+  const Vec3 rotation_B = w_B * age_s;
+  const double angle = rotation_B.norm();
+  if (!(angle > 0.0)) return euler_xyz_sample;
+  const Mat3 R_now = R_WB_sample * Eigen::AngleAxisd(angle, rotation_B / angle).toRotationMatrix();
+  return eulerXyzFromRotation(R_now).xyz;
+}
+
+/// b_psi(theta, psi) = [-t_theta c_psi, t_theta s_psi, 1]: eta = b_psi w_B.
+Vec3 headingRateRow(const Vec3& euler_xyz) {
+  const double t_theta = std::tan(euler_xyz.y());
+  return Vec3(-t_theta * std::cos(euler_xyz.z()), t_theta * std::sin(euler_xyz.z()), 1.0);
 }
 
 /// Quaternions shorter than this are not attitudes (a sensor glitch), not normalised.
@@ -87,8 +108,8 @@ void FlEmcController::reset(const FlatReference& reference) {
   zeta_ = std::clamp(zeta_, zeta_min_, zeta_max_);
   zeta_held_ = zeta_;
   R_WB_ = rotationFromEulerXyz(euler_xyz_);
-  extension_history_.fill(ExtensionSample{zeta_, zeta_held_, chi_});
-  extension_newest_ = 0;
+  history_.fill(StepSample{zeta_, zeta_held_, chi_, R_WB_, gyro_B_, accel_B_});
+  history_newest_ = 0;
   // Until the first valid step, the command that flies the reference's start.
   const MixerResult hover =
       mixer_.mix(vehicle_.mass_kg * zeta_,
@@ -137,10 +158,10 @@ void FlEmcController::seed(const Measurements& m, const Fresh& fresh, const Flat
   seeded_ = true;
 }
 
-const FlEmcController::ExtensionSample& FlEmcController::extensionAgo(int steps_ago) const {
-  constexpr int kSize = static_cast<int>(std::tuple_size_v<decltype(extension_history_)>);
+const FlEmcController::StepSample& FlEmcController::stepAgo(int steps_ago) const {
+  constexpr int kSize = static_cast<int>(std::tuple_size_v<decltype(history_)>);
   const int k = std::clamp(steps_ago, 0, kSize - 1);
-  return extension_history_[(extension_newest_ - k + kSize) % kSize];
+  return history_[(history_newest_ - k + kSize) % kSize];
 }
 
 RotorSpeeds FlEmcController::holdLastCommand() {
@@ -159,7 +180,9 @@ RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& 
   if (!seeded_) seed(m, fresh, y);
 
   ExtendedState x;
-  x.euler_xyz = euler_xyz_;
+  x.euler_xyz = have_attitude_ ? attitudeNow(R_WB_, euler_xyz_, gyro_B_,
+                                              design_.delays().yaw[0] * design_.step_s())
+                               : euler_xyz_;
   x.w_B = gyro_B_;
   x.zeta = zeta_;
   x.chi = chi_;
@@ -242,23 +265,32 @@ RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& 
   // acceleration at t_i has zeta(t_i): the known difference is added to the specific force. Jerk
   // takes that corrected specific force along z_B for zeta (the controller's zeta without an
   // accelerometer) and the controller's chi.
-  // With latency, an output of delay d describes step i - d: the controller's terms come from
-  // the extension history at that step.
+  // With latency, an output of delay d describes step i - d: each part from the history at the
+  // step where it described i - d (all from this step without latency).
   {
-    constexpr int kSize = static_cast<int>(std::tuple_size_v<decltype(extension_history_)>);
-    extension_newest_ = (extension_newest_ + 1) % kSize;
-    extension_history_[extension_newest_] = ExtensionSample{zeta_, zeta_held_, chi_};
+    constexpr int kSize = static_cast<int>(std::tuple_size_v<decltype(history_)>);
+    history_newest_ = (history_newest_ + 1) % kSize;
+    history_[history_newest_] = StepSample{zeta_, zeta_held_, chi_, R_WB_, gyro_B_, accel_B_};
   }
-  const ExtensionSample& at_accel = extensionAgo(design_.delays().position[2]);
-  const ExtensionSample& at_jerk = extensionAgo(design_.delays().position[3]);
-  const Vec3 f_B = have_accel_
-                       ? Vec3(accel_B_ + Vec3(0.0, 0.0, at_accel.zeta - at_accel.zeta_held))
-                       : Vec3(0.0, 0.0, at_accel.zeta);
-  const Vec3 a_measured_W = R_WB_ * f_B + gravityW();
+  const OutputDelays& d = design_.delays();
+  const auto partOf = [&](int output_delay, int sensor_delay) -> const StepSample& {
+    return stepAgo(output_delay - sensor_delay);
+  };
+  const int d_a = d.position[2], d_s = d.position[3];
+  const StepSample& own_a = stepAgo(d_a);
+  const Vec3 f_B =
+      have_accel_ ? Vec3(partOf(d_a, d.accelerometer_sensor).accel_B +
+                         Vec3(0.0, 0.0, own_a.zeta - own_a.zeta_held))
+                  : Vec3(0.0, 0.0, own_a.zeta);
+  const Vec3 a_measured_W = partOf(d_a, d.attitude_sensor).R_WB * f_B + gravityW();
+  const StepSample& own_s = stepAgo(d_s);
   const double zeta_for_jerk =
-      have_accel_ ? accel_B_.z() + at_jerk.zeta - at_jerk.zeta_held : at_jerk.zeta;
-  const Vec3 s_measured_W =
-      R_WB_ * Vec3(gyro_B_.y() * zeta_for_jerk, -gyro_B_.x() * zeta_for_jerk, at_jerk.chi);
+      have_accel_ ? partOf(d_s, d.accelerometer_sensor).accel_B.z() + own_s.zeta - own_s.zeta_held
+                  : own_s.zeta;
+  const Vec3& w_for_jerk = partOf(d_s, d.gyro_sensor).gyro_B;
+  const Vec3 s_measured_W = partOf(d_s, d.attitude_sensor).R_WB *
+                            Vec3(w_for_jerk.y() * zeta_for_jerk, -w_for_jerk.x() * zeta_for_jerk,
+                                 own_s.chi);
   for (int axis = 0; axis < 3; ++axis) {
     const std::array<double, kPositionChainOrder> value{m.p_W[axis], 0.0, a_measured_W[axis],
                                                         s_measured_W[axis]};
@@ -276,8 +308,16 @@ RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& 
   {
     const EmbeddedModel& model = channelDesign(kPsi).model();
     const double psi_hat = channels_[kPsi].state()(0);
+    // eta = b_psi(theta) w_B at step i - d_eta (b_psi from that step's attitude).
+    const int d_eta = d.yaw[1];
+    const Vec3 euler_eta = d_eta == d.attitude_sensor
+                               ? euler_xyz_
+                               : eulerXyzFromRotation(partOf(d_eta, d.attitude_sensor).R_WB).xyz;
+    const double eta_measured =
+        d_eta == 0 ? nf.b_psi.dot(gyro_B_)
+                   : headingRateRow(euler_eta).dot(partOf(d_eta, d.gyro_sensor).gyro_B);
     const std::array<double, kYawChainOrder> value{psi_hat + wrapAngle(euler_xyz_.z() - psi_hat),
-                                                   nf.b_psi.dot(gyro_B_)};
+                                                   eta_measured};
     const std::array<bool, kYawChainOrder> is_fresh{fresh.attitude, fresh.gyro && have_attitude_};
     EmcOutputVector y_out(model.num_outputs);
     FreshSamples fresh_out{};

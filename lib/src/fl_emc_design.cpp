@@ -72,6 +72,9 @@ OutputDelays outputDelaySteps(double position_latency_s, double attitude_latency
                 std::max(attitude, steps(accelerometer_latency_s, step_s)),
                 std::max(attitude, steps(gyro_latency_s, step_s))};
   d.yaw = {attitude, std::max(attitude, steps(gyro_latency_s, step_s)), 0, 0};
+  d.attitude_sensor = attitude;
+  d.gyro_sensor = steps(gyro_latency_s, step_s);
+  d.accelerometer_sensor = steps(accelerometer_latency_s, step_s);
   return d;
 }
 

@@ -297,40 +297,47 @@ TEST(FlEmcOptions, ValidationNamesTheKey) {
   EXPECT_THROW(FlEmcController(FlEmcOptions{}, Vehicle{}, 0.0), std::invalid_argument);
 }
 
-TEST(FlEmcClosedLoop, CompensatedSensorLatencyConvergesAsWithoutLatency) {
-  // Truth = the controller's model (ideal scenario), started 0.3 m and 0.2 rad off a hover
-  // point, every sensor late (position 10 ms, attitude 4 ms, gyro 2 ms, accelerometer 6 ms:
-  // 5, 2, 1 and 3 control steps). With the latencies in measurement_latency the predictors run
-  // in the past and predict forward: the transient is the delay-free one shifted by a few
-  // steps, and after it the error is as small as without latency. Uncompensated, the same
-  // latencies are model error the loop has to live with.
+TEST(FlEmcClosedLoop, CompensatedSensorLatencyRemovesTheLatencyError) {
+  // Truth = the controller's model (ideal scenario) on a moving reference with heading motion,
+  // every sensor late by a different amount (position 10 ms, attitude 4 ms, gyro 2 ms,
+  // accelerometer 6 ms: 5, 2, 1 and 3 control steps). Uncompensated, the predictors take late
+  // samples for current ones: a tracking error of the order of speed x latency. With the
+  // latencies in measurement_latency the predictors run D steps in the past and every derived
+  // output is assembled from parts of the same instant; the error falls to micrometres, what
+  // the late attitude and rates still cost the decoupling and the known terms (the attitude is
+  // rotated on by the gyro, exact for a constant rate).
   const Vehicle v;
-  constexpr double kDuration = 10.0;
-  constexpr double kConvergedM = 1e-6;
-  constexpr double kConvergedRad = 1e-6;
-  constexpr double kUncompensatedFactor = 10.0;
-  const HoverReference reference(Vec3(0.0, 0.0, 1.0), 0.0, kDuration);
-  Scenario scenario = testing::idealScenario(kDuration);
-  scenario.initial_error.position_W_m = Vec3(0.3, -0.2, 0.1);
-  scenario.initial_error.attitude_B_rad = Vec3(0.0, 0.0, 0.2);
-  scenario.metrics_start_s = 8.0;
-  const SimulationResult no_latency = fly(FlEmcOptions{}, v, scenario, reference);
-  scenario.sensors.position.latency_s = 0.010;
-  scenario.sensors.attitude.latency_s = 0.004;
-  scenario.sensors.gyro.latency_s = 0.002;
-  scenario.sensors.accelerometer.latency_s = 0.006;
-  const SimulationResult uncompensated = fly(FlEmcOptions{}, v, scenario, reference);
+  constexpr double kDuration = 8.0;
+  // Bounds: 3x the measured figures below (uncompensated: half of it, a lower bound).
+  constexpr double kNoLatencyBoundM = 1.5e-7;
+  constexpr double kUncompensatedAtLeastM = 5e-3;
+  constexpr double kCompensatedBoundM = 4e-6;
+  constexpr double kCompensatedYawBoundRad = 5e-7;
+  const testing::SineReference reference = testing::gentleFigureEight(kDuration);
+  Scenario ideal = testing::idealScenario(kDuration);
+  // After the start transient: the delayed predictors are seeded with the state at t = 0 as
+  // if it were D steps old (the reference moves ~1 cm in 10 ms), which the loop corrects.
+  ideal.metrics_start_s = 4.0;
+  Scenario late = ideal;
+  late.sensors.position.latency_s = 0.010;
+  late.sensors.attitude.latency_s = 0.004;
+  late.sensors.gyro.latency_s = 0.002;
+  late.sensors.accelerometer.latency_s = 0.006;
   FlEmcOptions compensating;
   compensating.measurement_latency = {0.010, 0.004, 0.002, 0.006};
-  const SimulationResult compensated = fly(compensating, v, scenario, reference);
+  const SimulationResult no_latency = fly(FlEmcOptions{}, v, ideal, reference);
+  const SimulationResult uncompensated = fly(FlEmcOptions{}, v, late, reference);
+  const SimulationResult compensated = fly(compensating, v, late, reference);
   ASSERT_FALSE(no_latency.metrics.diverged);
+  ASSERT_FALSE(uncompensated.metrics.diverged);
   ASSERT_FALSE(compensated.metrics.diverged) << describe(compensated.cause);
-  // Without latency the loop has converged to round-off by 8 s.
-  EXPECT_LT(no_latency.metrics.max_position_error_m, kConvergedM);
-  EXPECT_LT(compensated.metrics.max_position_error_m, kConvergedM);
-  EXPECT_LT(compensated.metrics.rms_yaw_error_rad, kConvergedRad);
-  EXPECT_GT(uncompensated.metrics.max_position_error_m, kUncompensatedFactor *
-                                                            compensated.metrics.max_position_error_m);
+  // Measured (RMS from 4 s on): no latency 4.4e-8 m, uncompensated 1.1e-2 m, compensated
+  // 1.4e-6 m (yaw 1.7e-7 rad): the latency's error is gone to 1e-4 of itself; what is left is
+  // the late attitude and rates in the decoupling matrix and the known terms.
+  EXPECT_LT(no_latency.metrics.rms_position_error_m, kNoLatencyBoundM);
+  EXPECT_GT(uncompensated.metrics.rms_position_error_m, kUncompensatedAtLeastM);
+  EXPECT_LT(compensated.metrics.rms_position_error_m, kCompensatedBoundM);
+  EXPECT_LT(compensated.metrics.rms_yaw_error_rad, kCompensatedYawBoundRad);
 }
 
 TEST(FlEmcOptions, LatencyBeyondTheCompensatedDelayIsRejectedNamingTheKey) {

@@ -34,19 +34,21 @@ std::string planConfig(const std::string& yaw) {
 
 struct Planned {
   Config config;
+  PlanRequest request;
   PlanResult result;
   std::string trajectory_yaml;
+
+  explicit Planned(const std::string& yaw)
+      : config(loadConfigString(planConfig(yaw), "round_trip.yaml")),
+        request(planRequestFromConfig(config.plan, config.vehicle)),
+        result(planTrajectory(request, config.vehicle)) {
+    for (const auto& [name, text] : renderPlanFiles(result, request, config.vehicle).files) {
+      if (name == "trajectory.yaml") trajectory_yaml = text;
+    }
+  }
 };
 
-Planned planAndExport(const std::string& yaw) {
-  Planned p{loadConfigString(planConfig(yaw), "round_trip.yaml"), {}, {}};
-  const PlanRequest request = planRequestFromConfig(p.config.plan, p.config.vehicle);
-  p.result = planTrajectory(request, p.config.vehicle);
-  for (const auto& [name, text] : renderPlanFiles(p.result, request, p.config.vehicle).files) {
-    if (name == "trajectory.yaml") p.trajectory_yaml = text;
-  }
-  return p;
-}
+Planned planAndExport(const std::string& yaw) { return Planned(yaw); }
 
 double scaled(double value) { return kRoundTripTol * std::max(1.0, std::abs(value)); }
 
@@ -123,9 +125,9 @@ TEST(TrajectoryFile, BadFilesNameFileLineAndKey) {
   expectError("[1, 2]", "bad.yaml:1: expected a map");
   expectError("segments: [", "bad.yaml:");
   expectError(replaced("yaw_mode:", "yaw_mood:"), "unknown key yaw_mood");
-  expectError(replaced("duration:", "duration: -"), "segments[0].duration: must be positive");
+  expectError(replaced("duration: ", "duration: -"), "segments[0].duration: must be positive");
   expectError(replaced("x: [", "x: [1, "), "segments[0].x: expected");
-  expectError(replaced("y: [", "y: [nope, "), "segments[0].y[0]: expected a number");
+  expectError(replaced("y: [0,", "y: [nope,"), "segments[0].y[0]: expected a number");
   expectError(replaced("total_time_s: ", "total_time_s: 1"), "total_time_s:");
   expectError(replaced("position_degree: ", "position_degree: 1"), "outside [0, 9]");
   expectError("position_degree: 9\nyaw_degree: 0\nyaw_mode: constant\n",

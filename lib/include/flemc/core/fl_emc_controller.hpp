@@ -18,9 +18,11 @@
 //      clamp) drives the predictors, so saturation does not wind up the disturbance estimates;
 //   6. every predictor advances one step, corrected by the outputs that have a fresh sample.
 // Sensor latency (options.measurement_latency): the channels' predictors run in the past by the
-// delays (emc_channel.hpp); the controller's own terms of a derived output (the thrust step
-// between accelerometer sample and chain, chi in the jerk) are taken from as many steps ago as
-// the output is old, from a short history of the dynamic extension.
+// delays (emc_channel.hpp). A derived output (acceleration R f_B + g, jerk, heading rate
+// b_psi w_B) describes step i - d, d its delay: each of its parts is taken from a short
+// per-step history at the step where it described i - d (a sensor of delay d_s: d - d_s steps
+// ago; the controller's own zeta, chi: d steps ago). The decoupling matrix and the known terms
+// use the attitude rotated on to this step by the newest body rate.
 // Outside D (theta^ at +-pi/2, non-finite numbers) the last valid command is held and flagged.
 // update() allocates nothing.
 
@@ -77,15 +79,18 @@ class FlEmcController final : public Controller {
   void seed(const Measurements& m, const Fresh& fresh, const FlatOutputs& reference);
   RotorSpeeds holdLastCommand();
 
-  /// The dynamic extension at one control instant: zeta, chi at t_i and the thrust / m^ held
-  /// over the step before it.
-  struct ExtensionSample {
+  /// One control instant: the dynamic extension (zeta, chi at t_i and the thrust / m^ held over
+  /// the step before it) and the sensor samples held then.
+  struct StepSample {
     double zeta = kGravity;
     double zeta_held = kGravity;
     double chi = 0.0;
+    Mat3 R_WB = Mat3::Identity();
+    Vec3 gyro_B = Vec3::Zero();
+    Vec3 accel_B = Vec3::Zero();
   };
   /// The sample `steps_ago` control steps before the newest (clamped to the history).
-  const ExtensionSample& extensionAgo(int steps_ago) const;
+  const StepSample& stepAgo(int steps_ago) const;
 
   FlEmcDesign design_;
   Vehicle vehicle_;
@@ -109,8 +114,8 @@ class FlEmcController final : public Controller {
   bool have_accel_ = false;
   RotorSpeeds last_command_ = RotorSpeeds::Zero();
   FlEmcTelemetry telemetry_;
-  std::array<ExtensionSample, kMaxCompensatedDelay + 1> extension_history_{};
-  int extension_newest_ = 0;
+  std::array<StepSample, kMaxCompensatedDelay + 1> history_{};
+  int history_newest_ = 0;
 };
 
 }  // namespace flemc

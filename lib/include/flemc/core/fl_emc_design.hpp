@@ -26,6 +26,10 @@ const char* describe(ChannelGroup group);
 struct OutputDelays {
   std::array<int, kMaxChainOrder> position{};
   std::array<int, kMaxChainOrder> yaw{};
+  /// Each sensor's own delay (what a derived output's parts are aligned with).
+  int attitude_sensor = 0;
+  int gyro_sensor = 0;
+  int accelerometer_sensor = 0;
 };
 /// Latencies [s] rounded to steps of step_s.
 OutputDelays outputDelaySteps(double position_latency_s, double attitude_latency_s,

@@ -1,0 +1,3 @@
+# The defaults (FlEmcOptions): disturbance order 1, known terms cancelled, position +
+# acceleration, yaw angle + rate.
+{}
