@@ -108,7 +108,7 @@ void FlEmcController::reset(const FlatReference& reference) {
   zeta_ = std::clamp(zeta_, zeta_min_, zeta_max_);
   zeta_held_ = zeta_;
   R_WB_ = rotationFromEulerXyz(euler_xyz_);
-  history_.fill(StepSample{zeta_, zeta_held_, chi_, R_WB_, gyro_B_, accel_B_});
+  history_.fill(StepSample{zeta_, zeta_held_, chi_, R_WB_, gyro_B_, accel_B_, false, false});
   history_newest_ = 0;
   // Until the first valid step, the command that flies the reference's start.
   const MixerResult hover =
@@ -270,7 +270,8 @@ RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& 
   {
     constexpr int kSize = static_cast<int>(std::tuple_size_v<decltype(history_)>);
     history_newest_ = (history_newest_ + 1) % kSize;
-    history_[history_newest_] = StepSample{zeta_, zeta_held_, chi_, R_WB_, gyro_B_, accel_B_};
+    history_[history_newest_] = StepSample{zeta_,  zeta_held_,  chi_,      R_WB_,
+                                           gyro_B_, accel_B_, fresh.gyro, fresh.accel};
   }
   const OutputDelays& d = design_.delays();
   const auto partOf = [&](int output_delay, int sensor_delay) -> const StepSample& {
@@ -294,8 +295,11 @@ RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& 
   for (int axis = 0; axis < 3; ++axis) {
     const std::array<double, kPositionChainOrder> value{m.p_W[axis], 0.0, a_measured_W[axis],
                                                         s_measured_W[axis]};
+    // A derived output is new when its main sensor's sample was new at the step it comes from.
     const std::array<bool, kPositionChainOrder> is_fresh{
-        fresh.position, false, fresh.accel && have_attitude_, fresh.gyro && have_attitude_};
+        fresh.position, false,
+        partOf(d_a, d.accelerometer_sensor).accel_fresh && have_attitude_,
+        partOf(d_s, d.gyro_sensor).gyro_fresh && have_attitude_};
     const EmbeddedModel& model = channelDesign(axis).model();
     EmcOutputVector y_out(model.num_outputs);
     FreshSamples fresh_out{};
@@ -318,7 +322,8 @@ RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& 
                    : headingRateRow(euler_eta).dot(partOf(d_eta, d.gyro_sensor).gyro_B);
     const std::array<double, kYawChainOrder> value{psi_hat + wrapAngle(euler_xyz_.z() - psi_hat),
                                                    eta_measured};
-    const std::array<bool, kYawChainOrder> is_fresh{fresh.attitude, fresh.gyro && have_attitude_};
+    const std::array<bool, kYawChainOrder> is_fresh{
+        fresh.attitude, partOf(d_eta, d.gyro_sensor).gyro_fresh && have_attitude_};
     EmcOutputVector y_out(model.num_outputs);
     FreshSamples fresh_out{};
     for (int j = 0; j < model.num_outputs; ++j) {

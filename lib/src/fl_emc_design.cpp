@@ -43,7 +43,9 @@ EmcChannelDesign makeGroup(const ChannelGroupOptions& group, int chain_order,
   spec.disturbance_order = disturbance;
   spec.measured = measured;
   spec.step_s = step_s;
-  for (int j = 0; j < measured.count; ++j) spec.delay_steps[j] = delay_by_derivative[measured.index[j]];
+  for (int j = 0; j < measured.count; ++j) {
+    spec.delay_steps[j] = delay_by_derivative[measured.index[j]];
+  }
   const int num_states = chain_order + stateCount(disturbance);
   const auto control = group.control.eigenvalues(chain_order, step_s);
   const auto predictor = group.predictor.eigenvalues(num_states, step_s);

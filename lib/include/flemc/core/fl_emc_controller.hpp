@@ -88,6 +88,8 @@ class FlEmcController final : public Controller {
     Mat3 R_WB = Mat3::Identity();
     Vec3 gyro_B = Vec3::Zero();
     Vec3 accel_B = Vec3::Zero();
+    bool gyro_fresh = false;   ///< the gyro sample arrived at this step
+    bool accel_fresh = false;  ///< the accelerometer sample arrived at this step
   };
   /// The sample `steps_ago` control steps before the newest (clamped to the history).
   const StepSample& stepAgo(int steps_ago) const;
