@@ -23,7 +23,10 @@ std::vector<Scenario> benchScenarios() {
   std::vector<Scenario> list;
   for (int i = 0; i < kScenarios; ++i) {
     Scenario s;
-    s.name = "s" + std::to_string(i);
+    // Appended, not "s" + std::to_string(i): GCC 12's -Wrestrict false positive on that
+    // operator+ at -O2 breaks the -Werror build.
+    s.name = "s";
+    s.name += std::to_string(i);
     s.duration_s = kDuration_s;
     s.seed = 100 + static_cast<std::uint64_t>(i);
     s.initial_error.position_W_m = Vec3(0.2, -0.1, 0.05 * i);
