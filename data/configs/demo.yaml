@@ -32,3 +32,67 @@ plan:
     max_body_rate_xy: 4.0    # rad/s
     max_body_rate_z: 1.5     # rad/s
   sample_rate_hz: 100
+
+# Auto-tune (issue 5) on a small budget: FL-EMC and SE(3), each from the controller section's
+# values (the defaults), searched by CRS2 then polished by BOBYQA against the plan above in three
+# training scenarios, and reported on two held-out validation scenarios (other seeds, winds and
+# mismatches). About 30 s on the 2-core dev machine; `flemc tune data/configs/demo.yaml -o
+# out/tune` writes gains.yaml (a controller: section `flemc simulate` can use), history.csv and
+# summary.yaml. The reference is the plan: section (scenario duration 0 = the plan's duration).
+tune:
+  controllers: [fl_emc, se3]
+  algorithm: GN_CRS2_LM
+  local_algorithm: LN_BOBYQA
+  max_evaluations: 150     # per controller, the initial design included
+  max_wall_time: 20        # s per controller: a safety limit (the evaluation budget is the
+                           # reproducible stop)
+  seed: 1
+  aggregate: mean
+  cost: {position: 10, yaw: 1, effort: 0, saturation: 1}
+  parameters:
+    fl_emc:   # bandwidths [Hz] of the control law and state predictor per channel group
+      - {name: horizontal.control.bandwidth, lower: 0.3, upper: 2.5}
+      - {name: horizontal.predictor.bandwidth, lower: 1, upper: 20}
+      - {name: vertical.control.bandwidth, lower: 0.3, upper: 2.5}
+      - {name: vertical.predictor.bandwidth, lower: 1, upper: 20}
+      - {name: yaw.control.bandwidth, lower: 0.3, upper: 5}
+      - {name: yaw.predictor.bandwidth, lower: 1, upper: 20}
+    se3: []   # empty: the default set (kx, kv, kR, kOmega, ki) in its default bounds
+  training:
+    - name: wind_east
+      wind:
+        mean: [2, 0, 0]
+        turbulence: {intensity: [0.3, 0.3, 0.15], length_scale: 10}
+      mismatch: {mass_scale: 1.1, inertia_scale: 1.1}
+      sensors: &demo_noise
+        position: {noise: 0.002}
+        attitude: {noise: 0.002}
+        gyro: {noise: 0.005}
+        accelerometer: {noise: 0.05}
+      seed: 11
+    - name: wind_north
+      wind:
+        mean: [0, 2, 0]
+        turbulence: {intensity: [0.3, 0.3, 0.15], length_scale: 10}
+      mismatch: {mass_scale: 0.9, inertia_scale: 0.9}
+      sensors: *demo_noise
+      seed: 12
+    - name: calm_heavy
+      mismatch: {mass_scale: 1.15}
+      sensors: *demo_noise
+      seed: 13
+  validation:
+    - name: wind_west_v
+      wind:
+        mean: [-2.5, 0.5, 0]
+        turbulence: {intensity: [0.4, 0.4, 0.2], length_scale: 10}
+      mismatch: {mass_scale: 1.12, inertia_scale: 1.05}
+      sensors: *demo_noise
+      seed: 21
+    - name: gusty_light_v
+      wind:
+        mean: [1, 1, 0]
+        turbulence: {intensity: [0.6, 0.6, 0.3], length_scale: 5}
+      mismatch: {mass_scale: 0.85}
+      sensors: *demo_noise
+      seed: 23

@@ -32,7 +32,7 @@ failed=0
 check() {  # label value limit
   local v; v=$(verdict "$2" "$3")
   [ "$v" = PASS ] || failed=1
-  printf '%-44s %8.4f (<= %s)  %s\n' "$1" "$2" "$3" "$v"
+  printf '%-50s %8.4f (<= %s)  %s\n' "$1" "$2" "$3" "$v"
 }
 
 echo "== train_validate"
@@ -40,8 +40,12 @@ tv="$out/train_validate"
 /usr/bin/time -f "wall %e s" "$flemc" tune "$here/train_validate.yaml" -o "$tv"
 s="$tv/summary.yaml"
 echo
-echo "== targets (tuned cost / initial cost)"
+echo "== targets (tuned cost / initial cost; the initial design must fly: no diverged run)"
 for c in fl_emc se3; do
+  grep -q "diverged: {initial: true" <(sed -n "/^  $c:/,/^  [^ ]/p" "$s") &&
+    { echo "$c: the initial design diverged in a validation scenario"; failed=1; }
+  check "$c initial training cost (< cost.divergence 100)" \
+    "$(yget "$s" "controllers.$c.initial.training_cost")" 99.99
   check "$c training" "$(yget "$s" "controllers.$c.tuned.training_ratio")" 0.5
   check "$c validation" "$(yget "$s" "controllers.$c.tuned.validation_ratio")" 0.6
 done
