@@ -4,6 +4,7 @@
 # 1. train_validate.yaml: FL-EMC and SE(3) tuned from poor initial designs; tuned/initial cost
 #    on the training (target <= 0.5) and held-out validation scenarios (target <= 0.6), and
 #    tuned FL-EMC against tuned SE(3) on the validation scenarios.
+#    simulate_tuned.yaml: flemc simulate with the tuned gains.yaml reproduces the summary.
 # 2. convergence.yaml with each NLopt global algorithm (no local polish): best cost so far
 #    against evaluations.
 # Uses $FLEMC, else build/apps/flemc (build first: scripts/dev build). Exit 1 if a target fails.
@@ -27,6 +28,13 @@ yget() {
       v = line; sub(/^[^:]*:[ ]*/, "", v); print v; exit
     }' "$1"
 }
+# The block of controller $2 in summary.yaml $1.
+controller_block() { sed -n "/^  $2:\$/,/^  [a-z_0-9]*:\$/p" "$1"; }
+# Tuned RMS position error of validation scenario $2 in a controller block on stdin.
+tuned_rms() {
+  awk -v v="      $1:" '$0 == v { on = 1; next } on && /rms_position_error_m/ {
+    sub(/.*tuned: /, ""); sub(/}.*/, ""); print; exit }'
+}
 verdict() { awk -v x="$1" -v limit="$2" 'BEGIN { print (x <= limit ? "PASS" : "FAIL") }'; }
 failed=0
 check() {  # label value limit
@@ -42,7 +50,7 @@ s="$tv/summary.yaml"
 echo
 echo "== targets (tuned cost / initial cost; the initial design must fly: no diverged run)"
 for c in fl_emc se3; do
-  grep -q "diverged: {initial: true" <(sed -n "/^  $c:/,/^  [^ ]/p" "$s") &&
+  controller_block "$s" "$c" | grep -q "diverged: {initial: true" &&
     { echo "$c: the initial design diverged in a validation scenario"; failed=1; }
   check "$c initial training cost (< cost.divergence 100)" \
     "$(yget "$s" "controllers.$c.initial.training_cost")" 99.99
@@ -64,13 +72,28 @@ echo "== tuned FL-EMC vs tuned SE(3), RMS position error on the validation scena
 printf '| %-14s | %12s | %12s | %8s |\n' scenario fl_emc se3 ratio
 for v in $(awk '/^    validation_metrics:/ { on = 1; next } on && /^    [^ ]/ { exit }
                 on && /^      [^ ]/ { k = $1; sub(/:$/, "", k); print k }' "$s" | sort -u); do
-  a=$(awk -v v="      $v:" '$0 == v { on = 1; next } on && /rms_position_error_m/ {
-        sub(/.*tuned: /, ""); sub(/}.*/, ""); print; exit }' \
-        <(sed -n '/^  fl_emc:/,/^  se3:/p' "$s"))
-  b=$(awk -v v="      $v:" '$0 == v { on = 1; next } on && /rms_position_error_m/ {
-        sub(/.*tuned: /, ""); sub(/}.*/, ""); print; exit }' <(sed -n '/^  se3:/,$p' "$s"))
+  a=$(controller_block "$s" fl_emc | tuned_rms "$v")
+  b=$(controller_block "$s" se3 | tuned_rms "$v")
   printf '| %-14s | %12.5f | %12.5f | %8.3f |\n' "$v" "$a" "$b" \
     "$(awk -v a="$a" -v b="$b" 'BEGIN { print a / b }')"
+done
+
+echo
+echo "== flemc simulate with the tuned gains.yaml reproduces the summary's validation errors"
+st="$out/simulate_tuned.yaml"
+sed "s#^controller: .*#controller: $tv/gains.yaml#" "$here/simulate_tuned.yaml" > "$st"
+"$flemc" simulate "$st" -o "$out/simulate_tuned" > "$out/simulate_tuned.log"
+m="$out/simulate_tuned/metrics.yaml"
+for v in wind_west_v wind_south_v gusty_light_v; do
+  for c in fl_emc se3; do
+    simulated=$(awk -v s="  \"$v\":" -v c="    \"$c\":" '
+      $0 == s { in_s = 1; next } /^  "/ { in_s = 0 }
+      in_s && $0 == c { in_c = 1; next } /^    "/ { in_c = 0 }
+      in_s && in_c && $1 == "rms_position_error_m:" { print $2; exit }' "$m")
+    tuned=$(controller_block "$s" "$c" | tuned_rms "$v")
+    if [ "$simulated" = "$tuned" ]; then r=PASS; else r=FAIL; failed=1; fi
+    printf '%-14s %-7s simulate %-22s summary %-22s %s\n' "$v" "$c" "$simulated" "$tuned" "$r"
+  done
 done
 
 echo
