@@ -1,7 +1,8 @@
-// flemc identify CONFIG -o DIR: identify the vehicle from the log named in the config's
-// `identify:` section; writes DIR/vehicle.yaml, DIR/identification.yaml, DIR/residuals.csv.
+// flemc identify CONFIG [--log FILE] -o DIR: identify the vehicle from the log named by --log or
+// by the config's `identify.log`; writes DIR/vehicle.yaml, DIR/identification.yaml, DIR/residuals.csv.
 // The logic is flemc::runIdentification() in optim/; this file parses options and prints.
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -18,6 +19,7 @@ namespace {
 
 struct IdentifyArgs {
   std::string config;
+  std::string log;  ///< overrides identify.log; relative to the working directory
   std::string out_dir = "out/identify";
 };
 
@@ -68,9 +70,21 @@ void registerIdentifyCommand(CLI::App& app) {
   cmd->add_option("CONFIG", args->config, "config with vehicle: (prior) and identify: sections")
       ->required()
       ->check(CLI::ExistingFile);
+  cmd->add_option("--log", args->log,
+                  "flight log to identify from, instead of the config's identify.log")
+      ->check(CLI::ExistingFile);
   cmd->add_option("-o,--out", args->out_dir, "output folder")->capture_default_str();
   cmd->callback([args]() {
-    const Config config = loadConfigFile(args->config);
+    Config config = loadConfigFile(args->config);
+    if (!args->log.empty()) {
+      // Absolute, so that runIdentification does not resolve it against the config's folder.
+      config.identify.log = std::filesystem::absolute(args->log).string();
+    }
+    if (config.identify.log.empty()) {
+      throw CommandError(kExitUsageError,
+                         "flemc identify: " + args->config +
+                             ": no flight log: set identify.log in the config or pass --log FILE");
+    }
     const std::filesystem::path base = std::filesystem::path(args->config).parent_path();
     IdentificationSummary summary;
     try {

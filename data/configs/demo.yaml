@@ -32,3 +32,22 @@ plan:
     max_body_rate_xy: 4.0    # rad/s
     max_body_rate_z: 1.5     # rad/s
   sample_rate_hz: 100
+
+# Identification from the demo's own simulated flight. `flemc demo` runs
+#   flemc identify data/configs/demo.yaml --log D/simulate/<first scenario>/fl_emc/log.csv -o D/identify
+# so `log` is left out here. The canonical log of `flemc simulate` carries commanded and actual
+# rotor speeds [rad/s], the measured gyro and accelerometer, position, velocity and attitude.
+# The vehicle above is the prior; a mass mismatch in the simulation shows up as k_f (identified
+# is k_f / m, written as k_f at the prior's mass).
+identify:
+  airborne: {min_altitude: -1.0}   # a simulated flight starts in the air: no take-off to cut
+  thrust_terms: [2]                # k_f Omega^2 from the rotor speeds
+  drag_axes: xyz                   # linear rotor drag D = diag(dx, dy, dz)
+  accel_bias: true
+  wind: true                       # a constant wind; turbulence and gusts are left as residual
+  motor_lag: true                  # tau up/down from commanded vs actual rotor speeds
+  specific_force_noise: 0.05       # accelerometer noise [m/s^2] (residual scale)
+  velocity_noise: 0.01             # [m/s]
+  loss: huber                      # gusts and turbulence: outliers for a constant-wind model
+  rotational: true                 # inertia diagonal from gyro and rotor speeds
+  validation: {mode: fraction, fit_fraction: 0.7, open_loop_horizon: 0.5}

@@ -316,6 +316,7 @@ IdentificationSummary runIdentification(const IdentifyConfig& c, const Vehicle& 
     ro.gyro_bias = c.gyro_bias;
     ro.angular_acceleration_noise_radps2 = c.angular_acceleration_noise_radps2;
     ro.max_iterations = c.max_iterations;
+    if (s.has_motor_lag) ro.rotor_lag = s.motor_lag;
     try {
       // Noise-free rotor speeds (simulated from the commands with the fitted lag) as torque
       // regressors where available: noise in a regressor would bias the inertia up.

@@ -12,23 +12,69 @@ namespace {
 constexpr std::array<const char*, kNumRotationParams> kNames{
     "inertia_xx_kgm2", "inertia_yy_kgm2", "inertia_zz_kgm2", "moment_constant_m"};
 
+/// The translational fit's per-rotor thrust map at one sample's battery voltage and airspeed:
+/// thrust [N] of a normalised rotor input u = input / input_scale.
+struct ThrustMap {
+  const double* th = nullptr;
+  double factor = 0.0;  ///< mass * battery scaling * axial-inflow loss
+  double operator()(double u) const {
+    return factor * (th[kThrustC0] + u * (th[kThrustC1] + u * (th[kThrustC2] + u * th[kThrustC3])));
+  }
+};
+
+ThrustMap thrustMapAt(const IdentificationData& d, std::size_t i, const TranslationalFitResult& t,
+                      double mass_kg) {
+  const double* th = t.theta.data();
+  const double V = d.has.battery ? d.battery_V[i] : t.constants.battery_ref_V;
+  const Vec3 v_B = d.q_WB[i].toRotationMatrix().transpose() *
+                   (d.v_W[i] - Vec3(th[kWindX], th[kWindY], th[kWindZ]));
+  const double battery = 1.0 + th[kBatteryGain] * (V - t.constants.battery_ref_V);
+  const double inflow = 1.0 - th[kAxialLoss] * std::abs(v_B.z());
+  return ThrustMap{th, mass_kg * battery * inflow};
+}
+
 /// Per-rotor thrust [N] at every sample from the translational fit's map.
 std::vector<Vec4> rotorThrusts(const IdentificationData& d, const TranslationalFitResult& t,
                                double mass_kg) {
   const std::vector<Vec4> x =
       laggedInputs(d, t.constants.input_scale, t.constants.lag_in_thrust_path ? t.theta[kMotorTau] : 0.0);
   std::vector<Vec4> out(d.size());
-  const double* th = t.theta.data();
   for (std::size_t i = 0; i < d.size(); ++i) {
-    const double V = d.has.battery ? d.battery_V[i] : t.constants.battery_ref_V;
-    const Vec3 v_B = d.q_WB[i].toRotationMatrix().transpose() *
-                     (d.v_W[i] - Vec3(th[kWindX], th[kWindY], th[kWindZ]));
-    const double battery = 1.0 + th[kBatteryGain] * (V - t.constants.battery_ref_V);
-    const double inflow = 1.0 - th[kAxialLoss] * std::abs(v_B.z());
+    const ThrustMap map = thrustMapAt(d, i, t, mass_kg);
+    for (int r = 0; r < 4; ++r) out[i][r] = map(x[i][r]);
+  }
+  return out;
+}
+
+/// Per-rotor thrust [N] averaged over [t_k, t_k+1] for every k < n - 1: the rotor speed starts
+/// at the sample's speed and follows the command (held, or ramped to the next one) with the
+/// fitted up/down lag, as simulateRotorSpeeds() integrates it; three-point Gauss-Legendre in
+/// time (exact for the thrust of a polynomial of degree 5 in t, and the exponential is smooth
+/// inside an interval: the kinks sit on the samples). Battery and airspeed at t_k.
+std::vector<Vec4> intervalMeanRotorThrusts(const IdentificationData& d,
+                                           const TranslationalFitResult& t, double mass_kg,
+                                           const MotorLagFitResult& lag) {
+  static const std::array<double, 3> kNodes{0.5 - 0.5 * 0.7745966692414834, 0.5,
+                                            0.5 + 0.5 * 0.7745966692414834};  // sqrt(3/5)
+  static const std::array<double, 3> kWeights{5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+  std::vector<Vec4> out(d.size() > 0 ? d.size() - 1 : 0, Vec4::Zero());
+  for (std::size_t k = 0; k + 1 < d.size(); ++k) {
+    const double h = d.t_s[k + 1] - d.t_s[k];
+    const ThrustMap map = thrustMapAt(d, k, t, mass_kg);
     for (int r = 0; r < 4; ++r) {
-      const double u = x[i][r];
-      out[i][r] = mass_kg * battery * inflow *
-                  (th[kThrustC0] + u * (th[kThrustC1] + u * (th[kThrustC2] + u * th[kThrustC3])));
+      const double x0 = d.rotor_input[k][r];
+      const double c0 = d.rotor_command[k][r];
+      const double c1 = lag.command_zero_order_hold ? c0 : d.rotor_command[k + 1][r];
+      const double tau = c0 > x0 ? lag.tau_up_s : lag.tau_down_s;
+      const double slope = (c1 - c0) / h;
+      double mean = 0.0;
+      for (std::size_t j = 0; j < kNodes.size(); ++j) {
+        const double s = kNodes[j] * h;
+        const double c = c0 + slope * s;  // x(s) = c(s) - slope tau + (x0 - c0 + slope tau) e^(-s/tau)
+        const double speed = c - slope * tau + (x0 - c0 + slope * tau) * std::exp(-s / tau);
+        mean += kWeights[j] * map(speed / t.constants.input_scale);  // normalised input
+      }
+      out[k][r] = mean;
     }
   }
   return out;
@@ -71,6 +117,25 @@ struct AngularAccelerationResidual {
     const Eigen::Matrix<T, 3, 1> Jw = J.cwiseProduct(w.cast<T>());
     const Eigen::Matrix<T, 3, 1> gyro = w.cast<T>().cross(Jw);
     for (int a = 0; a < 3; ++a) r[a] = ((tau[a] - gyro[a]) / J[a] - dw[a]) * inv_sigma;
+    return true;
+  }
+};
+
+/// The same balance averaged over one sample interval: (w1 - w0) / h against the
+/// interval-mean torque, the gyroscopic term by the trapezoid rule.
+struct IntervalResidual {
+  const Geometry* g;
+  Vec3 w0, w1, dw_mean;
+  Vec4 thrust_mean;
+  double inv_sigma;
+  template <class T>
+  bool operator()(const T* theta, T* r) const {
+    const Eigen::Matrix<T, 3, 1> J(theta[kInertiaX], theta[kInertiaY], theta[kInertiaZ]);
+    const Eigen::Matrix<T, 3, 1> tau = bodyTorque(*g, thrust_mean, theta[kMomentConstant]);
+    const Eigen::Matrix<T, 3, 1> gyro =
+        T(0.5) * (w0.cast<T>().cross(J.cwiseProduct(w0.cast<T>())) +
+                  w1.cast<T>().cross(J.cwiseProduct(w1.cast<T>())));
+    for (int a = 0; a < 3; ++a) r[a] = ((tau[a] - gyro[a]) / J[a] - dw_mean[a]) * inv_sigma;
     return true;
   }
 };
@@ -157,13 +222,31 @@ RotationalFitResult fitRotational(const IdentificationData& data, const Translat
   ceres::Problem problem;
   problem.AddParameterBlock(th.data(), kNumRotationParams);
   std::size_t count = 0;
-  for (std::size_t i = 0; i < data.size(); ++i) {
-    if (!data.airborne[i]) continue;
-    auto* cost = new ceres::AutoDiffCostFunction<AngularAccelerationResidual, 3, kNumRotationParams>(
-        new AngularAccelerationResidual{&g, data.w_B[i] - res.gyro_bias_radps, dw[i], T[i],
-                                        1.0 / o.angular_acceleration_noise_radps2});
-    problem.AddResidualBlock(cost, new ceres::HuberLoss(3.0), th.data());
-    ++count;
+  const double inv_sigma = 1.0 / o.angular_acceleration_noise_radps2;
+  const bool intervals = o.rotor_lag && data.has.rotor_command &&
+                         data.rotor_input_kind == RotorInputKind::kRotorSpeed &&
+                         !data.has.angular_acceleration_B;
+  if (intervals) {
+    const std::vector<Vec4> T_mean = intervalMeanRotorThrusts(data, thrust, mass_kg, *o.rotor_lag);
+    for (std::size_t k = 0; k + 1 < data.size(); ++k) {
+      if (!data.airborne[k] || !data.airborne[k + 1]) continue;
+      const double h = data.t_s[k + 1] - data.t_s[k];
+      auto* cost = new ceres::AutoDiffCostFunction<IntervalResidual, 3, kNumRotationParams>(
+          new IntervalResidual{&g, data.w_B[k] - res.gyro_bias_radps,
+                               data.w_B[k + 1] - res.gyro_bias_radps,
+                               (data.w_B[k + 1] - data.w_B[k]) / h, T_mean[k], inv_sigma});
+      problem.AddResidualBlock(cost, new ceres::HuberLoss(3.0), th.data());
+      ++count;
+    }
+  } else {
+    for (std::size_t i = 0; i < data.size(); ++i) {
+      if (!data.airborne[i]) continue;
+      auto* cost = new ceres::AutoDiffCostFunction<AngularAccelerationResidual, 3, kNumRotationParams>(
+          new AngularAccelerationResidual{&g, data.w_B[i] - res.gyro_bias_radps, dw[i], T[i],
+                                          inv_sigma});
+      problem.AddResidualBlock(cost, new ceres::HuberLoss(3.0), th.data());
+      ++count;
+    }
   }
   if (count < 10) throw std::invalid_argument("identify: fewer than 10 airborne samples for the rotational fit");
   std::vector<int> constant;

@@ -54,11 +54,12 @@ class IdentifyCommand : public ::testing::Test {
     std::error_code ec;
     fs::remove_all(dir_, ec);
   }
-  int run(const std::string& config_text, std::string& err) const {
+  /// Runs `flemc identify CONFIG [extra] -o DIR`; `extra` is pasted into the command line.
+  int run(const std::string& config_text, std::string& err, const std::string& extra = "") const {
     const fs::path config = dir_ / "config.yaml";
     std::ofstream(config) << config_text;
     const std::string command = std::string("'") + FLEMC_BINARY + "' identify '" + config.string() +
-                                "' -o '" + (dir_ / "out").string() + "' >'" + (dir_ / "stdout.txt").string() +
+                                "' " + extra + " -o '" + (dir_ / "out").string() + "' >'" + (dir_ / "stdout.txt").string() +
                                 "' 2>'" + (dir_ / "stderr.txt").string() + "'";
     const int status = std::system(command.c_str());
     err = slurp(dir_ / "stderr.txt");
@@ -132,6 +133,47 @@ TEST_F(IdentifyCommand, NoAirborneDataIsAClearError) {
   std::string err;
   EXPECT_EQ(run(crazyflieConfig(kCrazyflieLog, "{min_altitude: 100.0}"), err), 2);
   EXPECT_NE(err.find("no airborne data"), std::string::npos) << err;
+}
+
+/// The Crazyflie config without its `log:` line.
+std::string crazyflieConfigWithoutLog() {
+  std::string text = crazyflieConfig("unused");
+  const auto at = text.find("  log:");
+  text.erase(at, text.find('\n', at) - at + 1);
+  return text;
+}
+
+TEST_F(IdentifyCommand, LogOptionOverridesTheConfig) {
+  // The config names a log that does not exist; --log names the real one and wins.
+  std::string err;
+  ASSERT_EQ(run(crazyflieConfig((dir_ / "no_such_log.csv").string()), err,
+                "--log '" + kCrazyflieLog + "'"),
+            0)
+      << err;
+  const YAML::Node id = YAML::LoadFile((dir_ / "out" / "identification.yaml").string());
+  EXPECT_NE(id["log"]["source"].as<std::string>().find("crazyflie-motor_E8_log00.csv"),
+            std::string::npos);
+}
+
+TEST_F(IdentifyCommand, LogOptionWithoutLogInTheConfig) {
+  std::string err;
+  EXPECT_EQ(run(crazyflieConfigWithoutLog(), err, "--log '" + kCrazyflieLog + "'"), 0) << err;
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "vehicle.yaml"));
+}
+
+TEST_F(IdentifyCommand, NoLogAnywhereIsAUsageErrorNamingTheKey) {
+  std::string err;
+  EXPECT_EQ(run(crazyflieConfigWithoutLog(), err), 2);
+  EXPECT_NE(err.find("identify.log"), std::string::npos) << err;
+  EXPECT_NE(err.find("--log"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "vehicle.yaml"));
+}
+
+TEST_F(IdentifyCommand, MissingLogFileIsAUsageError) {
+  std::string err;
+  EXPECT_EQ(run(crazyflieConfigWithoutLog(), err, "--log '" + (dir_ / "absent.csv").string() + "'"),
+            2);
+  EXPECT_NE(err.find("absent.csv"), std::string::npos) << err;
 }
 
 TEST_F(IdentifyCommand, UnknownConfigKeyNamesIt) {

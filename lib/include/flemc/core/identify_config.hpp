@@ -163,7 +163,9 @@ struct IdentifyConfig {
 
   template <class V>
   void visit(V& v) {
-    v.field("log", log, "flight log to identify from (relative to the config file)", Required{});
+    v.field("log", log,
+            "flight log to identify from (relative to the config file); may be left out when "
+            "`flemc identify --log FILE` names it");
     v.field("format", format, "auto: .ulg is ULog, a CSV with `columns` a foreign CSV, else canonical");
     v.field("columns", columns, "column map of a foreign CSV");
     v.field("airborne", airborne, "airborne selection when the log has no land detector");

@@ -3,15 +3,22 @@
 //   J dw_B/dt + w_B x (J w_B) = tau_B,   tau_B = sum_i [p_yi T_i, -p_xi T_i, -s_i kappa T_i]
 // with rotor thrusts T_i = m * (per-rotor thrust map of the translational fit) [N], rotor hub
 // positions p_i and spins s_i from the vehicle, and kappa = k_m / k_f [m]. Equation error on
-// angular acceleration (logged, or central differences of the gyro), Ceres, covariance. The gyro
+// angular acceleration (logged, or central differences of the gyro), Ceres, covariance.
+// With commanded rotor speeds and a fitted motor lag, the equation error is taken over each
+// sample interval instead: the gyro increment (w_k+1 - w_k) / h against the torque averaged over
+// the interval, the rotor speeds following the held command with the lag inside it. A central
+// difference averages the angular acceleration over two samples while the torque at the sample
+// does not: on a 200 Hz log of a fast attitude loop that bias puts J ~0.4 % high, many sigmas. The gyro
 // bias comes from attitude increments (integrated gyro vs measured attitude), a linear fit.
 // When the torque scale is unknown (no mass), J is identified per unit mass (J/m, m^2).
 
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "flemc/core/vehicle.hpp"
 #include "flemc/optim/identification_data.hpp"
+#include "flemc/optim/motor_lag_fit.hpp"
 #include "flemc/optim/parameter_uncertainty.hpp"
 #include "flemc/optim/translational_fit.hpp"
 
@@ -25,6 +32,9 @@ struct RotationalFitOptions {
   bool gyro_bias = true;
   double angular_acceleration_noise_radps2 = 1.0;  ///< residual scale [rad/s^2]
   double gyro_bias_window_s = 0.2;                 ///< attitude-increment window [s]
+  /// The fitted rotor lag: when set and the data holds rotor commands beside rotor speeds, the
+  /// fit uses gyro increments over each interval against the interval-averaged torque.
+  std::optional<MotorLagFitResult> rotor_lag;
   int max_iterations = 50;
   UncertaintyOptions uncertainty;
   void validate() const;
