@@ -38,7 +38,9 @@ Outcome identify(const IdentificationData& data, const test::Synthetic6Dof& trut
   smooth.rotor_input = simulateRotorSpeeds(split.fit, out.lag);
   RotationalFitOptions ro;
   ro.rotor_lag = out.lag;
-  out.rotational = fitRotational(smooth, out.translational, truth.vehicle, truth.vehicle.mass_kg, ro);
+  Vehicle prior = truth.vehicle;
+  prior.inertia_kgm2 *= 1.5;  // start away from the truth, as a real prior would
+  out.rotational = fitRotational(smooth, out.translational, prior, truth.vehicle.mass_kg, ro);
   const auto pred = predictSpecificForce(split.validation, out.translational);
   const ChannelMetrics m = channelMetrics(pred, split.validation.f_B, split.validation.airborne, 2);
   out.r2_z = m.r2;
@@ -62,6 +64,7 @@ Errors errorsOf(const Outcome& out, const Vehicle& v) {
     if (verbose) std::printf("  %-10s est %.6g true %.6g sigma %.3g -> %.2f sigma\n", name, est, tru, sd, std::abs(est - tru) / sd);
     e.worst_err_over_sigma = std::max(e.worst_err_over_sigma, std::abs(est - tru) / sd);
   };
+  if (verbose) std::printf("  rotational: %s\n", out.rotational.ceres_report.c_str());
   const double kf = v.thrust_coefficient / v.mass_kg;
   e.kf_over_m_pct = 100.0 * std::abs(out.translational.thrustCoefficientPerMass() / kf - 1.0);
   const char* drag_names[] = {"drag_x", "drag_y", "drag_z"};

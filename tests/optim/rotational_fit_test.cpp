@@ -64,6 +64,34 @@ TEST_F(SixDof, ThrustCoefficientDragAndInertiaRecovered) {
   EXPECT_LT(rr.gyro_bias_radps.norm(), 5 * rr.gyro_bias_std_radps.norm() + 1e-4);
 }
 
+// With the fitted rotor lag the fit compares gyro increments with the interval-averaged torque:
+// no averaging mismatch between the two sides, so the issue's +-3 sigma holds as stated.
+TEST_F(SixDof, InertiaFromIntervalAveragedTorqueWithinThreeSigma) {
+  const Vehicle& veh = truth_->vehicle;
+  TranslationalFitOptions to;
+  to.specific_force_noise_mps2 = truth_->accel_noise_mps2;
+  to.velocity_noise_mps = truth_->velocity_noise_mps;
+  to.output_error = false;
+  const TranslationalFitResult tr = fitTranslational(*data_, to);
+  const MotorLagFitResult lag = fitMotorLag(*data_, MotorLagFitOptions{});
+  IdentificationData smooth = *data_;
+  smooth.rotor_input = simulateRotorSpeeds(*data_, lag);
+  RotationalFitOptions ro;
+  ro.rotor_lag = lag;
+  Vehicle prior = veh;
+  prior.inertia_kgm2 *= 1.5;
+  const RotationalFitResult rr = fitRotational(smooth, tr, prior, veh.mass_kg, ro);
+  constexpr double kIssueSigmaBound = 3.0;
+  constexpr double kRelativeBound = 0.01;  // well inside the issue's 5 %
+  for (int a = 0; a < 3; ++a) {
+    const double truth = veh.inertia_kgm2(a, a);
+    const auto& p = rr.uncertainty.parameters[static_cast<std::size_t>(a)];
+    ASSERT_TRUE(p.identifiable) << p.name;
+    EXPECT_NEAR(p.value, truth, kRelativeBound * truth) << p.name;
+    EXPECT_NEAR(p.value, truth, kIssueSigmaBound * p.std_dev) << p.name;
+  }
+}
+
 TEST_F(SixDof, MotorTimeConstantsRecovered) {
   const MotorLagFitResult m = fitMotorLag(*data_, MotorLagFitOptions{});
   const Vehicle& veh = truth_->vehicle;
