@@ -32,8 +32,9 @@ Outcome identify(const IdentificationData& data, const test::Synthetic6Dof& trut
   TranslationalFitOptions to;
   to.specific_force_noise_mps2 = truth.accel_noise_mps2;
   to.velocity_noise_mps = truth.velocity_noise_mps;
-  out.translational = fitTranslational(split.fit, to);
   out.lag = fitMotorLag(split.fit, MotorLagFitOptions{});
+  to.rotor_lag = out.lag;
+  out.translational = fitTranslational(split.fit, to);
   IdentificationData smooth = split.fit;  // noise-free rotor speeds for the torque regressors
   smooth.rotor_input = simulateRotorSpeeds(split.fit, out.lag);
   RotationalFitOptions ro;

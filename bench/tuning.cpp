@@ -23,7 +23,7 @@ std::vector<Scenario> benchScenarios() {
   std::vector<Scenario> list;
   for (int i = 0; i < kScenarios; ++i) {
     Scenario s;
-    s.name = "s" + std::to_string(i);
+    s.name = std::string("s").append(std::to_string(i));  // not "s" + ...: GCC 12 -Wrestrict bug
     s.duration_s = kDuration_s;
     s.seed = 100 + static_cast<std::uint64_t>(i);
     s.initial_error.position_W_m = Vec3(0.2, -0.1, 0.05 * i);

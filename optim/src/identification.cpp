@@ -250,7 +250,20 @@ IdentificationSummary runIdentification(const IdentifyConfig& c, const Vehicle& 
   s.validation_samples = split.validation.airborneCount();
   if (s.validation_samples == 0) s.warnings.push_back("no airborne validation samples: validation metrics are empty");
 
-  const TranslationalFitOptions to = translationalOptionsFrom(c);
+  // Motor lag first: the translational and rotational fits follow the rotor speeds between
+  // samples with it.
+  if (s.log.data.has.rotor_command && s.log.data.rotor_input_kind == RotorInputKind::kRotorSpeed && c.motor_lag) {
+    try {
+      s.motor_lag = fitMotorLag(split.fit, MotorLagFitOptions{});
+      s.has_motor_lag = true;
+      for (const auto& w : s.motor_lag.uncertainty.warnings) s.warnings.push_back(w);
+    } catch (const std::invalid_argument& e) {
+      s.warnings.push_back(std::string("motor-lag fit skipped: ") + e.what());
+    }
+  }
+
+  TranslationalFitOptions to = translationalOptionsFrom(c);
+  if (s.has_motor_lag) to.rotor_lag = s.motor_lag;
   s.translational = fitTranslational(split.fit, to);
   for (const auto& w : s.translational.warnings) s.warnings.push_back(w);
   for (const auto& w : s.translational.uncertainty.warnings) s.warnings.push_back(w);
@@ -295,16 +308,9 @@ IdentificationSummary runIdentification(const IdentifyConfig& c, const Vehicle& 
     }
   }
 
-  if (s.log.data.has.rotor_command && s.log.data.rotor_input_kind == RotorInputKind::kRotorSpeed && c.motor_lag) {
-    try {
-      s.motor_lag = fitMotorLag(split.fit, MotorLagFitOptions{});
-      s.has_motor_lag = true;
-      s.vehicle.motor_time_constant_up_s = s.motor_lag.tau_up_s;
-      s.vehicle.motor_time_constant_down_s = s.motor_lag.tau_down_s;
-      for (const auto& w : s.motor_lag.uncertainty.warnings) s.warnings.push_back(w);
-    } catch (const std::invalid_argument& e) {
-      s.warnings.push_back(std::string("motor-lag fit skipped: ") + e.what());
-    }
+  if (s.has_motor_lag) {
+    s.vehicle.motor_time_constant_up_s = s.motor_lag.tau_up_s;
+    s.vehicle.motor_time_constant_down_s = s.motor_lag.tau_down_s;
   }
 
   const std::vector<Vec3> f_all_pred = predictSpecificForce(s.log.data, s.translational);

@@ -110,6 +110,14 @@ MotorLagFitResult fitMotorLag(const IdentificationData& d, const MotorLagFitOpti
 
 namespace flemc {
 
+double laggedRotorSpeed(double speed0, double command0, double command1, double h, double s,
+                        const MotorLagFitResult& lag) {
+  const double c1 = lag.command_zero_order_hold ? command0 : command1;
+  const double tau = command0 > speed0 ? lag.tau_up_s : lag.tau_down_s;
+  const double slope = (c1 - command0) / h;
+  return command0 + slope * s - slope * tau + (speed0 - command0 + slope * tau) * std::exp(-s / tau);
+}
+
 std::vector<Vec4> simulateRotorSpeeds(const IdentificationData& d, const MotorLagFitResult& lag) {
   std::vector<Vec4> out = d.rotor_input;
   if (!d.has.rotor_command) return out;
@@ -119,11 +127,7 @@ std::vector<Vec4> simulateRotorSpeeds(const IdentificationData& d, const MotorLa
     for (std::size_t k = s[0]; k + 1 < s[1]; ++k) {
       const double h = d.t_s[k + 1] - d.t_s[k];
       for (int i = 0; i < 4; ++i) {
-        const double c0 = d.rotor_command[k][i];
-        const double c1 = lag.command_zero_order_hold ? c0 : d.rotor_command[k + 1][i];
-        const double tau = c0 > x[i] ? lag.tau_up_s : lag.tau_down_s;
-        const double slope = (c1 - c0) / h;
-        x[i] = c1 - slope * tau + (x[i] - c0 + slope * tau) * std::exp(-h / tau);
+        x[i] = laggedRotorSpeed(x[i], d.rotor_command[k][i], d.rotor_command[k + 1][i], h, h, lag);
       }
       out[k + 1] = x;
     }

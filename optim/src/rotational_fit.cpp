@@ -62,16 +62,10 @@ std::vector<Vec4> intervalMeanRotorThrusts(const IdentificationData& d,
     const double h = d.t_s[k + 1] - d.t_s[k];
     const ThrustMap map = thrustMapAt(d, k, t, mass_kg);
     for (int r = 0; r < 4; ++r) {
-      const double x0 = d.rotor_input[k][r];
-      const double c0 = d.rotor_command[k][r];
-      const double c1 = lag.command_zero_order_hold ? c0 : d.rotor_command[k + 1][r];
-      const double tau = c0 > x0 ? lag.tau_up_s : lag.tau_down_s;
-      const double slope = (c1 - c0) / h;
       double mean = 0.0;
       for (std::size_t j = 0; j < kNodes.size(); ++j) {
-        const double s = kNodes[j] * h;
-        const double c = c0 + slope * s;  // x(s) = c(s) - slope tau + (x0 - c0 + slope tau) e^(-s/tau)
-        const double speed = c - slope * tau + (x0 - c0 + slope * tau) * std::exp(-s / tau);
+        const double speed = laggedRotorSpeed(d.rotor_input[k][r], d.rotor_command[k][r],
+                                              d.rotor_command[k + 1][r], h, kNodes[j] * h, lag);
         mean += kWeights[j] * map(speed / t.constants.input_scale);  // normalised input
       }
       out[k][r] = mean;

@@ -72,6 +72,7 @@ struct Prepared {
   std::vector<Mat3> R;      ///< R_WB at samples
   std::vector<Mat3> R_mid;  ///< R_WB at step midpoints (slerp)
   std::vector<Vec4> u;      ///< normalised rotor input (command or speed)
+  std::vector<Vec4> u_mid;  ///< normalised rotor input at step midpoints (see the constants)
   std::vector<double> V;    ///< battery voltage
   std::vector<double> h;    ///< step to the next sample [s]
   std::vector<Vec3> v;      ///< measured velocity
@@ -121,6 +122,22 @@ Prepared prepare(const IdentificationData& d, const TranslationModelConstants& c
   }
   mask_only.t_s = d.t_s;
   p.segments = airborneSegments(mask_only, 2);
+  p.u_mid.assign(n, Vec4::Zero());
+  const bool lagged_speeds = !c.lag_in_thrust_path && c.rotor_lag_tau_up_s > 0.0 &&
+                             c.rotor_lag_tau_down_s > 0.0 && d.has.rotor_command;
+  MotorLagFitResult lag;
+  lag.tau_up_s = c.rotor_lag_tau_up_s;
+  lag.tau_down_s = c.rotor_lag_tau_down_s;
+  lag.command_zero_order_hold = c.rotor_command_zero_order_hold;
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    for (int i = 0; i < 4; ++i) {
+      p.u_mid[k][i] = lagged_speeds ? laggedRotorSpeed(d.rotor_input[k][i], d.rotor_command[k][i],
+                                                       d.rotor_command[k + 1][i], p.h[k],
+                                                       0.5 * p.h[k], lag) /
+                                          c.input_scale
+                                    : 0.5 * (p.u[k][i] + p.u[k + 1][i]);
+    }
+  }
   return p;
 }
 
@@ -191,8 +208,8 @@ struct WindowResidual {
       const double h = p->h[k];
       Vec4T<T> x_mid, x_end;
       for (int i = 0; i < 4; ++i) {
-        const double u_mid = 0.5 * (p->u[k][i] + p->u[k + 1][i]);
-        x_mid[i] = lag ? lagStep(x[i], p->u[k][i], u_mid, 0.5 * h, tau) : T(u_mid);
+        const double u_mid = 0.5 * (p->u[k][i] + p->u[k + 1][i]);  // command, lag in the path
+        x_mid[i] = lag ? lagStep(x[i], p->u[k][i], u_mid, 0.5 * h, tau) : T(p->u_mid[k][i]);
         x_end[i] = lag ? lagStep(x[i], p->u[k][i], p->u[k + 1][i], h, tau) : T(p->u[k + 1][i]);
       }
       const double V_mid = 0.5 * (p->V[k] + p->V[k + 1]);
@@ -390,6 +407,11 @@ TranslationalFitResult fitTranslational(const IdentificationData& data,
   mean_input /= static_cast<double>(count);
   res.constants.input_scale = commands ? 1.0 : std::max(mean_input, 1e-9);
   res.constants.lag_in_thrust_path = commands;
+  if (o.rotor_lag && !commands) {
+    res.constants.rotor_lag_tau_up_s = o.rotor_lag->tau_up_s;
+    res.constants.rotor_lag_tau_down_s = o.rotor_lag->tau_down_s;
+    res.constants.rotor_command_zero_order_hold = o.rotor_lag->command_zero_order_hold;
+  }
   if (data.has.battery) {
     double vsum = 0.0;
     for (std::size_t i = 0; i < data.size(); ++i) {
@@ -611,7 +633,7 @@ std::vector<Vec3> openLoopVelocityErrors(const IdentificationData& data,
       Vec3 v = p.v[b];
       for (std::size_t k = b; k < b + K; ++k) {
         const double h = p.h[k];
-        const Vec4 x_mid = 0.5 * (x[k] + x[k + 1]);
+        const Vec4 x_mid = fit.constants.lag_in_thrust_path ? Vec4(0.5 * (x[k] + x[k + 1])) : p.u_mid[k];
         const double V_mid = 0.5 * (p.V[k] + p.V[k + 1]);
         const Vec3 k1 = accel(p.R[k], v, x[k], p.V[k]);
         const Vec3 k2 = accel(p.R_mid[k], v + 0.5 * h * k1, x_mid, V_mid);

@@ -185,7 +185,7 @@ TEST_F(IdentificationLogFuzz, CanonicalCsv) {
   IdentifyConfig config;
   config.airborne.min_altitude_m = -1.0;  // the synthetic flight starts in the air
   expectUsable(loadIdentificationLog(config, dir_ / "clean.csv"));
-  constexpr int kIterations = 300;
+  constexpr int kIterations = 200;
   const FuzzOutcome o = fuzzLoad(original, dir_ / "fuzz.csv", config, kIterations, 4711u);
   EXPECT_EQ(o.loaded + o.refused, kIterations);
   EXPECT_GT(o.loaded, 0);

@@ -45,6 +45,13 @@ MotorLagFitResult fitMotorLag(const IdentificationData& data, const MotorLagFitO
 
 namespace flemc {
 
+/// Rotor speed s seconds into a sample step [0, h] that started at speed0, the command going
+/// from command0 to command1 over the step (command1 = command0 when held), with the fitted
+/// up/down lag chosen by the direction at the step start: the exact first-order response
+/// x(s) = c(s) - slope tau + (x0 - c0 + slope tau) e^(-s / tau).
+double laggedRotorSpeed(double speed0, double command0, double command1, double h, double s,
+                        const MotorLagFitResult& lag);
+
 /// Rotor speeds simulated from the commands with the fitted lag (restarted from the measured
 /// speed at every airborne segment start): a noise-free stand-in for the measured speeds where
 /// they serve as regressors (measurement noise in a regressor biases a least-squares fit).

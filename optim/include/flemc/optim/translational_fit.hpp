@@ -11,10 +11,12 @@
 // consecutive windows. Robust loss, parameter bounds, uncertainty from ceres::Covariance.
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "flemc/optim/identification_data.hpp"
+#include "flemc/optim/motor_lag_fit.hpp"
 #include "flemc/optim/parameter_uncertainty.hpp"
 #include "flemc/optim/translational_model.hpp"
 
@@ -50,6 +52,9 @@ struct TranslationalFitOptions {
   RobustLoss loss = RobustLoss::kHuber;
   double loss_scale = 3.0;          ///< robust-loss knee in units of the residual scale
   int max_iterations = 50;
+  /// The rotor lag fitted from commanded vs measured rotor speeds: rotor speeds between
+  /// samples follow it (TranslationModelConstants::rotor_lag_tau_up_s).
+  std::optional<MotorLagFitResult> rotor_lag;
   UncertaintyOptions uncertainty;
   void validate() const;
 };

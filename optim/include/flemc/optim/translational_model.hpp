@@ -46,6 +46,14 @@ struct TranslationModelConstants {
   double input_scale = 1.0;      ///< rotor input normaliser (rad/s for rotor speeds, 1 for commands)
   double battery_ref_V = 0.0;    ///< V_ref [V]
   bool lag_in_thrust_path = true;  ///< false when measured rotor speeds feed the thrust directly
+  /// Measured rotor speeds between samples (lag_in_thrust_path false): with commanded speeds in
+  /// the log and a fitted motor lag (tau up > 0), the speed at a step's midpoint is the lag's
+  /// response to the command; else the mean of the two samples. The rotor speeds move inside a
+  /// step (12-50 ms lags against 5 ms steps): on a simulated 200 Hz log the mean biased k_f/m
+  /// by +0.03 %, 16 sigma, in the output-error integration.
+  double rotor_lag_tau_up_s = 0.0;
+  double rotor_lag_tau_down_s = 0.0;
+  bool rotor_command_zero_order_hold = true;
 };
 
 template <class T>
