@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "synthetic_6dof.hpp"
 #include "synthetic_flight.hpp"
 
 namespace flemc {
@@ -129,6 +130,32 @@ TEST(TranslationalFit, ConstantWindSeparatedFromBiasByHeadingChanges) {
     EXPECT_NEAR(p.value, truth.theta[static_cast<std::size_t>(i)], kSigmaBound * p.std_dev) << p.name;
     EXPECT_NEAR(p.value, truth.theta[static_cast<std::size_t>(i)], 0.1 * std::abs(truth.theta[static_cast<std::size_t>(i)])) << p.name;
   }
+}
+
+}  // namespace
+}  // namespace flemc
+
+namespace flemc {
+namespace {
+
+// Output error on a flight with rotor lag (30 / 50 ms against 5 ms steps): with the fitted lag
+// the rotor speeds between samples follow the command, and k_f/m lands inside the issue's
+// +-3 sigma (the two-sample mean put it at +0.03 %, 16 sigma, on a simulate log).
+TEST(TranslationalFit, OutputErrorFollowsTheRotorLagBetweenSamples) {
+  test::Synthetic6Dof truth;
+  const IdentificationData data = test::generate6Dof(truth);
+  TranslationalFitOptions o;
+  o.specific_force_noise_mps2 = truth.accel_noise_mps2;
+  o.velocity_noise_mps = truth.velocity_noise_mps;
+  o.rotor_lag = fitMotorLag(data, MotorLagFitOptions{});
+  const TranslationalFitResult r = fitTranslational(data, o);
+  ASSERT_TRUE(r.output_error_used);
+  const double kf_over_m = truth.vehicle.thrust_coefficient / truth.vehicle.mass_kg;
+  const double sigma = r.uncertainty.parameters[kThrustC2].std_dev /
+                       (r.constants.input_scale * r.constants.input_scale);
+  constexpr double kIssueSigmaBound = 3.0;
+  EXPECT_NEAR(r.thrustCoefficientPerMass(), kf_over_m, kIssueSigmaBound * sigma);
+  EXPECT_NEAR(r.thrustCoefficientPerMass(), kf_over_m, 0.001 * kf_over_m);
 }
 
 }  // namespace
