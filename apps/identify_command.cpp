@@ -1,5 +1,6 @@
 // flemc identify CONFIG [--log FILE] -o DIR: identify the vehicle from the log named by --log or
-// by the config's `identify.log`; writes DIR/vehicle.yaml, DIR/identification.yaml, DIR/residuals.csv.
+// by the config's `identify.log`; writes DIR/vehicle.yaml, DIR/identification.yaml and
+// DIR/residuals.csv.
 // The logic is flemc::runIdentification() in optim/; this file parses options and prints.
 #include <cstdio>
 #include <filesystem>

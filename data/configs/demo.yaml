@@ -34,11 +34,13 @@ plan:
   sample_rate_hz: 100
 
 # Identification from the demo's own simulated flight. `flemc demo` runs
-#   flemc identify data/configs/demo.yaml --log D/simulate/<first scenario>/fl_emc/log.csv -o D/identify
+#   flemc identify data/configs/demo.yaml --log D/simulate/<scenario>/fl_emc/log.csv \
+#       -o D/identify
 # so `log` is left out here. The canonical log of `flemc simulate` carries commanded and actual
 # rotor speeds [rad/s], the measured gyro and accelerometer, position, velocity and attitude.
-# The vehicle above is the prior; a mass mismatch in the simulation shows up as k_f (identified
-# is k_f / m, written as k_f at the prior's mass).
+# The vehicle above is the prior. A log determines forces per unit mass: with a mass mismatch
+# in the simulation, vehicle.yaml holds k_f and the roll/pitch inertia at the prior's mass
+# (k_f/m and J/m are the truth's), a vehicle that flies the same.
 identify:
   airborne: {min_altitude: -1.0}   # a simulated flight starts in the air: no take-off to cut
   thrust_terms: [2]                # k_f Omega^2 from the rotor speeds

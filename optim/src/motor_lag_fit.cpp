@@ -115,7 +115,8 @@ double laggedRotorSpeed(double speed0, double command0, double command1, double 
   const double c1 = lag.command_zero_order_hold ? command0 : command1;
   const double tau = command0 > speed0 ? lag.tau_up_s : lag.tau_down_s;
   const double slope = (c1 - command0) / h;
-  return command0 + slope * s - slope * tau + (speed0 - command0 + slope * tau) * std::exp(-s / tau);
+  return command0 + slope * s - slope * tau +
+         (speed0 - command0 + slope * tau) * std::exp(-s / tau);
 }
 
 std::vector<Vec4> simulateRotorSpeeds(const IdentificationData& d, const MotorLagFitResult& lag) {

@@ -633,7 +633,8 @@ std::vector<Vec3> openLoopVelocityErrors(const IdentificationData& data,
       Vec3 v = p.v[b];
       for (std::size_t k = b; k < b + K; ++k) {
         const double h = p.h[k];
-        const Vec4 x_mid = fit.constants.lag_in_thrust_path ? Vec4(0.5 * (x[k] + x[k + 1])) : p.u_mid[k];
+        const Vec4 x_mid =
+            fit.constants.lag_in_thrust_path ? Vec4(0.5 * (x[k] + x[k + 1])) : p.u_mid[k];
         const double V_mid = 0.5 * (p.V[k] + p.V[k + 1]);
         const Vec3 k1 = accel(p.R[k], v, x[k], p.V[k]);
         const Vec3 k2 = accel(p.R_mid[k], v + 0.5 * h * k1, x_mid, V_mid);

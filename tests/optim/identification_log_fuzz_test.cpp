@@ -164,7 +164,8 @@ class IdentificationLogFuzz : public ::testing::Test {
 };
 
 TEST_F(IdentificationLogFuzz, CubeOrangeULog) {
-  const Bytes original = readBytes(std::string(FLEMC_SOURCE_DIR) + "/data/logs/cubeorange-mc-hop.ulg");
+  const Bytes original =
+      readBytes(std::string(FLEMC_SOURCE_DIR) + "/data/logs/cubeorange-mc-hop.ulg");
   ASSERT_GT(original.size(), 100000u);
   IdentifyConfig config;  // defaults: land detector, format from the .ulg extension
   // The unmutated log loads: the fuzzer starts from a valid input.

@@ -8,8 +8,9 @@
 // sample interval instead: the gyro increment (w_k+1 - w_k) / h against the torque averaged over
 // the interval, the rotor speeds following the held command with the lag inside it. A central
 // difference averages the angular acceleration over two samples while the torque at the sample
-// does not: on a 200 Hz log of a fast attitude loop that bias puts J ~0.4 % high, many sigmas. The gyro
-// bias comes from attitude increments (integrated gyro vs measured attitude), a linear fit.
+// does not: on a 200 Hz log of a fast attitude loop that bias puts J ~0.4 % high, many sigmas.
+// The gyro bias comes from attitude increments (integrated gyro vs measured attitude), a linear
+// fit.
 // When the torque scale is unknown (no mass), J is identified per unit mass (J/m, m^2).
 
 #include <array>
