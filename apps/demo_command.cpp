@@ -142,9 +142,11 @@ void identifyRows(const fs::path& dir, const Vehicle& truth, std::vector<Summary
   row("k_f/m [N/(kg (rad/s)^2)]", id.thrust_coefficient / id.mass_kg,
       truth.thrust_coefficient / truth.mass_kg);
   const char* axes = "xyz";
+  // A log fixes forces and torques per unit mass only: vehicle.yaml keeps the prior's mass, so
+  // k_f/m and J/m are what can be compared with the truth.
   for (int a = 0; a < 3; ++a) {
-    row(std::string("J_") + axes[a] + axes[a] + " [kg m^2]", id.inertia_kgm2(a, a),
-        truth.inertia_kgm2(a, a));
+    row(std::string("J_") + axes[a] + axes[a] + "/m [m^2]", id.inertia_kgm2(a, a) / id.mass_kg,
+        truth.inertia_kgm2(a, a) / truth.mass_kg);
   }
   for (int a = 0; a < 3; ++a) {
     if (truth.rotor_drag_per_s(a, a) == 0.0) continue;

@@ -99,12 +99,42 @@ TEST_F(Cli, LogSummarisesAUlogAndRejectsAMissingFile) {
   EXPECT_NE(missing.err.find("absent.ulg"), std::string::npos) << missing.err;
 }
 
-TEST_F(Cli, DemoRunsOnTheDemoConfigAndPrintsTheSummary) {
-  const RunResult r = run("demo '" + kDemo + "' -o '" + (dir_ / "demo").string() + "'");
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("hover rotor speed [rad/s]"), std::string::npos) << r.out;
+// The demo on a small-budget copy of every demo.yaml section (tests/apps/data/demo-quick.yaml):
+// each stage's files exist and the summary has a row per stage, read back from those files.
+TEST_F(Cli, DemoRunsEveryStageAndPrintsTheSummary) {
+  const fs::path out = dir_ / "demo";
+  const RunResult r = run("demo '" + std::string(FLEMC_SOURCE_DIR) +
+                          "/tests/apps/data/demo-quick.yaml' --no-plot -o '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  for (const char* file : {"plan/trajectory.yaml", "plan/summary.yaml", "simulate/metrics.yaml",
+                           "simulate/windy/fl_emc/log.csv", "tune/gains.yaml", "tune/summary.yaml",
+                           "simulate-tuned/metrics.yaml", "identify/vehicle.yaml",
+                           "identify/identification.yaml"}) {
+    EXPECT_TRUE(fs::exists(out / file)) << file;
+  }
+  for (const char* row : {"hover rotor speed [rad/s]", "segments, duration [s]",
+                          "windy fl_emc rms pos [mm] default -> tuned",
+                          "windy se3 rms pos [mm] default -> tuned",
+                          "fl_emc training cost initial -> tuned",
+                          "k_f/m [N/(kg (rad/s)^2)] identified / true", "wall time [s]"}) {
+    EXPECT_NE(r.out.find(row), std::string::npos) << row << " missing in:\n" << r.out;
+  }
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
 }
 
+TEST_F(Cli, DemoConfigIsValid) {
+  const RunResult r = run("config --check '" + kDemo + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST_F(Cli, DemoStopsAtTheFirstFailingStage) {
+  // One waypoint is no plan: the demo stops there (at loading or in the plan stage).
+  const fs::path config = write("bad-demo.yaml", "vehicle: hummingbird\nplan:\n  waypoints: [[0, 0, 1]]\n");
+  const RunResult r = run("demo '" + config.string() + "' --no-plot -o '" + (dir_ / "bad").string() + "'");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("plan"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "bad" / "simulate")) << "later stages must not run";
+}
 TEST_F(Cli, DefaultsPrintValidYamlThatChecksAndLoadsBack) {
   const RunResult defaults = run("config --defaults");
   ASSERT_EQ(defaults.exit_code, 0) << defaults.err;
