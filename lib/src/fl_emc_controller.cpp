@@ -140,10 +140,18 @@ FlEmcController::Fresh FlEmcController::holdMeasurements(const Measurements& m) 
   return fresh;
 }
 
-void FlEmcController::seed(const Measurements& m, const Fresh& fresh, const FlatOutputs& y) {
+void FlEmcController::seed(const Measurements& m, const Fresh& fresh,
+                           const FlatReference& reference) {
   const bool accel_set =
       design_.options().position_measurements != PositionMeasurementSet::kPosition;
   const Vec3 a_measured_W = R_WB_ * (accel_B_ + Vec3(0.0, 0.0, zeta_ - zeta_held_)) + gravityW();
+  // With latency a channel's predictor state describes the step D earlier: its reference part
+  // is taken from there (the samples in hand are about that old too).
+  const auto referenceFor = [&](int channel) {
+    const int delay = channelDesign(channel).model().spec.maxDelay();
+    return reference.sample(m.t_s - delay * design_.step_s());
+  };
+  const FlatOutputs y = referenceFor(kX);
   for (int axis = 0; axis < 3; ++axis) {
     EmcVector x0 = EmcVector::Zero(channelDesign(axis).model().num_states);
     x0.head(kPositionChainOrder) << y.r_W[axis], y.v_W[axis], y.a_W[axis], y.jerk_W[axis];
@@ -151,9 +159,10 @@ void FlEmcController::seed(const Measurements& m, const Fresh& fresh, const Flat
     if (accel_set && fresh.accel && have_attitude_) x0(2) = a_measured_W[axis];
     channels_[axis].reset(channelDesign(axis), x0);
   }
+  const FlatOutputs y_psi = referenceFor(kPsi);
   EmcVector x0 = EmcVector::Zero(channelDesign(kPsi).model().num_states);
-  x0.head(kYawChainOrder) << y.psi, y.psi_rate;
-  if (have_attitude_) x0(0) = y.psi + wrapAngle(euler_xyz_.z() - y.psi);
+  x0.head(kYawChainOrder) << y_psi.psi, y_psi.psi_rate;
+  if (have_attitude_) x0(0) = y_psi.psi + wrapAngle(euler_xyz_.z() - y_psi.psi);
   channels_[kPsi].reset(channelDesign(kPsi), x0);
   seeded_ = true;
 }
@@ -177,7 +186,7 @@ RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& 
                                 std::isfinite(y.psi) && std::isfinite(y.psi_rate) &&
                                 std::isfinite(y.psi_acc);
   if (!reference_finite) return holdLastCommand();
-  if (!seeded_) seed(m, fresh, y);
+  if (!seeded_) seed(m, fresh, reference);
 
   ExtendedState x;
   x.euler_xyz = have_attitude_ ? attitudeNow(R_WB_, euler_xyz_, gyro_B_,

@@ -76,7 +76,7 @@ class FlEmcController final : public Controller {
   };
   const EmcChannelDesign& channelDesign(int channel) const;
   Fresh holdMeasurements(const Measurements& m);
-  void seed(const Measurements& m, const Fresh& fresh, const FlatOutputs& reference);
+  void seed(const Measurements& m, const Fresh& fresh, const FlatReference& reference);
   RotorSpeeds holdLastCommand();
 
   /// One control instant: the dynamic extension (zeta, chi at t_i and the thrust / m^ held over
