@@ -315,8 +315,8 @@ TEST(FlEmcClosedLoop, CompensatedSensorLatencyRemovesTheLatencyError) {
   constexpr double kCompensatedYawBoundRad = 5e-7;
   const testing::SineReference reference = testing::gentleFigureEight(kDuration);
   Scenario ideal = testing::idealScenario(kDuration);
-  // After the start transient: the delayed predictors are seeded with the state at t = 0 as
-  // if it were D steps old (the reference moves ~1 cm in 10 ms), which the loop corrects.
+  // After the start transient (no sample arrives in the first D steps, and the seed holds the
+  // reference D steps back while the truth is on it now).
   ideal.metrics_start_s = 4.0;
   Scenario late = ideal;
   late.sensors.position.latency_s = 0.010;
