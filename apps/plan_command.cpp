@@ -58,7 +58,9 @@ void runPlan(const PlanOptions& options) {
   if (!a.feasibility.feasible) {
     std::cerr << "flemc: warning: the trajectory violates limits: " << a.feasibility.violations() << "\n";
   }
-  if (options.plot) figures::plotOrFail([&] { return figures::writePlanFigures(options.output_dir); });
+  if (options.plot) {
+    figures::plotOrFail([&] { return figures::writePlanFigures(options.output_dir); });
+  }
 }
 
 }  // namespace

@@ -16,9 +16,9 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
-#include <utility>
 #include <sstream>
 #include <system_error>
+#include <utility>
 
 #include "figures/figure_style.hpp"
 
@@ -92,7 +92,8 @@ int runGnuplot(const fs::path& gnuplot, const fs::path& script, const fs::path& 
   }
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) throw FigureError("waiting for gnuplot failed: " + std::string(std::strerror(errno)));
+    if (errno != EINTR)
+      throw FigureError("waiting for gnuplot failed: " + std::string(std::strerror(errno)));
   }
   return status;
 }
@@ -213,7 +214,8 @@ std::vector<fs::path> renderFigures(const std::vector<Figure>& figures, const fs
   if (gnuplot.empty()) {
     throw FigureError(
         "gnuplot not found on PATH: install it (Debian: apt-get install gnuplot-nox) to write "
-        "figures; the other outputs in " + out_dir.string() + " are written");
+        "figures; the other outputs in " +
+        out_dir.string() + " are written");
   }
   const TemporaryFolder temporary(out_dir / (".figures.tmp-" + std::to_string(::getpid())));
   std::string script;

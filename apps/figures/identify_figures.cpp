@@ -114,11 +114,11 @@ std::vector<Figure> identifyFigures(const fs::path& dir) {
   const int height = kTitleBandPx + kAxisPanelPx * static_cast<int>(axes.size());
 
   Figure fit_figure{"identify_fit.png", 1500, height, "", {fit, val}};
-  fit_figure.script = "set multiplot layout " + rows + ",2 title " +
-                      gnuplotText("Identification: specific force" +
-                                  (frame.empty() ? "" : " (" + frame + " frame)") +
-                                  ", model against the log") +
-                      " font ',14'\nset key top right horizontal\n";
+  fit_figure.script =
+      "set multiplot layout " + rows + ",2 title " +
+      gnuplotText("Identification: specific force" +
+                  (frame.empty() ? "" : " (" + frame + " frame)") + ", model against the log") +
+      " font ',14'\nset key top right horizontal\n";
   Figure res_figure{"identify_residuals.png", 1500, height, "", {fit, val}};
   res_figure.script = "set multiplot layout " + rows + ",2 title " +
                       gnuplotText("Identification: specific-force residuals (measured - model)") +
@@ -133,15 +133,27 @@ std::vector<Figure> identifyFigures(const fs::path& dir) {
     }
     fit_figure.script +=
         "set title 'f_" + axis + " over time" + scores + "'\nset xlabel 't [s]'\nset ylabel 'f_" +
-        axis + " [m/s^2]'\nset autoscale xfix\nset offsets 0, 0, graph 0.2, 0\n"
-        "plot 'fit.csv' using 1:" + column(a, 0) + " ls 11 with points title 'measured', "
-        "'validation.csv' using 1:" + column(a, 0) + " ls 11 with points notitle, "
-        "'fit.csv' using 1:" + column(a, 1) + " with lines ls 1 title 'model (fit part)', "
-        "'validation.csv' using 1:" + column(a, 1) + " with lines ls 2 title 'model (held out)'\n"
-        "set title 'f_" + axis + ": model against measured'\nset xlabel 'measured f_" + axis +
-        " [m/s^2]'\nset ylabel 'model f_" + axis + " [m/s^2]'\nset autoscale x\n"
+        axis +
+        " [m/s^2]'\nset autoscale xfix\nset offsets 0, 0, graph 0.2, 0\n"
+        "plot 'fit.csv' using 1:" +
+        column(a, 0) +
+        " ls 11 with points title 'measured', "
+        "'validation.csv' using 1:" +
+        column(a, 0) +
+        " ls 11 with points notitle, "
+        "'fit.csv' using 1:" +
+        column(a, 1) +
+        " with lines ls 1 title 'model (fit part)', "
+        "'validation.csv' using 1:" +
+        column(a, 1) +
+        " with lines ls 2 title 'model (held out)'\n"
+        "set title 'f_" +
+        axis + ": model against measured'\nset xlabel 'measured f_" + axis +
+        " [m/s^2]'\nset ylabel 'model f_" + axis +
+        " [m/s^2]'\nset autoscale x\n"
         "set offsets 0, 0, 0, 0\nset key top left\n"
-        "plot 'fit.csv' using " + column(a, 0) + ":" + column(a, 1) +
+        "plot 'fit.csv' using " +
+        column(a, 0) + ":" + column(a, 1) +
         " with points ls 1 pt 7 ps 0.4 title 'fit part', 'validation.csv' using " + column(a, 0) +
         ":" + column(a, 1) + " with points ls 2 pt 7 ps 0.4 title 'held out', x with lines ls " +
         std::to_string(kReferenceStyle) + " title 'model = measured'\nset key top right\n";
@@ -150,48 +162,61 @@ std::vector<Figure> identifyFigures(const fs::path& dir) {
     const AxisStats vs_stats = residualStats(val, a);
     const double rms = std::max(fs_stats.rms, vs_stats.rms);
     const double half_span = rms > 0.0 ? kHistogramRmsSpan * rms : 1.0;
-    FigureTable histogram{"histogram_" + axis + ".csv",
-                          {"residual", "fit_density", "validation_density"},
-                          {{}, residualDensity(fit, a, half_span), residualDensity(val, a, half_span)}};
+    FigureTable histogram{
+        "histogram_" + axis + ".csv",
+        {"residual", "fit_density", "validation_density"},
+        {{}, residualDensity(fit, a, half_span), residualDensity(val, a, half_span)}};
     const double width = 2.0 * half_span / kHistogramBins;
-    for (int b = 0; b < kHistogramBins; ++b) histogram.columns[0].push_back(-half_span + (b + 0.5) * width);
+    for (int b = 0; b < kHistogramBins; ++b)
+      histogram.columns[0].push_back(-half_span + (b + 0.5) * width);
     res_figure.tables.push_back(histogram);
     const std::string file = gnuplotString(histogram.file_name);
     const std::string variance = gnuplotNumber(vs_stats.rms * vs_stats.rms);
-    res_figure.script +=
-        "set title 'residual of f_" + axis + " over time'\nset xlabel 't [s]'\nset ylabel 'f_" +
-        axis + " residual [m/s^2]'\nset autoscale xfix\nset offsets 0, 0, graph 0.2, 0\n"
-        "plot 'fit.csv' using 1:" + column(a, 2) + " with lines ls 1 lw 1 title 'fit part (RMS " +
-        shortNumber(fs_stats.rms) + ")', 'validation.csv' using 1:" + column(a, 2) +
-        " with lines ls 2 lw 1 title 'held out (RMS " + shortNumber(vs_stats.rms) + ")', "
-        "0 with lines ls 9 notitle\n"
-        "set title 'histogram of the f_" + axis + " residual'\nset xlabel 'f_" + axis +
-        " residual [m/s^2]'\nset ylabel 'density [1/(m/s^2)]'\n"
-        "set xrange [" + gnuplotNumber(-half_span) + ":" + gnuplotNumber(half_span) +
-        "]\nset offsets 0, 0, graph 0.2, 0\nset boxwidth " + gnuplotNumber(width) + "\n"
-        "set style fill transparent solid 0.4 noborder\n"
-        "plot " + file + " using 1:2 with boxes ls 1 title 'fit part', " + file +
-        " using 1:3 with boxes ls 2 title 'held out', exp(-x**2 / (2 * " + variance +
-        ")) / sqrt(2 * pi * " + variance + ") with lines ls 9 title 'normal, held-out RMS'\n"
-        "unset xrange\nset autoscale x\nset style fill empty\n";
+    res_figure.script += "set title 'residual of f_" + axis +
+                         " over time'\nset xlabel 't [s]'\nset ylabel 'f_" + axis +
+                         " residual [m/s^2]'\nset autoscale xfix\nset offsets 0, 0, graph 0.2, 0\n"
+                         "plot 'fit.csv' using 1:" +
+                         column(a, 2) + " with lines ls 1 lw 1 title 'fit part (RMS " +
+                         shortNumber(fs_stats.rms) +
+                         ")', 'validation.csv' using 1:" + column(a, 2) +
+                         " with lines ls 2 lw 1 title 'held out (RMS " + shortNumber(vs_stats.rms) +
+                         ")', "
+                         "0 with lines ls 9 notitle\n"
+                         "set title 'histogram of the f_" +
+                         axis + " residual'\nset xlabel 'f_" + axis +
+                         " residual [m/s^2]'\nset ylabel 'density [1/(m/s^2)]'\n"
+                         "set xrange [" +
+                         gnuplotNumber(-half_span) + ":" + gnuplotNumber(half_span) +
+                         "]\nset offsets 0, 0, graph 0.2, 0\nset boxwidth " + gnuplotNumber(width) +
+                         "\n"
+                         "set style fill transparent solid 0.4 noborder\n"
+                         "plot " +
+                         file + " using 1:2 with boxes ls 1 title 'fit part', " + file +
+                         " using 1:3 with boxes ls 2 title 'held out', exp(-x**2 / (2 * " +
+                         variance + ")) / sqrt(2 * pi * " + variance +
+                         ") with lines ls 9 title 'normal, held-out RMS'\n"
+                         "unset xrange\nset autoscale x\nset style fill empty\n";
   }
   std::vector<Figure> figures{fit_figure, res_figure};
   if (r.has("dw_meas_x") && r.has("dw_model_x")) {
     const FigureTable rfit = flaggedRows(r, "fit", "fit.csv", "dw_meas_", "dw_model_");
-    const FigureTable rval = flaggedRows(r, "validation", "validation.csv", "dw_meas_", "dw_model_");
+    const FigureTable rval =
+        flaggedRows(r, "validation", "validation.csv", "dw_meas_", "dw_model_");
     Figure rot{"identify_rotational.png", 1400, kTitleBandPx + 3 * kAxisPanelPx, "", {rfit, rval}};
-    rot.script = "set multiplot layout 3,1 title 'Identification: angular acceleration, model "
-                 "against the log' font ',14'\nset key top right horizontal\nset xlabel 't [s]'\n"
-                 "set autoscale xfix\nset offsets 0, 0, graph 0.2, 0\n";
+    rot.script =
+        "set multiplot layout 3,1 title 'Identification: angular acceleration, model "
+        "against the log' font ',14'\nset key top right horizontal\nset xlabel 't [s]'\n"
+        "set autoscale xfix\nset offsets 0, 0, graph 0.2, 0\n";
     for (int a = 0; a < 3; ++a) {
       const std::string axis(1, kAxes[a]);
-      rot.script += "set title 'd{/Symbol w}_" + axis + "/dt'\nset ylabel 'd{/Symbol w}_" + axis +
-                    "/dt [rad/s^2]'\nplot 'fit.csv' using 1:" + column(a, 0) +
-                    " ls 11 with points title 'measured', 'validation.csv' using 1:" +
-                    column(a, 0) + " ls 11 with points notitle, 'fit.csv' using 1:" +
-                    column(a, 1) + " with lines ls 1 title 'model (fit part)', "
-                    "'validation.csv' using 1:" + column(a, 1) +
-                    " with lines ls 2 title 'model (held out)'\n";
+      rot.script +=
+          "set title 'd{/Symbol w}_" + axis + "/dt'\nset ylabel 'd{/Symbol w}_" + axis +
+          "/dt [rad/s^2]'\nplot 'fit.csv' using 1:" + column(a, 0) +
+          " ls 11 with points title 'measured', 'validation.csv' using 1:" + column(a, 0) +
+          " ls 11 with points notitle, 'fit.csv' using 1:" + column(a, 1) +
+          " with lines ls 1 title 'model (fit part)', "
+          "'validation.csv' using 1:" +
+          column(a, 1) + " with lines ls 2 title 'model (held out)'\n";
     }
     figures.push_back(rot);
   }

@@ -33,9 +33,9 @@ std::string waypointLabels(const FigureTable& w, int x, int y) {
     if (done[i]) continue;
     std::string text = std::to_string(i + 1);
     for (std::size_t j = i + 1; j < n; ++j) {
-      const double d = std::hypot(w.columns[2][i] - w.columns[2][j],
-                                  w.columns[3][i] - w.columns[3][j],
-                                  w.columns[4][i] - w.columns[4][j]);
+      const double d =
+          std::hypot(w.columns[2][i] - w.columns[2][j], w.columns[3][i] - w.columns[3][j],
+                     w.columns[4][i] - w.columns[4][j]);
       if (d < kSamePlace_m) {
         text += ", " + std::to_string(j + 1);
         done[j] = true;
@@ -82,9 +82,8 @@ std::string waypointPlot(int x, int y) {
 
 std::vector<Figure> planFigures(const fs::path& plan_dir) {
   const CsvTable traj =
-      readFigureCsv(plan_dir / "trajectory.csv",
-                    {"t", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az", "roll", "pitch", "wx",
-                     "wy", "wz", "zeta"});
+      readFigureCsv(plan_dir / "trajectory.csv", {"t", "x", "y", "z", "vx", "vy", "vz", "ax", "ay",
+                                                  "az", "roll", "pitch", "wx", "wy", "wz", "zeta"});
   const YAML::Node summary = readFigureYaml(plan_dir / "summary.yaml");
   const std::vector<double>& t = traj.column("t");
   const std::size_t n = traj.rows();
@@ -104,8 +103,10 @@ std::vector<Figure> planFigures(const fs::path& plan_dir) {
     }
   }
 
-  FigureTable path{"path.csv", {"t", "x", "y", "z", "speed"}, {t, traj.column("x"),
-                   traj.column("y"), traj.column("z"), std::vector<double>(n)}};
+  FigureTable path{
+      "path.csv",
+      {"t", "x", "y", "z", "speed"},
+      {t, traj.column("x"), traj.column("y"), traj.column("z"), std::vector<double>(n)}};
   FigureTable limits{"limits.csv",
                      {"t", "speed", "acceleration", "zeta", "tilt", "body_rate_xy", "body_rate_z"},
                      {t}};
@@ -125,8 +126,10 @@ std::vector<Figure> planFigures(const fs::path& plan_dir) {
 
   const double total_time = yamlNumber(summary, "total_time_s");
   std::string title = "Planned trajectory: " + std::to_string(boundaries.size()) + " waypoints";
-  if (std::isfinite(total_time)) title += ", " + gnuplotNumber(std::round(total_time * 100) / 100) + " s";
-  if (summary["time_allocation"]) title += " (" + summary["time_allocation"].as<std::string>() + ")";
+  if (std::isfinite(total_time))
+    title += ", " + gnuplotNumber(std::round(total_time * 100) / 100) + " s";
+  if (summary["time_allocation"])
+    title += " (" + summary["time_allocation"].as<std::string>() + ")";
 
   Figure path_figure;
   path_figure.file_name = "plan_path.png";
@@ -134,23 +137,27 @@ std::vector<Figure> planFigures(const fs::path& plan_dir) {
   path_figure.height_px = 750;
   path_figure.tables = {path, waypoints};
   path_figure.script =
-      "set multiplot title " + gnuplotText(title) + " font ',14'\n"
+      "set multiplot title " + gnuplotText(title) +
+      " font ',14'\n"
       "set palette defined (0 '#2c7bb6', 0.5 '#ffd24d', 1 '#d7191c')\n"
       "set cblabel 'speed [m/s]'\n"
       "set origin 0,0\nset size 0.5,0.95\n" +
       equalScaleRanges({&path.columns[1]}, {&path.columns[2]}) +
       "set title 'top view'\nset xlabel 'x [m]'\nset ylabel 'y [m]'\n"
-      "set key below\n" + waypointLabels(waypoints, 3, 4) +
+      "set key below\n" +
+      waypointLabels(waypoints, 3, 4) +
       "plot 'path.csv' using 2:3:5 with lines lw 3 lc palette title 'path (colour: speed)', " +
       waypointPlot(3, 4) +
       "unset colorbox\nset size ratio 0\nset autoscale\n"
       "set origin 0.5,0.475\nset size 0.5,0.475\n"
       "set title 'side view (x-z)'\nset xlabel 'x [m]'\nset ylabel 'z [m]'\nunset key\n"
-      "unset label\n" + waypointLabels(waypoints, 3, 5) +
+      "unset label\n" +
+      waypointLabels(waypoints, 3, 5) +
       "plot 'path.csv' using 2:4:5 with lines lw 3 lc palette notitle, " + waypointPlot(3, 5) +
       "set origin 0.5,0\nset size 0.5,0.475\n"
       "set title 'side view (y-z)'\nset xlabel 'y [m]'\nset ylabel 'z [m]'\n"
-      "unset label\n" + waypointLabels(waypoints, 4, 5) +
+      "unset label\n" +
+      waypointLabels(waypoints, 4, 5) +
       "plot 'path.csv' using 3:4:5 with lines lw 3 lc palette notitle, " + waypointPlot(4, 5);
 
   const YAML::Node feasibility = summary["feasibility"];
@@ -159,7 +166,9 @@ std::vector<Figure> planFigures(const fs::path& plan_dir) {
       {"acceleration", "acceleration", "|a| [m/s^2]", {"max_acceleration"}},
       {"zeta", "collective thrust per mass", "{/Symbol z} [m/s^2]", {"min_zeta", "max_zeta"}},
       {"tilt", "tilt", "tilt [rad]", {"max_tilt"}},
-      {"body_rate_xy", "roll-pitch body rate", "|({/Symbol w}_x, {/Symbol w}_y)| [rad/s]",
+      {"body_rate_xy",
+       "roll-pitch body rate",
+       "|({/Symbol w}_x, {/Symbol w}_y)| [rad/s]",
        {"max_body_rate_xy"}},
       {"body_rate_z", "yaw body rate", "|{/Symbol w}_z| [rad/s]", {"max_body_rate_z"}},
   };
@@ -178,9 +187,9 @@ std::vector<Figure> planFigures(const fs::path& plan_dir) {
   }
   for (std::size_t p = 0; p < panels.size(); ++p) {
     script += "set title " + gnuplotString(panels[p].title) + "\nset ylabel " +
-              gnuplotString(panels[p].ylabel) + "\nplot 'limits.csv' using 1:" +
-              std::to_string(p + 2) + " with lines ls 1 title 'planned'" +
-              limitLines(feasibility, panels[p]) + "\n";
+              gnuplotString(panels[p].ylabel) +
+              "\nplot 'limits.csv' using 1:" + std::to_string(p + 2) +
+              " with lines ls 1 title 'planned'" + limitLines(feasibility, panels[p]) + "\n";
   }
   limit_figure.script = script;
   return {path_figure, limit_figure};

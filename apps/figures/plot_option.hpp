@@ -2,7 +2,6 @@
 // The --plot flag of plan, simulate, tune and identify, and the one call that makes a
 // command's figures after its outputs are written.
 #include <CLI/CLI.hpp>
-
 #include <filesystem>
 #include <functional>
 #include <vector>

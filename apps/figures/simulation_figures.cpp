@@ -22,9 +22,8 @@ constexpr int kErrorPanelPx = 300;
 constexpr int kTitleBandPx = 80;
 constexpr double kGravity_m_s2 = 9.81;
 
-const std::vector<std::string> kLogColumns{"t",      "px",     "py",     "pz",   "px_ref",
-                                           "py_ref", "pz_ref", "rpm1",   "rpm2", "rpm3",
-                                           "rpm4"};
+const std::vector<std::string> kLogColumns{"t",      "px",   "py",   "pz",   "px_ref", "py_ref",
+                                           "pz_ref", "rpm1", "rpm2", "rpm3", "rpm4"};
 
 struct ControllerRun {
   std::string controller;
@@ -126,7 +125,8 @@ Figure errorFigure(const std::vector<ScenarioRuns>& scenarios) {
               std::to_string(seriesStyle(r)) + " title " + runTitle(run);
       f.tables.push_back(std::move(table));
     }
-    f.script += "set title " + gnuplotText("scenario " + scenarios[s].scenario) + "\n" + plot + "\n";
+    f.script +=
+        "set title " + gnuplotText("scenario " + scenarios[s].scenario) + "\n" + plot + "\n";
   }
   return f;
 }
@@ -159,7 +159,8 @@ Figure pathFigure(const ScenarioRuns& s) {
              "set title 'top view'\nset xlabel 'x [m]'\nset ylabel 'y [m]'\n" +
              equalScaleRanges(xs, ys) + view(2, 3) +
              "set title 'side view (x-z)'\nset xlabel 'x [m]'\nset ylabel 'z [m]'\n"
-             "set size ratio 0\nunset key\nset autoscale\n" + view(2, 4);
+             "set size ratio 0\nunset key\nset autoscale\n" +
+             view(2, 4);
   return f;
 }
 
@@ -169,8 +170,8 @@ Figure rotorFigure(const ScenarioRuns& s, const Vehicle* vehicle) {
   f.width_px = vehicle ? 1500 : 900;
   f.height_px = kTitleBandPx + 320 * static_cast<int>(s.runs.size());
   for (const auto& run : s.runs) f.tables.push_back(run.table);
-  f.script = "set multiplot layout " + std::to_string(s.runs.size()) + "," +
-             (vehicle ? "2" : "1") + " title " +
+  f.script = "set multiplot layout " + std::to_string(s.runs.size()) + "," + (vehicle ? "2" : "1") +
+             " title " +
              gnuplotText("Scenario " + s.scenario + ": rotors" +
                          (vehicle ? " against the vehicle's limits" : "")) +
              " font ',14'\nset xlabel 't [s]'\nset autoscale xfix\nset key top right horizontal\n"
@@ -201,10 +202,9 @@ Figure rotorFigure(const ScenarioRuns& s, const Vehicle* vehicle) {
                   " using 1:13 with lines ls 1 title 'thrust', " + gnuplotNumber(weight) +
                   " with lines ls " + std::to_string(kReferenceStyle) + " title 'weight " +
                   shortNumber(weight) + " N', " + gnuplotNumber(max_thrust) + " with lines ls " +
-                  std::to_string(kLimitStyle) + " title 'max " + shortNumber(max_thrust) +
-                  " N', " + gnuplotNumber(min_thrust) + " with lines ls " +
-                  std::to_string(kLimitStyle) + " dt 3 title 'min " + shortNumber(min_thrust) +
-                  " N'\n";
+                  std::to_string(kLimitStyle) + " title 'max " + shortNumber(max_thrust) + " N', " +
+                  gnuplotNumber(min_thrust) + " with lines ls " + std::to_string(kLimitStyle) +
+                  " dt 3 title 'min " + shortNumber(min_thrust) + " N'\n";
     } else {
       f.script.resize(f.script.size() - 2);  // the last ", "
       f.script += "\n";

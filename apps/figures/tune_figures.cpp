@@ -52,8 +52,8 @@ std::vector<Figure> tuneFigures(const fs::path& dir) {
   std::string cost_plot, ratio_plot, arrows;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     // Rejected candidates (no finite cost) carry no point; best_cost goes on in the next row.
-    const CsvTable h = readFigureCsv(runs[i].history, {"evaluation", "cost", "best_cost"},
-                                     NanRowPolicy::kDrop);
+    const CsvTable h =
+        readFigureCsv(runs[i].history, {"evaluation", "cost", "best_cost"}, NanRowPolicy::kDrop);
     const std::vector<double>& best = h.column("best_cost");
     std::vector<double> ratio(best.size());
     for (std::size_t r = 0; r < best.size(); ++r) ratio[r] = best[r] / best.front();
@@ -72,7 +72,8 @@ std::vector<Figure> tuneFigures(const fs::path& dir) {
                   " lw 2.5 title " + gnuplotText(label + ": " + shortNumber(ratio.back()) + " x");
     if (std::isfinite(runs[i].local_start)) {
       arrows += "set arrow from " + gnuplotNumber(runs[i].local_start) + ", graph 0 to " +
-                gnuplotNumber(runs[i].local_start) + ", graph 1 nohead ls " + style + " lw 1 dt 3\n";
+                gnuplotNumber(runs[i].local_start) + ", graph 1 nohead ls " + style +
+                " lw 1 dt 3\n";
     }
     f.tables.push_back(std::move(table));
   }
@@ -82,10 +83,11 @@ std::vector<Figure> tuneFigures(const fs::path& dir) {
                          (status ? " (run " + status.as<std::string>() + ")" : std::string()) +
                          ": dotted line = start of the local polish") +
              " font ',14'\nset xlabel 'evaluation'\nset key top right\nset autoscale xfix\n" +
-             arrows + "set title 'training cost'\nset ylabel 'cost'\nset logscale y\n" +
-             cost_plot + "\nset title 'best cost relative to the initial gains'\n"
+             arrows + "set title 'training cost'\nset ylabel 'cost'\nset logscale y\n" + cost_plot +
+             "\nset title 'best cost relative to the initial gains'\n"
              "set ylabel 'best cost / initial cost'\nunset logscale y\nset yrange [0:*]\n"
-             "set key bottom left\n" + ratio_plot + "\n";
+             "set key bottom left\n" +
+             ratio_plot + "\n";
   return {f};
 }
 

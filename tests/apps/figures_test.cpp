@@ -1,6 +1,8 @@
 // Figures (apps/figures): the data each figure plots, checked against independent
 // computations on small hand-made output files; the gnuplot runner (PNG signature, failure
 // leaves nothing, gnuplot missing); and `--plot` on each command end to end.
+#include "figures/figures.hpp"
+
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -14,7 +16,6 @@
 #include <sstream>
 #include <string>
 
-#include "figures/figures.hpp"
 #include "flemc/core/csv_table.hpp"
 
 namespace flemc::figures {
@@ -104,11 +105,11 @@ TEST(FigureText, TableTextHasHeaderRowsAndGaps) {
 
 TEST_F(Figures, PlanDataSpeedTiltRatesAndWaypoints) {
   // x = t at 1 m/s, v = (3, 4, 0)-scaled columns chosen so every derived value is known.
-  std::string csv =
-      "t,x,y,z,vx,vy,vz,ax,ay,az,roll,pitch,wx,wy,wz,zeta\n";
+  std::string csv = "t,x,y,z,vx,vy,vz,ax,ay,az,roll,pitch,wx,wy,wz,zeta\n";
   for (int i = 0; i <= 15; ++i) {
     const double t = 0.1 * i;
-    csv += std::to_string(t) + "," + std::to_string(t) + ",2,1,3,4,0,0,-6,8,0.3,-0.4,0.6,0.8,-0.5,9.81\n";
+    csv += std::to_string(t) + "," + std::to_string(t) +
+           ",2,1,3,4,0,0,-6,8,0.3,-0.4,0.6,0.8,-0.5,9.81\n";
   }
   write("plan/trajectory.csv", csv);
   write("plan/summary.yaml",
@@ -122,7 +123,8 @@ TEST_F(Figures, PlanDataSpeedTiltRatesAndWaypoints) {
   ASSERT_EQ(w.columns[0].size(), 3u);  // start + two segment ends
   const double expected_x[] = {0.0, 0.5, 1.5};
   for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_NEAR(w.columns[col(w, "x")][i], expected_x[i], 1e-6) << i;  // x = t, to_string's 6 digits
+    EXPECT_NEAR(w.columns[col(w, "x")][i], expected_x[i], 1e-6)
+        << i;  // x = t, to_string's 6 digits
     EXPECT_DOUBLE_EQ(w.columns[col(w, "y")][i], 2.0);
   }
   const FigureTable& l = table(figures[1], "limits.csv");
@@ -167,7 +169,8 @@ TEST_F(Figures, SimulationLogTableErrorAndThrust) {
 }
 
 TEST_F(Figures, SimulationNeedsLogs) {
-  write("sim/metrics.yaml", "scenarios:\n  \"a\":\n    \"fl_emc\":\n      rms_position_error_m: 1\n");
+  write("sim/metrics.yaml",
+        "scenarios:\n  \"a\":\n    \"fl_emc\":\n      rms_position_error_m: 1\n");
   EXPECT_THROW(simulationFigures(dir_ / "sim"), FigureError);
 }
 
@@ -175,8 +178,9 @@ TEST_F(Figures, TuneBestOverInitialPerController) {
   write("tune/summary.yaml",
         "status: finished\ncontrollers:\n  fl_emc:\n    global: {evaluations: 2}\n"
         "    local: {ran: true}\n  se3:\n    local: {ran: false}\n");
-  const std::string h = "evaluation,stage,k,cost,rejected,best_cost\n0,initial,1,4,0,4\n"
-                        "1,global,2,8,0,4\n2,global,3,nan,1,4\n3,local,4,1,0,1\n";
+  const std::string h =
+      "evaluation,stage,k,cost,rejected,best_cost\n0,initial,1,4,0,4\n"
+      "1,global,2,8,0,4\n2,global,3,nan,1,4\n3,local,4,1,0,1\n";
   write("tune/history_fl_emc.csv", h);
   write("tune/history_se3.csv", h);
   const auto figures = tuneFigures(dir_ / "tune");
@@ -190,13 +194,14 @@ TEST_F(Figures, TuneBestOverInitialPerController) {
 }
 
 TEST_F(Figures, IdentifyRowsGapsAndHistogram) {
-  std::string csv = "t,fit,validation,f_meas_x,f_meas_y,f_meas_z,f_model_x,f_model_y,f_model_z,"
-                    "f_residual_x,f_residual_y,f_residual_z\n";
+  std::string csv =
+      "t,fit,validation,f_meas_x,f_meas_y,f_meas_z,f_model_x,f_model_y,f_model_z,"
+      "f_residual_x,f_residual_y,f_residual_z\n";
   for (int i = 0; i < 20; ++i) {
     const int fit = i < 8 || (i >= 10 && i < 14);  // a gap at 8, 9; validation from 14 on
     const double meas = 9.8 + 0.01 * (i % 5), model = 9.8;
-    csv += std::to_string(i) + "," + std::to_string(fit) + "," + std::to_string(i >= 14) +
-           ",0,0," + std::to_string(meas) + ",0,0," + std::to_string(model) + ",0,0," +
+    csv += std::to_string(i) + "," + std::to_string(fit) + "," + std::to_string(i >= 14) + ",0,0," +
+           std::to_string(meas) + ",0,0," + std::to_string(model) + ",0,0," +
            std::to_string(meas - model) + "\n";
   }
   write("id/residuals.csv", csv);
@@ -220,7 +225,10 @@ TEST_F(Figures, IdentifyRowsGapsAndHistogram) {
 }
 
 TEST_F(Figures, RunnerWritesPngsOrNothing) {
-  Figure good{"sub/good.png", 400, 300, "plot 'd.csv' using 1:2 with lines title 'd'\n",
+  Figure good{"sub/good.png",
+              400,
+              300,
+              "plot 'd.csv' using 1:2 with lines title 'd'\n",
               {{"d.csv", {"t", "v"}, {{0, 1, 2}, {0, 1, 4}}}}};
   const auto written = renderFigures({good}, dir_);
   ASSERT_EQ(written.size(), 1u);
@@ -284,7 +292,8 @@ TEST_F(Figures, SimulateAndTunePlotEndToEnd) {
 }
 
 TEST_F(Figures, IdentifyPlotEndToEnd) {
-  const std::string config = std::string(FLEMC_SOURCE_DIR) + "/data/configs/identify-crazyflie.yaml";
+  const std::string config =
+      std::string(FLEMC_SOURCE_DIR) + "/data/configs/identify-crazyflie.yaml";
   const RunResult r = run("identify '" + config + "' -o '" + (dir_ / "id").string() + "' --plot");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err.find("gnuplot"), std::string::npos) << "gnuplot warned: " << r.err;
