@@ -159,7 +159,7 @@ Figure pathFigure(const ScenarioRuns& s) {
              "set title 'top view'\nset xlabel 'x [m]'\nset ylabel 'y [m]'\n" +
              equalScaleRanges(xs, ys) + view(2, 3) +
              "set title 'side view (x-z)'\nset xlabel 'x [m]'\nset ylabel 'z [m]'\n"
-             "set size ratio 0\nunset key\nset autoscale\n" +
+             "set size ratio 0\nunset key\nset autoscale\nset bmargin 5\n" +
              view(2, 4);
   return f;
 }
