@@ -33,6 +33,38 @@ plan:
     max_body_rate_z: 1.5     # rad/s
   sample_rate_hz: 100
 
+# Closed loop: FL-EMC beside the SE(3) baseline on the plan above (no reference key: the plan:
+# section is planned), in wind with turbulence, on a truth that is heavier and has more inertia
+# than the vehicle the controllers are built with, through noisy sensors at their own rates.
+# The first scenario's FL-EMC log (out/sim/windy_mismatch/fl_emc/log.csv) is what `flemc
+# identify` fits in the demo. `flemc simulate data/configs/demo.yaml -o out/sim`.
+simulation:
+  controllers: [fl_emc, se3]
+  scenarios:
+    - name: windy_mismatch
+      mismatch: {mass_scale: 1.15, inertia_scale: 1.15}
+      wind:
+        mean: [2.0, 1.0, 0.0]                        # m/s
+        turbulence: {intensity: [0.5, 0.5, 0.25], length_scale: 10}
+      sensors:
+        position: {noise: 0.002}                     # m
+        attitude: {noise: 0.002}                     # rad
+        gyro: {noise: 0.005}                         # rad/s
+        accelerometer: {noise: 0.05}                 # m/s^2
+      seed: 1
+    - name: gusty_heavy
+      mismatch: {mass_scale: 1.2, inertia_scale: 0.85, com_offset: [0.005, -0.005, 0.0]}
+      wind:
+        mean: [-3.0, 0.0, 0.0]
+        turbulence: {intensity: [0.8, 0.8, 0.4], length_scale: 10}
+        gusts: [{start: 4.0, duration: 1.5, amplitude: [0.0, 3.0, 0.0]}]
+      sensors:
+        position: {noise: 0.002}
+        attitude: {noise: 0.002}
+        gyro: {noise: 0.005, bias: [0.002, -0.001, 0.0]}
+        accelerometer: {noise: 0.05}
+      seed: 2
+
 # Auto-tune (issue 5) on a small budget: FL-EMC and SE(3), each from the controller section's
 # values (the defaults), searched by CRS2 then polished by BOBYQA against the plan above in three
 # training scenarios, and reported on two held-out validation scenarios (other seeds, winds and
@@ -96,3 +128,24 @@ tune:
       mismatch: {mass_scale: 0.85}
       sensors: *demo_noise
       seed: 23
+
+# Identification from the demo's own simulated flight. `flemc demo` runs
+#   flemc identify data/configs/demo.yaml --log D/simulate/<scenario>/fl_emc/log.csv \
+#       -o D/identify
+# so `log` is left out here. The canonical log of `flemc simulate` carries commanded and actual
+# rotor speeds [rad/s], the measured gyro and accelerometer, position, velocity and attitude.
+# The vehicle above is the prior. A log determines forces per unit mass: with a mass mismatch
+# in the simulation, vehicle.yaml holds k_f and the roll/pitch inertia at the prior's mass
+# (k_f/m and J/m are the truth's), a vehicle that flies the same.
+identify:
+  airborne: {min_altitude: -1.0}   # a simulated flight starts in the air: no take-off to cut
+  thrust_terms: [2]                # k_f Omega^2 from the rotor speeds
+  drag_axes: xyz                   # linear rotor drag D = diag(dx, dy, dz)
+  accel_bias: true
+  wind: true                       # a constant wind; turbulence and gusts are left as residual
+  motor_lag: true                  # tau up/down from commanded vs actual rotor speeds
+  specific_force_noise: 0.05       # accelerometer noise [m/s^2] (residual scale)
+  velocity_noise: 0.01             # [m/s]
+  loss: huber                      # gusts and turbulence: outliers for a constant-wind model
+  rotational: true                 # inertia diagonal from gyro and rotor speeds
+  validation: {mode: fraction, fit_fraction: 0.7, open_loop_horizon: 0.5}

@@ -297,5 +297,65 @@ TEST(FlEmcOptions, ValidationNamesTheKey) {
   EXPECT_THROW(FlEmcController(FlEmcOptions{}, Vehicle{}, 0.0), std::invalid_argument);
 }
 
+TEST(FlEmcClosedLoop, CompensatedSensorLatencyRemovesTheLatencyError) {
+  // Truth = the controller's model (ideal scenario) on a moving reference with heading motion,
+  // every sensor late by a different amount (position 10 ms, attitude 4 ms, gyro 2 ms,
+  // accelerometer 6 ms: 5, 2, 1 and 3 control steps). Uncompensated, the predictors take late
+  // samples for current ones: a tracking error of the order of speed x latency. With the
+  // latencies in measurement_latency the predictors run D steps in the past and every derived
+  // output is assembled from parts of the same instant; the error falls to micrometres, what
+  // the late attitude and rates still cost the decoupling and the known terms (the attitude is
+  // rotated on by the gyro, exact for a constant rate).
+  const Vehicle v;
+  constexpr double kDuration = 8.0;
+  // Bounds: 3x the measured figures below (uncompensated: half of it, a lower bound).
+  constexpr double kNoLatencyBoundM = 1.5e-7;
+  constexpr double kUncompensatedAtLeastM = 5e-3;
+  constexpr double kCompensatedBoundM = 4e-6;
+  constexpr double kCompensatedYawBoundRad = 5e-7;
+  const testing::SineReference reference = testing::gentleFigureEight(kDuration);
+  Scenario ideal = testing::idealScenario(kDuration);
+  // After the start transient: the delayed predictors are seeded with the state at t = 0 as
+  // if it were D steps old (the reference moves ~1 cm in 10 ms), which the loop corrects.
+  ideal.metrics_start_s = 4.0;
+  Scenario late = ideal;
+  late.sensors.position.latency_s = 0.010;
+  late.sensors.attitude.latency_s = 0.004;
+  late.sensors.gyro.latency_s = 0.002;
+  late.sensors.accelerometer.latency_s = 0.006;
+  FlEmcOptions compensating;
+  compensating.measurement_latency = {0.010, 0.004, 0.002, 0.006};
+  const SimulationResult no_latency = fly(FlEmcOptions{}, v, ideal, reference);
+  const SimulationResult uncompensated = fly(FlEmcOptions{}, v, late, reference);
+  const SimulationResult compensated = fly(compensating, v, late, reference);
+  ASSERT_FALSE(no_latency.metrics.diverged);
+  ASSERT_FALSE(uncompensated.metrics.diverged);
+  ASSERT_FALSE(compensated.metrics.diverged) << describe(compensated.cause);
+  // Measured (RMS from 4 s on): no latency 4.4e-8 m, uncompensated 1.1e-2 m, compensated
+  // 1.4e-6 m (yaw 1.7e-7 rad): the latency's error is gone to 1e-4 of itself; what is left is
+  // the late attitude and rates in the decoupling matrix and the known terms.
+  EXPECT_LT(no_latency.metrics.rms_position_error_m, kNoLatencyBoundM);
+  EXPECT_GT(uncompensated.metrics.rms_position_error_m, kUncompensatedAtLeastM);
+  EXPECT_LT(compensated.metrics.rms_position_error_m, kCompensatedBoundM);
+  EXPECT_LT(compensated.metrics.rms_yaw_error_rad, kCompensatedYawBoundRad);
+}
+
+TEST(FlEmcOptions, LatencyBeyondTheCompensatedDelayIsRejectedNamingTheKey) {
+  FlEmcOptions options;
+  options.measurement_latency.gyro_s = 0.1;  // 50 steps at 500 Hz
+  try {
+    FlEmcController controller(options, Vehicle{}, 500.0);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("controller.fl_emc.measurement_latency.gyro"),
+              std::string::npos)
+        << e.what();
+  }
+  FlEmcController fine(options, Vehicle{}, 200.0);  // 20 steps at 200 Hz
+  EXPECT_EQ(fine.design().delays().position[3], 20);
+  EXPECT_EQ(fine.design().delays().yaw[1], 20);
+  EXPECT_EQ(fine.design().delays().position[0], 0);
+}
+
 }  // namespace
 }  // namespace flemc
