@@ -68,7 +68,7 @@ simulation:
 # Auto-tune (issue 5) on a small budget: FL-EMC and SE(3), each from the controller section's
 # values (the defaults), searched by CRS2 then polished by BOBYQA against the plan above in three
 # training scenarios, and reported on two held-out validation scenarios (other seeds, winds and
-# mismatches). About 30 s on the 2-core dev machine; `flemc tune data/configs/demo.yaml -o
+# mismatches). About 15 s on the 2-core dev machine; `flemc tune data/configs/demo.yaml -o
 # out/tune` writes gains.yaml (a controller: section `flemc simulate` can use), history.csv and
 # summary.yaml. The reference is the plan: section (scenario duration 0 = the plan's duration).
 tune:
