@@ -15,17 +15,14 @@
 
 #include "flemc/core/vehicle_config.hpp"
 
+#include "command_test_fixture.hpp"
+
 namespace flemc {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using test::RunResult;
+using test::slurp;
 
 const std::string kCrazyflieLog = std::string(FLEMC_SOURCE_DIR) + "/data/logs/crazyflie-motor_E8_log00.csv";
 
@@ -42,30 +39,16 @@ std::string crazyflieConfig(const std::string& log, const std::string& airborne 
   return text;
 }
 
-class IdentifyCommand : public ::testing::Test {
+class IdentifyCommand : public test::CommandTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("flemc_identify_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
   /// Runs `flemc identify CONFIG [extra] -o DIR`; `extra` is pasted into the command line.
   int run(const std::string& config_text, std::string& err, const std::string& extra = "") const {
-    const fs::path config = dir_ / "config.yaml";
-    std::ofstream(config) << config_text;
-    const std::string command = std::string("'") + FLEMC_BINARY + "' identify '" + config.string() +
-                                "' " + extra + " -o '" + (dir_ / "out").string() + "' >'" + (dir_ / "stdout.txt").string() +
-                                "' 2>'" + (dir_ / "stderr.txt").string() + "'";
-    const int status = std::system(command.c_str());
-    err = slurp(dir_ / "stderr.txt");
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    const fs::path config = write("config.yaml", config_text);
+    const RunResult r = CommandTest::run("identify '" + config.string() + "' " + extra + " -o '" +
+                                         (dir_ / "out").string() + "'");
+    err = r.err;
+    return r.exit_code;
   }
-  fs::path dir_;
 };
 
 TEST_F(IdentifyCommand, WritesVehicleIdentificationAndResiduals) {

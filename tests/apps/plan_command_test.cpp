@@ -11,45 +11,17 @@
 #include <sstream>
 #include <string>
 
+#include "command_test_fixture.hpp"
+
 namespace flemc {
 namespace {
 
 namespace fs = std::filesystem;
+using test::RunResult;
+using test::slurp;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-class PlanCommand : public ::testing::Test {
+class PlanCommand : public test::CommandTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("flemc_plan_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  RunResult run(const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt";
-    const fs::path err = dir_ / "stderr.txt";
-    const std::string command = std::string("'") + FLEMC_BINARY + "' " + args + " >'" + out.string() +
-                                "' 2>'" + err.string() + "'";
-    const int status = std::system(command.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-  }
   /// A config with the hummingbird preset and the given plan section.
   fs::path config(const std::string& plan) const {
     const fs::path file = dir_ / "config.yaml";
@@ -65,7 +37,6 @@ class PlanCommand : public ::testing::Test {
     EXPECT_FALSE(fs::exists(out)) << "output left behind for: " << plan;
   }
 
-  fs::path dir_;
 };
 
 const std::string kWaypoints = "  waypoints: [[0, 0, 1], [2, 1, 1.5], [4, 0, 1.2], [3, 3, 2]]\n";

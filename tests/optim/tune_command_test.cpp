@@ -24,10 +24,13 @@
 
 extern char** environ;
 
+#include "command_test_fixture.hpp"
+
 namespace flemc {
 namespace {
 
 namespace fs = std::filesystem;
+using test::RunResult;
 
 /// A small tune config: hover reference, two short training scenarios, one validation one.
 std::string tuneConfig(const std::string& controllers, int max_evaluations,
@@ -57,46 +60,11 @@ std::string tuneConfig(const std::string& controllers, int max_evaluations,
          "seed: 21}\n";
 }
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-class TuneCommand : public ::testing::Test {
+class TuneCommand : public test::CommandTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("flemc_tune_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  fs::path write(const std::string& name, const std::string& text) const {
-    const fs::path file = dir_ / name;
-    std::ofstream(file) << text;
-    return file;
-  }
-  RunResult run(const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt";
-    const fs::path err = dir_ / "stderr.txt";
-    const std::string command = std::string("'") + FLEMC_BINARY + "' " + args + " >'" +
-                                out.string() + "' 2>'" + err.string() + "'";
-    const int status = std::system(command.c_str());
-    RunResult r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = readWholeFile(out);
-    r.err = readWholeFile(err);
-    return r;
-  }
   RunResult tune(const fs::path& config, const std::string& args) const {
     return run("tune '" + config.string() + "' " + args);
   }
-  fs::path dir_;
 };
 
 /// gains.yaml read back with the config reader, as the controller: section.
