@@ -28,6 +28,11 @@ cell() {
 }
 
 "$flemc" simulate "$here/wind_mismatch.yaml" -o "$out/wind_mismatch" > "$out/wind_mismatch.txt"
+# Both controllers tuned on three scenarios spread over the grid (other seeds), then the grid
+# flown again with the tuned gains: tuned against tuned.
+"$flemc" tune "$here/tune.yaml" -o "$out/tune" > "$out/tune.txt"
+"$flemc" simulate "$here/wind_mismatch.yaml" --gains "$out/tune/gains.yaml" \
+  -o "$out/wind_mismatch_tuned" > "$out/wind_mismatch_tuned.txt"
 variants=(default order2 no_cancel no_cancel_order2 position_only position_acceleration_jerk
           yaw_angle_only)
 for v in "${variants[@]}"; do
@@ -36,16 +41,20 @@ for v in "${variants[@]}"; do
 done
 
 {
-  m="$out/wind_mismatch/metrics.yaml"
-  echo "== FL-EMC / SE(3) RMS position error [mm] after 3 s (figure-eight, 2.5 m/s peak)"
-  printf '%-12s' "wind \\ mism"
-  for mm in 0 10 20 30; do printf '%-20s' "$mm %"; done
-  echo
-  for w in 0 2 4 6 8; do
-    printf '%-12s' "$w m/s"
-    for mm in 0 10 20 30; do
-      s="wind${w}_mismatch${mm}"
-      printf '%-20s' "$(cell "$m" "$s" fl_emc) / $(cell "$m" "$s" se3)"
+  for gains in default tuned; do
+    m="$out/wind_mismatch/metrics.yaml"
+    [ "$gains" = tuned ] && m="$out/wind_mismatch_tuned/metrics.yaml"
+    echo "== FL-EMC / SE(3), $gains gains: RMS position error [mm] after 3 s (figure-eight, 2.5 m/s peak)"
+    printf '%-12s' "wind \\ mism"
+    for mm in 0 10 20 30; do printf '%-20s' "$mm %"; done
+    echo
+    for w in 0 2 4 6 8; do
+      printf '%-12s' "$w m/s"
+      for mm in 0 10 20 30; do
+        s="wind${w}_mismatch${mm}"
+        printf '%-20s' "$(cell "$m" "$s" fl_emc) / $(cell "$m" "$s" se3)"
+      done
+      echo
     done
     echo
   done
