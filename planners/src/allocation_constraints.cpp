@@ -4,6 +4,7 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <stdexcept>
 #include <utility>
 
@@ -23,14 +24,32 @@ constexpr double kPeakRefineCloseness = 0.25;
 constexpr double kPeakFractionTol = 1e-7;
 constexpr int kPeakMaxIterations = 40;
 
+/// A point where the function was already evaluated (e.g. a grid neighbour of the peak).
+struct KnownPoint {
+  double x = 0.0;
+  double f = 0.0;
+};
+
 /// Brent's method (parabolic interpolation with golden-section safeguard) for the maximum of f
-/// on [a, b] starting from x0 with f(x0) = f_best; returns the arg max, updates f_best.
+/// on [a, b] starting from x0 with f(x0) = f_best; returns the arg max, updates f_best. `known`
+/// (0 to 2 grid points inside [a, b], not better than x0) seed the parabola, so that the first
+/// step is already parabolic instead of golden-section: fewer evaluations, the same stopping
+/// rule (bracket narrower than kPeakFractionTol).
 template <typename F>
-double brentMaximize(F&& f, double a, double b, double x0, double& f_best) {
+double brentMaximize(F&& f, double a, double b, double x0, double& f_best,
+                     std::span<const KnownPoint> known) {
   constexpr double kGolden = 0.3819660112501051;
   double x = x0, w = x0, v = x0;
   double fx = -f_best, fw = fx, fv = fx;  // minimise -f
   double d = 0.0, e = 0.0;
+  if (known.size() == 2) {
+    // w the better of the two, v the other; e = the bracket so that the parabola is tried.
+    const bool first_better = known[0].f >= known[1].f;
+    const KnownPoint& better = first_better ? known[0] : known[1];
+    const KnownPoint& other = first_better ? known[1] : known[0];
+    w = better.x, fw = -better.f, v = other.x, fv = -other.f;
+    e = b - a;
+  }
   for (int iter = 0; iter < kPeakMaxIterations; ++iter) {
     const double mid = 0.5 * (a + b);
     const double tol1 = kPeakFractionTol, tol2 = 2.0 * tol1;
@@ -287,16 +306,16 @@ bool AllocationConstraints::evaluatePoint(const TrajectoryBuilder& builder, cons
 }
 
 bool AllocationConstraints::evaluate(TrajectoryBuilder& builder, Eigen::VectorXd& g, Eigen::MatrixXd* dg_dT) {
+  if (!peakValues(builder, g)) return false;
+  return dg_dT == nullptr || peakJacobian(builder, *dg_dT);
+}
+
+bool AllocationConstraints::peakValues(const TrajectoryBuilder& builder, Eigen::VectorXd& g) {
   const int n = builder.numSegments();
   const int m = grid_per_segment_;
   g.resize(numConstraints());
-  if (dg_dT != nullptr) {
-    prepare(builder);
-    dg_dT->setZero(numConstraints(), n);
-  }
   Eigen::Matrix<double, Eigen::Dynamic, kNumLimits> grid(m + 1, kNumLimits);
   std::array<double, kNumLimits> gp;
-  Eigen::MatrixXd point_jac;
   bool ok = true;
   std::size_t r = 0;
   for (int j = 0; j < n; ++j) {
@@ -305,7 +324,6 @@ bool AllocationConstraints::evaluate(TrajectoryBuilder& builder, Eigen::VectorXd
       if (!evaluatePoint(builder, {j, static_cast<double>(i) / m}, gp, nullptr)) return false;
       for (int c = 0; c < kNumLimits; ++c) grid(i, c) = gp[c];
     }
-    const std::size_t first = r;
     for (; r < rows_.size() && rows_[r].segment == j; ++r) {
       const int c = static_cast<int>(rows_[r].limit);
       const double sign = rows_[r].is_max ? 1.0 : -1.0;
@@ -329,7 +347,14 @@ bool AllocationConstraints::evaluate(TrajectoryBuilder& builder, Eigen::VectorXd
         const double lo = static_cast<double>(std::max<Eigen::Index>(best - 1, w_lo)) / m;
         const double hi = static_cast<double>(std::min<Eigen::Index>(best + 1, w_hi)) / m;
         double f_best = sign * value;
-        const double x = brentMaximize(f, lo, hi, where, f_best);
+        KnownPoint known[2];
+        const bool interior = best - 1 >= w_lo && best + 1 <= w_hi;
+        if (interior) {
+          known[0] = {static_cast<double>(best - 1) / m, sign * grid(best - 1, c)};
+          known[1] = {static_cast<double>(best + 1) / m, sign * grid(best + 1, c)};
+        }
+        const double x = brentMaximize(f, lo, hi, where, f_best,
+                                       std::span<const KnownPoint>(known, interior ? 2 : 0));
         if (!ok) return false;
         if (f_best > sign * value) {
           value = sign * f_best;
@@ -339,7 +364,21 @@ bool AllocationConstraints::evaluate(TrajectoryBuilder& builder, Eigen::VectorXd
       g[static_cast<Eigen::Index>(r)] = value;
       peak_fraction_[r] = where;
     }
-    if (dg_dT == nullptr) continue;
+  }
+  return true;
+}
+
+bool AllocationConstraints::peakJacobian(TrajectoryBuilder& builder, Eigen::MatrixXd& dg_dT) {
+  const int n = builder.numSegments();
+  prepare(builder);
+  dg_dT.setZero(numConstraints(), n);
+  std::array<double, kNumLimits> gp;
+  Eigen::MatrixXd point_jac;
+  std::size_t r = 0;
+  while (r < rows_.size()) {
+    const int j = rows_[r].segment;
+    const std::size_t first = r;
+    while (r < rows_.size() && rows_[r].segment == j) ++r;
     // One dual evaluation per distinct peak location of this segment.
     for (std::size_t a = first; a < r; ++a) {
       bool done = false;
@@ -348,7 +387,7 @@ bool AllocationConstraints::evaluate(TrajectoryBuilder& builder, Eigen::VectorXd
       if (!evaluatePoint(builder, {j, peak_fraction_[a]}, gp, &point_jac)) return false;
       for (std::size_t q = a; q < r; ++q) {
         if (peak_fraction_[q] == peak_fraction_[a]) {
-          dg_dT->row(static_cast<Eigen::Index>(q)) = point_jac.row(static_cast<int>(rows_[q].limit));
+          dg_dT.row(static_cast<Eigen::Index>(q)) = point_jac.row(static_cast<int>(rows_[q].limit));
         }
       }
     }

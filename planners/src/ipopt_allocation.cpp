@@ -134,7 +134,7 @@ class TimeAllocationNlp : public Ipopt::TNLP {
       }
       return true;
     }
-    if (!evaluateConstraints(n, x, new_x)) return false;
+    if (!evaluateJacobian(n, x, new_x)) return false;
     Ipopt::Index k = 0;
     for (Ipopt::Index r = 0; r < m; ++r) {
       for (Ipopt::Index c = 0; c < n; ++c) values[k++] = dg_dT_(r, c);
@@ -154,22 +154,32 @@ class TimeAllocationNlp : public Ipopt::TNLP {
   /// Solves the fixed-time problem at x unless it is the point already solved.
   bool solveAt(Ipopt::Index n, const Ipopt::Number* x, bool new_x) {
     if (!new_x && solved_) return solve_ok_;
-    if (new_x) evaluated_ = false;
+    if (new_x) evaluated_ = jacobian_evaluated_ = false;
     solved_ = true;
     current_.assign(x, x + n);
     solve_ok_ = builder_.solve(current_) == MinDerivativeStatus::kSuccess;
     return solve_ok_;
   }
-  /// Constraint values and Jacobian at x (both at once: they share the sensitivities).
+  /// Constraint values at x (the peaks' locations are kept for the Jacobian).
   bool evaluateConstraints(Ipopt::Index n, const Ipopt::Number* x, bool new_x) {
     if (new_x) {
       solved_ = false;
       evaluated_ = false;
+      jacobian_evaluated_ = false;
     }
     if (evaluated_) return evaluate_ok_;
     evaluated_ = true;
-    evaluate_ok_ = solveAt(n, x, false) && constraints_.evaluate(builder_, g_, &dg_dT_);
+    evaluate_ok_ = solveAt(n, x, false) && constraints_.peakValues(builder_, g_);
     return evaluate_ok_;
+  }
+  /// The Jacobian at x, only at the points where ipopt asks for it (trial points of the line
+  /// search that it rejects need only the values).
+  bool evaluateJacobian(Ipopt::Index n, const Ipopt::Number* x, bool new_x) {
+    if (!evaluateConstraints(n, x, new_x)) return false;
+    if (jacobian_evaluated_) return jacobian_ok_;
+    jacobian_evaluated_ = true;
+    jacobian_ok_ = constraints_.peakJacobian(builder_, dg_dT_);
+    return jacobian_ok_;
   }
 
   TrajectoryBuilder& builder_;
@@ -177,6 +187,7 @@ class TimeAllocationNlp : public Ipopt::TNLP {
   const AllocationOptions& options_;
   std::vector<double> x_, upper_, current_;
   bool solved_ = false, solve_ok_ = false, evaluated_ = false, evaluate_ok_ = false;
+  bool jacobian_evaluated_ = false, jacobian_ok_ = false;
   Eigen::VectorXd g_, dJ_dT_;
   Eigen::MatrixXd dg_dT_;
   Eigen::Matrix3Xd dJ_dw_;

@@ -93,6 +93,12 @@ class AllocationConstraints {
   /// Peak values (scaled) of all rows for the builder's last solve and optionally their Jacobian
   /// w.r.t. the durations (numConstraints x N). Returns false when a sample leaves the FL domain.
   bool evaluate(TrajectoryBuilder& builder, Eigen::VectorXd& g, Eigen::MatrixXd* dg_dT);
+  /// The values part of evaluate(): locates each row's peak (stored for peakJacobian()).
+  bool peakValues(const TrajectoryBuilder& builder, Eigen::VectorXd& g);
+  /// The Jacobian part of evaluate() at the peaks located by the last peakValues() call, which
+  /// must have been made for the builder's current solve. Separate so that an optimiser's trial
+  /// points (values only) do not pay for the sensitivities.
+  bool peakJacobian(TrajectoryBuilder& builder, Eigen::MatrixXd& dg_dT);
 
   /// All limits at one point (scaled) and optionally d/dT (kNumLimits x N; needs prepare()).
   bool evaluatePoint(const TrajectoryBuilder& builder, const SamplePoint& p,
