@@ -301,7 +301,9 @@ bool AllocationConstraints::evaluatePoint(const TrajectoryBuilder& builder, cons
   Eigen::Matrix<double, kNumLimits, kLimitInputs> dg_dx;
   sampleInputs(builder, p, x, &dx_dT);
   if (functions_.evaluate(x, g, &dg_dx) != DomainStatus::kInside) return false;
-  *dg_dT = dg_dx * dx_dT;
+  // Coefficient-wise product: a 13 x 15 times 15 x N product is too small for the blocked GEMM.
+  dg_dT->resize(kNumLimits, builder.numSegments());
+  dg_dT->noalias() = dg_dx.lazyProduct(dx_dT);
   return true;
 }
 

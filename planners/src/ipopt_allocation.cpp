@@ -35,6 +35,10 @@ constexpr double kSelectCloseness = 0.1;
 constexpr int kMaxSelectionRounds = 4;
 // MUMPS ICNTL(7) = 0: approximate minimum degree ordering.
 constexpr int kMumpsAmdOrdering = 0;
+// MUMPS workspace beyond its own estimate, in percent (Ipopt's default is 1000): the KKT system
+// here is tiny and re-allocating (page faulting) 10x its size every factorisation cost more than
+// the factorisation; Ipopt doubles it and refactorises if MUMPS ever reports it too small.
+constexpr int kMumpsMemPercent = 50;
 // Initial barrier parameter of the rounds that restart from a previous optimum.
 constexpr double kWarmMuInit = 1e-4;
 
@@ -224,6 +228,7 @@ AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehic
   app->Options()->SetStringValue("mu_strategy", "adaptive");
   // AMD ordering: cheapest for this arrowhead KKT (few variables, dense constraint columns).
   app->Options()->SetIntegerValue("mumps_pivot_order", kMumpsAmdOrdering);
+  app->Options()->SetIntegerValue("mumps_mem_percent", kMumpsMemPercent);
   AllocationSummary summary;
   summary.durations_s.assign(initial_s.begin(), initial_s.end());
   if (app->Initialize("") != Ipopt::Solve_Succeeded) {
