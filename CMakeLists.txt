@@ -21,7 +21,9 @@ add_library(flemc_warnings INTERFACE)
 target_compile_options(flemc_warnings INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${FLEMC_WERROR}>:-Werror>)
 if(FLEMC_SANITIZE)
-  # -g1 (line tables only) gives sanitizer reports file:line at a fraction of -g's compile time.
+  # The sanitizer pass hunts memory errors and undefined behaviour, not speed: -O1 compiles this
+  # code base about twice as fast as -O3, and -g1 (line tables only) still gives file:line.
+  string(REPLACE "-O3" "-O1" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
                       -g1)
   add_link_options(-fsanitize=address,undefined)

@@ -3,6 +3,8 @@
 //   flemc_bench_simulation --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+
 #include "flemc/core/closed_loop.hpp"
 #include "flemc/core/fl_emc_controller.hpp"
 #include "flemc/core/hover_reference.hpp"
@@ -45,23 +47,31 @@ class HoldController final : public Controller {
   RotorSpeeds command_;
 };
 
-void runBenchmark(benchmark::State& state, Controller& controller, bool with_log) {
+void runBenchmark(benchmark::State& state, Controller& controller, bool with_log,
+                  const Scenario& scenario = benchScenario()) {
   const Vehicle v = benchVehicle();
-  ClosedLoopSimulator sim(v, benchScenario());
+  ClosedLoopSimulator sim(v, scenario);
   const HoverReference reference(Vec3(0.0, 0.0, 1.0), 0.0, kDuration_s);
   SimulationLog log;
   log.reserve(sim.logRowCount(reference));
+  double simulated_s = 0.0;  // what was flown: a run that diverges stops early
   for (auto _ : state) {
     SimulationResult r = sim.run(controller, reference, with_log ? &log : nullptr);
+    simulated_s += r.simulated_s;
     benchmark::DoNotOptimize(r);
   }
-  state.counters["realtime_factor"] = benchmark::Counter(
-      kDuration_s * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["realtime_factor"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+  state.counters["simulated_s"] =
+      simulated_s / static_cast<double>(std::max<benchmark::IterationCount>(state.iterations(), 1));
 }
 
 void BM_SimulatorOnly(benchmark::State& state) {
   HoldController hold(benchVehicle().hoverRotorSpeed());
-  runBenchmark(state, hold, state.range(0) != 0);
+  // Held rotor speeds drift off in the wind: a wide divergence bound lets the run fly 10 s.
+  constexpr double kDriftAllowance_m = 1e3;
+  Scenario scenario = benchScenario();
+  scenario.divergence_position_error_m = kDriftAllowance_m;
+  runBenchmark(state, hold, state.range(0) != 0, scenario);
 }
 BENCHMARK(BM_SimulatorOnly)->Arg(0)->Arg(1)->ArgName("log")->Unit(benchmark::kMillisecond);
 
