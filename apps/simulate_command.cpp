@@ -86,7 +86,7 @@ void registerSimulateCommand(CLI::App& app) {
   auto options = std::make_shared<SimulateOptions>();
   CLI::App* sub = app.add_subcommand(
       "simulate", "Simulate the configured controllers in closed loop over the scenarios");
-  sub->add_option("config", options->config_file, "Config file with a simulation: section")
+  sub->add_option("CONFIG", options->config_file, "Config file with a simulation: section")
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("-o,--out", options->out_dir,

@@ -305,7 +305,7 @@ void registerTuneCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "tune",
       "Auto-tune controller gains against simulated scenarios (the config's tune: section)");
-  sub->add_option("config", options->config_file, "Config file with a tune: section")
+  sub->add_option("CONFIG", options->config_file, "Config file with a tune: section")
       ->required()
       ->check(CLI::ExistingFile);
   CLI::Option* out = sub->add_option("-o,--out", options->out_dir,
