@@ -27,6 +27,11 @@ if(FLEMC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
                       -g1)
   add_link_options(-fsanitize=address,undefined)
+  # Under ASan, Eigen switches to its hand-made aligned allocator, while the uninstrumented
+  # libceres.a linked into the same program allocates Eigen storage with plain malloc; a vector
+  # allocated by one and freed by the other is then a heap error. glibc's and ASan's malloc both
+  # return 16-byte aligned blocks, so every object can use plain malloc like Ceres does.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 include(GNUInstallDirs)
