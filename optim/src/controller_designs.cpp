@@ -10,10 +10,10 @@ namespace flemc {
 
 namespace {
 
-// The configured designs. The config has no controller: section yet (issue 4, control): the
-// controllers' defaults stand in for it until it lands.
-FlEmcOptions configuredFlEmc(const Config& /*config*/) { return FlEmcOptions{}; }
-Se3Options configuredSe3(const Config& /*config*/) { return Se3Options{}; }
+// The configured designs: the config's controller: section. The tuner searches some of its
+// numbers and keeps every other option (measurement sets, disturbance order, latency) as given.
+const FlEmcOptions& configuredFlEmc(const Config& config) { return config.controller.fl_emc; }
+const Se3Options& configuredSe3(const Config& config) { return config.controller.se3; }
 
 }  // namespace
 

@@ -151,5 +151,22 @@ TEST(TuneDesigns, GainsYamlReadsBackWithTheTunedValues) {
   EXPECT_EQ(back.se3.kv_per_s, Se3Options{}.kv_per_s);
 }
 
+// The options the tuner does not search come from the config's controller: section.
+TEST(TuneDesigns, DesignsStartFromTheControllerSection) {
+  Config config = hummingbirdConfig();
+  config.controller.fl_emc.cancel_known_terms = !FlEmcOptions{}.cancel_known_terms;
+  config.controller.se3.kv_per_s = 2.0 * Se3Options{}.kv_per_s;
+  const auto fl = makeTunableController(ControllerKind::kFlEmc, config);
+  const auto se3 = makeTunableController(ControllerKind::kSe3, config);
+  const std::string yaml = tunedControllerYaml(
+      config, {{ControllerKind::kFlEmc, valuesOf(*fl)}, {ControllerKind::kSe3, valuesOf(*se3)}});
+  GainsFile back;
+  ConfigReader reader;
+  reader.readString(yaml, "gains.yaml", back);
+  EXPECT_EQ(back.fl_emc.cancel_known_terms, config.controller.fl_emc.cancel_known_terms);
+  EXPECT_EQ(back.se3.kv_per_s, config.controller.se3.kv_per_s);
+  EXPECT_EQ(valuesOf(*se3)[indexOf(*se3, "kv")], config.controller.se3.kv_per_s);
+}
+
 }  // namespace
 }  // namespace flemc
