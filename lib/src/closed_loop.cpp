@@ -42,24 +42,22 @@ bool finite(const TruthState& x) {
 /// as eulerXyzFromRotation(R).xyz[2] (rotations.hpp) with one atan2 instead of three.
 double headingXyz(const Mat3& R_WB) { return std::atan2(-R_WB(0, 1), R_WB(0, 0)); }
 
-double wrapAngle(double angle_rad) { return std::remainder(angle_rad, 2.0 * std::numbers::pi); }
-
 /// Running sums of the metrics over the control instants.
 struct MetricsAccumulator {
   double position_error2_sum = 0.0;
   double max_position_error = 0.0;
   double yaw_error2_sum = 0.0;
-  double max_tilt = 0.0;
+  double min_cos_tilt = 1.0;  ///< the largest tilt is acos of the smallest cos (acos decreases)
   double torque2_sum = 0.0;
   long saturated = 0;
   long samples = 0;
 
-  void add(double position_error_m, double yaw_error_rad, double tilt_rad, double torque_Nm,
+  void add(double position_error_m, double yaw_error_rad, double cos_tilt, double torque_Nm,
            bool saturated_step) {
     position_error2_sum += position_error_m * position_error_m;
     max_position_error = std::max(max_position_error, position_error_m);
     yaw_error2_sum += yaw_error_rad * yaw_error_rad;
-    max_tilt = std::max(max_tilt, tilt_rad);
+    min_cos_tilt = std::min(min_cos_tilt, cos_tilt);
     torque2_sum += torque_Nm * torque_Nm;
     saturated += saturated_step ? 1 : 0;
     ++samples;
@@ -70,7 +68,7 @@ struct MetricsAccumulator {
     m.rms_position_error_m = std::sqrt(position_error2_sum / n);
     m.max_position_error_m = max_position_error;
     m.rms_yaw_error_rad = std::sqrt(yaw_error2_sum / n);
-    m.max_tilt_rad = max_tilt;
+    m.max_tilt_rad = std::acos(std::clamp(min_cos_tilt, -1.0, 1.0));
     m.rms_torque_Nm = std::sqrt(torque2_sum / n);
     m.saturation_fraction = static_cast<double>(saturated) / n;
   }
@@ -161,8 +159,10 @@ SimulationResult ClosedLoopSimulator::run(Controller& controller, const FlatRefe
 
   SimulationResult result;
   MetricsAccumulator metrics;
-  sensors_.sample(0.0, x, model, wind_.windW());
+  Vec3 wind_W = wind_.windW();  // the wind over the next physics step
+  sensors_.sample(0.0, x, model, wind_W);
   FlatOutputs y = reference.sample(0.0);
+  Mat3 R_WB = x.body.q_WB.toRotationMatrix();  // of the state at the control instant
   long physics_index = 0;
   for (int k = 0; k < control_steps; ++k) {
     const double t_s = k * control_period_s;
@@ -178,14 +178,12 @@ SimulationResult ClosedLoopSimulator::run(Controller& controller, const FlatRefe
     const bool saturated = telemetry.saturated || applied != command;
 
     // Metrics and log at the control instant t_s (state before the command acts).
-    const Mat3 R_WB = x.body.q_WB.toRotationMatrix();
     const double position_error_m = (x.body.p_W - y.r_W).norm();
     const double psi = headingXyz(R_WB);
     const double yaw_error_rad = wrapAngle(psi - y.psi);
-    const double tilt_rad = std::acos(std::clamp(R_WB(2, 2), -1.0, 1.0));
     const double torque_Nm = model.rotorWrench(x.rotor_speed_rad_s).torque_B_Nm.norm();
     if (t_s + kSensorTimeTolerance_s >= scenario_.metrics_start_s)
-      metrics.add(position_error_m, yaw_error_rad, tilt_rad, torque_Nm, saturated);
+      metrics.add(position_error_m, yaw_error_rad, R_WB(2, 2), torque_Nm, saturated);
     if (log != nullptr) {
       SimulationLogRow& row = log->rows.emplace_back();
       row[kLogT] = t_s;
@@ -213,13 +211,13 @@ SimulationResult ClosedLoopSimulator::run(Controller& controller, const FlatRefe
 
     for (int j = 0; j < steps_per_control_; ++j) {
       const double t_physics_s = static_cast<double>(physics_index) * physics_step_s;
-      environment.wind_W_m_s = wind_.windW();
+      environment.wind_W_m_s = wind_W;
       environment.torque_disturbance_B_Nm = torqueDisturbance(t_physics_s);
       stepper_.step(x, applied, environment);
       wind_.advance();
+      wind_W = wind_.windW();
       ++physics_index;
-      sensors_.sample(static_cast<double>(physics_index) * physics_step_s, x, model,
-                      wind_.windW());
+      sensors_.sample(static_cast<double>(physics_index) * physics_step_s, x, model, wind_W);
     }
     result.control_steps = k + 1;
     const double t_next_s = (k + 1) * control_period_s;
@@ -230,7 +228,8 @@ SimulationResult ClosedLoopSimulator::run(Controller& controller, const FlatRefe
       result.cause = DivergenceCause::kNonFiniteState;
       break;
     }
-    const DomainStatus domain = attitudeDomain(x.body.q_WB.toRotationMatrix());
+    R_WB = x.body.q_WB.toRotationMatrix();
+    const DomainStatus domain = attitudeDomain(R_WB);
     if (domain != DomainStatus::kInside) {
       result.cause = DivergenceCause::kLeftDomain;
       result.domain_status = domain;

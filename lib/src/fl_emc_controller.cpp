@@ -18,9 +18,6 @@ namespace {
 constexpr int kPositionChainOrder = 4;
 constexpr int kYawChainOrder = 2;
 
-/// Angle difference mapped to [-pi, pi].
-double wrapAngle(double angle) { return std::remainder(angle, 2.0 * std::numbers::pi); }
-
 /// Solves E(theta, zeta) u_bar = v with v = w - h (cancel) or w, where
 /// B_r = R [[0,0,zeta],[0,-zeta,0],[1,0,0]] gives R's columns as B_r's (c2/zeta, -c1/zeta, c0).
 ExtendedInput decouple(const NormalFormTerms& nf, double zeta, const Vec4& w, bool cancel) {
@@ -195,7 +192,8 @@ RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& 
   x.w_B = gyro_B_;
   x.zeta = zeta_;
   x.chi = chi_;
-  const NormalFormResult normal_form = normalForm(model_, x);
+  const EulerXyzTrigT<double> trig = eulerXyzTrig(x.euler_xyz);
+  const NormalFormResult normal_form = normalForm(model_, x, trig);
   if (normal_form.status != DomainStatus::kInside) return holdLastCommand();
   const NormalFormTerms& nf = normal_form.terms;
   const bool cancel = design_.options().cancel_known_terms;
@@ -224,7 +222,7 @@ RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& 
   NormalFormResult mid_form = normal_form;
   {
     ExtendedState x_mid = x;
-    x_mid.euler_xyz += 0.5 * T * eulerXyzRateMatrix(x.euler_xyz) * x.w_B;
+    x_mid.euler_xyz += 0.5 * T * eulerXyzRateMatrix(trig) * x.w_B;
     x_mid.w_B += 0.5 * T * (u_bar.u_B - nf.h_g);
     x_mid.zeta += 0.5 * T * x.chi + T * T / 8.0 * u_bar.u1_ddot;
     x_mid.chi += 0.5 * T * u_bar.u1_ddot;

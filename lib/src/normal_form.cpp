@@ -10,9 +10,27 @@ namespace flemc {
 
 namespace {
 
-/// |angle| < pi/2 taken literally, and far enough from it that tan(angle) stays representable.
-bool angleInside(double angle) {
-  return std::abs(angle) < std::numbers::pi / 2 && std::cos(angle) >= kMinDomainCos;
+/// |angle| < pi/2 taken literally, and far enough from it that tan(angle) stays representable
+/// (cos_angle = cos(angle)).
+bool angleInside(double angle, double cos_angle) {
+  return std::abs(angle) < std::numbers::pi / 2 && cos_angle >= kMinDomainCos;
+}
+
+/// checkDomain with the cosines already at hand (trig = eulerXyzTrig(x.euler_xyz)).
+DomainStatus checkDomain(const ExtendedState& x, const EulerXyzTrigT<double>& trig) {
+  if (!x.pack().allFinite()) {
+    return DomainStatus::kNonFinite;
+  }
+  if (x.zeta <= kMinZeta) {
+    return DomainStatus::kThrustTooSmall;
+  }
+  if (!angleInside(x.euler_xyz[1], trig.c_theta)) {
+    return DomainStatus::kPitchSingular;
+  }
+  if (!angleInside(x.euler_xyz[0], trig.c_phi)) {
+    return DomainStatus::kRollSingular;
+  }
+  return DomainStatus::kInside;
 }
 
 }  // namespace
@@ -43,18 +61,9 @@ Vec4 NormalFormTerms::flatAccelerations(const ExtendedInput& u) const {
 
 DomainStatus checkDomain(const ExtendedState& x) {
   if (!x.pack().allFinite()) {
-    return DomainStatus::kNonFinite;
+    return DomainStatus::kNonFinite;  // before any trig of a non-finite angle
   }
-  if (x.zeta <= kMinZeta) {
-    return DomainStatus::kThrustTooSmall;
-  }
-  if (!angleInside(x.euler_xyz[1])) {
-    return DomainStatus::kPitchSingular;
-  }
-  if (!angleInside(x.euler_xyz[0])) {
-    return DomainStatus::kRollSingular;
-  }
-  return DomainStatus::kInside;
+  return checkDomain(x, eulerXyzTrig(x.euler_xyz));
 }
 
 DomainStatus checkThrustVector(const ThrustVectorT<double>& thrust) {
@@ -76,12 +85,16 @@ DomainStatus checkThrustVector(const ThrustVectorT<double>& thrust) {
 }
 
 NormalFormResult normalForm(const ExtendedModel& model, const ExtendedState& x) {
+  return normalForm(model, x, eulerXyzTrig(x.euler_xyz));
+}
+
+NormalFormResult normalForm(const ExtendedModel& model, const ExtendedState& x,
+                            const EulerXyzTrigT<double>& trig) {
   NormalFormResult out;
-  out.status = checkDomain(x);
+  out.status = checkDomain(x, trig);
   if (out.status != DomainStatus::kInside) {
     return out;
   }
-  const EulerXyzTrigT<double> trig = eulerXyzTrig(x.euler_xyz);
   const Mat3 R = rotationFromEulerXyzTrig(trig);
   const NormalFormTermsT<double> t = normalFormMath<double>(
       trig, R, x.w_B, x.zeta, x.chi, model.inertia(), model.inertiaInverse());
@@ -104,11 +117,11 @@ NormalFormResult normalForm(const ExtendedModel& model, const ExtendedState& x) 
 
 FlatStateResult toFlatState(const ExtendedState& x) {
   FlatStateResult out;
-  out.status = checkDomain(x);
+  const EulerXyzTrigT<double> trig = eulerXyzTrig(x.euler_xyz);
+  out.status = checkDomain(x, trig);
   if (out.status != DomainStatus::kInside) {
     return out;
   }
-  const EulerXyzTrigT<double> trig = eulerXyzTrig(x.euler_xyz);
   const Mat3 R = rotationFromEulerXyzTrig(trig);
   FlatState z;
   z.r_W = x.r_W;

@@ -57,8 +57,9 @@ EulerXyzResult eulerXyzFromRotation(const Mat3& R) {
   return out;
 }
 
-Mat3 eulerXyzRateMatrix(const Vec3& xyz) {
-  const EulerXyzTrigT<double> t = eulerXyzTrig(xyz);
+Mat3 eulerXyzRateMatrix(const Vec3& xyz) { return eulerXyzRateMatrix(eulerXyzTrig(xyz)); }
+
+Mat3 eulerXyzRateMatrix(const EulerXyzTrigT<double>& t) {
   const double tan_theta = t.s_theta / t.c_theta;
   // Report eq. (extended_quad): A = 1/c_theta [[c_psi, -s_psi, 0], [c_theta s_psi, c_theta c_psi,
   // 0], [-s_theta c_psi, s_theta s_psi, c_theta]].

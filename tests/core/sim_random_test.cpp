@@ -18,6 +18,19 @@ TEST(SimRandom, EngineIsTheStandardMt19937_64) {
   EXPECT_EQ(engine(), 9981545732273789042ULL);
 }
 
+TEST(SimRandom, OwnEngineMatchesTheStandardEngine) {
+  Mt19937_64 own;
+  for (int i = 0; i < 9999; ++i) own();
+  EXPECT_EQ(own(), 9981545732273789042ULL);  // the standard's check value, as above
+  // Several refills of the state (312 words each), seeds with high and low bits set.
+  for (const std::uint64_t seed :
+       {0ULL, 1ULL, 42ULL, 0xffffffffffffffffULL, 0x9e3779b97f4a7c15ULL}) {
+    std::mt19937_64 standard(seed);
+    own.seed(seed);
+    for (int i = 0; i < 5000; ++i) ASSERT_EQ(own(), standard()) << "seed " << seed << " draw " << i;
+  }
+}
+
 TEST(SimRandom, NormalSamplesHaveUnitVarianceAndGaussianTails) {
   RandomSource rng(42);
   constexpr int kSamples = 200000;

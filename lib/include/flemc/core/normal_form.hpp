@@ -7,6 +7,7 @@
 
 #include "flemc/core/extended_model.hpp"
 #include "flemc/core/fl_domain.hpp"
+#include "flemc/core/rotations.hpp"
 #include "flemc/core/types.hpp"
 
 namespace flemc {
@@ -48,6 +49,10 @@ struct NormalFormResult {
 };
 /// Status as checkDomain, plus kNonFinite if a term overflowed.
 NormalFormResult normalForm(const ExtendedModel& model, const ExtendedState& x);
+/// The same with trig = eulerXyzTrig(x.euler_xyz) from a caller that needs them too (the sines
+/// and cosines are most of the cost).
+NormalFormResult normalForm(const ExtendedModel& model, const ExtendedState& x,
+                            const EulerXyzTrigT<double>& trig);
 
 struct FlatStateResult {
   DomainStatus status = DomainStatus::kInside;  ///< z valid only when kInside (else zero)

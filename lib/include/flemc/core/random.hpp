@@ -1,11 +1,12 @@
 #pragma once
-// Seeded random numbers with bit-identical output on every platform: std::mt19937_64 (its
-// output sequence is fixed by the C++ standard) and our own uniform and normal transforms
-// (std::normal_distribution and std::uniform_real_distribution are implementation-defined).
+// Seeded random numbers with bit-identical output on every platform: the mt19937_64 engine (its
+// output sequence is fixed by the C++ standard; mt19937_64.hpp is our faster implementation of
+// it) and our own uniform and normal transforms (std::normal_distribution and
+// std::uniform_real_distribution are implementation-defined).
 
 #include <cstdint>
-#include <random>
 
+#include "flemc/core/mt19937_64.hpp"
 #include "flemc/core/types.hpp"
 
 namespace flemc {
@@ -40,7 +41,7 @@ class RandomSource {
 
  private:
   double normalTail(bool negative);
-  std::mt19937_64 engine_;
+  Mt19937_64 engine_;
 };
 
 }  // namespace flemc

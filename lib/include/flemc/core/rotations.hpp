@@ -9,6 +9,7 @@
 // used in every flemc file format.
 
 #include <cmath>
+#include <numbers>
 
 #include "flemc/core/types.hpp"
 
@@ -68,6 +69,17 @@ EulerXyzResult eulerXyzFromRotation(const Mat3& R);
 /// The report's A(theta): d/dt [phi, theta, psi] = A * w_B. Defined for |theta| < pi/2; the caller
 /// checks the domain (this function does not).
 Mat3 eulerXyzRateMatrix(const Vec3& xyz);
+/// The same from the sines and cosines (trig = eulerXyzTrig(xyz)) when the caller has them.
+Mat3 eulerXyzRateMatrix(const EulerXyzTrigT<double>& trig);
+
+/// Angle mapped to [-pi, pi]: std::remainder(angle, 2 pi). An angle already in [-pi, pi] is its
+/// own remainder (exactly: the quotient rounds to 0, ties to even), so it skips the library call,
+/// which costs tens of ns.
+inline double wrapAngle(double angle_rad) {
+  return std::abs(angle_rad) <= std::numbers::pi
+             ? angle_rad
+             : std::remainder(angle_rad, 2.0 * std::numbers::pi);
+}
 
 /// R = Rz(yaw) Ry(pitch) Rx(roll) from zyx = [roll, pitch, yaw] [rad] (PX4/ROS convention).
 Mat3 rotationFromEulerZyx(const Vec3& roll_pitch_yaw);

@@ -57,6 +57,9 @@ class DelayQueue {
       pop();
       any = true;
     }
+    // An empty queue starts again at slot 0: with little latency the samples then stay in the
+    // first few slots (cache lines) instead of sweeping the whole ring.
+    if (size_ == 0) head_ = 0;
     return any;
   }
 
