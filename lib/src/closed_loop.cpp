@@ -185,7 +185,7 @@ SimulationResult ClosedLoopSimulator::run(Controller& controller, const FlatRefe
     if (t_s + kSensorTimeTolerance_s >= scenario_.metrics_start_s)
       metrics.add(position_error_m, yaw_error_rad, R_WB(2, 2), torque_Nm, saturated);
     if (log != nullptr) {
-      SimulationLogRow& row = log->rows.emplace_back();
+      SimulationLogRow row;  // every column is set below (no zeroing first)
       row[kLogT] = t_s;
       const Vec4 q = wxyzFromQuaternion(x.body.q_WB);
       const Vec3& gyro = sensors_.lastGyroB();
@@ -207,6 +207,7 @@ SimulationResult ClosedLoopSimulator::run(Controller& controller, const FlatRefe
       }
       row[kLogYawRef] = y.psi;
       row[kLogDistPsi] = telemetry_finite ? telemetry.disturbance_psi : 0.0;
+      log->rows.push_back(row);
     }
 
     for (int j = 0; j < steps_per_control_; ++j) {

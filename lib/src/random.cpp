@@ -47,36 +47,23 @@ const ZigguratTables& zigguratTables() {
   return tables;
 }
 
-constexpr double kTwoToMinus53 = 1.0 / 9007199254740992.0;
-constexpr std::uint64_t kLayerMask = kLayers - 1;
-constexpr int kSignBit = 8;
-constexpr int kMantissaShift = 11;  ///< the top 53 bits form the uniform (bits 0..8 are index, sign)
-
 }  // namespace
 
 void RandomSource::reseed(std::uint64_t seed) {
+  static_assert(kLayerMask == kLayers - 1);
   engine_.seed(seed);
-  (void)zigguratTables();  // build the tables outside any hot loop
+  layer_edge_ = zigguratTables().x.data();  // built here, outside any hot loop
 }
 
-double RandomSource::uniform() {
-  // The top 53 bits of one 64-bit draw, scaled by 2^-53: every double in [0, 1) on that grid.
-  return static_cast<double>(engine_() >> kMantissaShift) * kTwoToMinus53;
-}
-
-double RandomSource::normal() {
+double RandomSource::normalOutsideBox(BoxTry t) {
   const ZigguratTables& z = zigguratTables();
   for (;;) {
-    const std::uint64_t bits = engine_();
-    const int layer = static_cast<int>(bits & kLayerMask);
-    const bool negative = ((bits >> kSignBit) & 1U) != 0;
-    const double u = static_cast<double>(bits >> kMantissaShift) * kTwoToMinus53;
-    const double x = u * z.x[layer];
-    if (x < z.x[layer + 1]) return negative ? -x : x;  // inside the box under the curve
-    if (layer == 0) return normalTail(negative);
+    if (t.layer == 0) return normalTail(t.negative);
     // The wedge between the curve and the box: accept under the curve.
-    const double y = z.f[layer] + uniform() * (z.f[layer + 1] - z.f[layer]);
-    if (y < density(x)) return negative ? -x : x;
+    const double y = z.f[t.layer] + uniform() * (z.f[t.layer + 1] - z.f[t.layer]);
+    if (y < density(t.x)) return t.negative ? -t.x : t.x;
+    t = boxTry();
+    if (t.inside) return t.value;  // inside the box under the curve
   }
 }
 

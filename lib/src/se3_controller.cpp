@@ -116,11 +116,9 @@ RotorSpeeds Se3Controller::update(const Measurements& m, const FlatReference& re
 
   // Flatness feed-forward at the reference (heading, body rate, angular acceleration).
   const FlatMapResult ff = flat_map_.evaluate(y);
-  Vec3 b1_c(std::cos(y.psi), std::sin(y.psi), 0.0);
   Vec3 w_d_B = Vec3::Zero();
   Vec3 w_d_dot_B = Vec3::Zero();
   if (ff.status == DomainStatus::kInside) {
-    b1_c = rotationFromEulerXyz(ff.x.euler_xyz).col(0);
     w_d_B = ff.x.w_B;
     w_d_dot_B = ff.u_bar.u_B - flat_map_.model().gyroscopicTerm(ff.x.w_B);
   }
@@ -151,6 +149,10 @@ RotorSpeeds Se3Controller::update(const Measurements& m, const FlatReference& re
     const double phi_d = std::atan2(-b3_d.y(), b3_d.z());
     R_d = rotationFromEulerXyz(Vec3(phi_d, theta_d, y.psi));
   } else {
+    // The reference's body x axis (only this heading needs it: its trig is not free).
+    const Vec3 b1_c = ff.status == DomainStatus::kInside
+                          ? Vec3(rotationFromEulerXyz(ff.x.euler_xyz).col(0))
+                          : Vec3(std::cos(y.psi), std::sin(y.psi), 0.0);
     const Vec3 c = b3_d.cross(b1_c);
     const Vec3 b2_d = c.norm() > kMinDirectionNorm ? Vec3(c.normalized()) : last_b2_d_;
     R_d.col(0) = b2_d.cross(b3_d);

@@ -53,15 +53,6 @@ RigidBodyVector pack(const RigidBodyState& x) {
   return s;
 }
 
-RigidBodyState unpack(const RigidBodyVector& s) {
-  RigidBodyState x;
-  x.p_W = s.segment<3>(kP);
-  x.v_W = s.segment<3>(kV);
-  x.q_WB = Quat(s[kQ], s[kQ + 1], s[kQ + 2], s[kQ + 3]);
-  x.w_B = s.segment<3>(kW);
-  return x;
-}
-
 /// R of the direction of a (not necessarily unit) quaternion (w, x, y, z): the usual formula
 /// with 2 / |q|^2 in place of 2, so no square root.
 Mat3 rotationOfDirection(const Eigen::Ref<const Vec4>& q) {
@@ -96,25 +87,56 @@ RotorWrench TruthModel::rotorWrench(const Vec4& rotor_speed_rad_s) const {
   return {wrench[0], wrench.tail<3>()};
 }
 
+/// One fixed-size vector per quantity, q as (w, x, y, z): what the integrator works on. (A packed
+/// 13-vector costs store-forwarding stalls: its odd-sized blocks are written piecewise and read
+/// back in pairs.) Every operation is elementwise, so the arithmetic is the packed one.
+struct TruthModel::Blocks {
+  Vec3 p;
+  Vec3 v;
+  Vec4 q;
+  Vec3 w;
+
+  static Blocks of(const RigidBodyVector& s) {
+    return {s.segment<3>(kP), s.segment<3>(kV), s.segment<4>(kQ), s.segment<3>(kW)};
+  }
+  static Blocks of(const RigidBodyState& x) {
+    return {x.p_W, x.v_W, Vec4(x.q_WB.w(), x.q_WB.x(), x.q_WB.y(), x.q_WB.z()), x.w_B};
+  }
+  RigidBodyVector packed() const {
+    RigidBodyVector s;
+    s << p, v, q, w;
+    return s;
+  }
+  /// *this + a k
+  Blocks plus(double a, const Blocks& k) const {
+    return {p + a * k.p, v + a * k.v, q + a * k.q, w + a * k.w};
+  }
+};
+
 RigidBodyVector TruthModel::derivative(const RigidBodyVector& x, const RotorWrench& wrench,
                                        const TruthEnvironment& environment) const {
-  const auto v_W = x.segment<3>(kV);
-  const auto q = x.segment<4>(kQ);
-  const Vec3 w_B = x.segment<3>(kW);
+  return derivative(Blocks::of(x), wrench, environment).packed();
+}
+
+TruthModel::Blocks TruthModel::derivative(const Blocks& x, const RotorWrench& wrench,
+                                          const TruthEnvironment& environment) const {
+  const Vec3& v_W = x.v;
+  const Vec4& q = x.q;
+  const Vec3& w_B = x.w;
   const Mat3 R = rotationOfDirection(q);
-  RigidBodyVector d;
-  d.segment<3>(kP) = v_W;
+  Blocks d;
+  d.p = v_W;
   Vec3 v_dot = R.col(2) * (wrench.thrust_N * mass_inverse_) + gravityW();
   if (has_rotor_drag_)
     v_dot -= R * (vehicle_.rotor_drag_per_s * (R.transpose() * (v_W - environment.wind_W_m_s)));
-  d.segment<3>(kV) = v_dot;
+  d.v = v_dot;
   // q_dot = 1/2 q (x) (0, w).
   const Vec3 qv = q.tail<3>();
-  d[kQ] = -0.5 * qv.dot(w_B);
-  d.segment<3>(kQ + 1) = 0.5 * (q[0] * w_B + qv.cross(w_B));
+  d.q[0] = -0.5 * qv.dot(w_B);
+  d.q.tail<3>() = 0.5 * (q[0] * w_B + qv.cross(w_B));
   const Vec3 torque = wrench.torque_B_Nm + environment.torque_disturbance_B_Nm -
                       w_B.cross(vehicle_.inertia_kgm2 * w_B);
-  d.segment<3>(kW) = inertia_inverse_ * torque;
+  d.w = inertia_inverse_ * torque;
   return d;
 }
 
@@ -167,6 +189,21 @@ TruthStepper::RotorProfile TruthStepper::rotorProfile(const Vec4& speed_rad_s,
   const bool up_instant = model_.vehicle().motor_time_constant_up_s <= 0.0;
   const bool down_instant = model_.vehicle().motor_time_constant_down_s <= 0.0;
   RotorProfile p;
+  if (!up_instant && !down_instant) {
+    // The same arithmetic without branches: near hover the direction flips with the noise, and a
+    // branch on it would mispredict half the time.
+    const Eigen::Array4d cmd = command_rad_s.array();
+    const Eigen::Array4d gap = speed_rad_s.array() - cmd;
+    const auto up = gap < 0.0;
+    const Eigen::Array4d half = up.select(Eigen::Array4d::Constant(decay_half_up_),
+                                          Eigen::Array4d::Constant(decay_half_down_));
+    const Eigen::Array4d full = up.select(Eigen::Array4d::Constant(decay_full_up_),
+                                          Eigen::Array4d::Constant(decay_full_down_));
+    p.start = speed_rad_s;
+    p.middle = (cmd + gap * half).matrix();
+    p.end = (cmd + gap * full).matrix();
+    return p;
+  }
   for (int i = 0; i < kNumRotors; ++i) {
     const double cmd = command_rad_s[i];
     const double gap = speed_rad_s[i] - cmd;
@@ -190,13 +227,22 @@ void TruthStepper::step(TruthState& x, const Vec4& rotor_command_rad_s,
   const RotorWrench w_middle = model_.rotorWrench(rotors.middle);
   const RotorWrench w_end = model_.rotorWrench(rotors.end);
 
+  using Blocks = TruthModel::Blocks;
   const double h = step_s_;
-  const RigidBodyVector x0 = pack(x.body);
-  const RigidBodyVector k1 = model_.derivative(x0, w_start, environment);
-  const RigidBodyVector k2 = model_.derivative(x0 + (0.5 * h) * k1, w_middle, environment);
-  const RigidBodyVector k3 = model_.derivative(x0 + (0.5 * h) * k2, w_middle, environment);
-  const RigidBodyVector k4 = model_.derivative(x0 + h * k3, w_end, environment);
-  x.body = unpack(x0 + (h / 6.0) * (k1 + 2.0 * (k2 + k3) + k4));
+  const Blocks x0 = Blocks::of(x.body);
+  const Blocks k1 = model_.derivative(x0, w_start, environment);
+  const Blocks k2 = model_.derivative(x0.plus(0.5 * h, k1), w_middle, environment);
+  const Blocks k3 = model_.derivative(x0.plus(0.5 * h, k2), w_middle, environment);
+  const Blocks k4 = model_.derivative(x0.plus(h, k3), w_end, environment);
+  // x0 + h/6 (k1 + 2 (k2 + k3) + k4), block by block.
+  const double sixth = h / 6.0;
+  const auto combine = [&](const auto& a, const auto& b, const auto& c, const auto& d,
+                           const auto& x_0) { return (x_0 + sixth * (a + 2.0 * (b + c) + d)).eval(); };
+  x.body.p_W = combine(k1.p, k2.p, k3.p, k4.p, x0.p);
+  x.body.v_W = combine(k1.v, k2.v, k3.v, k4.v, x0.v);
+  const Vec4 q = combine(k1.q, k2.q, k3.q, k4.q, x0.q);
+  x.body.q_WB = Quat(q[0], q[1], q[2], q[3]);
+  x.body.w_B = combine(k1.w, k2.w, k3.w, k4.w, x0.w);
   x.body.q_WB.normalize();
   x.rotor_speed_rad_s = rotors.end;
 }

@@ -32,16 +32,49 @@ class RandomSource {
   explicit RandomSource(std::uint64_t seed = 0) { reseed(seed); }
   void reseed(std::uint64_t seed);
   /// Uniform on [0, 1) with 53 random bits.
-  double uniform();
+  double uniform() { return static_cast<double>(engine_() >> kMantissaShift) * kTwoToMinus53; }
   /// Standard normal N(0, 1): the ziggurat method of Marsaglia and Tsang (J. Stat. Softw. 5(8),
-  /// 2000) with 256 layers; ~99 % of the samples cost one 64-bit draw and a multiply.
-  double normal();
+  /// 2000) with 256 layers; ~99 % of the samples cost one 64-bit draw and a multiply. That box
+  /// test is inline, the rest (random.cpp) is not.
+  double normal() {
+    const BoxTry t = boxTry();
+    return t.inside ? t.value : normalOutsideBox(t);
+  }
   /// Three independent standard normals.
   Vec3 normal3() { const double a = normal(), b = normal(), c = normal(); return {a, b, c}; }
 
  private:
+  // One draw: bits 0..7 pick the layer, bit 8 the sign, the top 53 bits form the uniform.
+  static constexpr std::uint64_t kLayerMask = 255;
+  static constexpr int kSignBit = 8;
+  static constexpr int kMantissaShift = 11;
+  static constexpr double kTwoToMinus53 = 1.0 / 9007199254740992.0;
+
+  /// One try of the ziggurat: x = u x_layer, accepted at once when inside the layer's box.
+  struct BoxTry {
+    int layer;
+    bool negative;
+    double x;
+    bool inside;
+    double value;  ///< +-x, when inside
+  };
+  BoxTry boxTry() {
+    const std::uint64_t bits = engine_();
+    BoxTry t;
+    t.layer = static_cast<int>(bits & kLayerMask);
+    t.negative = ((bits >> kSignBit) & 1U) != 0;
+    const double u = static_cast<double>(bits >> kMantissaShift) * kTwoToMinus53;
+    t.x = u * layer_edge_[t.layer];
+    t.inside = t.x < layer_edge_[t.layer + 1];
+    t.value = t.negative ? -t.x : t.x;
+    return t;
+  }
+  /// The rest of normal() after a try that missed its box: the wedge or the tail, then new tries.
+  double normalOutsideBox(BoxTry t);
   double normalTail(bool negative);
+
   Mt19937_64 engine_;
+  const double* layer_edge_;  ///< the ziggurat's x_0 > x_1 > ... > x_256 = 0 (random.cpp)
 };
 
 }  // namespace flemc

@@ -77,6 +77,12 @@ class TruthModel {
   const Vehicle& vehicle() const { return vehicle_; }
 
  private:
+  friend class TruthStepper;
+  /// The state as the integrator holds it (truth_model.cpp).
+  struct Blocks;
+  Blocks derivative(const Blocks& x, const RotorWrench& wrench,
+                    const TruthEnvironment& environment) const;
+
   Vehicle vehicle_;
   bool has_rotor_drag_ = false;
   Mat4 allocation_;
