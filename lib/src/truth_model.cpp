@@ -130,8 +130,9 @@ TruthModel::Blocks TruthModel::derivative(const Blocks& x, const RotorWrench& wr
   if (has_rotor_drag_)
     v_dot -= R * (vehicle_.rotor_drag_per_s * (R.transpose() * (v_W - environment.wind_W_m_s)));
   d.v = v_dot;
-  // q_dot = 1/2 q (x) (0, w).
-  const Vec3 qv = q.tail<3>();
+  // q_dot = 1/2 q (x) (0, w). qv entry by entry: a pair load of (x, y) would straddle the two
+  // pair stores that wrote q (a store-forwarding stall).
+  const Vec3 qv(q[1], q[2], q[3]);
   d.q[0] = -0.5 * qv.dot(w_B);
   d.q.tail<3>() = 0.5 * (q[0] * w_B + qv.cross(w_B));
   const Vec3 torque = wrench.torque_B_Nm + environment.torque_disturbance_B_Nm -
