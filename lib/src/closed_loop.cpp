@@ -180,7 +180,7 @@ SimulationResult ClosedLoopSimulator::run(Controller& controller, const FlatRefe
     // Metrics and log at the control instant t_s (state before the command acts).
     const double position_error_m = (x.body.p_W - y.r_W).norm();
     const double psi = headingXyz(R_WB);
-    const double yaw_error_rad = wrapAngle(psi - y.psi);
+    const double yaw_error_rad = remainderTwoPi(psi - y.psi);
     const double torque_Nm = model.rotorWrench(x.rotor_speed_rad_s).torque_B_Nm.norm();
     if (t_s + kSensorTimeTolerance_s >= scenario_.metrics_start_s)
       metrics.add(position_error_m, yaw_error_rad, R_WB(2, 2), torque_Nm, saturated);

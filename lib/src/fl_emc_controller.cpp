@@ -159,7 +159,7 @@ void FlEmcController::seed(const Measurements& m, const Fresh& fresh,
   const FlatOutputs y_psi = referenceFor(kPsi);
   EmcVector x0 = EmcVector::Zero(channelDesign(kPsi).model().num_states);
   x0.head(kYawChainOrder) << y_psi.psi, y_psi.psi_rate;
-  if (have_attitude_) x0(0) = y_psi.psi + wrapAngle(euler_xyz_.z() - y_psi.psi);
+  if (have_attitude_) x0(0) = y_psi.psi + remainderTwoPi(euler_xyz_.z() - y_psi.psi);
   channels_[kPsi].reset(channelDesign(kPsi), x0);
   seeded_ = true;
 }
@@ -327,7 +327,7 @@ RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& 
     const double eta_measured =
         d_eta == 0 ? nf.b_psi.dot(gyro_B_)
                    : headingRateRow(euler_eta).dot(partOf(d_eta, d.gyro_sensor).gyro_B);
-    const std::array<double, kYawChainOrder> value{psi_hat + wrapAngle(euler_xyz_.z() - psi_hat),
+    const std::array<double, kYawChainOrder> value{psi_hat + remainderTwoPi(euler_xyz_.z() - psi_hat),
                                                    eta_measured};
     const std::array<bool, kYawChainOrder> is_fresh{
         fresh.attitude, partOf(d_eta, d.gyro_sensor).gyro_fresh && have_attitude_};

@@ -31,18 +31,18 @@ constexpr double kRateFdStep_s = 1e-5;
 
 double wrapToPi(double a) { return std::remainder(a, 2.0 * pi); }
 
-TEST(Rotations, WrapAngleIsTheRemainderByTwoPi) {
+TEST(Rotations, RemainderTwoPiIsTheLibraryRemainder) {
   // The fast path (|angle| <= pi returned as is) against the library call, bit for bit, at the
   // boundaries, just past them, and far out.
   const double inf = std::numeric_limits<double>::infinity();
   for (const double a : {0.0, -0.0, 1e-300, 0.5, -3.0, pi, -pi, std::nextafter(pi, 4.0),
                          std::nextafter(-pi, -4.0), 2.0 * pi, 3.5, -7.0, 1e6, -123456.789}) {
     const double expected = std::remainder(a, 2.0 * pi);
-    EXPECT_EQ(wrapAngle(a), expected) << a;
-    EXPECT_EQ(std::signbit(wrapAngle(a)), std::signbit(expected)) << a;
+    EXPECT_EQ(remainderTwoPi(a), expected) << a;
+    EXPECT_EQ(std::signbit(remainderTwoPi(a)), std::signbit(expected)) << a;
   }
-  EXPECT_TRUE(std::isnan(wrapAngle(std::nan(""))));
-  EXPECT_TRUE(std::isnan(wrapAngle(inf)));
+  EXPECT_TRUE(std::isnan(remainderTwoPi(std::nan(""))));
+  EXPECT_TRUE(std::isnan(remainderTwoPi(inf)));
 }
 
 TEST(Rotations, ElementaryRotationsAreRightHanded) {

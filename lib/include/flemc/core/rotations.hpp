@@ -72,10 +72,10 @@ Mat3 eulerXyzRateMatrix(const Vec3& xyz);
 /// The same from the sines and cosines (trig = eulerXyzTrig(xyz)) when the caller has them.
 Mat3 eulerXyzRateMatrix(const EulerXyzTrigT<double>& trig);
 
-/// Angle mapped to [-pi, pi]: std::remainder(angle, 2 pi). An angle already in [-pi, pi] is its
-/// own remainder (exactly: the quotient rounds to 0, ties to even), so it skips the library call,
-/// which costs tens of ns.
-inline double wrapAngle(double angle_rad) {
+/// Angle mapped to [-pi, pi]: std::remainder(angle, 2 pi) (planners/yaw.hpp's wrapAngle maps to
+/// (-pi, pi] instead). An angle already in [-pi, pi] is its own remainder (exactly: the quotient
+/// rounds to 0, ties to even), so it skips the library call, which costs tens of ns.
+inline double remainderTwoPi(double angle_rad) {
   return std::abs(angle_rad) <= std::numbers::pi
              ? angle_rad
              : std::remainder(angle_rad, 2.0 * std::numbers::pi);
