@@ -327,8 +327,8 @@ RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& 
     const double eta_measured =
         d_eta == 0 ? nf.b_psi.dot(gyro_B_)
                    : headingRateRow(euler_eta).dot(partOf(d_eta, d.gyro_sensor).gyro_B);
-    const std::array<double, kYawChainOrder> value{psi_hat + remainderTwoPi(euler_xyz_.z() - psi_hat),
-                                                   eta_measured};
+    const std::array<double, kYawChainOrder> value{
+        psi_hat + remainderTwoPi(euler_xyz_.z() - psi_hat), eta_measured};
     const std::array<bool, kYawChainOrder> is_fresh{
         fresh.attitude, partOf(d_eta, d.gyro_sensor).gyro_fresh && have_attitude_};
     EmcOutputVector y_out(model.num_outputs);

@@ -238,7 +238,9 @@ void TruthStepper::step(TruthState& x, const Vec4& rotor_command_rad_s,
   // x0 + h/6 (k1 + 2 (k2 + k3) + k4), block by block.
   const double sixth = h / 6.0;
   const auto combine = [&](const auto& a, const auto& b, const auto& c, const auto& d,
-                           const auto& x_0) { return (x_0 + sixth * (a + 2.0 * (b + c) + d)).eval(); };
+                           const auto& x_0) {
+    return (x_0 + sixth * (a + 2.0 * (b + c) + d)).eval();
+  };
   x.body.p_W = combine(k1.p, k2.p, k3.p, k4.p, x0.p);
   x.body.v_W = combine(k1.v, k2.v, k3.v, k4.v, x0.v);
   const Vec4 q = combine(k1.q, k2.q, k3.q, k4.q, x0.q);
