@@ -1,4 +1,5 @@
-// ipopt time allocation: hard limit constraints at sample points, exact Jacobian, L-BFGS Hessian.
+// ipopt time allocation: hard limit constraints at sample points, exact Jacobian, a dense damped
+// BFGS approximation of the Lagrangian's Hessian.
 #include <algorithm>
 #include <string>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <IpTNLP.hpp>
 
 #include "flemc/planners/allocation_constraints.hpp"
+#include "flemc/planners/damped_bfgs.hpp"
 #include "flemc/planners/time_allocation.hpp"
 
 namespace flemc {
@@ -39,6 +41,10 @@ constexpr int kMumpsAmdOrdering = 0;
 // here is tiny and re-allocating (page faulting) 10x its size every factorisation cost more than
 // the factorisation; Ipopt doubles it and refactorises if MUMPS ever reports it too small.
 constexpr int kMumpsMemPercent = 50;
+// Ipopt refines every KKT solve at least this often by default (1); 0 refines only when the
+// solve's residual ratio exceeds Ipopt's residual_ratio_max (1e-10), which keeps the accuracy and
+// spares one back-solve per right-hand side on this small, well-conditioned system.
+constexpr int kMinRefinementSteps = 0;
 // Initial barrier parameter of the rounds that restart from a previous optimum.
 constexpr double kWarmMuInit = 1e-4;
 
@@ -61,7 +67,11 @@ class TimeAllocationNlp : public Ipopt::TNLP {
  public:
   TimeAllocationNlp(TrajectoryBuilder& builder, AllocationConstraints& constraints,
                     const AllocationOptions& options, std::vector<double> initial)
-      : builder_(builder), constraints_(constraints), options_(options), x_(std::move(initial)) {
+      : builder_(builder),
+        constraints_(constraints),
+        options_(options),
+        x_(std::move(initial)),
+        bfgs_(static_cast<int>(x_.size())) {
     upper_.resize(x_.size());
     for (std::size_t i = 0; i < x_.size(); ++i) upper_[i] = kMaxDurationFactor * x_[i];
   }
@@ -71,7 +81,7 @@ class TimeAllocationNlp : public Ipopt::TNLP {
     n = static_cast<Ipopt::Index>(x_.size());
     m = constraints_.numConstraints();
     nnz_jac_g = n * m;
-    nnz_h_lag = 0;
+    nnz_h_lag = n * (n + 1) / 2;
     index_style = C_STYLE;
     return true;
   }
@@ -100,23 +110,19 @@ class TimeAllocationNlp : public Ipopt::TNLP {
   bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number& f) override {
     double total = 0.0;
     for (Ipopt::Index i = 0; i < n; ++i) total += x[i];
+    if (new_x) forgetPoint();
     if (options_.objective == AllocationObjective::kTime) {
       f = total;
       return true;
     }
-    if (!solveAt(n, x, new_x)) return false;
+    if (!solveAt(n, x)) return false;
     f = builder_.cost() + options_.rho * total;
     return true;
   }
 
   bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number* grad) override {
-    if (options_.objective == AllocationObjective::kTime) {
-      std::fill(grad, grad + n, 1.0);
-      return true;
-    }
-    if (!solveAt(n, x, new_x)) return false;
-    minDerivativeCostGradient(builder_.positionProblem(), builder_.positionSolution(), dJ_dT_, dJ_dw_);
-    for (Ipopt::Index i = 0; i < n; ++i) grad[i] = dJ_dT_[i] + options_.rho;
+    if (!objectiveGradient(n, x, new_x)) return false;
+    std::copy(grad_f_.data(), grad_f_.data() + n, grad);
     return true;
   }
 
@@ -146,6 +152,42 @@ class TimeAllocationNlp : public Ipopt::TNLP {
     return true;
   }
 
+  /// The damped BFGS approximation of the Lagrangian's Hessian, updated with the step from the
+  /// previous point ipopt asked about and the change of the Lagrangian's gradient (both gradients
+  /// with the current multipliers, N&W 18.13).
+  bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number obj_factor, Ipopt::Index m,
+              const Ipopt::Number* lambda, bool, Ipopt::Index, Ipopt::Index* rows, Ipopt::Index* cols,
+              Ipopt::Number* values) override {
+    if (values == nullptr) {
+      Ipopt::Index k = 0;
+      for (Ipopt::Index r = 0; r < n; ++r) {
+        for (Ipopt::Index c = 0; c <= r; ++c, ++k) {
+          rows[k] = r;
+          cols[k] = c;
+        }
+      }
+      return true;
+    }
+    if (!evaluateJacobian(n, x, new_x) || !objectiveGradient(n, x, false)) return false;
+    const Eigen::Map<const Eigen::VectorXd> x_now(x, n), lambda_now(lambda, m);
+    if (has_previous_ && x_now != previous_x_) {
+      const Eigen::VectorXd s = x_now - previous_x_;
+      const Eigen::VectorXd y = obj_factor * (grad_f_ - previous_grad_f_) +
+                                (dg_dT_ - previous_dg_dT_).transpose() * lambda_now;
+      bfgs_.update(s, y);
+    }
+    has_previous_ = true;
+    previous_x_ = x_now;
+    previous_grad_f_ = grad_f_;
+    previous_dg_dT_ = dg_dT_;
+    const Eigen::MatrixXd& B = bfgs_.matrix();
+    Ipopt::Index k = 0;
+    for (Ipopt::Index r = 0; r < n; ++r) {
+      for (Ipopt::Index c = 0; c <= r; ++c) values[k++] = B(r, c);
+    }
+    return true;
+  }
+
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*,
                          const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*,
                          Ipopt::Number, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
@@ -155,25 +197,35 @@ class TimeAllocationNlp : public Ipopt::TNLP {
   const std::vector<double>& solution() const { return x_; }
 
  private:
-  /// Solves the fixed-time problem at x unless it is the point already solved.
-  bool solveAt(Ipopt::Index n, const Ipopt::Number* x, bool new_x) {
-    if (!new_x && solved_) return solve_ok_;
-    if (new_x) evaluated_ = jacobian_evaluated_ = false;
+  /// Ipopt says x is a new point (whichever callback it calls first there): nothing cached holds.
+  void forgetPoint() { solved_ = evaluated_ = jacobian_evaluated_ = false; }
+  /// Solves the fixed-time problem at x unless it is already solved there.
+  bool solveAt(Ipopt::Index n, const Ipopt::Number* x) {
+    if (solved_) return solve_ok_;
     solved_ = true;
     current_.assign(x, x + n);
     solve_ok_ = builder_.solve(current_) == MinDerivativeStatus::kSuccess;
     return solve_ok_;
   }
+  /// The objective's gradient at x in grad_f_.
+  bool objectiveGradient(Ipopt::Index n, const Ipopt::Number* x, bool new_x) {
+    if (new_x) forgetPoint();
+    grad_f_.resize(n);
+    if (options_.objective == AllocationObjective::kTime) {
+      grad_f_.setOnes();
+      return true;
+    }
+    if (!solveAt(n, x)) return false;
+    minDerivativeCostGradient(builder_.positionProblem(), builder_.positionSolution(), dJ_dT_, dJ_dw_);
+    grad_f_ = dJ_dT_.array() + options_.rho;
+    return true;
+  }
   /// Constraint values at x (the peaks' locations are kept for the Jacobian).
   bool evaluateConstraints(Ipopt::Index n, const Ipopt::Number* x, bool new_x) {
-    if (new_x) {
-      solved_ = false;
-      evaluated_ = false;
-      jacobian_evaluated_ = false;
-    }
+    if (new_x) forgetPoint();
     if (evaluated_) return evaluate_ok_;
     evaluated_ = true;
-    evaluate_ok_ = solveAt(n, x, false) && constraints_.peakValues(builder_, g_);
+    evaluate_ok_ = solveAt(n, x) && constraints_.peakValues(builder_, g_);
     return evaluate_ok_;
   }
   /// The Jacobian at x, only at the points where ipopt asks for it (trial points of the line
@@ -192,8 +244,12 @@ class TimeAllocationNlp : public Ipopt::TNLP {
   std::vector<double> x_, upper_, current_;
   bool solved_ = false, solve_ok_ = false, evaluated_ = false, evaluate_ok_ = false;
   bool jacobian_evaluated_ = false, jacobian_ok_ = false;
-  Eigen::VectorXd g_, dJ_dT_;
+  Eigen::VectorXd g_, dJ_dT_, grad_f_;
   Eigen::MatrixXd dg_dT_;
+  DampedBfgs bfgs_;
+  bool has_previous_ = false;
+  Eigen::VectorXd previous_x_, previous_grad_f_;
+  Eigen::MatrixXd previous_dg_dT_;
   Eigen::Matrix3Xd dJ_dw_;
 };
 
@@ -221,11 +277,11 @@ AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehic
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication();
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetIntegerValue("print_level", 0);
-  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
   app->Options()->SetNumericValue("tol", kIpoptTol);
   app->Options()->SetNumericValue("constr_viol_tol", kIpoptConstraintTol);
   app->Options()->SetIntegerValue("max_iter", options.max_iterations);
   app->Options()->SetStringValue("mu_strategy", "adaptive");
+  app->Options()->SetIntegerValue("min_refinement_steps", kMinRefinementSteps);
   // AMD ordering: cheapest for this arrowhead KKT (few variables, dense constraint columns).
   app->Options()->SetIntegerValue("mumps_pivot_order", kMumpsAmdOrdering);
   app->Options()->SetIntegerValue("mumps_mem_percent", kMumpsMemPercent);
