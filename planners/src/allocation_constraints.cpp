@@ -397,4 +397,38 @@ bool AllocationConstraints::peakJacobian(TrajectoryBuilder& builder, Eigen::Matr
   return true;
 }
 
+bool AllocationConstraints::peakJacobianTransposeTimes(TrajectoryBuilder& builder, const Eigen::VectorXd& w,
+                                                       Eigen::VectorXd& wT_dg_dT) {
+  const int n = builder.numSegments();
+  assert(w.size() == numConstraints());
+  wT_dg_dT.setZero(n);
+  if ((w.array() == 0.0).all()) return true;
+  prepare(builder);
+  std::array<double, kNumLimits> gp;
+  Eigen::MatrixXd point_jac;
+  std::size_t r = 0;
+  while (r < rows_.size()) {
+    const int j = rows_[r].segment;
+    const std::size_t first = r;
+    while (r < rows_.size() && rows_[r].segment == j) ++r;
+    // One dual evaluation per distinct peak location of this segment's weighted rows.
+    for (std::size_t a = first; a < r; ++a) {
+      if (w[static_cast<Eigen::Index>(a)] == 0.0) continue;
+      bool done = false;
+      for (std::size_t q = first; q < a; ++q) {
+        done = done || (w[static_cast<Eigen::Index>(q)] != 0.0 && peak_fraction_[q] == peak_fraction_[a]);
+      }
+      if (done) continue;
+      if (!evaluatePoint(builder, {j, peak_fraction_[a]}, gp, &point_jac)) return false;
+      for (std::size_t q = a; q < r; ++q) {
+        const double wq = w[static_cast<Eigen::Index>(q)];
+        if (wq != 0.0 && peak_fraction_[q] == peak_fraction_[a]) {
+          wT_dg_dT += wq * point_jac.row(static_cast<int>(rows_[q].limit)).transpose();
+        }
+      }
+    }
+  }
+  return true;
+}
+
 }  // namespace flemc

@@ -29,9 +29,8 @@ struct NloptContext {
   double objective_scale = 1.0;  ///< J + rho sum T at the initial durations
   int evaluations = 0;
   std::vector<double> T;
-  Eigen::VectorXd dJ_dT, g;
+  Eigen::VectorXd dJ_dT, g, dP_dT;
   Eigen::Matrix3Xd dJ_dw;
-  Eigen::MatrixXd dg_dT;
 };
 
 /// J + rho sum T and its gradient w.r.t. T (T already in ctx.T, builder solved).
@@ -58,7 +57,7 @@ double objective(const std::vector<double>& z, std::vector<double>& grad, void* 
   }
   Eigen::VectorXd grad_T;
   double f = costAndTime(ctx, want_grad ? &grad_T : nullptr);
-  if (!ctx.constraints->evaluate(*ctx.builder, ctx.g, want_grad ? &ctx.dg_dT : nullptr)) {
+  if (!ctx.constraints->peakValues(*ctx.builder, ctx.g)) {
     std::fill(grad.begin(), grad.end(), 0.0);
     return kOutsideDomainObjective * ctx.objective_scale;
   }
@@ -74,7 +73,12 @@ double objective(const std::vector<double>& z, std::vector<double>& grad, void* 
     }
   }
   if (want_grad) {
-    grad_T.noalias() += ctx.dg_dT.transpose() * dP_dg;
+    // Only the violated rows have dP/dg != 0: their Jacobian rows are all the gradient needs.
+    if (!ctx.constraints->peakJacobianTransposeTimes(*ctx.builder, dP_dg, ctx.dP_dT)) {
+      std::fill(grad.begin(), grad.end(), 0.0);
+      return kOutsideDomainObjective * ctx.objective_scale;
+    }
+    grad_T += ctx.dP_dT;
     for (int i = 0; i < n; ++i) grad[i] = grad_T[i] * ctx.T[i];  // d/dlogT = T d/dT
   }
   return f;

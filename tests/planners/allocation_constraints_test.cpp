@@ -144,6 +144,27 @@ TEST(AllocationConstraints, PeaksAreTheSegmentExtremesAndTheirGradientIsDanskins
   }
 }
 
+TEST(AllocationConstraints, WeightedJacobianIsTheJacobiansTransposeTimesTheWeights) {
+  const Vehicle v = hummingbird();
+  const DynamicLimits limits = DynamicLimits::forVehicle(v, 1.5, 2.0, 0.2, 1.0, 0.5);
+  const std::vector<double> T{1.6, 1.2, 1.8, 1.4};
+  TrajectoryBuilder builder(problem(YawMode::kWaypoints));
+  AllocationConstraints c(v, limits, builder.problem(), 16);
+  ASSERT_EQ(builder.solve(T), MinDerivativeStatus::kSuccess);
+  Eigen::VectorXd g, wJ;
+  Eigen::MatrixXd J;
+  ASSERT_TRUE(c.evaluate(builder, g, &J));
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(c.numConstraints());
+  ASSERT_TRUE(c.peakJacobianTransposeTimes(builder, w, wJ));
+  EXPECT_EQ(wJ, Eigen::VectorXd::Zero(4));
+  // Weights on a few rows, two of them sharing a segment (possibly a peak location).
+  for (int r : {0, 1, 7, c.numConstraints() / 2, c.numConstraints() - 1}) w[r] = 0.5 + r;
+  ASSERT_TRUE(c.peakJacobianTransposeTimes(builder, w, wJ));
+  const Eigen::VectorXd expected = J.transpose() * w;
+  // The same products summed in another order: round-off only.
+  EXPECT_LE((wJ - expected).norm(), 1e-12 * (1.0 + expected.norm()));
+}
+
 TEST(Feasibility, TableNamesTheViolatedLimit) {
   const Vehicle v = hummingbird();
   TrajectoryBuilder builder(problem(YawMode::kWaypoints));

@@ -99,6 +99,11 @@ class AllocationConstraints {
   /// must have been made for the builder's current solve. Separate so that an optimiser's trial
   /// points (values only) do not pay for the sensitivities.
   bool peakJacobian(TrajectoryBuilder& builder, Eigen::MatrixXd& dg_dT);
+  /// w^T dg/dT (N entries) at the peaks of the last peakValues() call, the same as
+  /// peakJacobian()'s transpose times w, but the Jacobian rows are evaluated only where w is
+  /// non-zero (a penalty's gradient needs only the violated rows), and nothing when w = 0.
+  bool peakJacobianTransposeTimes(TrajectoryBuilder& builder, const Eigen::VectorXd& w,
+                                  Eigen::VectorXd& wT_dg_dT);
 
   /// All limits at one point (scaled) and optionally d/dT (kNumLimits x N; needs prepare()).
   bool evaluatePoint(const TrajectoryBuilder& builder, const SamplePoint& p,
