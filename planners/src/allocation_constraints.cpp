@@ -152,6 +152,21 @@ DomainStatus limitValuesT(const Eigen::Matrix<S, kLimitInputs, 1>& x, double mas
   return DomainStatus::kInside;
 }
 
+/// Which part of the flat map a limit needs.
+enum class LimitStage { kThrust, kAttitude, kInput };
+
+LimitStage stageOf(LimitId limit) {
+  switch (limit) {
+    case LimitId::kZeta:
+    case LimitId::kTilt:
+    case LimitId::kVelocity:
+    case LimitId::kAcceleration: return LimitStage::kThrust;
+    case LimitId::kBodyRateXy:
+    case LimitId::kBodyRateZ: return LimitStage::kAttitude;
+    default: return LimitStage::kInput;
+  }
+}
+
 }  // namespace
 
 std::vector<SamplePoint> uniformSamplePoints(int num_segments, int per_segment) {
@@ -199,6 +214,43 @@ DomainStatus LimitFunctions::evaluate(const LimitInputs& x, std::array<double, k
     if (!std::isfinite(v)) return DomainStatus::kNonFinite;
   }
   return DomainStatus::kInside;
+}
+
+DomainStatus LimitFunctions::evaluateOne(const LimitInputs& x, LimitId limit, double& g) const {
+  const LimitStage stage = stageOf(limit);
+  // The inputs a stage reads: v, a (thrust); + jerk, snap and the yaw jet (follow_velocity's psi
+  // uses them all).
+  if (!(stage == LimitStage::kThrust ? x.head<6>().allFinite() : x.allFinite())) return DomainStatus::kNonFinite;
+  const Vec3 v_W = x.segment<3>(0), a_W = x.segment<3>(3);
+  const ThrustVectorT<double> thrust = thrustVectorMath<double>(a_W);
+  const DomainStatus status = checkThrustVector(thrust);
+  if (status != DomainStatus::kInside) return status;
+  const int c = static_cast<int>(limit);
+  if (stage == LimitStage::kInput) {
+    std::array<double, kNumLimits> all;
+    limitValuesT<double>(x, mass_kg_, J_, J_inv_, yaw_mode_, follow_, all);
+    g = all[c];
+  } else if (stage == LimitStage::kThrust) {
+    // limitValues' expressions: zeta, n_z = t_z / zeta (flatAttitudeMath's n_W), |v|^2, |a|^2.
+    switch (limit) {
+      case LimitId::kZeta: g = thrust.zeta; break;
+      case LimitId::kTilt: g = (thrust.t_W / thrust.zeta)[2]; break;
+      case LimitId::kVelocity: g = v_W.squaredNorm(); break;
+      default: g = a_W.squaredNorm(); break;
+    }
+  } else {
+    FlatOutputs y;
+    y.v_W = v_W;
+    y.a_W = a_W;
+    y.jerk_W = x.segment<3>(6);
+    y.snap_W = x.segment<3>(9);
+    const TimeJet<double> source{x[12], x[13], x[14]};
+    const TimeJet<double> psi = yaw_mode_ == YawMode::kFollowVelocity ? followVelocityPsi(y, source, follow_) : source;
+    const FlatAttitudeT<double> att = flatAttitudeMath<double>(thrust, y.jerk_W, psi.v, psi.d1);
+    g = limit == LimitId::kBodyRateZ ? att.w_B[2] : att.w_B[0] * att.w_B[0] + att.w_B[1] * att.w_B[1];
+  }
+  g *= 1.0 / bounds_.scale[c];
+  return std::isfinite(g) ? DomainStatus::kInside : DomainStatus::kNonFinite;
 }
 
 AllocationConstraints::AllocationConstraints(const Vehicle& vehicle, const DynamicLimits& limits,
@@ -290,6 +342,22 @@ void AllocationConstraints::sampleInputs(const TrajectoryBuilder& builder, const
   }
 }
 
+bool AllocationConstraints::evaluatePointLimit(const TrajectoryBuilder& builder, const SamplePoint& p,
+                                               LimitId limit, double& g) const {
+  LimitInputs x;
+  if (stageOf(limit) == LimitStage::kThrust) {
+    // v and a only; the rest stays unread.
+    const int j = p.segment;
+    const double tau = p.fraction * builder.positionProblem().durations_s[j];
+    const PiecewisePolynomial<3>& pos = builder.positionSolution().polynomial;
+    x.segment<3>(0) = pos.evaluateLocal(j, tau, 1);
+    x.segment<3>(3) = pos.evaluateLocal(j, tau, 2);
+  } else {
+    sampleInputs(builder, p, x, nullptr);
+  }
+  return functions_.evaluateOne(x, limit, g) == DomainStatus::kInside;
+}
+
 bool AllocationConstraints::evaluatePoint(const TrajectoryBuilder& builder, const SamplePoint& p,
                                           std::array<double, kNumLimits>& g, Eigen::MatrixXd* dg_dT) const {
   LimitInputs x;
@@ -339,12 +407,12 @@ bool AllocationConstraints::peakValues(const TrajectoryBuilder& builder, Eigen::
       double where = static_cast<double>(best) / m;
       if (rowCloseness(static_cast<int>(r), value) >= kPeakRefineCloseness) {
         const auto f = [&](double sigma) {
-          std::array<double, kNumLimits> gs;
-          if (!evaluatePoint(builder, {j, sigma}, gs, nullptr)) {
+          double gs = 0.0;
+          if (!evaluatePointLimit(builder, {j, sigma}, rows_[r].limit, gs)) {
             ok = false;
             return -std::numeric_limits<double>::infinity();
           }
-          return sign * gs[c];
+          return sign * gs;
         };
         const double lo = static_cast<double>(std::max<Eigen::Index>(best - 1, w_lo)) / m;
         const double hi = static_cast<double>(std::min<Eigen::Index>(best + 1, w_hi)) / m;

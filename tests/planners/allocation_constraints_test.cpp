@@ -144,6 +144,30 @@ TEST(AllocationConstraints, PeaksAreTheSegmentExtremesAndTheirGradientIsDanskins
   }
 }
 
+TEST(AllocationConstraints, OneLimitAloneIsTheSameValueAsAllLimits) {
+  const Vehicle v = hummingbird();
+  const DynamicLimits limits = DynamicLimits::forVehicle(v, 1.5, 2.0, 0.2, 1.0, 0.5);
+  const std::vector<double> T{1.6, 1.2, 1.8, 1.4};
+  for (YawMode mode : {YawMode::kConstant, YawMode::kWaypoints, YawMode::kFollowVelocity}) {
+    TrajectoryBuilder builder(problem(mode));
+    AllocationConstraints c(v, limits, builder.problem(), 16);
+    ASSERT_EQ(builder.solve(T), MinDerivativeStatus::kSuccess);
+    for (int j = 0; j < 4; ++j) {
+      for (double sigma : {0.0, 0.13, 0.5, 0.77, 1.0}) {
+        std::array<double, kNumLimits> all;
+        ASSERT_TRUE(c.evaluatePoint(builder, {j, sigma}, all, nullptr));
+        for (int lim = 0; lim < kNumLimits; ++lim) {
+          double one = 0.0;
+          ASSERT_TRUE(c.evaluatePointLimit(builder, {j, sigma}, static_cast<LimitId>(lim), one));
+          // The same operations on the same inputs: bit for bit.
+          EXPECT_EQ(one, all[lim]) << "mode " << static_cast<int>(mode) << " segment " << j
+                                   << " sigma " << sigma << " limit " << lim;
+        }
+      }
+    }
+  }
+}
+
 TEST(AllocationConstraints, WeightedJacobianIsTheJacobiansTransposeTimesTheWeights) {
   const Vehicle v = hummingbird();
   const DynamicLimits limits = DynamicLimits::forVehicle(v, 1.5, 2.0, 0.2, 1.0, 0.5);

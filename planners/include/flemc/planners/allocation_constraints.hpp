@@ -39,6 +39,10 @@ class LimitFunctions {
                  const FollowVelocityOptions& follow);
   DomainStatus evaluate(const LimitInputs& x, std::array<double, kNumLimits>& g,
                         Eigen::Matrix<double, kNumLimits, kLimitInputs>* dg_dx) const;
+  /// One limit function (scaled) alone, computing only what it needs: speed, acceleration,
+  /// thrust and tilt need v and a; the body rates the attitude; only the torques the whole flat
+  /// map. The same arithmetic as evaluate(), hence the same value; the same domain check.
+  DomainStatus evaluateOne(const LimitInputs& x, LimitId limit, double& g) const;
   const LimitBounds& bounds() const { return bounds_; }
 
  private:
@@ -108,6 +112,9 @@ class AllocationConstraints {
   /// All limits at one point (scaled) and optionally d/dT (kNumLimits x N; needs prepare()).
   bool evaluatePoint(const TrajectoryBuilder& builder, const SamplePoint& p,
                      std::array<double, kNumLimits>& g, Eigen::MatrixXd* dg_dT) const;
+  /// One limit (scaled) at one point (see LimitFunctions::evaluateOne); false outside the domain.
+  bool evaluatePointLimit(const TrajectoryBuilder& builder, const SamplePoint& p, LimitId limit,
+                          double& g) const;
   /// The inputs at one point and their derivatives w.r.t. all N durations (after prepare()).
   void sampleInputs(const TrajectoryBuilder& builder, const SamplePoint& p, LimitInputs& x,
                     Eigen::Matrix<double, kLimitInputs, Eigen::Dynamic>* dx_dT) const;
