@@ -41,10 +41,6 @@ constexpr int kMumpsAmdOrdering = 0;
 // here is tiny and re-allocating (page faulting) 10x its size every factorisation cost more than
 // the factorisation; Ipopt doubles it and refactorises if MUMPS ever reports it too small.
 constexpr int kMumpsMemPercent = 50;
-// Ipopt refines every KKT solve at least this often by default (1); 0 refines only when the
-// solve's residual ratio exceeds Ipopt's residual_ratio_max (1e-10), which keeps the accuracy and
-// spares one back-solve per right-hand side on this small, well-conditioned system.
-constexpr int kMinRefinementSteps = 0;
 // Initial barrier parameter of the rounds that restart from a previous optimum.
 constexpr double kWarmMuInit = 1e-4;
 
@@ -281,7 +277,6 @@ AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehic
   app->Options()->SetNumericValue("constr_viol_tol", kIpoptConstraintTol);
   app->Options()->SetIntegerValue("max_iter", options.max_iterations);
   app->Options()->SetStringValue("mu_strategy", "adaptive");
-  app->Options()->SetIntegerValue("min_refinement_steps", kMinRefinementSteps);
   // AMD ordering: cheapest for this arrowhead KKT (few variables, dense constraint columns).
   app->Options()->SetIntegerValue("mumps_pivot_order", kMumpsAmdOrdering);
   app->Options()->SetIntegerValue("mumps_mem_percent", kMumpsMemPercent);
