@@ -152,10 +152,40 @@ DomainStatus limitValuesT(const Eigen::Matrix<S, kLimitInputs, 1>& x, double mas
   return DomainStatus::kInside;
 }
 
-/// Which part of the flat map a limit needs.
-enum class LimitStage { kThrust, kAttitude, kInput };
+/// The limits of the stages up to `stage` (the others are left as they are), with limitValues'
+/// expressions on the same intermediate results, so that each value is the same as the whole map's.
+template <typename S>
+void stageLimitValuesT(const Eigen::Matrix<S, kLimitInputs, 1>& x, LimitStage stage, double mass_kg,
+                       const Mat3& J, const Mat3& J_inv, YawMode mode, const FollowVelocityOptions& follow,
+                       std::array<S, kNumLimits>& g) {
+  if (stage == LimitStage::kInput) {
+    limitValuesT<S>(x, mass_kg, J, J_inv, mode, follow, g);
+    return;
+  }
+  FlatOutputsT<S> y;
+  y.v_W = x.template segment<3>(0);
+  y.a_W = x.template segment<3>(3);
+  const ThrustVectorT<S> thrust = thrustVectorMath<S>(y.a_W);
+  g[static_cast<int>(LimitId::kZeta)] = thrust.zeta;
+  g[static_cast<int>(LimitId::kTilt)] = (thrust.t_W / thrust.zeta).eval()[2];  // flatAttitudeMath's n_W
+  g[static_cast<int>(LimitId::kVelocity)] = y.v_W.squaredNorm();
+  g[static_cast<int>(LimitId::kAcceleration)] = y.a_W.squaredNorm();
+  if (stage == LimitStage::kThrust) return;
+  y.jerk_W = x.template segment<3>(6);
+  y.snap_W = x.template segment<3>(9);
+  const TimeJet<S> source{x[12], x[13], x[14]};
+  const TimeJet<S> psi = mode == YawMode::kFollowVelocity ? followVelocityPsi(y, source, follow) : source;
+  const FlatAttitudeT<S> att = flatAttitudeMath<S>(thrust, y.jerk_W, psi.v, psi.d1);
+  g[static_cast<int>(LimitId::kBodyRateXy)] = att.w_B[0] * att.w_B[0] + att.w_B[1] * att.w_B[1];
+  g[static_cast<int>(LimitId::kBodyRateZ)] = att.w_B[2];
+}
 
-LimitStage stageOf(LimitId limit) {
+/// Whether limit c is computed at this stage.
+bool inStage(int c, LimitStage stage) { return limitStage(static_cast<LimitId>(c)) <= stage; }
+
+}  // namespace
+
+LimitStage limitStage(LimitId limit) {
   switch (limit) {
     case LimitId::kZeta:
     case LimitId::kTilt:
@@ -166,8 +196,6 @@ LimitStage stageOf(LimitId limit) {
     default: return LimitStage::kInput;
   }
 }
-
-}  // namespace
 
 std::vector<SamplePoint> uniformSamplePoints(int num_segments, int per_segment) {
   std::vector<SamplePoint> points;
@@ -189,68 +217,42 @@ LimitFunctions::LimitFunctions(const Vehicle& vehicle, const DynamicLimits& limi
       follow_(follow) {}
 
 DomainStatus LimitFunctions::evaluate(const LimitInputs& x, std::array<double, kNumLimits>& g,
-                                      Eigen::Matrix<double, kNumLimits, kLimitInputs>* dg_dx) const {
-  if (!x.allFinite()) return DomainStatus::kNonFinite;
+                                      Eigen::Matrix<double, kNumLimits, kLimitInputs>* dg_dx,
+                                      LimitStage stage) const {
+  // The thrust stage reads v and a only; the others everything (follow_velocity's psi: all).
+  if (!(stage == LimitStage::kThrust ? x.head<6>().allFinite() : x.allFinite())) return DomainStatus::kNonFinite;
   const DomainStatus status = checkThrustVector(thrustVectorMath<double>(x.segment<3>(3)));
   if (status != DomainStatus::kInside) return status;
+  g.fill(0.0);
   if (dg_dx == nullptr) {
-    limitValuesT<double>(x, mass_kg_, J_, J_inv_, yaw_mode_, follow_, g);
+    stageLimitValuesT<double>(x, stage, mass_kg_, J_, J_inv_, yaw_mode_, follow_, g);
   } else {
+    dg_dx->setZero();
     Eigen::Matrix<Dual, kLimitInputs, 1> xd;
     for (int i = 0; i < kLimitInputs; ++i) xd[i] = Dual::variable(x[i], i);
     std::array<Dual, kNumLimits> gd;
-    limitValuesT<Dual>(xd, mass_kg_, J_, J_inv_, yaw_mode_, follow_, gd);
+    stageLimitValuesT<Dual>(xd, stage, mass_kg_, J_, J_inv_, yaw_mode_, follow_, gd);
     for (int c = 0; c < kNumLimits; ++c) {
+      if (!inStage(c, stage)) continue;
       g[c] = gd[c].v;
       for (int i = 0; i < kLimitInputs; ++i) (*dg_dx)(c, i) = gd[c].d[i];
     }
   }
   for (int c = 0; c < kNumLimits; ++c) {
+    if (!inStage(c, stage)) continue;
     const double inv = 1.0 / bounds_.scale[c];
     g[c] *= inv;
     if (dg_dx != nullptr) dg_dx->row(c) *= inv;
-  }
-  for (double v : g) {
-    if (!std::isfinite(v)) return DomainStatus::kNonFinite;
+    if (!std::isfinite(g[c])) return DomainStatus::kNonFinite;
   }
   return DomainStatus::kInside;
 }
 
 DomainStatus LimitFunctions::evaluateOne(const LimitInputs& x, LimitId limit, double& g) const {
-  const LimitStage stage = stageOf(limit);
-  // The inputs a stage reads: v, a (thrust); + jerk, snap and the yaw jet (follow_velocity's psi
-  // uses them all).
-  if (!(stage == LimitStage::kThrust ? x.head<6>().allFinite() : x.allFinite())) return DomainStatus::kNonFinite;
-  const Vec3 v_W = x.segment<3>(0), a_W = x.segment<3>(3);
-  const ThrustVectorT<double> thrust = thrustVectorMath<double>(a_W);
-  const DomainStatus status = checkThrustVector(thrust);
-  if (status != DomainStatus::kInside) return status;
-  const int c = static_cast<int>(limit);
-  if (stage == LimitStage::kInput) {
-    std::array<double, kNumLimits> all;
-    limitValuesT<double>(x, mass_kg_, J_, J_inv_, yaw_mode_, follow_, all);
-    g = all[c];
-  } else if (stage == LimitStage::kThrust) {
-    // limitValues' expressions: zeta, n_z = t_z / zeta (flatAttitudeMath's n_W), |v|^2, |a|^2.
-    switch (limit) {
-      case LimitId::kZeta: g = thrust.zeta; break;
-      case LimitId::kTilt: g = (thrust.t_W / thrust.zeta)[2]; break;
-      case LimitId::kVelocity: g = v_W.squaredNorm(); break;
-      default: g = a_W.squaredNorm(); break;
-    }
-  } else {
-    FlatOutputs y;
-    y.v_W = v_W;
-    y.a_W = a_W;
-    y.jerk_W = x.segment<3>(6);
-    y.snap_W = x.segment<3>(9);
-    const TimeJet<double> source{x[12], x[13], x[14]};
-    const TimeJet<double> psi = yaw_mode_ == YawMode::kFollowVelocity ? followVelocityPsi(y, source, follow_) : source;
-    const FlatAttitudeT<double> att = flatAttitudeMath<double>(thrust, y.jerk_W, psi.v, psi.d1);
-    g = limit == LimitId::kBodyRateZ ? att.w_B[2] : att.w_B[0] * att.w_B[0] + att.w_B[1] * att.w_B[1];
-  }
-  g *= 1.0 / bounds_.scale[c];
-  return std::isfinite(g) ? DomainStatus::kInside : DomainStatus::kNonFinite;
+  std::array<double, kNumLimits> all;
+  const DomainStatus status = evaluate(x, all, nullptr, limitStage(limit));
+  g = all[static_cast<int>(limit)];
+  return status;
 }
 
 AllocationConstraints::AllocationConstraints(const Vehicle& vehicle, const DynamicLimits& limits,
@@ -345,7 +347,7 @@ void AllocationConstraints::sampleInputs(const TrajectoryBuilder& builder, const
 bool AllocationConstraints::evaluatePointLimit(const TrajectoryBuilder& builder, const SamplePoint& p,
                                                LimitId limit, double& g) const {
   LimitInputs x;
-  if (stageOf(limit) == LimitStage::kThrust) {
+  if (limitStage(limit) == LimitStage::kThrust) {
     // v and a only; the rest stays unread.
     const int j = p.segment;
     const double tau = p.fraction * builder.positionProblem().durations_s[j];
@@ -359,16 +361,17 @@ bool AllocationConstraints::evaluatePointLimit(const TrajectoryBuilder& builder,
 }
 
 bool AllocationConstraints::evaluatePoint(const TrajectoryBuilder& builder, const SamplePoint& p,
-                                          std::array<double, kNumLimits>& g, Eigen::MatrixXd* dg_dT) const {
+                                          std::array<double, kNumLimits>& g, Eigen::MatrixXd* dg_dT,
+                                          LimitStage stage) const {
   LimitInputs x;
   if (dg_dT == nullptr) {
     sampleInputs(builder, p, x, nullptr);
-    return functions_.evaluate(x, g, nullptr) == DomainStatus::kInside;
+    return functions_.evaluate(x, g, nullptr, stage) == DomainStatus::kInside;
   }
   Eigen::Matrix<double, kLimitInputs, Eigen::Dynamic> dx_dT(kLimitInputs, builder.numSegments());
   Eigen::Matrix<double, kNumLimits, kLimitInputs> dg_dx;
   sampleInputs(builder, p, x, &dx_dT);
-  if (functions_.evaluate(x, g, &dg_dx) != DomainStatus::kInside) return false;
+  if (functions_.evaluate(x, g, &dg_dx, stage) != DomainStatus::kInside) return false;
   // Coefficient-wise product: a 13 x 15 times 15 x N product is too small for the blocked GEMM.
   dg_dT->resize(kNumLimits, builder.numSegments());
   dg_dT->noalias() = dg_dx.lazyProduct(dx_dT);
@@ -454,7 +457,12 @@ bool AllocationConstraints::peakJacobian(TrajectoryBuilder& builder, Eigen::Matr
       bool done = false;
       for (std::size_t q = first; q < a; ++q) done = done || peak_fraction_[q] == peak_fraction_[a];
       if (done) continue;
-      if (!evaluatePoint(builder, {j, peak_fraction_[a]}, gp, &point_jac)) return false;
+      // The dual evaluation goes as far into the flat map as the rows there need.
+      LimitStage stage = LimitStage::kThrust;
+      for (std::size_t q = a; q < r; ++q) {
+        if (peak_fraction_[q] == peak_fraction_[a]) stage = std::max(stage, limitStage(rows_[q].limit));
+      }
+      if (!evaluatePoint(builder, {j, peak_fraction_[a]}, gp, &point_jac, stage)) return false;
       for (std::size_t q = a; q < r; ++q) {
         if (peak_fraction_[q] == peak_fraction_[a]) {
           dg_dT.row(static_cast<Eigen::Index>(q)) = point_jac.row(static_cast<int>(rows_[q].limit));
@@ -487,7 +495,13 @@ bool AllocationConstraints::peakJacobianTransposeTimes(TrajectoryBuilder& builde
         done = done || (w[static_cast<Eigen::Index>(q)] != 0.0 && peak_fraction_[q] == peak_fraction_[a]);
       }
       if (done) continue;
-      if (!evaluatePoint(builder, {j, peak_fraction_[a]}, gp, &point_jac)) return false;
+      LimitStage stage = LimitStage::kThrust;
+      for (std::size_t q = a; q < r; ++q) {
+        if (w[static_cast<Eigen::Index>(q)] != 0.0 && peak_fraction_[q] == peak_fraction_[a]) {
+          stage = std::max(stage, limitStage(rows_[q].limit));
+        }
+      }
+      if (!evaluatePoint(builder, {j, peak_fraction_[a]}, gp, &point_jac, stage)) return false;
       for (std::size_t q = a; q < r; ++q) {
         const double wq = w[static_cast<Eigen::Index>(q)];
         if (wq != 0.0 && peak_fraction_[q] == peak_fraction_[a]) {

@@ -168,6 +168,29 @@ TEST(AllocationConstraints, OneLimitAloneIsTheSameValueAsAllLimits) {
   }
 }
 
+TEST(AllocationConstraints, PeakJacobianRowsAreTheWholeMapsAtThePeaks) {
+  // peakJacobian evaluates the dual flat map only as far as each peak's rows need; every row must
+  // still be the whole map's gradient row there.
+  const Vehicle v = hummingbird();
+  const DynamicLimits limits = DynamicLimits::forVehicle(v, 1.5, 2.0, 0.2, 1.0, 0.5);
+  const std::vector<double> T{1.6, 1.2, 1.8, 1.4};
+  for (YawMode mode : {YawMode::kWaypoints, YawMode::kFollowVelocity}) {
+    TrajectoryBuilder builder(problem(mode));
+    AllocationConstraints c(v, limits, builder.problem(), 16);
+    ASSERT_EQ(builder.solve(T), MinDerivativeStatus::kSuccess);
+    Eigen::VectorXd g;
+    Eigen::MatrixXd J, point_jac;
+    ASSERT_TRUE(c.evaluate(builder, g, &J));
+    std::array<double, kNumLimits> gp;
+    for (int r = 0; r < c.numConstraints(); ++r) {
+      const PeakRow& row = c.row(r);
+      ASSERT_TRUE(c.evaluatePoint(builder, {row.segment, c.peakFractions()[r]}, gp, &point_jac));
+      EXPECT_TRUE(J.row(r) == point_jac.row(static_cast<int>(row.limit)))
+          << "mode " << static_cast<int>(mode) << " row " << r;
+    }
+  }
+}
+
 TEST(AllocationConstraints, WeightedJacobianIsTheJacobiansTransposeTimesTheWeights) {
   const Vehicle v = hummingbird();
   const DynamicLimits limits = DynamicLimits::forVehicle(v, 1.5, 2.0, 0.2, 1.0, 0.5);

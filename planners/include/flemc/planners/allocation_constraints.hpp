@@ -31,17 +31,24 @@ struct SamplePoint {
 /// end point of the last segment.
 std::vector<SamplePoint> uniformSamplePoints(int num_segments, int per_segment);
 
+/// How much of the flat map a limit needs: v and a (speed, acceleration, thrust, tilt), the
+/// attitude (body rates), or all of it (torques). Ordered: a stage includes the ones before it.
+enum class LimitStage { kThrust, kAttitude, kInput };
+LimitStage limitStage(LimitId limit);
+
 /// Limit functions (scaled by LimitBounds::scale) at a sample from its inputs, and optionally their
 /// gradient. Returns the FL-domain status of the sample (values are only set when kInside).
 class LimitFunctions {
  public:
   LimitFunctions(const Vehicle& vehicle, const DynamicLimits& limits, YawMode yaw_mode,
                  const FollowVelocityOptions& follow);
+  /// Only the limits of `stage` and the stages before it are computed (the others are 0, their
+  /// gradient rows too); each computed value and gradient is the same as with kInput (the same
+  /// arithmetic on the same intermediate results).
   DomainStatus evaluate(const LimitInputs& x, std::array<double, kNumLimits>& g,
-                        Eigen::Matrix<double, kNumLimits, kLimitInputs>* dg_dx) const;
-  /// One limit function (scaled) alone, computing only what it needs: speed, acceleration,
-  /// thrust and tilt need v and a; the body rates the attitude; only the torques the whole flat
-  /// map. The same arithmetic as evaluate(), hence the same value; the same domain check.
+                        Eigen::Matrix<double, kNumLimits, kLimitInputs>* dg_dx,
+                        LimitStage stage = LimitStage::kInput) const;
+  /// One limit function (scaled) alone: evaluate() at the limit's stage.
   DomainStatus evaluateOne(const LimitInputs& x, LimitId limit, double& g) const;
   const LimitBounds& bounds() const { return bounds_; }
 
@@ -109,9 +116,11 @@ class AllocationConstraints {
   bool peakJacobianTransposeTimes(TrajectoryBuilder& builder, const Eigen::VectorXd& w,
                                   Eigen::VectorXd& wT_dg_dT);
 
-  /// All limits at one point (scaled) and optionally d/dT (kNumLimits x N; needs prepare()).
+  /// All limits at one point (scaled) and optionally d/dT (kNumLimits x N; needs prepare()); only
+  /// those up to `stage` (see LimitFunctions::evaluate).
   bool evaluatePoint(const TrajectoryBuilder& builder, const SamplePoint& p,
-                     std::array<double, kNumLimits>& g, Eigen::MatrixXd* dg_dT) const;
+                     std::array<double, kNumLimits>& g, Eigen::MatrixXd* dg_dT,
+                     LimitStage stage = LimitStage::kInput) const;
   /// One limit (scaled) at one point (see LimitFunctions::evaluateOne); false outside the domain.
   bool evaluatePointLimit(const TrajectoryBuilder& builder, const SamplePoint& p, LimitId limit,
                           double& g) const;
