@@ -393,8 +393,13 @@ bool AllocationConstraints::peakValues(const TrajectoryBuilder& builder, Eigen::
   std::size_t r = 0;
   for (int j = 0; j < n; ++j) {
     if (r >= rows_.size() || rows_[r].segment != j) continue;  // no rows on this segment
+    // The grid goes as far into the flat map as this segment's rows need.
+    LimitStage stage = LimitStage::kThrust;
+    for (std::size_t q = r; q < rows_.size() && rows_[q].segment == j; ++q) {
+      stage = std::max(stage, limitStage(rows_[q].limit));
+    }
     for (int i = 0; i <= m; ++i) {
-      if (!evaluatePoint(builder, {j, static_cast<double>(i) / m}, gp, nullptr)) return false;
+      if (!evaluatePoint(builder, {j, static_cast<double>(i) / m}, gp, nullptr, stage)) return false;
       for (int c = 0; c < kNumLimits; ++c) grid(i, c) = gp[c];
     }
     for (; r < rows_.size() && rows_[r].segment == j; ++r) {

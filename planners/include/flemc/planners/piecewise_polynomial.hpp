@@ -14,12 +14,30 @@ namespace flemc {
 inline constexpr int kMaxPolynomialDegree = 9;
 inline constexpr int kMaxPolynomialCoefficients = kMaxPolynomialDegree + 1;
 
-/// Falling factorial m! / (m - q)! (0 when q > m): the factor of tau^(m-q) in d^q/dtau^q tau^m.
-constexpr double fallingFactorial(int m, int q) {
-  if (q > m) return 0.0;
+namespace detail {
+constexpr double fallingFactorialProduct(int m, int q) {
   double f = 1.0;
   for (int i = 0; i < q; ++i) f *= static_cast<double>(m - i);
   return f;
+}
+/// The falling factorials up to the largest degree, computed at compile time: evaluation loops
+/// look them up instead of multiplying q factors per coefficient (the same exact integers).
+struct FallingFactorialTable {
+  double value[kMaxPolynomialCoefficients][kMaxPolynomialCoefficients] = {};
+  constexpr FallingFactorialTable() {
+    for (int m = 0; m < kMaxPolynomialCoefficients; ++m) {
+      for (int q = 0; q <= m; ++q) value[m][q] = fallingFactorialProduct(m, q);
+    }
+  }
+};
+inline constexpr FallingFactorialTable kFallingFactorialTable{};
+}  // namespace detail
+
+/// Falling factorial m! / (m - q)! (0 when q > m): the factor of tau^(m-q) in d^q/dtau^q tau^m.
+constexpr double fallingFactorial(int m, int q) {
+  if (q > m) return 0.0;
+  if (q >= 0 && m < kMaxPolynomialCoefficients) return detail::kFallingFactorialTable.value[m][q];
+  return detail::fallingFactorialProduct(m, q);
 }
 
 template <int Dim>
