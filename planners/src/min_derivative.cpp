@@ -1,6 +1,5 @@
 #include "flemc/planners/min_derivative.hpp"
 
-#include <array>
 #include <cassert>
 #include <cmath>
 #include <stdexcept>
@@ -321,15 +320,10 @@ struct MinDerivativeKernel {
   /// Physical Q(T) (2K x 2K) and dQ/dT for one segment.
   static void physicalQuadratic(double T, Mat2K& Q, Mat2K* dQ_dT) {
     const Mat2K& Qt = HermiteConstants<K>::get().Qt;
-    // The exponents e = 1 - 2K + a%K + b%K are -1 ... 1 - 2K: inverse powers by products (this
-    // runs for every segment of every sensitivity solve; std::pow showed in profiles).
-    std::array<double, 2 * K> inv_T_pow;  // T^-i
-    inv_T_pow[0] = 1.0;
-    for (int i = 1; i < 2 * K; ++i) inv_T_pow[i] = inv_T_pow[i - 1] / T;
     for (int b = 0; b < 2 * K; ++b) {
       for (int a = 0; a < 2 * K; ++a) {
         const int e = 1 - 2 * K + a % K + b % K;
-        Q(a, b) = Qt(a, b) * inv_T_pow[-e];
+        Q(a, b) = Qt(a, b) * std::pow(T, e);
         if (dQ_dT != nullptr) (*dQ_dT)(a, b) = Q(a, b) * e / T;
       }
     }
@@ -365,9 +359,6 @@ struct MinDerivativeKernel {
     assert(ws.num_segments_ == n && ws.order_ == K && j >= 0 && j < n);
     out.setZero(Dim, static_cast<Eigen::Index>(K) * (n + 1));
     const double time_scale = ws.time_scale_s_;
-    std::array<double, 2 * K> scale_pow;  // time_scale^m by products (N solves per Jacobian)
-    scale_pow[0] = 1.0;
-    for (int m = 1; m < 2 * K; ++m) scale_pow[m] = scale_pow[m - 1] * time_scale;
     Mat2K Q, dQ;
     physicalQuadratic(problem.durations_s[j], Q, &dQ);
     const Eigen::Matrix<double, Dim, 2 * K> g = segmentData(sol, j) * dQ;  // (dQ X^T)^T
@@ -379,7 +370,7 @@ struct MinDerivativeKernel {
       Eigen::Map<RhsF> r(y.data() + static_cast<std::size_t>(i) * F * Dim);
       for (int m = 1; m < K; ++m) {
         if ((ws.fixed_mask_[i] >> (m - 1) & 1u) != 0) continue;
-        r.row(m - 1) = -scale_pow[2 * K - 1 - m] * g.col(side * K + m).transpose();
+        r.row(m - 1) = -std::pow(time_scale, 2 * K - 1 - m) * g.col(side * K + m).transpose();
       }
     }
     // Forward: y_i -= G_{i-1}^T y_{i-1}; z_i = S_i^-1 y_i. Backward: x_i = z_i - G_i x_{i+1}.
@@ -403,7 +394,7 @@ struct MinDerivativeKernel {
         x.noalias() -= G * x_next;
       }
       for (int m = 1; m < K; ++m) {
-        out.col(static_cast<Eigen::Index>(i) * K + m) = x.row(m - 1).transpose() / scale_pow[m];
+        out.col(static_cast<Eigen::Index>(i) * K + m) = x.row(m - 1).transpose() / std::pow(time_scale, m);
       }
     }
   }
@@ -461,14 +452,14 @@ void hermiteCoefficients(int order, double duration_s,
     constexpr int K = decltype(kernel)::F + 1;
     assert(start.cols() == K && end.cols() == K && coefficients.cols() == 2 * K);
     const HermiteConstants<K>& H = HermiteConstants<K>::get();
-    Eigen::Matrix<double, 2 * K, 1> t_pow;  // T^m by products (N^2 calls per Jacobian)
+    Eigen::Matrix<double, K, 1> t_pow;
     t_pow[0] = 1.0;
-    for (int m = 1; m < 2 * K; ++m) t_pow[m] = t_pow[m - 1] * duration_s;
-    const Eigen::Matrix<double, Dim, K> a = start * t_pow.template head<K>().asDiagonal();
-    const Eigen::Matrix<double, Dim, K> b = end * t_pow.template head<K>().asDiagonal();
+    for (int m = 1; m < K; ++m) t_pow[m] = t_pow[m - 1] * duration_s;
+    const Eigen::Matrix<double, Dim, K> a = start * t_pow.asDiagonal();
+    const Eigen::Matrix<double, Dim, K> b = end * t_pow.asDiagonal();
     const Eigen::Matrix<double, Dim, K> c_hi = a * H.Ha.transpose() + b * H.Hb.transpose();
     for (int m = 0; m < K; ++m) coefficients.col(m) = start.col(m) * H.inv_factorial[m];
-    for (int m = 0; m < K; ++m) coefficients.col(K + m) = c_hi.col(m) / t_pow[K + m];
+    for (int m = 0; m < K; ++m) coefficients.col(K + m) = c_hi.col(m) / std::pow(duration_s, K + m);
   });
 }
 
