@@ -1,5 +1,5 @@
-// ipopt time allocation: hard limit constraints at sample points, exact Jacobian, a dense damped
-// BFGS approximation of the Lagrangian's Hessian.
+// ipopt time allocation: hard limit constraints at sample points, exact Jacobian, a dense
+// limited-memory BFGS approximation of the Lagrangian's Hessian (ipopt's own as the fallback).
 #include <algorithm>
 #include <string>
 #include <cmath>
@@ -10,7 +10,7 @@
 #include <IpTNLP.hpp>
 
 #include "flemc/planners/allocation_constraints.hpp"
-#include "flemc/planners/damped_bfgs.hpp"
+#include "flemc/planners/limited_memory_bfgs.hpp"
 #include "flemc/planners/time_allocation.hpp"
 
 namespace flemc {
@@ -148,9 +148,9 @@ class TimeAllocationNlp : public Ipopt::TNLP {
     return true;
   }
 
-  /// The damped BFGS approximation of the Lagrangian's Hessian, updated with the step from the
-  /// previous point ipopt asked about and the change of the Lagrangian's gradient (both gradients
-  /// with the current multipliers, N&W 18.13).
+  /// The limited-memory BFGS approximation of the Lagrangian's Hessian (IpoptHessian::kDense),
+  /// updated with the step from the previous point ipopt asked about and the change of the
+  /// Lagrangian's gradient (both gradients with the current multipliers, N&W 18.13).
   bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number obj_factor, Ipopt::Index m,
               const Ipopt::Number* lambda, bool, Ipopt::Index, Ipopt::Index* rows, Ipopt::Index* cols,
               Ipopt::Number* values) override {
@@ -242,7 +242,7 @@ class TimeAllocationNlp : public Ipopt::TNLP {
   bool jacobian_evaluated_ = false, jacobian_ok_ = false;
   Eigen::VectorXd g_, dJ_dT_, grad_f_;
   Eigen::MatrixXd dg_dT_;
-  DampedBfgs bfgs_;
+  LimitedMemoryBfgs bfgs_;
   bool has_previous_ = false;
   Eigen::VectorXd previous_x_, previous_grad_f_;
   Eigen::MatrixXd previous_dg_dT_;
@@ -268,7 +268,7 @@ const char* ipoptStatusText(Ipopt::ApplicationReturnStatus s) {
 
 AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehicle,
                                 const DynamicLimits& limits, const AllocationOptions& options,
-                                std::span<const double> initial_s) {
+                                std::span<const double> initial_s, IpoptHessian hessian) {
   AllocationConstraints constraints(vehicle, limits, builder.problem(), options.samples_per_segment);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication();
   app->Options()->SetStringValue("sb", "yes");
@@ -302,6 +302,8 @@ AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehic
     constraints.setRows(rows);
     // Later rounds start at the previous optimum: a small barrier keeps them near it.
     if (round == 1) app->Options()->SetNumericValue("mu_init", kWarmMuInit);
+    app->Options()->SetStringValue("hessian_approximation",
+                                   hessian == IpoptHessian::kDense ? "exact" : "limited-memory");
     Ipopt::SmartPtr<TimeAllocationNlp> nlp = new TimeAllocationNlp(builder, constraints, options, x);
     const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
     if (Ipopt::IsValid(app->Statistics())) summary.iterations += app->Statistics()->IterationCount();
@@ -321,6 +323,16 @@ AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehic
     if (!violated) break;
   }
   summary.durations_s = x;
+  if (summary.status == AllocationStatus::kSolverFailure && hessian == IpoptHessian::kDense) {
+    // ipopt's line search can reset its own limited-memory update, not ours: on the rare plans
+    // where a solve fails with the dense one (seen on follow_velocity plans, whose peaks switch
+    // non-smoothly) the whole allocation is solved again with ipopt's.
+    AllocationSummary retry = allocateIpopt(builder, vehicle, limits, options, initial_s,
+                                            IpoptHessian::kLimitedMemory);
+    retry.iterations += summary.iterations;
+    retry.message += "; retried with ipopt's limited-memory Hessian after: " + summary.message;
+    return retry;
+  }
   return summary;
 }
 

@@ -68,6 +68,40 @@ TEST(TimeAllocation, IpoptMeetsEveryLimitOnTheDenseGridAndBeatsTheHeuristic) {
   }
 }
 
+TEST(TimeAllocation, IpoptsDenseAndLimitedMemoryHessiansReachTheSameOptimum) {
+  // The dense quasi-Newton Hessian (the default) only changes the path, not the problem: both
+  // reach the same minimum time to the solver's tolerance (kIpoptTol = 1e-6 on the optimality
+  // error of an objective of ~10 s).
+  constexpr double kSameOptimumRelTol = 1e-6;
+  for (YawMode yaw : {YawMode::kConstant, YawMode::kWaypoints, YawMode::kFollowVelocity}) {
+    TrajectoryBuilder builder(figure(yaw));
+    AllocationOptions o;
+    o.method = AllocationMethod::kHeuristic;
+    const std::vector<double> start = allocateTimes(builder, hummingbird(), limits(), o).durations_s;
+    o.method = AllocationMethod::kIpopt;
+    double total[2] = {0.0, 0.0};
+    for (IpoptHessian h : {IpoptHessian::kDense, IpoptHessian::kLimitedMemory}) {
+      const AllocationSummary s = allocateIpopt(builder, hummingbird(), limits(), o, start, h);
+      EXPECT_EQ(s.status, AllocationStatus::kSuccess) << s.message;
+      for (double t : s.durations_s) total[static_cast<int>(h)] += t;
+    }
+    EXPECT_NEAR(total[0], total[1], kSameOptimumRelTol * total[1]) << "yaw " << static_cast<int>(yaw);
+  }
+}
+
+TEST(TimeAllocation, IpoptFallsBackToItsOwnHessianWhenTheDenseOneFails) {
+  // Two iterations cannot solve the problem: the dense attempt fails, the retry with ipopt's own
+  // Hessian runs (and fails the same way), and the summary says so.
+  TrajectoryBuilder builder(figure(YawMode::kWaypoints));
+  AllocationOptions o;
+  o.method = AllocationMethod::kIpopt;
+  o.max_iterations = 2;
+  const AllocationSummary s = allocateTimes(builder, hummingbird(), limits(), o);
+  EXPECT_EQ(s.status, AllocationStatus::kSolverFailure);
+  EXPECT_NE(s.message.find("retried with ipopt's limited-memory Hessian"), std::string::npos) << s.message;
+  EXPECT_EQ(s.iterations, 2 * o.max_iterations);
+}
+
 TEST(TimeAllocation, NloptLowersCostPlusTime) {
   TrajectoryBuilder builder(figure(YawMode::kWaypoints));
   AllocationOptions o;

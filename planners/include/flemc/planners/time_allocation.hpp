@@ -77,9 +77,16 @@ AllocationSummary allocateTimes(TrajectoryBuilder& builder, const Vehicle& vehic
 AllocationSummary allocateNlopt(TrajectoryBuilder& builder, const Vehicle& vehicle,
                                 const DynamicLimits& limits, const AllocationOptions& options,
                                 std::span<const double> initial_s);
+/// How allocateIpopt approximates the Lagrangian's Hessian: kDense hands ipopt a dense N x N
+/// limited-memory BFGS matrix (the same kind of approximation as ipopt's, but without its
+/// low-rank KKT updates: much faster for few durations) and, when a solve fails with it, solves
+/// the allocation again with kLimitedMemory, ipopt's own.
+enum class IpoptHessian { kDense, kLimitedMemory };
+
 AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehicle,
                                 const DynamicLimits& limits, const AllocationOptions& options,
-                                std::span<const double> initial_s);
+                                std::span<const double> initial_s,
+                                IpoptHessian hessian = IpoptHessian::kDense);
 
 const char* methodName(AllocationMethod method);
 
