@@ -10,7 +10,8 @@
 //              each limit (grid of samples_per_segment intervals, refined to the exact peak for
 //              rows near their bound; see AllocationConstraints), objective sum T (fastest within
 //              the polynomial class) or J + rho sum T, exact Jacobian (duration sensitivities of
-//              the banded solve + dual numbers through the flat map), limited-memory Hessian.
+//              the banded solve + dual numbers through the flat map), a limited-memory BFGS
+//              Hessian (see IpoptHessian).
 // Every method ends with the dense feasibility check; the result is a summary, never a throw,
 // except for input that no method can use (std::invalid_argument, message names the rule).
 
