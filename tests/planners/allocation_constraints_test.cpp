@@ -144,6 +144,74 @@ TEST(AllocationConstraints, PeaksAreTheSegmentExtremesAndTheirGradientIsDanskins
   }
 }
 
+TEST(AllocationConstraints, OneLimitAloneIsTheSameValueAsAllLimits) {
+  const Vehicle v = hummingbird();
+  const DynamicLimits limits = DynamicLimits::forVehicle(v, 1.5, 2.0, 0.2, 1.0, 0.5);
+  const std::vector<double> T{1.6, 1.2, 1.8, 1.4};
+  for (YawMode mode : {YawMode::kConstant, YawMode::kWaypoints, YawMode::kFollowVelocity}) {
+    TrajectoryBuilder builder(problem(mode));
+    AllocationConstraints c(v, limits, builder.problem(), 16);
+    ASSERT_EQ(builder.solve(T), MinDerivativeStatus::kSuccess);
+    for (int j = 0; j < 4; ++j) {
+      for (double sigma : {0.0, 0.13, 0.5, 0.77, 1.0}) {
+        std::array<double, kNumLimits> all;
+        ASSERT_TRUE(c.evaluatePoint(builder, {j, sigma}, all, nullptr));
+        for (int lim = 0; lim < kNumLimits; ++lim) {
+          double one = 0.0;
+          ASSERT_TRUE(c.evaluatePointLimit(builder, {j, sigma}, static_cast<LimitId>(lim), one));
+          // The same operations on the same inputs: bit for bit.
+          EXPECT_EQ(one, all[lim]) << "mode " << static_cast<int>(mode) << " segment " << j
+                                   << " sigma " << sigma << " limit " << lim;
+        }
+      }
+    }
+  }
+}
+
+TEST(AllocationConstraints, PeakJacobianRowsAreTheWholeMapsAtThePeaks) {
+  // peakJacobian evaluates the dual flat map only as far as each peak's rows need; every row must
+  // still be the whole map's gradient row there.
+  const Vehicle v = hummingbird();
+  const DynamicLimits limits = DynamicLimits::forVehicle(v, 1.5, 2.0, 0.2, 1.0, 0.5);
+  const std::vector<double> T{1.6, 1.2, 1.8, 1.4};
+  for (YawMode mode : {YawMode::kWaypoints, YawMode::kFollowVelocity}) {
+    TrajectoryBuilder builder(problem(mode));
+    AllocationConstraints c(v, limits, builder.problem(), 16);
+    ASSERT_EQ(builder.solve(T), MinDerivativeStatus::kSuccess);
+    Eigen::VectorXd g;
+    Eigen::MatrixXd J, point_jac;
+    ASSERT_TRUE(c.evaluate(builder, g, &J));
+    std::array<double, kNumLimits> gp;
+    for (int r = 0; r < c.numConstraints(); ++r) {
+      const PeakRow& row = c.row(r);
+      ASSERT_TRUE(c.evaluatePoint(builder, {row.segment, c.peakFractions()[r]}, gp, &point_jac));
+      EXPECT_TRUE(J.row(r) == point_jac.row(static_cast<int>(row.limit)))
+          << "mode " << static_cast<int>(mode) << " row " << r;
+    }
+  }
+}
+
+TEST(AllocationConstraints, WeightedJacobianIsTheJacobiansTransposeTimesTheWeights) {
+  const Vehicle v = hummingbird();
+  const DynamicLimits limits = DynamicLimits::forVehicle(v, 1.5, 2.0, 0.2, 1.0, 0.5);
+  const std::vector<double> T{1.6, 1.2, 1.8, 1.4};
+  TrajectoryBuilder builder(problem(YawMode::kWaypoints));
+  AllocationConstraints c(v, limits, builder.problem(), 16);
+  ASSERT_EQ(builder.solve(T), MinDerivativeStatus::kSuccess);
+  Eigen::VectorXd g, wJ;
+  Eigen::MatrixXd J;
+  ASSERT_TRUE(c.evaluate(builder, g, &J));
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(c.numConstraints());
+  ASSERT_TRUE(c.peakJacobianTransposeTimes(builder, w, wJ));
+  EXPECT_EQ(wJ, Eigen::VectorXd::Zero(4));
+  // Weights on a few rows, two of them sharing a segment (possibly a peak location).
+  for (int r : {0, 1, 7, c.numConstraints() / 2, c.numConstraints() - 1}) w[r] = 0.5 + r;
+  ASSERT_TRUE(c.peakJacobianTransposeTimes(builder, w, wJ));
+  const Eigen::VectorXd expected = J.transpose() * w;
+  // The same products summed in another order: round-off only.
+  EXPECT_LE((wJ - expected).norm(), 1e-12 * (1.0 + expected.norm()));
+}
+
 TEST(Feasibility, TableNamesTheViolatedLimit) {
   const Vehicle v = hummingbird();
   TrajectoryBuilder builder(problem(YawMode::kWaypoints));

@@ -10,7 +10,8 @@
 //              each limit (grid of samples_per_segment intervals, refined to the exact peak for
 //              rows near their bound; see AllocationConstraints), objective sum T (fastest within
 //              the polynomial class) or J + rho sum T, exact Jacobian (duration sensitivities of
-//              the banded solve + dual numbers through the flat map), limited-memory Hessian.
+//              the banded solve + dual numbers through the flat map), a limited-memory BFGS
+//              Hessian (see IpoptHessian).
 // Every method ends with the dense feasibility check; the result is a summary, never a throw,
 // except for input that no method can use (std::invalid_argument, message names the rule).
 
@@ -77,9 +78,16 @@ AllocationSummary allocateTimes(TrajectoryBuilder& builder, const Vehicle& vehic
 AllocationSummary allocateNlopt(TrajectoryBuilder& builder, const Vehicle& vehicle,
                                 const DynamicLimits& limits, const AllocationOptions& options,
                                 std::span<const double> initial_s);
+/// How allocateIpopt approximates the Lagrangian's Hessian: kDense hands ipopt a dense N x N
+/// limited-memory BFGS matrix (the same kind of approximation as ipopt's, but without its
+/// low-rank KKT updates: much faster for few durations) and, when a solve fails with it, solves
+/// the allocation again with kLimitedMemory, ipopt's own.
+enum class IpoptHessian { kDense, kLimitedMemory };
+
 AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehicle,
                                 const DynamicLimits& limits, const AllocationOptions& options,
-                                std::span<const double> initial_s);
+                                std::span<const double> initial_s,
+                                IpoptHessian hessian = IpoptHessian::kDense);
 
 const char* methodName(AllocationMethod method);
 
