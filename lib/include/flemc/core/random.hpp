@@ -4,6 +4,7 @@
 // it) and our own uniform and normal transforms (std::normal_distribution and
 // std::uniform_real_distribution are implementation-defined).
 
+#include <bit>
 #include <cstdint>
 
 #include "flemc/core/mt19937_64.hpp"
@@ -47,6 +48,8 @@ class RandomSource {
   // One draw: bits 0..7 pick the layer, bit 8 the sign, the top 53 bits form the uniform.
   static constexpr std::uint64_t kLayerMask = 255;
   static constexpr int kSignBit = 8;
+  static constexpr std::uint64_t kSignMask = std::uint64_t{1} << kSignBit;
+  static constexpr int kSignToFloatSign = 63 - kSignBit;  ///< moves bit 8 to the IEEE sign bit
   static constexpr int kMantissaShift = 11;
   static constexpr double kTwoToMinus53 = 1.0 / 9007199254740992.0;
 
@@ -66,7 +69,10 @@ class RandomSource {
     const double u = static_cast<double>(bits >> kMantissaShift) * kTwoToMinus53;
     t.x = u * layer_edge_[t.layer];
     t.inside = t.x < layer_edge_[t.layer + 1];
-    t.value = t.negative ? -t.x : t.x;
+    // -x by flipping the sign bit (x >= 0): the same value as t.negative ? -x : x, without a
+    // branch on a random bit (the compiler emitted one, mispredicted half the time).
+    t.value = std::bit_cast<double>(std::bit_cast<std::uint64_t>(t.x) ^
+                                    ((bits & kSignMask) << kSignToFloatSign));
     return t;
   }
   /// The rest of normal() after a try that missed its box: the wedge or the tail, then new tries.
