@@ -14,13 +14,6 @@
 namespace flemc {
 namespace {
 
-/// Rotation by the rotation vector phi (exact exponential map, safe at phi = 0).
-Quat rotationFromVector(const Vec3& phi) {
-  const double angle = phi.norm();
-  if (angle == 0.0) return Quat::Identity();
-  return Quat(Eigen::AngleAxisd(angle, phi / angle));
-}
-
 /// Where the truth attitude stands w.r.t. D: the thrust direction n = R e3 decides
 /// (|phi| < pi/2 and |theta| < pi/2 <=> cos(theta) > 0 and cos(phi) = n_z / cos(theta) > 0).
 DomainStatus attitudeDomain(const Mat3& R_WB) {
@@ -127,7 +120,7 @@ TruthState ClosedLoopSimulator::initialState(const FlatReference& reference) con
   x.body.p_W = start.x.r_W + e.position_W_m;
   x.body.v_W = start.x.v_W + e.velocity_W_m_s;
   x.body.q_WB = (Quat(rotationFromEulerXyz(start.x.euler_xyz)) *
-                 rotationFromVector(e.attitude_B_rad)).normalized();
+                 quaternionFromRotationVector(e.attitude_B_rad)).normalized();
   x.body.w_B = start.x.w_B + e.body_rate_B_rad_s;
   x.rotor_speed_rad_s = stepper_.model().rotorSpeedsForWrench({start.thrust_N, start.torque_B_Nm});
   return x;

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "flemc/core/normal_form.hpp"
+#include "flemc/core/normal_form_math.hpp"
 #include "flemc/core/rotations.hpp"
 
 namespace flemc {
@@ -35,20 +36,15 @@ ExtendedInput decouple(const NormalFormTerms& nf, double zeta, const Vec4& w, bo
 /// The attitude now from a sample age_s old: the predictors compensate the latency of what
 /// they estimate, but the decoupling matrix and the known terms need this step's attitude, so
 /// the held sample is rotated on by the newest body rate over its age (exact for a constant
-/// rate).
-Vec3 attitudeNow(const Mat3& R_WB_sample, const Vec3& euler_xyz_sample, const Vec3& w_B,
-                 double age_s) {
+/// rate). The angles with their sines and cosines.
+EulerXyzResult attitudeNow(const Mat3& R_WB_sample, const Vec3& euler_xyz_sample,
+                           const EulerXyzTrigT<double>& trig_sample, const Vec3& w_B,
+                           double age_s) {
   const Vec3 rotation_B = w_B * age_s;
   const double angle = rotation_B.norm();
-  if (!(angle > 0.0)) return euler_xyz_sample;
+  if (!(angle > 0.0)) return {euler_xyz_sample, trig_sample, false};
   const Mat3 R_now = R_WB_sample * Eigen::AngleAxisd(angle, rotation_B / angle).toRotationMatrix();
-  return eulerXyzFromRotation(R_now).xyz;
-}
-
-/// b_psi(theta, psi) = [-t_theta c_psi, t_theta s_psi, 1]: eta = b_psi w_B.
-Vec3 headingRateRow(const Vec3& euler_xyz) {
-  const double t_theta = std::tan(euler_xyz.y());
-  return Vec3(-t_theta * std::cos(euler_xyz.z()), t_theta * std::sin(euler_xyz.z()), 1.0);
+  return eulerXyzFromRotation(R_now);
 }
 
 /// Quaternions shorter than this are not attitudes (a sensor glitch), not normalised.
@@ -93,12 +89,14 @@ void FlEmcController::reset(const FlatReference& reference) {
   zeta_ = kGravity;
   chi_ = 0.0;
   euler_xyz_.setZero();
+  euler_trig_ = {};
   gyro_B_.setZero();
   accel_B_.setZero();
   if (start.status == DomainStatus::kInside) {
     zeta_ = start.x.zeta;
     chi_ = start.x.chi;
     euler_xyz_ = start.x.euler_xyz;
+    euler_trig_ = eulerXyzTrig(euler_xyz_);
     gyro_B_ = start.x.w_B;
     accel_B_ = Vec3(0.0, 0.0, start.x.zeta);
   }
@@ -123,7 +121,9 @@ FlEmcController::Fresh FlEmcController::holdMeasurements(const Measurements& m) 
   fresh.position = m.has_position && m.p_W.allFinite();
   if (m.has_attitude && m.q_WB.coeffs().allFinite() && m.q_WB.norm() > kMinQuaternionNorm) {
     R_WB_ = m.q_WB.normalized().toRotationMatrix();
-    euler_xyz_ = eulerXyzFromRotation(R_WB_).xyz;
+    const EulerXyzResult euler = eulerXyzFromRotation(R_WB_);
+    euler_xyz_ = euler.xyz;
+    euler_trig_ = euler.trig;
     have_attitude_ = fresh.attitude = true;
   }
   if (m.has_gyro && m.gyro_B.allFinite()) {
@@ -185,14 +185,17 @@ RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& 
   if (!reference_finite) return holdLastCommand();
   if (!seeded_) seed(m, fresh, reference);
 
+  // The sines and cosines of the attitude come with it (read off R, eulerXyzFromRotation).
+  const EulerXyzResult attitude =
+      have_attitude_ ? attitudeNow(R_WB_, euler_xyz_, euler_trig_, gyro_B_,
+                                   design_.delays().yaw[0] * design_.step_s())
+                     : EulerXyzResult{euler_xyz_, euler_trig_, false};
   ExtendedState x;
-  x.euler_xyz = have_attitude_ ? attitudeNow(R_WB_, euler_xyz_, gyro_B_,
-                                              design_.delays().yaw[0] * design_.step_s())
-                               : euler_xyz_;
+  x.euler_xyz = attitude.xyz;
   x.w_B = gyro_B_;
   x.zeta = zeta_;
   x.chi = chi_;
-  const EulerXyzTrigT<double> trig = eulerXyzTrig(x.euler_xyz);
+  const EulerXyzTrigT<double>& trig = attitude.trig;
   const NormalFormResult normal_form = normalForm(model_, x, trig);
   if (normal_form.status != DomainStatus::kInside) return holdLastCommand();
   const NormalFormTerms& nf = normal_form.terms;
@@ -222,11 +225,13 @@ RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& 
   NormalFormResult mid_form = normal_form;
   {
     ExtendedState x_mid = x;
-    x_mid.euler_xyz += 0.5 * T * eulerXyzRateMatrix(trig) * x.w_B;
+    const Vec3 euler_step = 0.5 * T * (eulerXyzRateMatrix(trig) * x.w_B);
+    x_mid.euler_xyz += euler_step;
     x_mid.w_B += 0.5 * T * (u_bar.u_B - nf.h_g);
     x_mid.zeta += 0.5 * T * x.chi + T * T / 8.0 * u_bar.u1_ddot;
     x_mid.chi += 0.5 * T * u_bar.u1_ddot;
-    const NormalFormResult at_mid = normalForm(model_, x_mid);
+    const NormalFormResult at_mid =
+        normalForm(model_, x_mid, eulerXyzTrigAfterStep(trig, euler_step));
     if (at_mid.status == DomainStatus::kInside) {
       mid_form = at_mid;
       u_bar = decouple(at_mid.terms, x_mid.zeta, w, cancel);
@@ -321,12 +326,13 @@ RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& 
     const double psi_hat = channels_[kPsi].state()(0);
     // eta = b_psi(theta) w_B at step i - d_eta (b_psi from that step's attitude).
     const int d_eta = d.yaw[1];
-    const Vec3 euler_eta = d_eta == d.attitude_sensor
-                               ? euler_xyz_
-                               : eulerXyzFromRotation(partOf(d_eta, d.attitude_sensor).R_WB).xyz;
+    const EulerXyzTrigT<double> trig_eta =
+        d_eta == d.attitude_sensor
+            ? euler_trig_
+            : eulerXyzFromRotation(partOf(d_eta, d.attitude_sensor).R_WB).trig;
     const double eta_measured =
         d_eta == 0 ? nf.b_psi.dot(gyro_B_)
-                   : headingRateRow(euler_eta).dot(partOf(d_eta, d.gyro_sensor).gyro_B);
+                   : headingRateRow(trig_eta).dot(partOf(d_eta, d.gyro_sensor).gyro_B);
     const std::array<double, kYawChainOrder> value{
         psi_hat + remainderTwoPi(euler_xyz_.z() - psi_hat), eta_measured};
     const std::array<bool, kYawChainOrder> is_fresh{

@@ -50,11 +50,56 @@ EulerXyzResult eulerXyzFromRotation(const Mat3& R) {
     const double sign = R(0, 2) >= 0.0 ? 1.0 : -1.0;
     out.xyz[0] = std::atan2(sign * R(1, 0), R(1, 1));
     out.xyz[2] = 0.0;
+    out.trig = eulerXyzTrig(out.xyz);
     return out;
   }
   out.xyz[0] = std::atan2(-R(1, 2), R(2, 2));
   out.xyz[2] = std::atan2(-R(0, 1), R(0, 0));
+  // Row 0 is [c_theta c_psi, -c_theta s_psi, s_theta], column 2 [s_theta, -s_phi c_theta,
+  // c_phi c_theta]: divided by c_theta (>= kEulerSingularCos here), the sines and cosines.
+  const double inv_c_theta = 1.0 / c_theta;
+  out.trig.s_theta = R(0, 2);
+  out.trig.c_theta = c_theta;
+  out.trig.s_phi = -R(1, 2) * inv_c_theta;
+  out.trig.c_phi = R(2, 2) * inv_c_theta;
+  out.trig.s_psi = -R(0, 1) * inv_c_theta;
+  out.trig.c_psi = R(0, 0) * inv_c_theta;
   return out;
+}
+
+EulerXyzTrigT<double> eulerXyzTrigAfterStep(const EulerXyzTrigT<double>& t, const Vec3& delta) {
+  // sin(a + d) = s_a c_d + c_a s_d, cos(a + d) = c_a c_d - s_a s_d.
+  const auto advance = [](double& s, double& c, double angle) {
+    double s_d, c_d;
+    if (std::abs(angle) <= kSmallAngleSeriesMax) {
+      const SincCos series = smallAngleSincCos(angle * angle);
+      s_d = angle * series.sinc;
+      c_d = series.c;
+    } else {
+      s_d = std::sin(angle);
+      c_d = std::cos(angle);
+    }
+    const double s_new = s * c_d + c * s_d;
+    c = c * c_d - s * s_d;
+    s = s_new;
+  };
+  EulerXyzTrigT<double> out = t;
+  advance(out.s_phi, out.c_phi, delta[0]);
+  advance(out.s_theta, out.c_theta, delta[1]);
+  advance(out.s_psi, out.c_psi, delta[2]);
+  return out;
+}
+
+Quat quaternionFromRotationVector(const Vec3& phi) {
+  // q = [cos(a/2), sin(a/2)/a phi], a = |phi|.
+  const double half_angle2 = 0.25 * phi.squaredNorm();
+  if (half_angle2 <= kSmallAngleSeriesMax * kSmallAngleSeriesMax) {
+    const SincCos series = smallAngleSincCos(half_angle2);
+    const Vec3 v = (0.5 * series.sinc) * phi;
+    return Quat(series.c, v.x(), v.y(), v.z());
+  }
+  const double angle = phi.norm();
+  return Quat(Eigen::AngleAxisd(angle, phi / angle));
 }
 
 Mat3 eulerXyzRateMatrix(const Vec3& xyz) { return eulerXyzRateMatrix(eulerXyzTrig(xyz)); }

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "flemc/core/config_validator.hpp"
+#include "flemc/core/rotations.hpp"
 
 namespace flemc {
 namespace {
@@ -19,13 +20,6 @@ struct TimingView {
   double rate_hz;
   double latency_s;
 };
-
-/// Rotation by the rotation vector phi (exact exponential map, safe at phi = 0).
-Quat rotationFromVector(const Vec3& phi) {
-  const double angle = phi.norm();
-  if (angle == 0.0) return Quat::Identity();
-  return Quat(Eigen::AngleAxisd(angle, phi / angle));
-}
 
 /// sigma * N(0, I); a noise-free sensor draws nothing (cheap, and still deterministic).
 Vec3 whiteNoise(double sigma, RandomSource& rng) {
@@ -93,9 +87,10 @@ void SensorSuite::sample(double t_s, const TruthState& truth, const TruthModel& 
   }
   if (options_.attitude.enabled && attitude_clock_.due(t_s)) {
     const double sigma = options_.attitude.noise_sigma_rad;
-    const Quat measured = sigma > 0.0
-        ? Quat((body.q_WB * rotationFromVector(whiteNoise(sigma, attitude_rng_))).normalized())
-        : body.q_WB;
+    const Quat measured =
+        sigma > 0.0 ? Quat((body.q_WB * quaternionFromRotationVector(
+                                            whiteNoise(sigma, attitude_rng_))).normalized())
+                    : body.q_WB;
     attitude_queue_.push(t_s + options_.attitude.latency_s, measured);
   }
   if (options_.gyro.enabled && gyro_clock_.due(t_s)) {

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <random>
 #include <stdexcept>
+#include <string>
 
 namespace flemc {
 namespace {
@@ -124,6 +125,105 @@ TEST(Rotations, XyzNearAndAtGimbalLock) {
       EXPECT_NEAR(wrapToPi(e_at.xyz[0] - (at[0] + sign * at[2])), 0.0, kSingularReconstructionTol);
     }
   }
+}
+
+/// Sines and cosines read off R divide entries with round-off ~1e-16 by c_theta >= 1e-3: 1e-13,
+/// with a factor of 10 for the entries' own error.
+constexpr double kTrigFromRotationTol = 1e-12;
+constexpr double kMinTestCosTheta = 1e-3;
+/// The series and the angle sums are a few roundings each on O(1) numbers: 8 ulps of 1.
+constexpr double kSeriesTol = 8 * std::numeric_limits<double>::epsilon();
+
+void expectTrigNear(const EulerXyzTrigT<double>& a, const EulerXyzTrigT<double>& b, double tol,
+                    const std::string& what) {
+  EXPECT_NEAR(a.s_phi, b.s_phi, tol) << what;
+  EXPECT_NEAR(a.c_phi, b.c_phi, tol) << what;
+  EXPECT_NEAR(a.s_theta, b.s_theta, tol) << what;
+  EXPECT_NEAR(a.c_theta, b.c_theta, tol) << what;
+  EXPECT_NEAR(a.s_psi, b.s_psi, tol) << what;
+  EXPECT_NEAR(a.c_psi, b.c_psi, tol) << what;
+}
+
+TEST(Rotations, XyzTrigFromRotationIsTheSinCosOfTheAngles) {
+  // Random rotations: the sines and cosines read off R against std::sin / std::cos of the
+  // angles recovered by atan2.
+  std::mt19937_64 rng(17);
+  std::normal_distribution<double> normal;
+  int checked = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const Mat3 R = rotationFromWxyz(Vec4(normal(rng), normal(rng), normal(rng), normal(rng)));
+    const EulerXyzResult e = eulerXyzFromRotation(R);
+    if (std::cos(e.xyz[1]) < kMinTestCosTheta) continue;
+    ++checked;
+    expectTrigNear(e.trig, eulerXyzTrig(e.xyz), kTrigFromRotationTol,
+                   "sample " + std::to_string(i));
+    EXPECT_LT((rotationFromEulerXyzTrig(e.trig) - R).norm(), kTrigFromRotationTol);
+  }
+  EXPECT_GT(checked, 900);
+  // Near the lock phi and psi are as ill-conditioned as their angles; at the lock the trig is
+  // exactly that of the returned angles.
+  for (const double sign : {1.0, -1.0}) {
+    const Vec3 near(0.3, sign * (pi / 2 - 1e-8), -0.7);
+    const EulerXyzResult e_near = eulerXyzFromRotation(rotationFromEulerXyz(near));
+    ASSERT_FALSE(e_near.singular);
+    expectTrigNear(e_near.trig, eulerXyzTrig(near), kNearLockAngleTol, "near the lock");
+    const EulerXyzResult e_at =
+        eulerXyzFromRotation(rotationFromEulerXyz(Vec3(0.3, sign * pi / 2, -0.7)));
+    ASSERT_TRUE(e_at.singular);
+    const EulerXyzTrigT<double> expected = eulerXyzTrig(e_at.xyz);
+    EXPECT_EQ(e_at.trig.s_phi, expected.s_phi);
+    EXPECT_EQ(e_at.trig.c_phi, expected.c_phi);
+    EXPECT_EQ(e_at.trig.s_theta, expected.s_theta);
+    EXPECT_EQ(e_at.trig.c_theta, expected.c_theta);
+    EXPECT_EQ(e_at.trig.s_psi, expected.s_psi);
+    EXPECT_EQ(e_at.trig.c_psi, expected.c_psi);
+  }
+}
+
+TEST(Rotations, SmallAngleSeriesIsTheLibrarySinCos) {
+  // Over the whole series range, both ends and zero included, against std::sin / std::cos.
+  constexpr int kSamples = 2001;
+  for (int i = 0; i < kSamples; ++i) {
+    const double a = kSmallAngleSeriesMax * (2.0 * i / (kSamples - 1) - 1.0);
+    const SincCos series = smallAngleSincCos(a * a);
+    EXPECT_NEAR(a * series.sinc, std::sin(a), kSeriesTol * std::abs(a)) << a;
+    EXPECT_NEAR(series.c, std::cos(a), kSeriesTol) << a;
+  }
+  EXPECT_EQ(smallAngleSincCos(0.0).sinc, 1.0);
+  EXPECT_EQ(smallAngleSincCos(0.0).c, 1.0);
+}
+
+TEST(Rotations, XyzTrigAfterStepIsTheTrigOfTheSum) {
+  // Small steps (the series) and large ones (the library), of either sign.
+  std::mt19937_64 rng(18);
+  std::uniform_real_distribution<double> full(-pi, pi);
+  std::uniform_real_distribution<double> small(-kSmallAngleSeriesMax, kSmallAngleSeriesMax);
+  std::uniform_real_distribution<double> large(-2.0, 2.0);
+  for (int i = 0; i < 1000; ++i) {
+    const Vec3 xyz(full(rng), full(rng) / 2, full(rng));
+    const Vec3 delta = i % 2 == 0 ? Vec3(small(rng), small(rng), small(rng))
+                                  : Vec3(large(rng), small(rng), large(rng));
+    expectTrigNear(eulerXyzTrigAfterStep(eulerXyzTrig(xyz), delta), eulerXyzTrig(Vec3(xyz + delta)),
+                   kSeriesTol, "sample " + std::to_string(i));
+  }
+}
+
+TEST(Rotations, QuaternionFromRotationVectorIsTheExponentialMap) {
+  // Against Eigen's angle-axis quaternion, on both sides of the series threshold (|phi| / 2 =
+  // kSmallAngleSeriesMax), and exactly the identity at zero.
+  std::mt19937_64 rng(19);
+  std::normal_distribution<double> normal;
+  for (int i = 0; i < 1000; ++i) {
+    const Vec3 axis = Vec3(normal(rng), normal(rng), normal(rng)).normalized();
+    const double angle = 2.0 * kSmallAngleSeriesMax * (0.5 + i / 500.0);  // 0.05 .. 0.25 rad
+    const Vec3 phi = angle * axis;
+    const Quat q = quaternionFromRotationVector(phi);
+    const Quat expected(Eigen::AngleAxisd(angle, axis));
+    EXPECT_LT((q.coeffs() - expected.coeffs()).norm(), kSeriesTol) << angle;
+    EXPECT_NEAR(q.norm(), 1.0, kSeriesTol) << angle;
+  }
+  const Quat identity = quaternionFromRotationVector(Vec3::Zero());
+  EXPECT_EQ(identity.coeffs(), Quat::Identity().coeffs());
 }
 
 TEST(Rotations, ZyxRoundTripAndAgreementThroughR) {

@@ -35,6 +35,7 @@
 #include "flemc/core/fl_emc_design.hpp"
 #include "flemc/core/flat_map.hpp"
 #include "flemc/core/mixer.hpp"
+#include "flemc/core/rotations.hpp"
 #include "flemc/core/vehicle.hpp"
 
 namespace flemc {
@@ -109,6 +110,7 @@ class FlEmcController final : public Controller {
   double zeta_held_ = kGravity;  ///< thrust / m^ the rotors were commanded over the last step
   Mat3 R_WB_ = Mat3::Identity();
   Vec3 euler_xyz_ = Vec3::Zero();
+  EulerXyzTrigT<double> euler_trig_;  ///< sines and cosines of euler_xyz_
   Vec3 gyro_B_ = Vec3::Zero();
   Vec3 accel_B_ = Vec3::Zero();
   bool have_attitude_ = false;

@@ -60,8 +60,13 @@ Mat3 rotationFromEulerXyz(const Vec3& xyz);
 /// so the returned angles still reproduce R (to O(cos theta)); `singular` tells the caller.
 /// Near the lock phi and psi are individually ill-conditioned (their sum or difference is not):
 /// R entries of size cos(theta) carry round-off ~1e-16, so expect ~1e-16 / cos(theta) rad.
+/// `trig` holds the sines and cosines of xyz, read off R where it can (off the lock: s_theta =
+/// R(0,2), c_theta = hypot(R(0,0), R(0,1)), s_phi = -R(1,2) / c_theta, c_phi = R(2,2) / c_theta,
+/// s_psi = -R(0,1) / c_theta, c_psi = R(0,0) / c_theta): eulerXyzTrig(xyz) to round-off without
+/// its six sin/cos calls. At the lock they are those of the returned angles.
 struct EulerXyzResult {
   Vec3 xyz = Vec3::Zero();
+  EulerXyzTrigT<double> trig;
   bool singular = false;
 };
 EulerXyzResult eulerXyzFromRotation(const Mat3& R);
@@ -80,6 +85,38 @@ inline double remainderTwoPi(double angle_rad) {
              ? angle_rad
              : std::remainder(angle_rad, 2.0 * std::numbers::pi);
 }
+
+/// Sines and cosines of xyz + delta from those of xyz (trig = eulerXyzTrig(xyz)) by the angle
+/// sums; sin and cos of each small delta by their Taylor series (exact to round-off for
+/// |delta| <= kSmallAngleSeriesMax), of a larger one by std::sin / std::cos. eulerXyzTrig(xyz +
+/// delta) to a few ulps, for a step of an attitude that is not worth six library calls.
+EulerXyzTrigT<double> eulerXyzTrigAfterStep(const EulerXyzTrigT<double>& trig, const Vec3& delta);
+
+/// Largest |angle| whose sine and cosine come from the Taylor series (smallAngleSincCos): the
+/// first omitted terms, angle^11/11! and angle^10/10!, stay below 1e-19, far under half an ulp.
+inline constexpr double kSmallAngleSeriesMax = 0.05;
+
+/// sin(angle) / angle and cos(angle) from angle^2 by the Taylor series to angle^8 (sin to
+/// angle^9). For |angle| <= kSmallAngleSeriesMax; no library call, no square root.
+struct SincCos {
+  double sinc = 1.0;  ///< sin(angle) / angle
+  double c = 1.0;
+};
+inline SincCos smallAngleSincCos(double angle2) {
+  // Horner in angle^2 with the coefficients +-1/k! (multiplications only: a division costs
+  // several multiplications' latency).
+  constexpr double kInv3 = 1.0 / 6.0, kInv5 = 1.0 / 120.0, kInv7 = 1.0 / 5040.0,
+                   kInv9 = 1.0 / 362880.0;
+  constexpr double kInv2 = 1.0 / 2.0, kInv4 = 1.0 / 24.0, kInv6 = 1.0 / 720.0,
+                   kInv8 = 1.0 / 40320.0;
+  const double a2 = angle2;
+  return {1.0 + a2 * (-kInv3 + a2 * (kInv5 + a2 * (-kInv7 + a2 * kInv9))),
+          1.0 + a2 * (-kInv2 + a2 * (kInv4 + a2 * (-kInv6 + a2 * kInv8)))};
+}
+
+/// The unit quaternion of the rotation vector phi (angle |phi| about phi / |phi|), exact at
+/// phi = 0; for |phi| / 2 <= kSmallAngleSeriesMax from the series (no sqrt, sin or cos).
+Quat quaternionFromRotationVector(const Vec3& phi);
 
 /// R = Rz(yaw) Ry(pitch) Rx(roll) from zyx = [roll, pitch, yaw] [rad] (PX4/ROS convention).
 Mat3 rotationFromEulerZyx(const Vec3& roll_pitch_yaw);
