@@ -45,6 +45,7 @@ FlatMapResult FlatMap::evaluate(const FlatOutputs& y) const {
   r.x.r_W = y.r_W;
   r.x.v_W = y.v_W;
   r.x.euler_xyz = Vec3(p.phi, p.theta, p.psi);
+  r.trig = p.trig;
   r.x.w_B = p.w_B;
   r.x.zeta = p.zeta;
   r.x.chi = p.chi;

@@ -144,14 +144,28 @@ RotorSpeeds Se3Controller::update(const Measurements& m, const FlatReference& re
   Mat3 R_d;
   if (options_.heading == Se3Heading::kEulerXyz) {
     // R_d = Rx(phi_d) Ry(theta_d) Rz(psi_ref) with R_d e3 = b3_d: the tilt from b3_d as in the
-    // flat map, the report-XYZ heading of the reference (R e3 does not depend on psi).
-    const double theta_d = std::asin(std::clamp(b3_d.x(), -1.0, 1.0));
-    const double phi_d = std::atan2(-b3_d.y(), b3_d.z());
-    R_d = rotationFromEulerXyz(Vec3(phi_d, theta_d, y.psi));
+    // flat map, the report-XYZ heading of the reference (R e3 does not depend on psi). b3_d =
+    // [s_theta, -s_phi c_theta, c_phi c_theta] gives the tilt's sines and cosines directly.
+    const double c_theta_d = std::sqrt(b3_d.y() * b3_d.y() + b3_d.z() * b3_d.z());
+    if (c_theta_d >= kEulerSingularCos) {
+      EulerXyzTrigT<double> trig;
+      trig.s_theta = b3_d.x();
+      trig.c_theta = c_theta_d;
+      trig.s_phi = -b3_d.y() / c_theta_d;
+      trig.c_phi = b3_d.z() / c_theta_d;
+      // The flat map took sin and cos of this psi already.
+      trig.s_psi = ff.status == DomainStatus::kInside ? ff.trig.s_psi : std::sin(y.psi);
+      trig.c_psi = ff.status == DomainStatus::kInside ? ff.trig.c_psi : std::cos(y.psi);
+      R_d = rotationFromEulerXyzTrig(trig);
+    } else {  // thrust along +-x_W: phi_d from atan2's conventions at (0, 0), as the angles do
+      const double theta_d = std::asin(std::clamp(b3_d.x(), -1.0, 1.0));
+      const double phi_d = std::atan2(-b3_d.y(), b3_d.z());
+      R_d = rotationFromEulerXyz(Vec3(phi_d, theta_d, y.psi));
+    }
   } else {
-    // The reference's body x axis (only this heading needs it: its trig is not free).
+    // The reference's body x axis.
     const Vec3 b1_c = ff.status == DomainStatus::kInside
-                          ? Vec3(rotationFromEulerXyz(ff.x.euler_xyz).col(0))
+                          ? Vec3(rotationFromEulerXyzTrig(ff.trig).col(0))
                           : Vec3(std::cos(y.psi), std::sin(y.psi), 0.0);
     const Vec3 c = b3_d.cross(b1_c);
     const Vec3 b2_d = c.norm() > kMinDirectionNorm ? Vec3(c.normalized()) : last_b2_d_;

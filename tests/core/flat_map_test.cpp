@@ -85,6 +85,13 @@ TEST(FlatMap, RecoversStateAndInputFromAutodiffDerivatives) {
     EXPECT_LT(relErr(res.torque_B_Nm, J * u.u_B), kRoundTripRelTol);
     const Mat3 R = rotationFromEulerXyz(x.euler_xyz);
     EXPECT_NEAR(res.cos_tilt, R(2, 2), kRoundTripRelTol);
+    // The sines and cosines that come with the angles are theirs.
+    const EulerXyzTrigT<double> trig = eulerXyzTrig(x.euler_xyz);
+    const std::array<double, 6> got{res.trig.s_phi, res.trig.c_phi, res.trig.s_theta,
+                                    res.trig.c_theta, res.trig.s_psi, res.trig.c_psi};
+    const std::array<double, 6> want{trig.s_phi, trig.c_phi, trig.s_theta,
+                                     trig.c_theta, trig.s_psi, trig.c_psi};
+    for (int k = 0; k < 6; ++k) EXPECT_NEAR(got[k], want[k], kRoundTripRelTol) << "sample " << i;
 
     // The same y through T^-1 gives the same state (one implementation, two entry points).
     FlatState z;

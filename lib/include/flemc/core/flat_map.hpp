@@ -19,6 +19,8 @@ struct FlatMapResult {
   /// Fields below are valid only when kInside; otherwise they keep their (finite) defaults.
   DomainStatus status = DomainStatus::kInside;
   ExtendedState x;        ///< r, v, euler_xyz, w_B, zeta, chi
+  /// Sines and cosines of x.euler_xyz (from the thrust direction and psi: no inverse trig).
+  EulerXyzTrigT<double> trig;
   ExtendedInput u_bar;    ///< [u1_ddot, u_B]
   double thrust_N = 0.0;  ///< m * zeta
   Vec3 torque_B_Nm = Vec3::Zero();  ///< J * u_B

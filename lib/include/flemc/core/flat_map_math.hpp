@@ -62,6 +62,7 @@ struct FlatMapPartsT {
   Vec3T<Scalar> n_W = Vec3T<Scalar>::UnitZ();     ///< thrust direction R e3
   Scalar cos_tilt = Scalar(1);                    ///< n_z = c_phi c_theta = cos(angle z_B, z_W)
   Scalar phi = Scalar(0), theta = Scalar(0), psi = Scalar(0);  ///< XYZ angles [rad]
+  EulerXyzTrigT<Scalar> trig;                     ///< their sines and cosines
   Mat3T<Scalar> R_WB = Mat3T<Scalar>::Identity();
   Vec3T<Scalar> w_B = Vec3T<Scalar>::Zero();      ///< body rate [rad/s]
   Scalar u1_ddot = Scalar(0);                     ///< zeta'' [m/s^4]
@@ -88,6 +89,7 @@ FlatMapPartsT<Scalar> flatMapMathFromThrust(const ThrustVectorT<Scalar>& thrust,
   out.phi = att.phi;
   out.theta = att.theta;
   out.psi = att.psi;
+  out.trig = att.trig;
   out.R_WB = att.R_WB;
   out.w_B = att.w_B;
   out.u1_ddot = in.u1_ddot;
