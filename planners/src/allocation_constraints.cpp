@@ -446,10 +446,10 @@ bool AllocationConstraints::peakValues(const TrajectoryBuilder& builder, Eigen::
   return true;
 }
 
-bool AllocationConstraints::peakJacobian(TrajectoryBuilder& builder, Eigen::MatrixXd& dg_dT) {
-  const int n = builder.numSegments();
+template <class Include, class Use>
+bool AllocationConstraints::forEachPeakJacobianRow(TrajectoryBuilder& builder, Include include,
+                                                   Use use) {
   prepare(builder);
-  dg_dT.setZero(numConstraints(), n);
   std::array<double, kNumLimits> gp;
   Eigen::MatrixXd point_jac;
   std::size_t r = 0;
@@ -457,65 +457,49 @@ bool AllocationConstraints::peakJacobian(TrajectoryBuilder& builder, Eigen::Matr
     const int j = rows_[r].segment;
     const std::size_t first = r;
     while (r < rows_.size() && rows_[r].segment == j) ++r;
-    // One dual evaluation per distinct peak location of this segment.
+    // One dual evaluation per distinct peak location of this segment's included rows.
     for (std::size_t a = first; a < r; ++a) {
+      if (!include(a)) continue;
+      const auto shares_peak = [&](std::size_t q) {
+        return include(q) && peak_fraction_[q] == peak_fraction_[a];
+      };
       bool done = false;
-      for (std::size_t q = first; q < a; ++q) done = done || peak_fraction_[q] == peak_fraction_[a];
+      for (std::size_t q = first; q < a; ++q) done = done || shares_peak(q);
       if (done) continue;
       // The dual evaluation goes as far into the flat map as the rows there need.
       LimitStage stage = LimitStage::kThrust;
       for (std::size_t q = a; q < r; ++q) {
-        if (peak_fraction_[q] == peak_fraction_[a]) stage = std::max(stage, limitStage(rows_[q].limit));
+        if (shares_peak(q)) stage = std::max(stage, limitStage(rows_[q].limit));
       }
       if (!evaluatePoint(builder, {j, peak_fraction_[a]}, gp, &point_jac, stage)) return false;
       for (std::size_t q = a; q < r; ++q) {
-        if (peak_fraction_[q] == peak_fraction_[a]) {
-          dg_dT.row(static_cast<Eigen::Index>(q)) = point_jac.row(static_cast<int>(rows_[q].limit));
-        }
+        if (shares_peak(q)) use(q, point_jac.row(static_cast<int>(rows_[q].limit)));
       }
     }
   }
   return true;
 }
 
+bool AllocationConstraints::peakJacobian(TrajectoryBuilder& builder, Eigen::MatrixXd& dg_dT) {
+  dg_dT.setZero(numConstraints(), builder.numSegments());
+  return forEachPeakJacobianRow(
+      builder, [](std::size_t) { return true; },
+      [&](std::size_t q, const auto& jacobian_row) {
+        dg_dT.row(static_cast<Eigen::Index>(q)) = jacobian_row;
+      });
+}
+
 bool AllocationConstraints::peakJacobianTransposeTimes(TrajectoryBuilder& builder, const Eigen::VectorXd& w,
                                                        Eigen::VectorXd& wT_dg_dT) {
-  const int n = builder.numSegments();
   assert(w.size() == numConstraints());
-  wT_dg_dT.setZero(n);
+  wT_dg_dT.setZero(builder.numSegments());
   if ((w.array() == 0.0).all()) return true;
-  prepare(builder);
-  std::array<double, kNumLimits> gp;
-  Eigen::MatrixXd point_jac;
-  std::size_t r = 0;
-  while (r < rows_.size()) {
-    const int j = rows_[r].segment;
-    const std::size_t first = r;
-    while (r < rows_.size() && rows_[r].segment == j) ++r;
-    // One dual evaluation per distinct peak location of this segment's weighted rows.
-    for (std::size_t a = first; a < r; ++a) {
-      if (w[static_cast<Eigen::Index>(a)] == 0.0) continue;
-      bool done = false;
-      for (std::size_t q = first; q < a; ++q) {
-        done = done || (w[static_cast<Eigen::Index>(q)] != 0.0 && peak_fraction_[q] == peak_fraction_[a]);
-      }
-      if (done) continue;
-      LimitStage stage = LimitStage::kThrust;
-      for (std::size_t q = a; q < r; ++q) {
-        if (w[static_cast<Eigen::Index>(q)] != 0.0 && peak_fraction_[q] == peak_fraction_[a]) {
-          stage = std::max(stage, limitStage(rows_[q].limit));
-        }
-      }
-      if (!evaluatePoint(builder, {j, peak_fraction_[a]}, gp, &point_jac, stage)) return false;
-      for (std::size_t q = a; q < r; ++q) {
-        const double wq = w[static_cast<Eigen::Index>(q)];
-        if (wq != 0.0 && peak_fraction_[q] == peak_fraction_[a]) {
-          wT_dg_dT += wq * point_jac.row(static_cast<int>(rows_[q].limit)).transpose();
-        }
-      }
-    }
-  }
-  return true;
+  const auto weight = [&](std::size_t q) { return w[static_cast<Eigen::Index>(q)]; };
+  return forEachPeakJacobianRow(
+      builder, [&](std::size_t q) { return weight(q) != 0.0; },
+      [&](std::size_t q, const auto& jacobian_row) {
+        wT_dg_dT += weight(q) * jacobian_row.transpose();
+      });
 }
 
 }  // namespace flemc

@@ -131,6 +131,11 @@ class AllocationConstraints {
   void prepare(TrajectoryBuilder& builder);
 
  private:
+  /// Calls use(q, jacobian_row) for every row q with include(q), evaluating the dual flat map
+  /// once per distinct peak location of a segment and only as far as those rows need.
+  template <class Include, class Use>
+  bool forEachPeakJacobianRow(TrajectoryBuilder& builder, Include include, Use use);
+
   LimitFunctions functions_;
   int grid_per_segment_;
   std::vector<PeakRow> all_rows_;
