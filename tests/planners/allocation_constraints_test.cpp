@@ -21,6 +21,14 @@ Vehicle hummingbird() {
   return v;
 }
 
+/// Limits tight enough that many rows of problem() are above the refinement closeness.
+DynamicLimits tightLimits(const Vehicle& v) {
+  return DynamicLimits::forVehicle(v, 1.5, 2.0, 0.2, 1.0, 0.5);
+}
+
+/// Durations of problem()'s four segments.
+const std::vector<double> kDurationsS{1.6, 1.2, 1.8, 1.4};
+
 PlanProblem problem(YawMode mode) {
   PlanProblem p;
   p.waypoints_W.resize(3, 5);
@@ -63,7 +71,7 @@ TEST(AllocationConstraints, LimitFunctionGradientMatchesDifferences) {
 TEST(AllocationConstraints, PointJacobianMatchesDifferencesInEveryYawMode) {
   const Vehicle v = hummingbird();
   const DynamicLimits limits = DynamicLimits::forVehicle(v, 3.0, 6.0, 0.6, 5.0, 2.0);
-  const std::vector<double> T{1.6, 1.2, 1.8, 1.4};
+  const std::vector<double>& T = kDurationsS;
   for (YawMode mode : {YawMode::kConstant, YawMode::kWaypoints, YawMode::kFollowVelocity}) {
     TrajectoryBuilder builder(problem(mode));
     AllocationConstraints c(v, limits, builder.problem(), 8);
@@ -95,9 +103,8 @@ TEST(AllocationConstraints, PointJacobianMatchesDifferencesInEveryYawMode) {
 
 TEST(AllocationConstraints, PeaksAreTheSegmentExtremesAndTheirGradientIsDanskins) {
   const Vehicle v = hummingbird();
-  // Tight limits put many rows above the refinement closeness.
-  const DynamicLimits limits = DynamicLimits::forVehicle(v, 1.5, 2.0, 0.2, 1.0, 0.5);
-  const std::vector<double> T{1.6, 1.2, 1.8, 1.4};
+  const DynamicLimits limits = tightLimits(v);
+  const std::vector<double>& T = kDurationsS;
   for (YawMode mode : {YawMode::kWaypoints, YawMode::kFollowVelocity}) {
     TrajectoryBuilder builder(problem(mode));
     AllocationConstraints c(v, limits, builder.problem(), 16);
@@ -146,8 +153,8 @@ TEST(AllocationConstraints, PeaksAreTheSegmentExtremesAndTheirGradientIsDanskins
 
 TEST(AllocationConstraints, OneLimitAloneIsTheSameValueAsAllLimits) {
   const Vehicle v = hummingbird();
-  const DynamicLimits limits = DynamicLimits::forVehicle(v, 1.5, 2.0, 0.2, 1.0, 0.5);
-  const std::vector<double> T{1.6, 1.2, 1.8, 1.4};
+  const DynamicLimits limits = tightLimits(v);
+  const std::vector<double>& T = kDurationsS;
   for (YawMode mode : {YawMode::kConstant, YawMode::kWaypoints, YawMode::kFollowVelocity}) {
     TrajectoryBuilder builder(problem(mode));
     AllocationConstraints c(v, limits, builder.problem(), 16);
@@ -172,8 +179,8 @@ TEST(AllocationConstraints, PeakJacobianRowsAreTheWholeMapsAtThePeaks) {
   // peakJacobian evaluates the dual flat map only as far as each peak's rows need; every row must
   // still be the whole map's gradient row there.
   const Vehicle v = hummingbird();
-  const DynamicLimits limits = DynamicLimits::forVehicle(v, 1.5, 2.0, 0.2, 1.0, 0.5);
-  const std::vector<double> T{1.6, 1.2, 1.8, 1.4};
+  const DynamicLimits limits = tightLimits(v);
+  const std::vector<double>& T = kDurationsS;
   for (YawMode mode : {YawMode::kWaypoints, YawMode::kFollowVelocity}) {
     TrajectoryBuilder builder(problem(mode));
     AllocationConstraints c(v, limits, builder.problem(), 16);
@@ -193,8 +200,8 @@ TEST(AllocationConstraints, PeakJacobianRowsAreTheWholeMapsAtThePeaks) {
 
 TEST(AllocationConstraints, WeightedJacobianIsTheJacobiansTransposeTimesTheWeights) {
   const Vehicle v = hummingbird();
-  const DynamicLimits limits = DynamicLimits::forVehicle(v, 1.5, 2.0, 0.2, 1.0, 0.5);
-  const std::vector<double> T{1.6, 1.2, 1.8, 1.4};
+  const DynamicLimits limits = tightLimits(v);
+  const std::vector<double>& T = kDurationsS;
   TrajectoryBuilder builder(problem(YawMode::kWaypoints));
   AllocationConstraints c(v, limits, builder.problem(), 16);
   ASSERT_EQ(builder.solve(T), MinDerivativeStatus::kSuccess);
