@@ -4,10 +4,12 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <random>
 
 #include "flemc/core/closed_loop.hpp"
 #include "flemc/core/fl_emc_controller.hpp"
 #include "flemc/core/hover_reference.hpp"
+#include "flemc/core/mt19937_64.hpp"
 #include "flemc/core/se3_controller.hpp"
 
 namespace flemc {
@@ -87,6 +89,15 @@ void BM_Se3ClosedLoop(benchmark::State& state) {
   runBenchmark(state, controller, state.range(0) != 0);
 }
 BENCHMARK(BM_Se3ClosedLoop)->Arg(0)->Arg(1)->ArgName("log")->Unit(benchmark::kMillisecond);
+
+// One raw 64-bit draw: flemc's engine beside the standard library's (the same sequence).
+template <class Engine>
+void BM_EngineDraw(benchmark::State& state) {
+  Engine engine(42);
+  for (auto _ : state) benchmark::DoNotOptimize(engine());
+}
+BENCHMARK(BM_EngineDraw<Mt19937_64>)->Name("BM_EngineDraw/flemc");
+BENCHMARK(BM_EngineDraw<std::mt19937_64>)->Name("BM_EngineDraw/std");
 
 }  // namespace
 }  // namespace flemc
