@@ -38,17 +38,18 @@ ExtendedState ExtendedState::unpack(const Vec14& x) {
 }
 
 ExtendedModel::ExtendedModel(const Mat3& inertia_kgm2) : J_(inertia_kgm2) {
-  if (!J_.allFinite()) {
+  const Mat3& J = inertia_kgm2;
+  if (!J.allFinite()) {
     throw std::invalid_argument("ExtendedModel: inertia matrix has NaN or infinite entries");
   }
-  if ((J_ - J_.transpose()).norm() > kInertiaSymmetryTol * J_.norm()) {
+  if ((J - J.transpose()).norm() > kInertiaSymmetryTol * J.norm()) {
     throw std::invalid_argument("ExtendedModel: inertia matrix must be symmetric");
   }
-  const Eigen::LLT<Mat3> llt(J_);
+  const Eigen::LLT<Mat3> llt(J);
   if (llt.info() != Eigen::Success) {
     throw std::invalid_argument("ExtendedModel: inertia matrix must be positive definite");
   }
-  J_inv_ = llt.solve(Mat3::Identity());
+  J_inv_ = DiagonalAwareMat3(llt.solve(Mat3::Identity()));
 }
 
 Vec3 ExtendedModel::gyroscopicTerm(const Vec3& w_B) const {

@@ -77,7 +77,9 @@ TruthModel::TruthModel(const Vehicle& vehicle) : vehicle_(vehicle) {
   Eigen::FullPivLU<Mat4> lu(allocation_);
   require(lu.isInvertible(), "rotor layout gives a singular allocation matrix");
   allocation_inverse_ = lu.inverse();
-  inertia_inverse_ = vehicle_.inertia_kgm2.inverse();
+  inertia_ = DiagonalAwareMat3(vehicle_.inertia_kgm2);
+  inertia_inverse_ = DiagonalAwareMat3(vehicle_.inertia_kgm2.inverse());
+  rotor_drag_ = DiagonalAwareMat3(vehicle_.rotor_drag_per_s);
   mass_inverse_ = 1.0 / vehicle_.mass_kg;
   has_rotor_drag_ = !vehicle_.rotor_drag_per_s.isZero(0.0);
 }
@@ -129,7 +131,7 @@ TruthModel::Blocks TruthModel::derivative(const Blocks& x, const RotorWrench& wr
   d.p = v_W;
   Vec3 v_dot = R.col(2) * (wrench.thrust_N * mass_inverse_) + gravityW();
   if (has_rotor_drag_)
-    v_dot -= R * (vehicle_.rotor_drag_per_s * (R.transpose() * (v_W - environment.wind_W_m_s)));
+    v_dot -= R * (rotor_drag_ * Vec3(R.transpose() * (v_W - environment.wind_W_m_s)));
   d.v = v_dot;
   // q_dot = 1/2 q (x) (0, w). qv entry by entry: a pair load of (x, y) would straddle the two
   // pair stores that wrote q (a store-forwarding stall).
@@ -137,7 +139,7 @@ TruthModel::Blocks TruthModel::derivative(const Blocks& x, const RotorWrench& wr
   d.q[0] = -0.5 * qv.dot(w_B);
   d.q.tail<3>() = 0.5 * (q[0] * w_B + qv.cross(w_B));
   const Vec3 torque = wrench.torque_B_Nm + environment.torque_disturbance_B_Nm -
-                      w_B.cross(vehicle_.inertia_kgm2 * w_B);
+                      w_B.cross(inertia_ * w_B);
   d.w = inertia_inverse_ * torque;
   return d;
 }
@@ -157,7 +159,7 @@ Vec3 TruthModel::specificForceB(const RigidBodyState& x, double thrust_N,
                                 const Vec3& wind_W_m_s) const {
   const Mat3 R = x.q_WB.toRotationMatrix();
   return Vec3(0.0, 0.0, thrust_N * mass_inverse_) -
-         vehicle_.rotor_drag_per_s * (R.transpose() * (x.v_W - wind_W_m_s));
+         rotor_drag_ * Vec3(R.transpose() * (x.v_W - wind_W_m_s));
 }
 
 Vec4 TruthModel::clampRotorCommand(const Vec4& command_rad_s) const {
@@ -221,7 +223,10 @@ TruthStepper::RotorProfile TruthStepper::rotorProfile(const Vec4& speed_rad_s,
   return p;
 }
 
-void TruthStepper::step(TruthState& x, const Vec4& rotor_command_rad_s,
+// Flattened: with the four RK4 stages inlined, the stage states stay in registers. As calls,
+// each stage state went through memory, written in pairs and read back in other pairs (store-
+// forwarding stalls); the arithmetic is the same.
+[[gnu::flatten]] void TruthStepper::step(TruthState& x, const Vec4& rotor_command_rad_s,
                         const TruthEnvironment& environment) const {
   const RotorProfile rotors = rotorProfile(x.rotor_speed_rad_s,
                                            model_.clampRotorCommand(rotor_command_rad_s));

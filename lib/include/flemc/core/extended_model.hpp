@@ -4,6 +4,7 @@
 // and explicit disturbance inputs d_B (angular acceleration) and a_d_W (linear acceleration):
 //   x_dot = f(x) + G(x) u_bar + G_d(x) d_B + G_a a_d_W.
 
+#include "flemc/core/diagonal_aware_mat3.hpp"
 #include "flemc/core/types.hpp"
 
 namespace flemc {
@@ -32,9 +33,10 @@ struct ExtendedDisturbance {
   Vec3 a_d_W = Vec3::Zero();  ///< linear-acceleration disturbance [m/s^2]
 };
 
-/// h_g = J^-1 (w x J w) [rad/s^2], the gyroscopic angular acceleration (any scalar type).
-template <typename Scalar>
-Vec3T<Scalar> gyroscopicAcceleration(const Mat3T<Scalar>& J, const Mat3T<Scalar>& J_inv,
+/// h_g = J^-1 (w x J w) [rad/s^2], the gyroscopic angular acceleration (any scalar type; J and
+/// J_inv as Mat3T<Scalar>, or as DiagonalAwareMat3 for double).
+template <typename Scalar, typename InertiaMatrix = Mat3T<Scalar>>
+Vec3T<Scalar> gyroscopicAcceleration(const InertiaMatrix& J, const InertiaMatrix& J_inv,
                                      const Vec3T<Scalar>& w_B) {
   const Vec3T<Scalar> Jw = J * w_B;
   return J_inv * w_B.cross(Jw);
@@ -66,12 +68,15 @@ class ExtendedModel {
   /// h_g = J^-1 (w x J w) [rad/s^2].
   Vec3 gyroscopicTerm(const Vec3& w_B) const;
 
-  const Mat3& inertia() const { return J_; }
-  const Mat3& inertiaInverse() const { return J_inv_; }
+  const Mat3& inertia() const { return J_.matrix(); }
+  const Mat3& inertiaInverse() const { return J_inv_.matrix(); }
+  /// The same for products J v, J^-1 v in the hot loops (diagonal inertia: 3 multiplications).
+  const DiagonalAwareMat3& inertiaOperator() const { return J_; }
+  const DiagonalAwareMat3& inertiaInverseOperator() const { return J_inv_; }
 
  private:
-  Mat3 J_;
-  Mat3 J_inv_;
+  DiagonalAwareMat3 J_;
+  DiagonalAwareMat3 J_inv_;
 };
 
 }  // namespace flemc

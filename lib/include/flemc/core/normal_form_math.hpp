@@ -35,12 +35,13 @@ RowVec3T<Scalar> headingRateRow(const EulerXyzTrigT<Scalar>& trig) {
 }
 
 /// B_r, h_r, b_psi, h_psi, h_g at the state (angles via trig, R_WB = R(trig), w_B, zeta, chi).
-/// Report eqs. (fl_heading2), (fl_com2), (fl_final2). Needs c_theta != 0.
-template <typename Scalar>
+/// Report eqs. (fl_heading2), (fl_com2), (fl_final2). Needs c_theta != 0. J and J_inv as in
+/// gyroscopicAcceleration.
+template <typename Scalar, typename InertiaMatrix = Mat3T<Scalar>>
 NormalFormTermsT<Scalar> normalFormMath(const EulerXyzTrigT<Scalar>& trig,
                                         const Mat3T<Scalar>& R_WB, const Vec3T<Scalar>& w_B,
                                         const Scalar& zeta, const Scalar& chi,
-                                        const Mat3T<Scalar>& J, const Mat3T<Scalar>& J_inv) {
+                                        const InertiaMatrix& J, const InertiaMatrix& J_inv) {
   NormalFormTermsT<Scalar> out;
   out.h_g = gyroscopicAcceleration<Scalar>(J, J_inv, w_B);
   const Scalar& wx = w_B[0];

@@ -9,6 +9,7 @@
 // each rotor speed follows one exponential and the RK4 stages see its exact value).
 // Everything is fixed-size; nothing allocates after construction.
 
+#include "flemc/core/diagonal_aware_mat3.hpp"
 #include "flemc/core/types.hpp"
 #include "flemc/core/vehicle.hpp"
 
@@ -87,7 +88,9 @@ class TruthModel {
   bool has_rotor_drag_ = false;
   Mat4 allocation_;
   Mat4 allocation_inverse_;
-  Mat3 inertia_inverse_;
+  DiagonalAwareMat3 inertia_;
+  DiagonalAwareMat3 inertia_inverse_;
+  DiagonalAwareMat3 rotor_drag_;
   double mass_inverse_ = 0.0;
 };
 
