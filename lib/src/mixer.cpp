@@ -14,13 +14,13 @@ namespace {
 constexpr double kSingularPivotRatio = 1e-12;
 
 /// Largest s in [0, 1] with lo <= base + s dir <= hi entrywise; base is inside the box.
+/// Branch-free: near hover the signs of dir flip with the sensor noise, and a branch on them
+/// would be mispredicted about half the time. An entry that does not move (dir = 0) sets no limit.
 double largestFeasibleScale(const Vec4& base, const Vec4& dir, double lo, double hi) {
-  double s = 1.0;
-  for (int i = 0; i < kNumRotors; ++i) {
-    if (dir[i] > 0.0) s = std::min(s, (hi - base[i]) / dir[i]);
-    if (dir[i] < 0.0) s = std::min(s, (lo - base[i]) / dir[i]);
-  }
-  return std::max(s, 0.0);
+  const Eigen::Array4d d = dir.array();
+  const Eigen::Array4d room = (d > 0.0).select(hi - base.array(), lo - base.array());
+  const Eigen::Array4d limit = (d != 0.0).select(room / d, Eigen::Array4d::Ones());
+  return std::max(std::min(1.0, limit.minCoeff()), 0.0);
 }
 
 }  // namespace
