@@ -36,15 +36,14 @@ ExtendedInput decouple(const NormalFormTerms& nf, double zeta, const Vec4& w, bo
 /// The attitude now from a sample age_s old: the predictors compensate the latency of what
 /// they estimate, but the decoupling matrix and the known terms need this step's attitude, so
 /// the held sample is rotated on by the newest body rate over its age (exact for a constant
-/// rate). The angles with their sines and cosines.
-EulerXyzResult attitudeNow(const Mat3& R_WB_sample, const Vec3& euler_xyz_sample,
-                           const EulerXyzTrigT<double>& trig_sample, const Vec3& w_B,
-                           double age_s) {
+/// rate). The heading with the sines and cosines of the three angles.
+HeadingTrigResult attitudeNow(const Mat3& R_WB_sample, const HeadingTrigResult& sample,
+                              const Vec3& w_B, double age_s) {
   const Vec3 rotation_B = w_B * age_s;
   const double angle = rotation_B.norm();
-  if (!(angle > 0.0)) return {euler_xyz_sample, trig_sample, false};
+  if (!(angle > 0.0)) return sample;
   const Mat3 R_now = R_WB_sample * Eigen::AngleAxisd(angle, rotation_B / angle).toRotationMatrix();
-  return eulerXyzFromRotation(R_now);
+  return headingTrigFromRotation(R_now);
 }
 
 /// Quaternions shorter than this are not attitudes (a sensor glitch), not normalised.
@@ -88,21 +87,20 @@ void FlEmcController::reset(const FlatReference& reference) {
   have_attitude_ = have_gyro_ = have_accel_ = false;
   zeta_ = kGravity;
   chi_ = 0.0;
-  euler_xyz_.setZero();
-  euler_trig_ = {};
+  Vec3 euler_xyz = Vec3::Zero();
   gyro_B_.setZero();
   accel_B_.setZero();
   if (start.status == DomainStatus::kInside) {
     zeta_ = start.x.zeta;
     chi_ = start.x.chi;
-    euler_xyz_ = start.x.euler_xyz;
-    euler_trig_ = eulerXyzTrig(euler_xyz_);
+    euler_xyz = start.x.euler_xyz;
     gyro_B_ = start.x.w_B;
     accel_B_ = Vec3(0.0, 0.0, start.x.zeta);
   }
   zeta_ = std::clamp(zeta_, zeta_min_, zeta_max_);
   zeta_held_ = zeta_;
-  R_WB_ = rotationFromEulerXyz(euler_xyz_);
+  attitude_ = {euler_xyz.z(), eulerXyzTrig(euler_xyz), false};
+  R_WB_ = rotationFromEulerXyz(euler_xyz);
   history_.fill(StepSample{zeta_, zeta_held_, chi_, R_WB_, gyro_B_, accel_B_, false, false});
   history_newest_ = 0;
   // Until the first valid step, the command that flies the reference's start.
@@ -121,9 +119,7 @@ FlEmcController::Fresh FlEmcController::holdMeasurements(const Measurements& m) 
   fresh.position = m.has_position && m.p_W.allFinite();
   if (m.has_attitude && m.q_WB.coeffs().allFinite() && m.q_WB.norm() > kMinQuaternionNorm) {
     R_WB_ = m.q_WB.normalized().toRotationMatrix();
-    const EulerXyzResult euler = eulerXyzFromRotation(R_WB_);
-    euler_xyz_ = euler.xyz;
-    euler_trig_ = euler.trig;
+    attitude_ = headingTrigFromRotation(R_WB_);
     have_attitude_ = fresh.attitude = true;
   }
   if (m.has_gyro && m.gyro_B.allFinite()) {
@@ -159,7 +155,7 @@ void FlEmcController::seed(const Measurements& m, const Fresh& fresh,
   const FlatOutputs y_psi = referenceFor(kPsi);
   EmcVector x0 = EmcVector::Zero(channelDesign(kPsi).model().num_states);
   x0.head(kYawChainOrder) << y_psi.psi, y_psi.psi_rate;
-  if (have_attitude_) x0(0) = y_psi.psi + remainderTwoPi(euler_xyz_.z() - y_psi.psi);
+  if (have_attitude_) x0(0) = y_psi.psi + remainderTwoPi(attitude_.psi - y_psi.psi);
   channels_[kPsi].reset(channelDesign(kPsi), x0);
   seeded_ = true;
 }
@@ -185,18 +181,17 @@ RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& 
   if (!reference_finite) return holdLastCommand();
   if (!seeded_) seed(m, fresh, reference);
 
-  // The sines and cosines of the attitude come with it (read off R, eulerXyzFromRotation).
-  const EulerXyzResult attitude =
-      have_attitude_ ? attitudeNow(R_WB_, euler_xyz_, euler_trig_, gyro_B_,
-                                   design_.delays().yaw[0] * design_.step_s())
-                     : EulerXyzResult{euler_xyz_, euler_trig_, false};
-  ExtendedState x;
-  x.euler_xyz = attitude.xyz;
+  // The sines and cosines of the attitude come with it (read off R, headingTrigFromRotation).
+  AttitudeRateState x;
+  x.trig = have_attitude_ ? attitudeNow(R_WB_, attitude_, gyro_B_,
+                                        design_.delays().yaw[0] * design_.step_s())
+                                .trig
+                          : attitude_.trig;
   x.w_B = gyro_B_;
   x.zeta = zeta_;
   x.chi = chi_;
-  const EulerXyzTrigT<double>& trig = attitude.trig;
-  const NormalFormResult normal_form = normalForm(model_, x, trig);
+  const EulerXyzTrigT<double>& trig = x.trig;
+  const NormalFormResult normal_form = normalForm(model_, x);
   if (normal_form.status != DomainStatus::kInside) return holdLastCommand();
   const NormalFormTerms& nf = normal_form.terms;
   const bool cancel = design_.options().cancel_known_terms;
@@ -222,18 +217,18 @@ RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& 
   // B_r u_bar + h over the step is its mid-step value to O(T^2). One explicit predictor pass
   // (start-of-step u_bar, then the mid-step terms) is enough for that order.
   ExtendedInput u_bar = decouple(nf, x.zeta, w, cancel);
-  NormalFormResult mid_form = normal_form;
+  const NormalFormTerms* mid_terms = &nf;  // the start's terms if the mid-step leaves D
+  NormalFormResult at_mid;
   {
-    ExtendedState x_mid = x;
+    AttitudeRateState x_mid = x;
     const Vec3 euler_step = 0.5 * T * (eulerXyzRateMatrix(trig) * x.w_B);
-    x_mid.euler_xyz += euler_step;
+    x_mid.trig = eulerXyzTrigAfterStep(trig, euler_step);
     x_mid.w_B += 0.5 * T * (u_bar.u_B - nf.h_g);
     x_mid.zeta += 0.5 * T * x.chi + T * T / 8.0 * u_bar.u1_ddot;
     x_mid.chi += 0.5 * T * u_bar.u1_ddot;
-    const NormalFormResult at_mid =
-        normalForm(model_, x_mid, eulerXyzTrigAfterStep(trig, euler_step));
+    at_mid = normalForm(model_, x_mid);
     if (at_mid.status == DomainStatus::kInside) {
-      mid_form = at_mid;
+      mid_terms = &at_mid.terms;
       u_bar = decouple(at_mid.terms, x_mid.zeta, w, cancel);
     }
   }
@@ -259,14 +254,14 @@ RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& 
       clamped ? 0.5 * (zeta_ + zeta_next) : zeta_ + 0.5 * T * chi_ + T * T / 6.0 * u1_ddot;
 
   // 5. Torque and mixer.
-  const Vec3 torque_B = vehicle_.inertia_kgm2 * u_B;
+  const Vec3 torque_B = model_.inertiaOperator() * u_B;  // the model's J is the vehicle's
   const MixerResult mix = mixer_.mix(vehicle_.mass_kg * zeta_mean, torque_B);
   if (!mix.rotor_speeds_rad_s.allFinite()) return holdLastCommand();
 
   Vec4 w_realised = w;
   if (mix.saturated() || clamped) {
-    const Vec3 u_realised = model_.inertiaInverse() * mix.torque_B_Nm;
-    const NormalFormTerms& nf_mid = mid_form.terms;
+    const Vec3 u_realised = model_.inertiaInverseOperator() * mix.torque_B_Nm;
+    const NormalFormTerms& nf_mid = *mid_terms;
     w_realised.head<3>() = nf_mid.B_r * Vec3(u1_ddot_realised, u_realised.x(), u_realised.y()) +
                            (cancel ? nf_mid.h_r : Vec3::Zero());
     w_realised[kPsi] = nf_mid.b_psi.dot(u_realised) + (cancel ? nf_mid.h_psi : 0.0);
@@ -328,13 +323,13 @@ RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& 
     const int d_eta = d.yaw[1];
     const EulerXyzTrigT<double> trig_eta =
         d_eta == d.attitude_sensor
-            ? euler_trig_
-            : eulerXyzFromRotation(partOf(d_eta, d.attitude_sensor).R_WB).trig;
+            ? attitude_.trig
+            : headingTrigFromRotation(partOf(d_eta, d.attitude_sensor).R_WB).trig;
     const double eta_measured =
         d_eta == 0 ? nf.b_psi.dot(gyro_B_)
                    : headingRateRow(trig_eta).dot(partOf(d_eta, d.gyro_sensor).gyro_B);
     const std::array<double, kYawChainOrder> value{
-        psi_hat + remainderTwoPi(euler_xyz_.z() - psi_hat), eta_measured};
+        psi_hat + remainderTwoPi(attitude_.psi - psi_hat), eta_measured};
     const std::array<bool, kYawChainOrder> is_fresh{
         fresh.attitude, partOf(d_eta, d.gyro_sensor).gyro_fresh && have_attitude_};
     EmcOutputVector y_out(model.num_outputs);

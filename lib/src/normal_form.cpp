@@ -52,11 +52,18 @@ FlatState FlatState::unpack(const Vec14& z) {
   return s;
 }
 
+Mat4 NormalFormTerms::E() const {
+  Mat4 e = Mat4::Zero();
+  e.topLeftCorner<3, 3>() = B_r;
+  e.bottomRightCorner<1, 3>() = b_psi;
+  return e;
+}
+
 Vec4 NormalFormTerms::flatAccelerations(const ExtendedInput& u) const {
   const Vec4 u_bar(u.u1_ddot, u.u_B[0], u.u_B[1], u.u_B[2]);
   Vec4 h;
   h << h_r, h_psi;
-  return E * u_bar + h;
+  return E() * u_bar + h;
 }
 
 DomainStatus checkDomain(const ExtendedState& x) {
@@ -88,31 +95,53 @@ NormalFormResult normalForm(const ExtendedModel& model, const ExtendedState& x) 
   return normalForm(model, x, eulerXyzTrig(x.euler_xyz));
 }
 
-NormalFormResult normalForm(const ExtendedModel& model, const ExtendedState& x,
-                            const EulerXyzTrigT<double>& trig) {
+namespace {
+
+/// The terms at a state inside D (checked by the caller); kNonFinite if one overflowed.
+NormalFormResult termsInside(const ExtendedModel& model, const EulerXyzTrigT<double>& trig,
+                             const Vec3& w_B, double zeta, double chi) {
   NormalFormResult out;
-  out.status = checkDomain(x, trig);
-  if (out.status != DomainStatus::kInside) {
-    return out;
-  }
   const Mat3 R = rotationFromEulerXyzTrig(trig);
   const NormalFormTermsT<double> t = normalFormMath<double>(
-      trig, R, x.w_B, x.zeta, x.chi, model.inertia(), model.inertiaInverse());
+      trig, R, w_B, zeta, chi, model.inertiaOperator(), model.inertiaInverseOperator());
   NormalFormTerms terms;
   terms.B_r = t.B_r;
   terms.h_r = t.h_r;
   terms.b_psi = t.b_psi;
   terms.h_psi = t.h_psi;
   terms.h_g = t.h_g;
-  terms.E.setZero();
-  terms.E.topLeftCorner<3, 3>() = t.B_r;
-  terms.E.bottomRightCorner<1, 3>() = t.b_psi;
-  if (!terms.E.allFinite() || !terms.h_r.allFinite() || !std::isfinite(terms.h_psi)) {
+  // E's entries are B_r's and b_psi's (and zeros).
+  if (!terms.B_r.allFinite() || !terms.b_psi.allFinite() || !terms.h_r.allFinite() ||
+      !std::isfinite(terms.h_psi)) {
     out.status = DomainStatus::kNonFinite;
     return out;
   }
   out.terms = terms;
   return out;
+}
+
+bool finite(const EulerXyzTrigT<double>& t) {
+  return std::isfinite(t.s_phi) && std::isfinite(t.c_phi) && std::isfinite(t.s_theta) &&
+         std::isfinite(t.c_theta) && std::isfinite(t.s_psi) && std::isfinite(t.c_psi);
+}
+
+}  // namespace
+
+NormalFormResult normalForm(const ExtendedModel& model, const ExtendedState& x,
+                            const EulerXyzTrigT<double>& trig) {
+  const DomainStatus status = checkDomain(x, trig);
+  if (status != DomainStatus::kInside) return {status, {}};
+  return termsInside(model, trig, x.w_B, x.zeta, x.chi);
+}
+
+NormalFormResult normalForm(const ExtendedModel& model, const AttitudeRateState& x) {
+  if (!(finite(x.trig) && x.w_B.allFinite() && std::isfinite(x.zeta) && std::isfinite(x.chi))) {
+    return {DomainStatus::kNonFinite, {}};
+  }
+  if (x.zeta <= kMinZeta) return {DomainStatus::kThrustTooSmall, {}};
+  if (!(x.trig.c_theta >= kMinDomainCos)) return {DomainStatus::kPitchSingular, {}};
+  if (!(x.trig.c_phi >= kMinDomainCos)) return {DomainStatus::kRollSingular, {}};
+  return termsInside(model, x.trig, x.w_B, x.zeta, x.chi);
 }
 
 FlatStateResult toFlatState(const ExtendedState& x) {

@@ -37,9 +37,31 @@ Mat3 rotationZ(double angle) {
 
 Mat3 rotationFromEulerXyz(const Vec3& xyz) { return rotationFromEulerXyzTrig(eulerXyzTrig(xyz)); }
 
+namespace {
+
+/// Off the lock (c_theta = hypot(R(0,0), R(0,1)) >= kEulerSingularCos): row 0 of R is
+/// [c_theta c_psi, -c_theta s_psi, s_theta], column 2 [s_theta, -s_phi c_theta, c_phi c_theta];
+/// divided by c_theta, the sines and cosines.
+EulerXyzTrigT<double> trigOffLock(const Mat3& R, double c_theta) {
+  const double inv_c_theta = 1.0 / c_theta;
+  EulerXyzTrigT<double> trig;
+  trig.s_theta = R(0, 2);
+  trig.c_theta = c_theta;
+  trig.s_phi = -R(1, 2) * inv_c_theta;
+  trig.c_phi = R(2, 2) * inv_c_theta;
+  trig.s_psi = -R(0, 1) * inv_c_theta;
+  trig.c_psi = R(0, 0) * inv_c_theta;
+  return trig;
+}
+
+/// psi off the lock: R(0,1) = -c_theta s_psi, R(0,0) = c_theta c_psi with c_theta > 0.
+double headingOffLock(const Mat3& R) { return std::atan2(-R(0, 1), R(0, 0)); }
+
+}  // namespace
+
 EulerXyzResult eulerXyzFromRotation(const Mat3& R) {
-  // R(0,2) = s_theta, R(0,0) = c_theta c_psi, R(0,1) = -c_theta s_psi, R(1,2) = -s_phi c_theta,
-  // R(2,2) = c_phi c_theta. atan2 with the hypot keeps theta accurate right up to the lock.
+  // R(0,2) = s_theta, R(1,2) = -s_phi c_theta, R(2,2) = c_phi c_theta. atan2 with the hypot keeps
+  // theta accurate right up to the lock.
   EulerXyzResult out;
   const double c_theta = std::hypot(R(0, 0), R(0, 1));
   out.xyz[1] = std::atan2(R(0, 2), c_theta);
@@ -54,17 +76,18 @@ EulerXyzResult eulerXyzFromRotation(const Mat3& R) {
     return out;
   }
   out.xyz[0] = std::atan2(-R(1, 2), R(2, 2));
-  out.xyz[2] = std::atan2(-R(0, 1), R(0, 0));
-  // Row 0 is [c_theta c_psi, -c_theta s_psi, s_theta], column 2 [s_theta, -s_phi c_theta,
-  // c_phi c_theta]: divided by c_theta (>= kEulerSingularCos here), the sines and cosines.
-  const double inv_c_theta = 1.0 / c_theta;
-  out.trig.s_theta = R(0, 2);
-  out.trig.c_theta = c_theta;
-  out.trig.s_phi = -R(1, 2) * inv_c_theta;
-  out.trig.c_phi = R(2, 2) * inv_c_theta;
-  out.trig.s_psi = -R(0, 1) * inv_c_theta;
-  out.trig.c_psi = R(0, 0) * inv_c_theta;
+  out.xyz[2] = headingOffLock(R);
+  out.trig = trigOffLock(R, c_theta);
   return out;
+}
+
+HeadingTrigResult headingTrigFromRotation(const Mat3& R) {
+  const double c_theta = std::hypot(R(0, 0), R(0, 1));
+  if (c_theta < kEulerSingularCos) {
+    const EulerXyzResult lock = eulerXyzFromRotation(R);  // rare: the lock's own convention
+    return {lock.xyz[2], lock.trig, true};
+  }
+  return {headingOffLock(R), trigOffLock(R, c_theta), false};
 }
 
 EulerXyzTrigT<double> eulerXyzTrigAfterStep(const EulerXyzTrigT<double>& t, const Vec3& delta) {

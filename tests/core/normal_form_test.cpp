@@ -136,10 +136,10 @@ TEST(NormalForm, DeterminantOfEIsZetaSquared) {
     const NormalFormResult nf = normalForm(model, x);
     ASSERT_EQ(nf.status, DomainStatus::kInside);
     const double zeta2 = x.zeta * x.zeta;
-    EXPECT_NEAR(nf.terms.E.determinant(), zeta2, kDetRelTol * zeta2) << "sample " << i;
+    EXPECT_NEAR(nf.terms.E().determinant(), zeta2, kDetRelTol * zeta2) << "sample " << i;
     // Structure of E: [[B_r, 0], [0, b_psi_x, b_psi_y, 1]] with b_psi = [-t c_psi, t s_psi, 1].
-    EXPECT_EQ(nf.terms.E.block(0, 3, 3, 1), Vec3::Zero());
-    EXPECT_EQ(nf.terms.E(3, 0), 0.0);
+    EXPECT_EQ(nf.terms.E().block(0, 3, 3, 1), Vec3::Zero());
+    EXPECT_EQ(nf.terms.E()(3, 0), 0.0);
     const double t = std::tan(x.euler_xyz[1]);
     const RowVec3 b(-t * std::cos(x.euler_xyz[2]), t * std::sin(x.euler_xyz[2]), 1.0);
     EXPECT_LT((nf.terms.b_psi - b).norm(), kRoundTripRelTol * (1.0 + b.norm()));
@@ -187,8 +187,53 @@ ExtendedState insideState() {
 
 void expectAllOutputsFinite(const ExtendedModel& model, const ExtendedState& x) {
   const NormalFormResult nf = normalForm(model, x);
-  EXPECT_TRUE(nf.terms.E.allFinite() && nf.terms.h_r.allFinite() && std::isfinite(nf.terms.h_psi));
+  EXPECT_TRUE(nf.terms.E().allFinite() && nf.terms.h_r.allFinite() &&
+              std::isfinite(nf.terms.h_psi));
   EXPECT_TRUE(toFlatState(x).z.pack().allFinite());
+}
+
+/// The state as the controller holds it: the attitude by the sines and cosines only.
+AttitudeRateState attitudeRateOf(const ExtendedState& x) {
+  return {eulerXyzTrig(x.euler_xyz), x.w_B, x.zeta, x.chi};
+}
+
+// Inside D (angles in their principal ranges) the trig-only entry point gives the same terms, bit
+// for bit; outside it reports the same status, also for the boundary cases of the tests below.
+TEST(NormalFormDomain, TrigOnlyStateMatchesTheAngleState) {
+  const ExtendedModel model(Vec3(0.007, 0.007, 0.012).asDiagonal());
+  test::FlSampler sampler(23);
+  for (int i = 0; i < kNumSamples; ++i) {
+    const ExtendedState x = sampler.state();
+    const NormalFormResult angles = normalForm(model, x);
+    const NormalFormResult trig = normalForm(model, attitudeRateOf(x));
+    ASSERT_EQ(angles.status, DomainStatus::kInside);
+    ASSERT_EQ(trig.status, DomainStatus::kInside);
+    EXPECT_EQ(trig.terms.B_r, angles.terms.B_r) << "sample " << i;
+    EXPECT_EQ(trig.terms.h_r, angles.terms.h_r) << "sample " << i;
+    EXPECT_EQ(trig.terms.b_psi, angles.terms.b_psi) << "sample " << i;
+    EXPECT_EQ(trig.terms.h_psi, angles.terms.h_psi) << "sample " << i;
+    EXPECT_EQ(trig.terms.h_g, angles.terms.h_g) << "sample " << i;
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const double a : {pi / 2, pi / 2 - 0.5 * kMinDomainCos, pi / 2 + 1e-6, 2.0}) {
+    for (const double sign : {1.0, -1.0}) {
+      ExtendedState pitch = insideState();
+      pitch.euler_xyz[1] = sign * a;
+      EXPECT_EQ(normalForm(model, attitudeRateOf(pitch)).status, DomainStatus::kPitchSingular);
+      ExtendedState roll = insideState();
+      roll.euler_xyz[0] = sign * a;
+      EXPECT_EQ(normalForm(model, attitudeRateOf(roll)).status, DomainStatus::kRollSingular);
+    }
+  }
+  AttitudeRateState low = attitudeRateOf(insideState());
+  low.zeta = kMinZeta;
+  EXPECT_EQ(normalForm(model, low).status, DomainStatus::kThrustTooSmall);
+  AttitudeRateState bad = low;  // NaN wins over another violation
+  bad.trig.c_phi = nan;
+  EXPECT_EQ(normalForm(model, bad).status, DomainStatus::kNonFinite);
+  bad = attitudeRateOf(insideState());
+  bad.w_B.y() = nan;
+  EXPECT_EQ(normalForm(model, bad).status, DomainStatus::kNonFinite);
 }
 
 TEST(NormalFormDomain, ThrustAtOrBelowZeroIsReported) {

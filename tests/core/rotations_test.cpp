@@ -97,6 +97,32 @@ TEST(Rotations, XyzRoundTripRandomRotations) {
   }
 }
 
+// The controller's cheaper read of R: the same heading and trig, bit for bit, on and off the lock.
+TEST(Rotations, HeadingTrigIsEulerXyzWithoutPhiAndTheta) {
+  std::mt19937_64 rng(14);
+  std::normal_distribution<double> normal;
+  const auto expectSame = [](const Mat3& R) {
+    const EulerXyzResult e = eulerXyzFromRotation(R);
+    const HeadingTrigResult h = headingTrigFromRotation(R);
+    EXPECT_EQ(h.psi, e.xyz[2]);
+    EXPECT_EQ(h.singular, e.singular);
+    EXPECT_EQ(h.trig.s_phi, e.trig.s_phi);
+    EXPECT_EQ(h.trig.c_phi, e.trig.c_phi);
+    EXPECT_EQ(h.trig.s_theta, e.trig.s_theta);
+    EXPECT_EQ(h.trig.c_theta, e.trig.c_theta);
+    EXPECT_EQ(h.trig.s_psi, e.trig.s_psi);
+    EXPECT_EQ(h.trig.c_psi, e.trig.c_psi);
+  };
+  for (int i = 0; i < 1000; ++i) {
+    expectSame(rotationFromWxyz(Vec4(normal(rng), normal(rng), normal(rng), normal(rng))));
+  }
+  for (const double theta : {pi / 2, -pi / 2}) {
+    const Mat3 lock = rotationFromEulerXyz(Vec3(0.3, theta, -0.4));
+    ASSERT_TRUE(headingTrigFromRotation(lock).singular);
+    expectSame(lock);
+  }
+}
+
 TEST(Rotations, XyzNearAndAtGimbalLock) {
   const std::array<double, 2> signs{1.0, -1.0};
   for (const double sign : signs) {

@@ -109,8 +109,7 @@ class FlEmcController final : public Controller {
   double chi_ = 0.0;
   double zeta_held_ = kGravity;  ///< thrust / m^ the rotors were commanded over the last step
   Mat3 R_WB_ = Mat3::Identity();
-  Vec3 euler_xyz_ = Vec3::Zero();
-  EulerXyzTrigT<double> euler_trig_;  ///< sines and cosines of euler_xyz_
+  HeadingTrigResult attitude_;  ///< psi and the Euler sines and cosines of R_WB_
   Vec3 gyro_B_ = Vec3::Zero();
   Vec3 accel_B_ = Vec3::Zero();
   bool have_attitude_ = false;

@@ -31,9 +31,11 @@ struct NormalFormTerms {
   Vec3 h_r = Vec3::Zero();         ///< known position nonlinearity [m/s^4]
   RowVec3 b_psi = RowVec3::Zero(); ///< [-t_theta c_psi, t_theta s_psi, 1]
   double h_psi = 0.0;              ///< known heading nonlinearity [rad/s^2]
-  Mat4 E = Mat4::Zero();           ///< decoupling matrix, det E = zeta^2
   Vec3 h_g = Vec3::Zero();         ///< gyroscopic term J^-1 (w x J w) [rad/s^2]
 
+  /// The decoupling matrix E = [[B_r, 0], [0, b_psi]] (det E = zeta^2), assembled on demand:
+  /// the controller works with its blocks and never needs the 4x4 matrix.
+  Mat4 E() const;
   /// E u_bar + [h_r; h_psi] = [r^(4); psi''] without disturbances.
   Vec4 flatAccelerations(const ExtendedInput& u) const;
 };
@@ -53,6 +55,21 @@ NormalFormResult normalForm(const ExtendedModel& model, const ExtendedState& x);
 /// and cosines are most of the cost).
 NormalFormResult normalForm(const ExtendedModel& model, const ExtendedState& x,
                             const EulerXyzTrigT<double>& trig);
+
+/// The attitude part of the state without the angles phi, theta (the normal form needs only
+/// their sines and cosines, and psi not at all).
+struct AttitudeRateState {
+  EulerXyzTrigT<double> trig;  ///< of [phi, theta, psi]
+  Vec3 w_B = Vec3::Zero();     ///< [rad/s]
+  double zeta = 0.0;           ///< [m/s^2]
+  double chi = 0.0;            ///< [m/s^3]
+};
+/// The normal form of a state given by its attitude's sines and cosines (a controller that holds
+/// R): the domain is decided by the cosines, c_theta and c_phi >= kMinDomainCos, which for angles
+/// in their principal ranges ([-pi/2, pi/2] and (-pi, pi]) is checkDomain's test. Status in
+/// checkDomain's order: kNonFinite, kThrustTooSmall, kPitchSingular, kRollSingular; the terms are
+/// normalForm's.
+NormalFormResult normalForm(const ExtendedModel& model, const AttitudeRateState& x);
 
 struct FlatStateResult {
   DomainStatus status = DomainStatus::kInside;  ///< z valid only when kInside (else zero)

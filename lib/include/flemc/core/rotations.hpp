@@ -71,6 +71,16 @@ struct EulerXyzResult {
 };
 EulerXyzResult eulerXyzFromRotation(const Mat3& R);
 
+/// The heading psi = xyz[2] and the trig of eulerXyzFromRotation (the same numbers), without the
+/// atan2 of phi and theta: what a controller holding R needs (the FL domain is decided by the
+/// cosines, the rest of the attitude enters only through trig).
+struct HeadingTrigResult {
+  double psi = 0.0;  ///< [rad], in [-pi, pi]
+  EulerXyzTrigT<double> trig;
+  bool singular = false;
+};
+HeadingTrigResult headingTrigFromRotation(const Mat3& R);
+
 /// The report's A(theta): d/dt [phi, theta, psi] = A * w_B. Defined for |theta| < pi/2; the caller
 /// checks the domain (this function does not).
 Mat3 eulerXyzRateMatrix(const Vec3& xyz);
