@@ -153,7 +153,8 @@ SimulationResult ClosedLoopSimulator::run(Controller& controller, const FlatRefe
   SimulationResult result;
   MetricsAccumulator metrics;
   Vec3 wind_W = wind_.windW();  // the wind over the next physics step
-  sensors_.sample(0.0, x, model, wind_W);
+  RotorWrench rotor_wrench = model.rotorWrench(x.rotor_speed_rad_s);  // at the state x
+  sensors_.sample(0.0, x, rotor_wrench, model, wind_W);
   FlatOutputs y = reference.sample(0.0);
   Mat3 R_WB = x.body.q_WB.toRotationMatrix();  // of the state at the control instant
   long physics_index = 0;
@@ -174,7 +175,7 @@ SimulationResult ClosedLoopSimulator::run(Controller& controller, const FlatRefe
     const double position_error_m = (x.body.p_W - y.r_W).norm();
     const double psi = headingXyz(R_WB);
     const double yaw_error_rad = remainderTwoPi(psi - y.psi);
-    const double torque_Nm = model.rotorWrench(x.rotor_speed_rad_s).torque_B_Nm.norm();
+    const double torque_Nm = rotor_wrench.torque_B_Nm.norm();
     if (t_s + kSensorTimeTolerance_s >= scenario_.metrics_start_s)
       metrics.add(position_error_m, yaw_error_rad, R_WB(2, 2), torque_Nm, saturated);
     if (log != nullptr) {
@@ -207,11 +208,12 @@ SimulationResult ClosedLoopSimulator::run(Controller& controller, const FlatRefe
       const double t_physics_s = static_cast<double>(physics_index) * physics_step_s;
       environment.wind_W_m_s = wind_W;
       environment.torque_disturbance_B_Nm = torqueDisturbance(t_physics_s);
-      stepper_.step(x, applied, environment);
+      rotor_wrench = stepper_.step(x, applied, environment, rotor_wrench);
       wind_.advance();
       wind_W = wind_.windW();
       ++physics_index;
-      sensors_.sample(static_cast<double>(physics_index) * physics_step_s, x, model, wind_W);
+      sensors_.sample(static_cast<double>(physics_index) * physics_step_s, x, rotor_wrench, model,
+                      wind_W);
     }
     result.control_steps = k + 1;
     const double t_next_s = (k + 1) * control_period_s;

@@ -101,22 +101,15 @@ namespace {
 NormalFormResult termsInside(const ExtendedModel& model, const EulerXyzTrigT<double>& trig,
                              const Vec3& w_B, double zeta, double chi) {
   NormalFormResult out;
-  const Mat3 R = rotationFromEulerXyzTrig(trig);
-  const NormalFormTermsT<double> t = normalFormMath<double>(
-      trig, R, w_B, zeta, chi, model.inertiaOperator(), model.inertiaInverseOperator());
-  NormalFormTerms terms;
-  terms.B_r = t.B_r;
-  terms.h_r = t.h_r;
-  terms.b_psi = t.b_psi;
-  terms.h_psi = t.h_psi;
-  terms.h_g = t.h_g;
+  static_cast<NormalFormTermsT<double>&>(out.terms) = normalFormMath<double>(
+      trig, rotationFromEulerXyzTrig(trig), w_B, zeta, chi, model.inertiaOperator(),
+      model.inertiaInverseOperator());
+  const NormalFormTerms& t = out.terms;
   // E's entries are B_r's and b_psi's (and zeros).
-  if (!terms.B_r.allFinite() || !terms.b_psi.allFinite() || !terms.h_r.allFinite() ||
-      !std::isfinite(terms.h_psi)) {
-    out.status = DomainStatus::kNonFinite;
-    return out;
+  if (!t.B_r.allFinite() || !t.b_psi.allFinite() || !t.h_r.allFinite() ||
+      !std::isfinite(t.h_psi)) {
+    return {DomainStatus::kNonFinite, {}};
   }
-  out.terms = terms;
   return out;
 }
 

@@ -78,8 +78,10 @@ void SensorSuite::reset(std::uint64_t seed) {
   last_accel_B_.setZero();
 }
 
-void SensorSuite::sample(double t_s, const TruthState& truth, const TruthModel& model,
-                         const Vec3& wind_W_m_s) {
+// Flattened: the noise draws inline.
+[[gnu::flatten]] void SensorSuite::sample(double t_s, const TruthState& truth,
+                                          const RotorWrench& rotor_wrench, const TruthModel& model,
+                                          const Vec3& wind_W_m_s) {
   const RigidBodyState& body = truth.body;
   if (options_.position.enabled && position_clock_.due(t_s)) {
     position_queue_.push(t_s + options_.position.latency_s,
@@ -99,8 +101,7 @@ void SensorSuite::sample(double t_s, const TruthState& truth, const TruthModel& 
                          whiteNoise(options_.gyro.noise_sigma_rad_s, gyro_rng_));
   }
   if (options_.accelerometer.enabled && accel_clock_.due(t_s)) {
-    const double thrust_N = model.rotorWrench(truth.rotor_speed_rad_s).thrust_N;
-    const Vec3 f_B = model.specificForceB(body, thrust_N, wind_W_m_s);
+    const Vec3 f_B = model.specificForceB(body, rotor_wrench.thrust_N, wind_W_m_s);
     accel_queue_.push(t_s + options_.accelerometer.latency_s,
                       f_B + options_.accelerometer.bias_B_m_s2 +
                           whiteNoise(options_.accelerometer.noise_sigma_m_s2, accel_rng_));

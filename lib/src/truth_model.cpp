@@ -226,11 +226,20 @@ TruthStepper::RotorProfile TruthStepper::rotorProfile(const Vec4& speed_rad_s,
 // Flattened: with the four RK4 stages inlined, the stage states stay in registers. As calls,
 // each stage state went through memory, written in pairs and read back in other pairs (store-
 // forwarding stalls); the arithmetic is the same.
-[[gnu::flatten]] void TruthStepper::step(TruthState& x, const Vec4& rotor_command_rad_s,
-                        const TruthEnvironment& environment) const {
+RotorWrench TruthStepper::step(TruthState& x, const Vec4& rotor_command_rad_s,
+                               const TruthEnvironment& environment) const {
+  return step(x, rotor_command_rad_s, environment, model_.rotorWrench(x.rotor_speed_rad_s));
+}
+
+[[gnu::flatten]] RotorWrench TruthStepper::step(TruthState& x, const Vec4& rotor_command_rad_s,
+                                                const TruthEnvironment& environment,
+                                                const RotorWrench& wrench_at_x) const {
   const RotorProfile rotors = rotorProfile(x.rotor_speed_rad_s,
                                            model_.clampRotorCommand(rotor_command_rad_s));
-  const RotorWrench w_start = model_.rotorWrench(rotors.start);
+  // With lagging rotors the step starts at x's rotor speeds, whose wrench the caller has.
+  const RotorWrench w_start = rotors.start == x.rotor_speed_rad_s
+                                  ? wrench_at_x
+                                  : model_.rotorWrench(rotors.start);
   const RotorWrench w_middle = model_.rotorWrench(rotors.middle);
   const RotorWrench w_end = model_.rotorWrench(rotors.end);
 
@@ -254,6 +263,7 @@ TruthStepper::RotorProfile TruthStepper::rotorProfile(const Vec4& speed_rad_s,
   x.body.w_B = combine(k1.w, k2.w, k3.w, k4.w, x0.w);
   x.body.q_WB.normalize();
   x.rotor_speed_rad_s = rotors.end;
+  return w_end;
 }
 
 }  // namespace flemc

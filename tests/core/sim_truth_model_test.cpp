@@ -213,6 +213,46 @@ TEST(SimTruthModel, SpecificForceIsThrustMinusDragInBody) {
   EXPECT_LT((model.specificForceB(RigidBodyState{}, 0.0, Vec3::Zero())).norm(), 1e-15);
 }
 
+// The closed loop hands the stepper the wrench it returned: the same steps, bit for bit, with
+// lagging and with instantaneous rotors (whose steps start at the command, not at x's speeds), and
+// with a full inertia and drag matrix as well as diagonal ones.
+TEST(SimTruthModel, SteppingWithTheReturnedWrenchIsTheSameStep) {
+  for (const double tau_s : {0.03, 0.0}) {
+    for (const bool full_matrices : {false, true}) {
+      Vehicle v = testVehicle();
+      v.motor_time_constant_up_s = v.motor_time_constant_down_s = tau_s;
+      v.rotor_drag_per_s = Vec3(0.3, 0.3, 0.1).asDiagonal();
+      if (full_matrices) {
+        v.inertia_kgm2(0, 1) = v.inertia_kgm2(1, 0) = 2e-4;
+        v.rotor_drag_per_s(0, 2) = v.rotor_drag_per_s(2, 0) = 0.05;
+      }
+      const TruthStepper stepper(v, 1e-3);
+      TruthEnvironment env;
+      env.wind_W_m_s = Vec3(3.0, -1.0, 0.5);
+      TruthState plain, cached;
+      plain.body.v_W = cached.body.v_W = Vec3(1.0, 2.0, -0.5);
+      plain.body.w_B = cached.body.w_B = Vec3(0.5, -1.0, 2.0);
+      plain.rotor_speed_rad_s = cached.rotor_speed_rad_s = Vec4::Constant(v.hoverRotorSpeed());
+      RotorWrench wrench = stepper.model().rotorWrench(cached.rotor_speed_rad_s);
+      for (int i = 0; i < 200; ++i) {
+        // A command that moves every rotor up and down, so both time constants act.
+        const Vec4 command = v.hoverRotorSpeed() * Vec4(1.0 + 0.2 * std::sin(0.1 * i), 0.9,
+                                                        1.1 - 0.1 * std::cos(0.2 * i), 1.0);
+        stepper.step(plain, command, env);
+        wrench = stepper.step(cached, command, env, wrench);
+        ASSERT_EQ(cached.body.p_W, plain.body.p_W) << "step " << i;
+        ASSERT_EQ(cached.body.v_W, plain.body.v_W) << "step " << i;
+        ASSERT_EQ(cached.body.q_WB.coeffs(), plain.body.q_WB.coeffs()) << "step " << i;
+        ASSERT_EQ(cached.body.w_B, plain.body.w_B) << "step " << i;
+        ASSERT_EQ(cached.rotor_speed_rad_s, plain.rotor_speed_rad_s) << "step " << i;
+        const RotorWrench at_end = stepper.model().rotorWrench(cached.rotor_speed_rad_s);
+        ASSERT_EQ(wrench.thrust_N, at_end.thrust_N) << "step " << i;
+        ASSERT_EQ(wrench.torque_B_Nm, at_end.torque_B_Nm) << "step " << i;
+      }
+    }
+  }
+}
+
 TEST(SimTruthModel, RejectsUnphysicalVehicles) {
   Vehicle v = testVehicle();
   v.mass_kg = -1.0;

@@ -7,6 +7,7 @@
 
 #include "flemc/core/extended_model.hpp"
 #include "flemc/core/fl_domain.hpp"
+#include "flemc/core/normal_form_math.hpp"
 #include "flemc/core/rotations.hpp"
 #include "flemc/core/types.hpp"
 
@@ -25,14 +26,8 @@ struct FlatState {
   static FlatState unpack(const Vec14& z);
 };
 
-/// Terms of the normal form at one state.
-struct NormalFormTerms {
-  Mat3 B_r = Mat3::Zero();         ///< R [[0,0,zeta],[0,-zeta,0],[1,0,0]]
-  Vec3 h_r = Vec3::Zero();         ///< known position nonlinearity [m/s^4]
-  RowVec3 b_psi = RowVec3::Zero(); ///< [-t_theta c_psi, t_theta s_psi, 1]
-  double h_psi = 0.0;              ///< known heading nonlinearity [rad/s^2]
-  Vec3 h_g = Vec3::Zero();         ///< gyroscopic term J^-1 (w x J w) [rad/s^2]
-
+/// Terms of the normal form at one state: B_r, h_r, b_psi, h_psi, h_g (normal_form_math.hpp).
+struct NormalFormTerms : NormalFormTermsT<double> {
   /// The decoupling matrix E = [[B_r, 0], [0, b_psi]] (det E = zeta^2), assembled on demand:
   /// the controller works with its blocks and never needs the 4x4 matrix.
   Mat4 E() const;

@@ -136,7 +136,13 @@ class SensorSuite {
   /// Offers the truth at physics time t_s (call at t = 0 and after every physics step); each
   /// sensor that is due takes a sample and queues it for delivery at t_s + latency.
   void sample(double t_s, const TruthState& truth, const TruthModel& model,
-              const Vec3& wind_W_m_s);
+              const Vec3& wind_W_m_s) {
+    sample(t_s, truth, model.rotorWrench(truth.rotor_speed_rad_s), model, wind_W_m_s);
+  }
+  /// The same when the caller has the rotors' wrench at the truth's rotor speeds (the stepper
+  /// returns it): the accelerometer reads its thrust.
+  void sample(double t_s, const TruthState& truth, const RotorWrench& rotor_wrench,
+              const TruthModel& model, const Vec3& wind_W_m_s);
   /// Every sample delivered by time t_s since the previous read; the newest per sensor.
   Measurements read(double t_s);
   /// Newest delivered gyro and accelerometer values (zero before the first), for logging.

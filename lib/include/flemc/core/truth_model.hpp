@@ -102,9 +102,14 @@ class TruthStepper {
 
   /// Advances x by one step with the rotor command held; the command is clamped to the speed
   /// limits. A rotor whose relevant time constant is zero jumps to the command at the start of
-  /// the step (instantaneous rotors).
-  void step(TruthState& x, const Vec4& rotor_command_rad_s,
-            const TruthEnvironment& environment) const;
+  /// the step (instantaneous rotors). Returns the rotors' wrench at the end of the step (that of
+  /// the new x.rotor_speed_rad_s), which the sensors and metrics read next.
+  RotorWrench step(TruthState& x, const Vec4& rotor_command_rad_s,
+                   const TruthEnvironment& environment) const;
+  /// The same when the caller has the wrench at x's rotor speeds (the previous step returned
+  /// it; wrench_at_x must be rotorWrench(x.rotor_speed_rad_s)): one wrench fewer per step.
+  RotorWrench step(TruthState& x, const Vec4& rotor_command_rad_s,
+                   const TruthEnvironment& environment, const RotorWrench& wrench_at_x) const;
 
   double step_s() const { return step_s_; }
   const TruthModel& model() const { return model_; }
