@@ -21,13 +21,18 @@ class SampleClock {
   void reset() { next_index_ = 0; }
   /// True when a sample is due at time t_s; advances the schedule past t_s.
   bool due(double t_s) {
-    if (t_s + kSensorTimeTolerance_s < static_cast<double>(next_index_) * period_s_) return false;
-    // Skip every scheduled instant up to t_s (one sample per physics step at most).
-    next_index_ = static_cast<long>(std::floor((t_s + kSensorTimeTolerance_s) / period_s_)) + 1;
+    const double t_late_s = t_s + kSensorTimeTolerance_s;
+    if (t_late_s < instant(next_index_)) return false;
+    // Skip every scheduled instant up to t_s (one sample per physics step at most): the first
+    // index after it, floor(t / period) + 1, found by the same products as the test above
+    // (usually one step; no division or floor on the simulator's hot path).
+    do ++next_index_; while (instant(next_index_) <= t_late_s);
     return true;
   }
 
  private:
+  double instant(long index) const { return static_cast<double>(index) * period_s_; }
+
   double period_s_;
   long next_index_ = 0;
 };
