@@ -19,16 +19,18 @@ namespace {
 constexpr int kPositionChainOrder = 4;
 constexpr int kYawChainOrder = 2;
 
-/// Solves E(theta, zeta) u_bar = v with v = w - h (cancel) or w, where
-/// B_r = R [[0,0,zeta],[0,-zeta,0],[1,0,0]] gives R's columns as B_r's (c2/zeta, -c1/zeta, c0).
+/// Solves E(theta, zeta) u_bar = v with v = w - h (cancel) or w. B_r = R [[0,0,zeta],[0,-zeta,0],
+/// [1,0,0]] has the columns (c0, c1, c2) = (R e3, -zeta R e2, zeta R e1), so R^T v_r =
+/// (c2 . v_r / zeta, -c1 . v_r / zeta, c0 . v_r) and [zeta u_y, -zeta u_x, u1''] = R^T v_r:
+/// u_x = c1 . v_r / zeta^2, u_y = c2 . v_r / zeta^2 (one division, not four on the update's
+/// critical path).
 ExtendedInput decouple(const NormalFormTerms& nf, double zeta, const Vec4& w, bool cancel) {
   const Vec3 v_r = w.head<3>() - (cancel ? nf.h_r : Vec3::Zero());
   const double v_psi = w[3] - (cancel ? nf.h_psi : 0.0);
-  const Vec3 q(nf.B_r.col(2).dot(v_r) / zeta, -nf.B_r.col(1).dot(v_r) / zeta,
-               nf.B_r.col(0).dot(v_r));  // R^T v_r
+  const double inv_zeta2 = 1.0 / (zeta * zeta);
   ExtendedInput u;
-  u.u1_ddot = q.z();
-  u.u_B = Vec3(-q.y() / zeta, q.x() / zeta, 0.0);
+  u.u1_ddot = nf.B_r.col(0).dot(v_r);
+  u.u_B = Vec3(nf.B_r.col(1).dot(v_r) * inv_zeta2, nf.B_r.col(2).dot(v_r) * inv_zeta2, 0.0);
   u.u_B.z() = v_psi - nf.b_psi(0) * u.u_B.x() - nf.b_psi(1) * u.u_B.y();
   return u;
 }

@@ -39,7 +39,7 @@ Mat3 rotationFromEulerXyz(const Vec3& xyz) { return rotationFromEulerXyzTrig(eul
 
 namespace {
 
-/// Off the lock (c_theta = hypot(R(0,0), R(0,1)) >= kEulerSingularCos): row 0 of R is
+/// Off the lock (c_theta = cosThetaOf(R) >= kEulerSingularCos): row 0 of R is
 /// [c_theta c_psi, -c_theta s_psi, s_theta], column 2 [s_theta, -s_phi c_theta, c_phi c_theta];
 /// divided by c_theta, the sines and cosines.
 EulerXyzTrigT<double> trigOffLock(const Mat3& R, double c_theta) {
@@ -54,16 +54,21 @@ EulerXyzTrigT<double> trigOffLock(const Mat3& R, double c_theta) {
   return trig;
 }
 
+/// c_theta = |(R(0,0), R(0,1))|. A rotation's entries are at most 1, so the squares cannot
+/// overflow, and they underflow only for entries below 1e-154, deep inside the lock: plain sqrt,
+/// as accurate as hypot here and several times faster.
+double cosThetaOf(const Mat3& R) { return std::sqrt(R(0, 0) * R(0, 0) + R(0, 1) * R(0, 1)); }
+
 /// psi off the lock: R(0,1) = -c_theta s_psi, R(0,0) = c_theta c_psi with c_theta > 0.
 double headingOffLock(const Mat3& R) { return std::atan2(-R(0, 1), R(0, 0)); }
 
 }  // namespace
 
 EulerXyzResult eulerXyzFromRotation(const Mat3& R) {
-  // R(0,2) = s_theta, R(1,2) = -s_phi c_theta, R(2,2) = c_phi c_theta. atan2 with the hypot keeps
-  // theta accurate right up to the lock.
+  // R(0,2) = s_theta, R(1,2) = -s_phi c_theta, R(2,2) = c_phi c_theta. atan2 with c_theta from
+  // row 0 keeps theta accurate right up to the lock.
   EulerXyzResult out;
-  const double c_theta = std::hypot(R(0, 0), R(0, 1));
+  const double c_theta = cosThetaOf(R);
   out.xyz[1] = std::atan2(R(0, 2), c_theta);
   if (c_theta < kEulerSingularCos) {
     // R = Rx(phi) Ry(+-pi/2) Rz(psi): row 1 is [sin(phi +- psi), cos(phi +- psi), 0]. With psi = 0,
@@ -82,7 +87,7 @@ EulerXyzResult eulerXyzFromRotation(const Mat3& R) {
 }
 
 HeadingTrigResult headingTrigFromRotation(const Mat3& R) {
-  const double c_theta = std::hypot(R(0, 0), R(0, 1));
+  const double c_theta = cosThetaOf(R);
   if (c_theta < kEulerSingularCos) {
     const EulerXyzResult lock = eulerXyzFromRotation(R);  // rare: the lock's own convention
     return {lock.xyz[2], lock.trig, true};

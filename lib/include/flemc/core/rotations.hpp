@@ -61,7 +61,7 @@ Mat3 rotationFromEulerXyz(const Vec3& xyz);
 /// Near the lock phi and psi are individually ill-conditioned (their sum or difference is not):
 /// R entries of size cos(theta) carry round-off ~1e-16, so expect ~1e-16 / cos(theta) rad.
 /// `trig` holds the sines and cosines of xyz, read off R where it can (off the lock: s_theta =
-/// R(0,2), c_theta = hypot(R(0,0), R(0,1)), s_phi = -R(1,2) / c_theta, c_phi = R(2,2) / c_theta,
+/// R(0,2), c_theta = |(R(0,0), R(0,1))|, s_phi = -R(1,2) / c_theta, c_phi = R(2,2) / c_theta,
 /// s_psi = -R(0,1) / c_theta, c_psi = R(0,0) / c_theta): eulerXyzTrig(xyz) to round-off without
 /// its six sin/cos calls. At the lock they are those of the returned angles.
 struct EulerXyzResult {
