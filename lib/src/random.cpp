@@ -55,15 +55,18 @@ void RandomSource::reseed(std::uint64_t seed) {
   layer_edge_ = zigguratTables().x.data();  // built here, outside any hot loop
 }
 
-double RandomSource::normalOutsideBox(BoxTry t) {
+double RandomSource::normalOutsideBox(int layer, bool negative, double x) {
   const ZigguratTables& z = zigguratTables();
   for (;;) {
-    if (t.layer == 0) return normalTail(t.negative);
+    if (layer == 0) return normalTail(negative);
     // The wedge between the curve and the box: accept under the curve.
-    const double y = z.f[t.layer] + uniform() * (z.f[t.layer + 1] - z.f[t.layer]);
-    if (y < density(t.x)) return t.negative ? -t.x : t.x;
-    t = boxTry();
+    const double y = z.f[layer] + uniform() * (z.f[layer + 1] - z.f[layer]);
+    if (y < density(x)) return negative ? -x : x;
+    const BoxTry t = boxTry();
     if (t.inside) return t.value;  // inside the box under the curve
+    layer = t.layer;
+    negative = t.negative;
+    x = t.x;
   }
 }
 

@@ -39,7 +39,7 @@ class RandomSource {
   /// test is inline, the rest (random.cpp) is not.
   double normal() {
     const BoxTry t = boxTry();
-    return t.inside ? t.value : normalOutsideBox(t);
+    return t.inside ? t.value : normalOutsideBox(t.layer, t.negative, t.x);
   }
   /// Three independent standard normals.
   Vec3 normal3() { const double a = normal(), b = normal(), c = normal(); return {a, b, c}; }
@@ -75,8 +75,10 @@ class RandomSource {
                                     ((bits & kSignMask) << kSignToFloatSign));
     return t;
   }
-  /// The rest of normal() after a try that missed its box: the wedge or the tail, then new tries.
-  double normalOutsideBox(BoxTry t);
+  /// The rest of normal() after a try (layer, sign, x) that missed its box: the wedge or the
+  /// tail, then new tries. Scalars, not the BoxTry: passed in registers, nothing is spilled on
+  /// the hot path to prepare this rare call.
+  double normalOutsideBox(int layer, bool negative, double x);
   double normalTail(bool negative);
 
   Mt19937_64 engine_;
