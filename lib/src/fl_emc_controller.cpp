@@ -5,7 +5,6 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
-#include <tuple>
 
 #include <Eigen/Geometry>
 
@@ -163,9 +162,8 @@ void FlEmcController::seed(const Measurements& m, const Fresh& fresh,
 }
 
 const FlEmcController::StepSample& FlEmcController::stepAgo(int steps_ago) const {
-  constexpr int kSize = static_cast<int>(std::tuple_size_v<decltype(history_)>);
-  const int k = std::clamp(steps_ago, 0, kSize - 1);
-  return history_[(history_newest_ - k + kSize) % kSize];
+  const int k = std::clamp(steps_ago, 0, kMaxCompensatedDelay);
+  return history_[(history_newest_ - k + kHistorySize) & (kHistorySize - 1)];
 }
 
 RotorSpeeds FlEmcController::holdLastCommand() {
@@ -279,8 +277,7 @@ RotorSpeeds FlEmcController::holdLastCommand() {
   // With latency, an output of delay d describes step i - d: each part from the history at the
   // step where it described i - d (all from this step without latency).
   {
-    constexpr int kSize = static_cast<int>(std::tuple_size_v<decltype(history_)>);
-    history_newest_ = (history_newest_ + 1) % kSize;
+    history_newest_ = (history_newest_ + 1) & (kHistorySize - 1);
     history_[history_newest_] = StepSample{zeta_,  zeta_held_,  chi_,      R_WB_,
                                            gyro_B_, accel_B_, fresh.gyro, fresh.accel};
   }

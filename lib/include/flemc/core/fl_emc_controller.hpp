@@ -27,6 +27,7 @@
 // update() allocates nothing.
 
 #include <array>
+#include <bit>
 #include <string_view>
 
 #include "flemc/core/control_interface.hpp"
@@ -117,7 +118,11 @@ class FlEmcController final : public Controller {
   bool have_accel_ = false;
   RotorSpeeds last_command_ = RotorSpeeds::Zero();
   FlEmcTelemetry telemetry_;
-  std::array<StepSample, kMaxCompensatedDelay + 1> history_{};
+  /// The last kMaxCompensatedDelay + 1 steps, in a ring whose size is a power of two (the index
+  /// arithmetic is a mask, not a division, on every look-up).
+  static constexpr int kHistorySize =
+      static_cast<int>(std::bit_ceil(static_cast<unsigned>(kMaxCompensatedDelay + 1)));
+  std::array<StepSample, kHistorySize> history_{};
   int history_newest_ = 0;
 };
 
