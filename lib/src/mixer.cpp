@@ -19,6 +19,11 @@ constexpr double kSingularPivotRatio = 1e-12;
 double largestFeasibleScale(const Vec4& base, const Vec4& dir, double lo, double hi) {
   const Eigen::Array4d d = dir.array();
   const Eigen::Array4d room = (d > 0.0).select(hi - base.array(), lo - base.array());
+  // room / d < 1 exactly when room < d (d > 0) or room > d (d < 0); an entry with room / d >= 1
+  // cannot lower s below 1 (its rounded quotient is >= 1 too). Unsaturated, the usual case, then
+  // costs no division.
+  const auto limiting = ((d > 0.0) && (room < d)) || ((d < 0.0) && (room > d));
+  if (!limiting.any()) return 1.0;
   const Eigen::Array4d limit = (d != 0.0).select(room / d, Eigen::Array4d::Ones());
   return std::max(std::min(1.0, limit.minCoeff()), 0.0);
 }

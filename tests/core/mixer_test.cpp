@@ -96,6 +96,59 @@ TEST(Mixer, RollPitchIsScaledKeepingThrustAndDirection) {
   }
 }
 
+/// The same in Omega^2, where the mixer works: near a zero lower bound sqrt turns the round-off of
+/// Omega^2 (~1e-16 of Omega_max^2) into ~1e-8 Omega_max of speed.
+bool anyRotorSquaredAtBound(const MixerResult& r, const Vehicle& v) {
+  constexpr double kAtBoundRelative = 1e-12;  // of Omega_max^2: a few ulps of the sums
+  const double max2 = v.rotor_speed_max_rad_s * v.rotor_speed_max_rad_s;
+  const double min2 = v.rotor_speed_min_rad_s * v.rotor_speed_min_rad_s;
+  for (int i = 0; i < kNumRotors; ++i) {
+    const double w2 = r.rotor_speeds_rad_s[i] * r.rotor_speeds_rad_s[i];
+    if (std::abs(w2 - max2) < kAtBoundRelative * max2 ||
+        std::abs(w2 - min2) < kAtBoundRelative * max2) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// Random requests around the saturation edge, in every direction: a scale below 1 puts a rotor on
+// its bound (it is the largest feasible one), a scale of 1 delivers the request. Roll/pitch is
+// judged without yaw (yaw, added after it, may move a saturated rotor back off its bound).
+TEST(Mixer, ScalesAreTheLargestFeasibleOnes) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int saturated = 0;
+  for (const Vehicle& v : {testing::hummingbird(), testing::quadX()}) {
+    const Mixer mixer(v);
+    const Vec3 limits = v.torqueLimits();
+    for (int i = 0; i < 2000; ++i) {
+      const double thrust = v.mass_kg * kGravity * (1.0 + 0.5 * unit(rng));
+      const Vec3 torque = 1.5 * limits.cwiseProduct(Vec3(unit(rng), unit(rng), unit(rng)));
+      const MixerResult rp = mixer.mix(thrust, Vec3(torque.x(), torque.y(), 0.0));
+      const MixerResult r = mixer.mix(thrust, torque);
+      ASSERT_FALSE(r.thrust_clamped) << i;
+      for (const double scale : {rp.roll_pitch_scale, r.yaw_scale}) {
+        ASSERT_GE(scale, 0.0) << i;
+        ASSERT_LE(scale, 1.0) << i;
+      }
+      EXPECT_EQ(r.roll_pitch_scale, rp.roll_pitch_scale) << i;  // roll/pitch before yaw
+      if (rp.roll_pitch_scale < 1.0) {
+        ++saturated;
+        EXPECT_TRUE(anyRotorSquaredAtBound(rp, v)) << i;
+      } else {
+        expectWrench(rp, thrust, Vec3(torque.x(), torque.y(), 0.0), thrust);
+      }
+      if (r.yaw_scale < 1.0) {
+        EXPECT_TRUE(anyRotorSquaredAtBound(r, v)) << i;
+      } else {
+        expectWrench(r, thrust, Vec3(rp.torque_B_Nm.x(), rp.torque_B_Nm.y(), torque.z()), thrust);
+      }
+    }
+  }
+  EXPECT_GT(saturated, 100);  // both branches were taken
+}
+
 TEST(Mixer, ThrustOutsideTheRangeIsClampedAndFlagged) {
   const Vehicle v = testing::quadX();
   const Mixer mixer(v);
