@@ -11,31 +11,14 @@
 #include "flemc/core/hover_reference.hpp"
 #include "flemc/core/mt19937_64.hpp"
 #include "flemc/core/se3_controller.hpp"
+#include "bench_scenario.hpp"
 
 namespace flemc {
 namespace {
 
-constexpr double kDuration_s = 10.0;
-
-Vehicle benchVehicle() {
-  Vehicle v;
-  v.rotors = makeRotorLayout(RotorLayout::kX, 0.17);
-  v.rotor_drag_per_s = Vec3(0.3, 0.3, 0.1).asDiagonal();
-  return v;
-}
-
-/// Realistic sensors, wind with turbulence: everything the simulator can do costs its time.
-Scenario benchScenario() {
-  Scenario s;
-  s.duration_s = kDuration_s;
-  s.sensors.position.noise_sigma_m = 0.002;
-  s.sensors.attitude.noise_sigma_rad = 0.002;
-  s.sensors.gyro.noise_sigma_rad_s = 0.005;
-  s.sensors.accelerometer.noise_sigma_m_s2 = 0.05;
-  s.wind.mean_W_m_s = Vec3(3.0, 0.0, 0.0);
-  s.wind.turbulence.intensity_m_s = Vec3::Constant(0.5);
-  return s;
-}
+using bench::benchScenario;
+using bench::benchVehicle;
+using bench::kDuration_s;
 
 /// Holds the hover rotor speeds: the simulator's own cost without a controller's.
 class HoldController final : public Controller {
