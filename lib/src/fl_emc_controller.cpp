@@ -173,7 +173,8 @@ RotorSpeeds FlEmcController::holdLastCommand() {
 
 // Flattened: the helpers above (decouple, attitudeNow, ...) inline into one body the compiler
 // schedules as a whole.
-[[gnu::flatten]] RotorSpeeds FlEmcController::update(const Measurements& m, const FlatReference& reference) {
+[[gnu::flatten]] RotorSpeeds FlEmcController::update(const Measurements& m,
+                                                     const FlatReference& reference) {
   const Fresh fresh = holdMeasurements(m);
   const FlatOutputs y = reference.sample(m.t_s);
   const bool reference_finite = y.r_W.allFinite() && y.v_W.allFinite() && y.a_W.allFinite() &&

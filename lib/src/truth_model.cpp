@@ -35,7 +35,9 @@ void validateVehicle(const Vehicle& v) {
               std::isfinite(v.motor_time_constant_down_s) && v.motor_time_constant_down_s >= 0.0,
           "motor time constants must be non-negative (0 = instantaneous)");
   require(v.rotor_drag_per_s.allFinite(), "rotor drag matrix must be finite");
-  for (const Rotor& r : v.rotors) require(r.position_B.allFinite(), "rotor positions must be finite");
+  for (const Rotor& r : v.rotors) {
+    require(r.position_B.allFinite(), "rotor positions must be finite");
+  }
 }
 
 // Offsets of the blocks of a RigidBodyVector.

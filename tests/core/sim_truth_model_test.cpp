@@ -183,7 +183,8 @@ TEST(SimTruthModel, WrenchFollowsTheAllocationMatrixAndDisturbanceTorqueAdds) {
     const double f = v.thrust_coefficient * speeds[i] * speeds[i];
     thrust += f;
     torque += v.rotors[i].position_B.cross(Vec3(0, 0, f));
-    torque.z() -= static_cast<int>(v.rotors[i].spin) * v.drag_torque_coefficient * speeds[i] * speeds[i];
+    torque.z() -= static_cast<int>(v.rotors[i].spin) * v.drag_torque_coefficient * speeds[i] *
+                  speeds[i];
   }
   EXPECT_NEAR(w.thrust_N, thrust, 1e-12);
   EXPECT_LT((w.torque_B_Nm - torque).norm(), 1e-12);
