@@ -43,6 +43,23 @@ PlanProblem problem(YawMode mode) {
   return p;
 }
 
+/// problem(mode) solved at kDurationsS, with its constraints under tightLimits (16 grid samples
+/// per segment): the set-up of the peak tests. Built in place (the constraints keep references).
+struct SolvedTightPlan {
+  explicit SolvedTightPlan(YawMode mode)
+      : builder(problem(mode)),
+        constraints(vehicle, limits, builder.problem(), 16),
+        solved(builder.solve(kDurationsS) == MinDerivativeStatus::kSuccess) {}
+  SolvedTightPlan(const SolvedTightPlan&) = delete;
+  SolvedTightPlan& operator=(const SolvedTightPlan&) = delete;
+
+  const Vehicle vehicle = hummingbird();
+  const DynamicLimits limits = tightLimits(vehicle);
+  TrajectoryBuilder builder;
+  AllocationConstraints constraints;
+  bool solved;
+};
+
 TEST(AllocationConstraints, LimitFunctionGradientMatchesDifferences) {
   const Vehicle v = hummingbird();
   const DynamicLimits limits = DynamicLimits::forVehicle(v, 3.0, 6.0, 0.6, 5.0, 2.0);
@@ -83,7 +100,7 @@ TEST(AllocationConstraints, PointJacobianMatchesDifferencesInEveryYawMode) {
       ASSERT_TRUE(c.evaluatePoint(builder, p, g, &J));
       for (int l = 0; l < 4; ++l) {
         const auto at = [&](double h) {
-          std::vector<double> Th = T;
+          std::vector<double> Th = kDurationsS;
           Th[l] += h;
           builder.solve(Th);
           std::array<double, kNumLimits> gh;
@@ -102,13 +119,11 @@ TEST(AllocationConstraints, PointJacobianMatchesDifferencesInEveryYawMode) {
 }
 
 TEST(AllocationConstraints, PeaksAreTheSegmentExtremesAndTheirGradientIsDanskins) {
-  const Vehicle v = hummingbird();
-  const DynamicLimits limits = tightLimits(v);
-  const std::vector<double>& T = kDurationsS;
   for (YawMode mode : {YawMode::kWaypoints, YawMode::kFollowVelocity}) {
-    TrajectoryBuilder builder(problem(mode));
-    AllocationConstraints c(v, limits, builder.problem(), 16);
-    ASSERT_EQ(builder.solve(T), MinDerivativeStatus::kSuccess);
+    SolvedTightPlan plan(mode);
+    ASSERT_TRUE(plan.solved);
+    TrajectoryBuilder& builder = plan.builder;
+    AllocationConstraints& c = plan.constraints;
     Eigen::VectorXd g;
     Eigen::MatrixXd J;
     ASSERT_TRUE(c.evaluate(builder, g, &J));
@@ -133,7 +148,7 @@ TEST(AllocationConstraints, PeaksAreTheSegmentExtremesAndTheirGradientIsDanskins
     }
     for (int l = 0; l < 4; ++l) {
       const auto at = [&](double h) {
-        std::vector<double> Th = T;
+        std::vector<double> Th = kDurationsS;
         Th[l] += h;
         builder.solve(Th);
         Eigen::VectorXd gh;
@@ -152,13 +167,11 @@ TEST(AllocationConstraints, PeaksAreTheSegmentExtremesAndTheirGradientIsDanskins
 }
 
 TEST(AllocationConstraints, OneLimitAloneIsTheSameValueAsAllLimits) {
-  const Vehicle v = hummingbird();
-  const DynamicLimits limits = tightLimits(v);
-  const std::vector<double>& T = kDurationsS;
   for (YawMode mode : {YawMode::kConstant, YawMode::kWaypoints, YawMode::kFollowVelocity}) {
-    TrajectoryBuilder builder(problem(mode));
-    AllocationConstraints c(v, limits, builder.problem(), 16);
-    ASSERT_EQ(builder.solve(T), MinDerivativeStatus::kSuccess);
+    SolvedTightPlan plan(mode);
+    ASSERT_TRUE(plan.solved);
+    TrajectoryBuilder& builder = plan.builder;
+    AllocationConstraints& c = plan.constraints;
     for (int j = 0; j < 4; ++j) {
       for (double sigma : {0.0, 0.13, 0.5, 0.77, 1.0}) {
         std::array<double, kNumLimits> all;
@@ -178,13 +191,11 @@ TEST(AllocationConstraints, OneLimitAloneIsTheSameValueAsAllLimits) {
 TEST(AllocationConstraints, PeakJacobianRowsAreTheWholeMapsAtThePeaks) {
   // peakJacobian evaluates the dual flat map only as far as each peak's rows need; every row must
   // still be the whole map's gradient row there.
-  const Vehicle v = hummingbird();
-  const DynamicLimits limits = tightLimits(v);
-  const std::vector<double>& T = kDurationsS;
   for (YawMode mode : {YawMode::kWaypoints, YawMode::kFollowVelocity}) {
-    TrajectoryBuilder builder(problem(mode));
-    AllocationConstraints c(v, limits, builder.problem(), 16);
-    ASSERT_EQ(builder.solve(T), MinDerivativeStatus::kSuccess);
+    SolvedTightPlan plan(mode);
+    ASSERT_TRUE(plan.solved);
+    TrajectoryBuilder& builder = plan.builder;
+    AllocationConstraints& c = plan.constraints;
     Eigen::VectorXd g;
     Eigen::MatrixXd J, point_jac;
     ASSERT_TRUE(c.evaluate(builder, g, &J));
@@ -199,12 +210,10 @@ TEST(AllocationConstraints, PeakJacobianRowsAreTheWholeMapsAtThePeaks) {
 }
 
 TEST(AllocationConstraints, WeightedJacobianIsTheJacobiansTransposeTimesTheWeights) {
-  const Vehicle v = hummingbird();
-  const DynamicLimits limits = tightLimits(v);
-  const std::vector<double>& T = kDurationsS;
-  TrajectoryBuilder builder(problem(YawMode::kWaypoints));
-  AllocationConstraints c(v, limits, builder.problem(), 16);
-  ASSERT_EQ(builder.solve(T), MinDerivativeStatus::kSuccess);
+  SolvedTightPlan plan(YawMode::kWaypoints);
+  ASSERT_TRUE(plan.solved);
+  TrajectoryBuilder& builder = plan.builder;
+  AllocationConstraints& c = plan.constraints;
   Eigen::VectorXd g, wJ;
   Eigen::MatrixXd J;
   ASSERT_TRUE(c.evaluate(builder, g, &J));
