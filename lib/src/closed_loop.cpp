@@ -30,11 +30,6 @@ bool finite(const TruthState& x) {
          x.body.w_B.allFinite() && x.rotor_speed_rad_s.allFinite();
 }
 
-/// The report-XYZ heading psi of R = Rx(phi) Ry(theta) Rz(psi): R(0,0) = c_theta c_psi,
-/// R(0,1) = -c_theta s_psi, so psi = atan2(-R01, R00) for c_theta > 0 (inside D). The same value
-/// as eulerXyzFromRotation(R).xyz[2] (rotations.hpp) with one atan2 instead of three.
-double headingXyz(const Mat3& R_WB) { return std::atan2(-R_WB(0, 1), R_WB(0, 0)); }
-
 /// Running sums of the metrics over the control instants.
 struct MetricsAccumulator {
   double position_error2_sum = 0.0;
@@ -173,7 +168,7 @@ SimulationResult ClosedLoopSimulator::run(Controller& controller, const FlatRefe
 
     // Metrics and log at the control instant t_s (state before the command acts).
     const double position_error_m = (x.body.p_W - y.r_W).norm();
-    const double psi = headingXyz(R_WB);
+    const double psi = headingXyz(R_WB);  // inside D (checked at the previous step)
     const double yaw_error_rad = remainderTwoPi(psi - y.psi);
     const double torque_Nm = rotor_wrench.torque_B_Nm.norm();
     if (t_s + kSensorTimeTolerance_s >= scenario_.metrics_start_s)

@@ -59,10 +59,9 @@ EulerXyzTrigT<double> trigOffLock(const Mat3& R, double c_theta) {
 /// as accurate as hypot here and several times faster.
 double cosThetaOf(const Mat3& R) { return std::sqrt(R(0, 0) * R(0, 0) + R(0, 1) * R(0, 1)); }
 
-/// psi off the lock: R(0,1) = -c_theta s_psi, R(0,0) = c_theta c_psi with c_theta > 0.
-double headingOffLock(const Mat3& R) { return std::atan2(-R(0, 1), R(0, 0)); }
-
 }  // namespace
+
+double headingXyz(const Mat3& R) { return std::atan2(-R(0, 1), R(0, 0)); }
 
 EulerXyzResult eulerXyzFromRotation(const Mat3& R) {
   // R(0,2) = s_theta, R(1,2) = -s_phi c_theta, R(2,2) = c_phi c_theta. atan2 with c_theta from
@@ -81,7 +80,7 @@ EulerXyzResult eulerXyzFromRotation(const Mat3& R) {
     return out;
   }
   out.xyz[0] = std::atan2(-R(1, 2), R(2, 2));
-  out.xyz[2] = headingOffLock(R);
+  out.xyz[2] = headingXyz(R);
   out.trig = trigOffLock(R, c_theta);
   return out;
 }
@@ -92,7 +91,7 @@ HeadingTrigResult headingTrigFromRotation(const Mat3& R) {
     const EulerXyzResult lock = eulerXyzFromRotation(R);  // rare: the lock's own convention
     return {lock.xyz[2], lock.trig, true};
   }
-  return {headingOffLock(R), trigOffLock(R, c_theta), false};
+  return {headingXyz(R), trigOffLock(R, c_theta), false};
 }
 
 EulerXyzTrigT<double> eulerXyzTrigAfterStep(const EulerXyzTrigT<double>& t, const Vec3& delta) {

@@ -71,6 +71,10 @@ struct EulerXyzResult {
 };
 EulerXyzResult eulerXyzFromRotation(const Mat3& R);
 
+/// psi of R off the gimbal lock: R(0,1) = -c_theta s_psi, R(0,0) = c_theta c_psi with c_theta > 0
+/// (inside the FL domain), so psi = atan2(-R(0,1), R(0,0)), eulerXyzFromRotation's xyz[2] there.
+double headingXyz(const Mat3& R);
+
 /// The heading psi = xyz[2] and the trig of eulerXyzFromRotation (the same numbers), without the
 /// atan2 of phi and theta: what a controller holding R needs (the FL domain is decided by the
 /// cosines, the rest of the attitude enters only through trig).
