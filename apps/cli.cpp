@@ -3,7 +3,7 @@
 #include <exception>
 #include <iostream>
 
-#include "flemc/core/config_error.hpp"
+#include "flemc/schema/error.hpp"
 
 namespace flemc::cli {
 

@@ -7,8 +7,8 @@
 
 #include "cli.hpp"
 #include "commands.hpp"
-#include "flemc/core/config.hpp"
-#include "flemc/core/config_writer.hpp"
+#include "flemc/config/config.hpp"
+#include "flemc/schema/writer.hpp"
 
 namespace flemc::cli {
 

@@ -17,9 +17,9 @@
 
 #include "cli.hpp"
 #include "commands.hpp"
-#include "flemc/core/config.hpp"
-#include "flemc/core/scenario.hpp"
-#include "flemc/core/vehicle_config.hpp"
+#include "flemc/config/config.hpp"
+#include "flemc/sim/scenario.hpp"
+#include "flemc/config/vehicle.hpp"
 
 namespace flemc::cli {
 

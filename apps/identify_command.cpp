@@ -12,9 +12,9 @@
 #include "commands.hpp"
 #include "figures/figures.hpp"
 #include "figures/plot_option.hpp"
-#include "flemc/core/config.hpp"
-#include "flemc/core/csv_table.hpp"
-#include "flemc/optim/identification.hpp"
+#include "flemc/config/config.hpp"
+#include "flemc/logs/csv_table.hpp"
+#include "flemc/identify/identification.hpp"
 
 namespace flemc::cli {
 

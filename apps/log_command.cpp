@@ -7,7 +7,7 @@
 #include <string>
 
 #include "commands.hpp"
-#include "flemc/core/log_summary.hpp"
+#include "flemc/logs/log_summary.hpp"
 
 namespace flemc::cli {
 namespace {

@@ -10,7 +10,7 @@
 #include "commands.hpp"
 #include "figures/figures.hpp"
 #include "figures/plot_option.hpp"
-#include "flemc/core/config.hpp"
+#include "flemc/config/config.hpp"
 #include "flemc/planners/plan_request.hpp"
 #include "flemc/planners/trajectory_export.hpp"
 

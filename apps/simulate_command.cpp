@@ -12,11 +12,11 @@
 #include "commands.hpp"
 #include "figures/figures.hpp"
 #include "figures/plot_option.hpp"
-#include "flemc/core/atomic_file.hpp"
-#include "flemc/core/closed_loop.hpp"
-#include "flemc/core/config.hpp"
-#include "flemc/core/simulation_log.hpp"
-#include "flemc/core/simulation_report.hpp"
+#include "flemc/logs/atomic_file.hpp"
+#include "flemc/sim/closed_loop.hpp"
+#include "flemc/config/config.hpp"
+#include "flemc/sim/simulation_log.hpp"
+#include "flemc/sim/simulation_report.hpp"
 #include "simulation_setup.hpp"
 
 namespace flemc::cli {

@@ -7,10 +7,10 @@
 #include <utility>
 
 #include "cli.hpp"
-#include "flemc/core/figure_eight_reference.hpp"
-#include "flemc/core/fl_emc_controller.hpp"
-#include "flemc/core/hover_reference.hpp"
-#include "flemc/core/se3_controller.hpp"
+#include "flemc/sim/figure_eight_reference.hpp"
+#include "flemc/control/fl_emc_controller.hpp"
+#include "flemc/sim/hover_reference.hpp"
+#include "flemc/control/se3_controller.hpp"
 #include "flemc/planners/plan_request.hpp"
 #include "flemc/planners/trajectory_file.hpp"
 

@@ -5,10 +5,10 @@
 #include <filesystem>
 #include <memory>
 
-#include "flemc/core/config.hpp"
-#include "flemc/core/control_interface.hpp"
-#include "flemc/core/scenario.hpp"
-#include "flemc/core/simulation_config.hpp"
+#include "flemc/config/config.hpp"
+#include "flemc/control/controller.hpp"
+#include "flemc/sim/scenario.hpp"
+#include "flemc/config/simulation.hpp"
 
 namespace flemc::cli {
 

@@ -4,9 +4,9 @@
 //   flemc_bench_controllers --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
-#include "flemc/core/fl_emc_controller.hpp"
-#include "flemc/core/hover_reference.hpp"
-#include "flemc/core/se3_controller.hpp"
+#include "flemc/control/fl_emc_controller.hpp"
+#include "flemc/sim/hover_reference.hpp"
+#include "flemc/control/se3_controller.hpp"
 #include "bench_scenario.hpp"
 
 namespace flemc {

@@ -9,11 +9,11 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "../tests/optim/synthetic_6dof.hpp"
-#include "flemc/optim/motor_lag_fit.hpp"
-#include "flemc/optim/rotational_fit.hpp"
-#include "flemc/optim/translational_fit.hpp"
-#include "flemc/optim/validation.hpp"
+#include "../tests/identify/synthetic_6dof.hpp"
+#include "flemc/identify/motor_lag_fit.hpp"
+#include "flemc/identify/rotational_fit.hpp"
+#include "flemc/identify/translational_fit.hpp"
+#include "flemc/identify/validation.hpp"
 
 namespace {
 

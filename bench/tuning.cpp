@@ -1,17 +1,17 @@
 // Speed of one tuning cost evaluation: one FL-EMC (or SE(3)) candidate flown through every
 // training scenario (8 scenarios x 10 s, 500 Hz controller, 1 kHz physics, wind, turbulence,
 // sensor noise), serially and on the thread pool. The speed-up is the ratio of the two
-// real times; the results are bit-identical (tests/optim/tune_thread_pool_test.cpp).
+// real times; the results are bit-identical (tests/tune/thread_pool_test.cpp).
 //   flemc_bench_tuning --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
 #include <thread>
 
-#include "flemc/core/config.hpp"
-#include "flemc/core/hover_reference.hpp"
-#include "flemc/optim/closed_loop_cost.hpp"
-#include "flemc/optim/controller_designs.hpp"
-#include "flemc/optim/thread_pool.hpp"
+#include "flemc/config/config.hpp"
+#include "flemc/sim/hover_reference.hpp"
+#include "flemc/tune/closed_loop_cost.hpp"
+#include "flemc/tune/controller_designs.hpp"
+#include "flemc/tune/thread_pool.hpp"
 
 namespace flemc {
 namespace {

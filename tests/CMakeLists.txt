@@ -1,5 +1,6 @@
 include(GoogleTest)
-# One test program per library folder; each file there is a suite.
+# One test program per source folder (tests/<folder>/ mirrors lib/, planners/, optim/, apps/);
+# each file there is a suite. tests/support/ holds helpers shared by several folders.
 function(flemc_add_test_suite folder)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   if(NOT sources)
@@ -15,9 +16,12 @@ function(flemc_add_test_suite folder)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)
 endfunction()
-flemc_add_test_suite(core flemc::core)
+foreach(folder model schema config control sim logs)
+  flemc_add_test_suite(${folder} flemc::core)
+endforeach()
 flemc_add_test_suite(planners flemc::planners NLopt::nlopt PkgConfig::IPOPT)
-flemc_add_test_suite(optim flemc::optim Ceres::ceres NLopt::nlopt)
+flemc_add_test_suite(tune flemc::optim NLopt::nlopt)
+flemc_add_test_suite(identify flemc::optim Ceres::ceres)
 flemc_add_test_suite(apps flemc::core flemc_figures)
 # The CLI tests run the flemc executable.
 if(TARGET flemc_apps_tests)

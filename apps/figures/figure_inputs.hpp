@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "flemc/core/csv_table.hpp"
+#include "flemc/logs/csv_table.hpp"
 
 namespace flemc::figures {
 

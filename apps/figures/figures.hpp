@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "figures/gnuplot_runner.hpp"
-#include "flemc/core/csv_table.hpp"
-#include "flemc/core/vehicle.hpp"
+#include "flemc/logs/csv_table.hpp"
+#include "flemc/model/vehicle.hpp"
 
 namespace flemc::figures {
 

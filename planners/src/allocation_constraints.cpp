@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "flemc/core/flat_map_math.hpp"
+#include "flemc/model/flat_map_math.hpp"
 #include "flemc/planners/forward_dual.hpp"
 
 namespace flemc {

@@ -7,7 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "flemc/core/flat_map.hpp"
+#include "flemc/model/flat_map.hpp"
 
 namespace flemc {
 

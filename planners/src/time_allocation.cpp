@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "flemc/core/flat_map.hpp"
+#include "flemc/model/flat_map.hpp"
 
 namespace flemc {
 

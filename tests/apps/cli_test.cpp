@@ -10,8 +10,8 @@
 #include <sstream>
 #include <string>
 
-#include "command_test_fixture.hpp"
-#include "flemc/core/config.hpp"
+#include "support/command_test_fixture.hpp"
+#include "flemc/config/config.hpp"
 
 namespace flemc {
 namespace {

@@ -16,7 +16,7 @@
 #include <sstream>
 #include <string>
 
-#include "flemc/core/csv_table.hpp"
+#include "flemc/logs/csv_table.hpp"
 
 namespace flemc::figures {
 namespace {

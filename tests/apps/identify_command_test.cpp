@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "flemc/core/vehicle_config.hpp"
+#include "flemc/config/vehicle.hpp"
 
-#include "command_test_fixture.hpp"
+#include "support/command_test_fixture.hpp"
 
 namespace flemc {
 namespace {

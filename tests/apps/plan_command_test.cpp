@@ -11,7 +11,7 @@
 #include <sstream>
 #include <string>
 
-#include "command_test_fixture.hpp"
+#include "support/command_test_fixture.hpp"
 
 namespace flemc {
 namespace {

@@ -10,7 +10,7 @@
 #include <sstream>
 #include <string>
 
-#include "command_test_fixture.hpp"
+#include "support/command_test_fixture.hpp"
 
 namespace {
 

@@ -1,13 +1,13 @@
 // The `controller:` section and gains files: defaults round-trip, partial sections, a gains file
 // named from a config, and errors that name key, file and line.
-#include "flemc/core/controller_config.hpp"
+#include "flemc/config/controller.hpp"
 
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "config_test_util.hpp"
-#include "flemc/core/config.hpp"
+#include "support/config_test_util.hpp"
+#include "flemc/config/config.hpp"
 
 namespace flemc {
 namespace {

@@ -3,8 +3,8 @@
 
 #include <string>
 
-#include "config_test_util.hpp"
-#include "flemc/core/config.hpp"
+#include "support/config_test_util.hpp"
+#include "flemc/config/config.hpp"
 
 namespace flemc {
 namespace {

@@ -2,8 +2,8 @@
 
 #include <string>
 
-#include "flemc/core/config.hpp"
-#include "flemc/core/config_error.hpp"
+#include "flemc/config/config.hpp"
+#include "flemc/schema/error.hpp"
 
 namespace flemc {
 namespace {

@@ -6,9 +6,9 @@
 #include <numbers>
 #include <string>
 
-#include "config_test_util.hpp"
-#include "flemc/core/config.hpp"
-#include "flemc/core/vehicle_config.hpp"
+#include "support/config_test_util.hpp"
+#include "flemc/config/config.hpp"
+#include "flemc/config/vehicle.hpp"
 
 namespace flemc {
 namespace {

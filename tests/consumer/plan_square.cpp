@@ -2,8 +2,8 @@
 // installed libraries and prints its duration and the feed-forward at mid-flight.
 #include <cstdio>
 
-#include "flemc/core/config.hpp"
-#include "flemc/core/flat_map.hpp"
+#include "flemc/config/config.hpp"
+#include "flemc/model/flat_map.hpp"
 #include "flemc/planners/plan_request.hpp"
 
 int main() {

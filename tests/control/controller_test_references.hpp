@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "flemc/core/control_interface.hpp"
+#include "flemc/control/controller.hpp"
 
 namespace flemc::testing {
 

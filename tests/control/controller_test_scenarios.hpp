@@ -1,6 +1,6 @@
 #pragma once
 // Scenarios shared by the controller tests.
-#include "flemc/core/scenario.hpp"
+#include "flemc/sim/scenario.hpp"
 
 namespace flemc::testing {
 

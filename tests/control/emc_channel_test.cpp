@@ -1,6 +1,6 @@
 // EMC channel design and run-time predictor: placed eigenvalues, block structure, sample gaps,
 // convergence on noise-free data and exact tracking when truth = embedded model.
-#include "flemc/core/emc_channel.hpp"
+#include "flemc/control/emc_channel.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <cmath>
 #include <vector>
 
-#include "core/emc_test_support.hpp"
+#include "control/emc_test_support.hpp"
 
 namespace flemc {
 namespace {

@@ -1,6 +1,6 @@
 // The embedded model: ZOH of integrator chains against the matrix exponential (an independent
 // computation: Eigen's unsupported MatrixFunctions, Pade approximation with scaling and squaring).
-#include "flemc/core/emc_model.hpp"
+#include "flemc/control/emc_model.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // The linear stability check: separation principle on the nominal loop, powered eigenvalues with
 // slow sensors, and agreement with a simulation of the run-time channel on a perturbed plant.
-#include "flemc/core/emc_stability.hpp"
+#include "flemc/control/emc_stability.hpp"
 
 #include <gtest/gtest.h>
 

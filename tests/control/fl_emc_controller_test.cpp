@@ -1,20 +1,20 @@
 // FL-EMC controller closed loop on the simulator: exact tracking when truth = embedded model
 // (second order in the step), disturbance estimation, both FL modes, every measurement set,
 // saturation, the domain guard, the linear pre-check against simulation, options validation.
-#include "flemc/core/fl_emc_controller.hpp"
+#include "flemc/control/fl_emc_controller.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
-#include "core/controller_test_references.hpp"
-#include "core/controller_test_scenarios.hpp"
-#include "flemc/core/closed_loop.hpp"
-#include "flemc/core/config_error.hpp"
-#include "flemc/core/hover_reference.hpp"
-#include "flemc/core/pole_placement.hpp"
-#include "flemc/core/rotations.hpp"
+#include "control/controller_test_references.hpp"
+#include "control/controller_test_scenarios.hpp"
+#include "flemc/sim/closed_loop.hpp"
+#include "flemc/schema/error.hpp"
+#include "flemc/sim/hover_reference.hpp"
+#include "flemc/control/pole_placement.hpp"
+#include "flemc/model/rotations.hpp"
 
 namespace flemc {
 namespace {

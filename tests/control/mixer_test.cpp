@@ -1,12 +1,12 @@
 // Mixer: exact inversion when unsaturated; thrust > roll/pitch > yaw priority when saturated.
-#include "flemc/core/mixer.hpp"
+#include "flemc/control/mixer.hpp"
 
 #include <gtest/gtest.h>
 
 #include <random>
 #include <stdexcept>
 
-#include "core/test_vehicles.hpp"
+#include "support/test_vehicles.hpp"
 
 namespace flemc {
 namespace {

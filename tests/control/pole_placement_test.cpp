@@ -1,5 +1,5 @@
 // Ackermann placement against an independent eigenvalue solver.
-#include "flemc/core/pole_placement.hpp"
+#include "flemc/control/pole_placement.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <numbers>
 #include <random>
 
-#include "core/emc_test_support.hpp"
+#include "control/emc_test_support.hpp"
 
 namespace flemc {
 namespace {

@@ -1,17 +1,17 @@
 // SE(3) baseline (Lee, Leok, McClamroch 2010) in flemc's z-up world: the sign of every term,
 // the flatness feed-forward on the reference, convergence in the simulator, options.
-#include "flemc/core/se3_controller.hpp"
+#include "flemc/control/se3_controller.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/controller_test_references.hpp"
-#include "core/controller_test_scenarios.hpp"
-#include "flemc/core/closed_loop.hpp"
-#include "flemc/core/config_error.hpp"
-#include "flemc/core/hover_reference.hpp"
-#include "flemc/core/rotations.hpp"
+#include "control/controller_test_references.hpp"
+#include "control/controller_test_scenarios.hpp"
+#include "flemc/sim/closed_loop.hpp"
+#include "flemc/schema/error.hpp"
+#include "flemc/sim/hover_reference.hpp"
+#include "flemc/model/rotations.hpp"
 
 namespace flemc {
 namespace {

@@ -1,4 +1,4 @@
-#include "flemc/optim/disturbance_model.hpp"
+#include "flemc/identify/disturbance_model.hpp"
 
 #include <gtest/gtest.h>
 

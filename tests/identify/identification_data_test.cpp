@@ -1,4 +1,4 @@
-#include "flemc/optim/identification_data.hpp"
+#include "flemc/identify/identification_data.hpp"
 
 #include <gtest/gtest.h>
 

@@ -19,12 +19,12 @@
 #include <string>
 #include <vector>
 
-#include "flemc/core/csv_table.hpp"
-#include "flemc/core/flight_log_csv.hpp"
-#include "flemc/core/ulog_reader.hpp"
-#include "flemc/optim/identification.hpp"
-#include "synthetic_6dof.hpp"
-#include "synthetic_flight_log.hpp"
+#include "flemc/logs/csv_table.hpp"
+#include "flemc/logs/flight_log_csv.hpp"
+#include "flemc/logs/ulog_reader.hpp"
+#include "flemc/identify/identification.hpp"
+#include "identify/synthetic_6dof.hpp"
+#include "identify/synthetic_flight_log.hpp"
 
 namespace flemc {
 namespace {

@@ -1,7 +1,7 @@
 // laggedRotorSpeed, the first-order rotor response inside a sample step that the rotational
 // fit, the output-error integration and simulateRotorSpeeds share, against an independent
 // fine RK4 integration of dx/dt = (c(t) - x) / tau.
-#include "flemc/optim/motor_lag_fit.hpp"
+#include "flemc/identify/motor_lag_fit.hpp"
 
 #include <gtest/gtest.h>
 

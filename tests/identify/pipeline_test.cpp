@@ -1,17 +1,17 @@
 // The whole pipeline on a canonical flight-log CSV (the format `flemc simulate` writes): a
 // synthetic 6-DOF flight is written with the canonical writer, identified from a wrong prior,
 // and the identified vehicle carries the true values.
-#include "flemc/optim/identification.hpp"
+#include "flemc/identify/identification.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 
-#include "flemc/core/flight_log_csv.hpp"
-#include "flemc/core/vehicle_config.hpp"
-#include "synthetic_6dof.hpp"
-#include "synthetic_flight_log.hpp"
+#include "flemc/logs/flight_log_csv.hpp"
+#include "flemc/config/vehicle.hpp"
+#include "identify/synthetic_6dof.hpp"
+#include "identify/synthetic_flight_log.hpp"
 
 namespace flemc {
 namespace {

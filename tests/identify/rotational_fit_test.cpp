@@ -1,11 +1,11 @@
-#include "flemc/optim/rotational_fit.hpp"
+#include "flemc/identify/rotational_fit.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "flemc/optim/motor_lag_fit.hpp"
-#include "synthetic_6dof.hpp"
+#include "flemc/identify/motor_lag_fit.hpp"
+#include "identify/synthetic_6dof.hpp"
 
 namespace flemc {
 namespace {

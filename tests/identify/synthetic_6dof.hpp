@@ -11,8 +11,8 @@
 
 #include <Eigen/Dense>
 
-#include "flemc/core/vehicle.hpp"
-#include "flemc/optim/identification_data.hpp"
+#include "flemc/model/vehicle.hpp"
+#include "flemc/identify/identification_data.hpp"
 
 namespace flemc::test {
 

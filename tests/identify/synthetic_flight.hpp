@@ -5,8 +5,8 @@
 #include <cmath>
 #include <random>
 
-#include "flemc/optim/identification_data.hpp"
-#include "flemc/optim/translational_model.hpp"
+#include "flemc/identify/identification_data.hpp"
+#include "flemc/identify/translational_model.hpp"
 
 namespace flemc::test {
 

@@ -1,11 +1,11 @@
-#include "flemc/optim/translational_fit.hpp"
+#include "flemc/identify/translational_fit.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "synthetic_6dof.hpp"
-#include "synthetic_flight.hpp"
+#include "identify/synthetic_6dof.hpp"
+#include "identify/synthetic_flight.hpp"
 
 namespace flemc {
 namespace {

@@ -1,4 +1,4 @@
-#include "flemc/core/csv_table.hpp"
+#include "flemc/logs/csv_table.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,9 +9,9 @@
 #include <random>
 #include <sstream>
 
-#include "flemc/core/atomic_file.hpp"
-#include "flemc/core/flight_log_csv.hpp"
-#include "core/test_paths.hpp"
+#include "flemc/logs/atomic_file.hpp"
+#include "flemc/logs/flight_log_csv.hpp"
+#include "support/test_paths.hpp"
 
 namespace flemc {
 namespace {

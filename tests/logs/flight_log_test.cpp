@@ -1,4 +1,4 @@
-#include "flemc/core/flight_log.hpp"
+#include "flemc/logs/flight_log.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,11 +11,11 @@
 
 #include <Eigen/Geometry>
 
-#include "flemc/core/flight_log_csv.hpp"
-#include "flemc/core/ned_frames.hpp"
-#include "flemc/core/time_series.hpp"
-#include "flemc/core/ulog_flight_log.hpp"
-#include "core/test_paths.hpp"
+#include "flemc/logs/flight_log_csv.hpp"
+#include "flemc/model/ned_frames.hpp"
+#include "flemc/logs/time_series.hpp"
+#include "flemc/logs/ulog_flight_log.hpp"
+#include "support/test_paths.hpp"
 
 namespace flemc {
 namespace {

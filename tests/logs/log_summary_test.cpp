@@ -1,4 +1,4 @@
-#include "flemc/core/log_summary.hpp"
+#include "flemc/logs/log_summary.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "flemc/core/csv_table.hpp"
+#include "flemc/logs/csv_table.hpp"
 
 namespace flemc {
 namespace {

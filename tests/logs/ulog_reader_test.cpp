@@ -1,4 +1,4 @@
-#include "flemc/core/ulog_reader.hpp"
+#include "flemc/logs/ulog_reader.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,9 +10,9 @@
 #include <random>
 #include <set>
 
-#include "core/ulog_test_builder.hpp"
-#include "flemc/core/ulog_flight_log.hpp"
-#include "core/test_paths.hpp"
+#include "logs/ulog_test_builder.hpp"
+#include "flemc/logs/ulog_flight_log.hpp"
+#include "support/test_paths.hpp"
 
 namespace flemc {
 namespace {

@@ -1,4 +1,4 @@
-#include "flemc/core/diagonal_aware_mat3.hpp"
+#include "flemc/model/diagonal_aware_mat3.hpp"
 
 #include <gtest/gtest.h>
 

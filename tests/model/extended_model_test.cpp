@@ -1,14 +1,14 @@
 // The extended model f(x) + G(x) u_bar + disturbances against the test's own transcription of
 // the report's ODE (reference_model.hpp), and its input/disturbance structure.
-#include "flemc/core/extended_model.hpp"
+#include "flemc/model/extended_model.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
-#include "fl_samples.hpp"
-#include "reference_model.hpp"
+#include "model/fl_samples.hpp"
+#include "model/reference_model.hpp"
 
 namespace flemc {
 namespace {

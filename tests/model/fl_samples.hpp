@@ -3,8 +3,8 @@
 
 #include <random>
 
-#include "flemc/core/extended_model.hpp"
-#include "flemc/core/types.hpp"
+#include "flemc/model/extended_model.hpp"
+#include "flemc/model/types.hpp"
 
 namespace flemc::test {
 

@@ -1,7 +1,7 @@
 // The flat map against derivatives of the extended model by autodiff, against RK4 simulation of
 // the extended model driven by its own command, its scalar-generic form under a dual number, and
 // its domain statuses.
-#include "flemc/core/flat_map.hpp"
+#include "flemc/model/flat_map.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,11 +13,11 @@
 #include <stdexcept>
 #include <vector>
 
-#include "dual.hpp"
-#include "fl_samples.hpp"
-#include "flemc/core/normal_form.hpp"
-#include "flemc/core/rotations.hpp"
-#include "reference_model.hpp"
+#include "model/dual.hpp"
+#include "model/fl_samples.hpp"
+#include "flemc/model/normal_form.hpp"
+#include "flemc/model/rotations.hpp"
+#include "model/reference_model.hpp"
 
 namespace flemc {
 namespace {

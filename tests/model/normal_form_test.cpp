@@ -1,7 +1,7 @@
 // The FL normal form against derivatives of the extended model taken independently by nested
 // forward-mode automatic differentiation (Lie derivatives of r and psi along the test's own
 // transcription of the report's ODE), the transform T and its inverse, and the domain D.
-#include "flemc/core/normal_form.hpp"
+#include "flemc/model/normal_form.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,9 +12,9 @@
 #include <sstream>
 #include <string>
 
-#include "fl_samples.hpp"
-#include "flemc/core/rotations.hpp"
-#include "reference_model.hpp"
+#include "model/fl_samples.hpp"
+#include "flemc/model/rotations.hpp"
+#include "model/reference_model.hpp"
 
 namespace flemc {
 namespace {

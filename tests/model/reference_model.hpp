@@ -11,7 +11,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "dual.hpp"
+#include "model/dual.hpp"
 
 namespace flemc::test {
 

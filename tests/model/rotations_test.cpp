@@ -1,5 +1,5 @@
 // Rotations: XYZ (report) and ZYX Euler angles, quaternions, skew, and A(theta).
-#include "flemc/core/rotations.hpp"
+#include "flemc/model/rotations.hpp"
 
 #include <gtest/gtest.h>
 

@@ -7,8 +7,8 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
-#include "flemc/core/config.hpp"
-#include "flemc/core/flat_map.hpp"
+#include "flemc/config/config.hpp"
+#include "flemc/model/flat_map.hpp"
 #include "flemc/planners/plan_request.hpp"
 #include "flemc/planners/trajectory_export.hpp"
 

@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include "flemc/core/extended_model.hpp"
-#include "flemc/core/vehicle.hpp"
+#include "flemc/model/extended_model.hpp"
+#include "flemc/model/vehicle.hpp"
 #include "flemc/planners/trajectory_builder.hpp"
 
 namespace flemc {

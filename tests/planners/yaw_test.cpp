@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "flemc/core/flat_map_math.hpp"
-#include "flemc/core/rotations.hpp"
+#include "flemc/model/flat_map_math.hpp"
+#include "flemc/model/rotations.hpp"
 #include "flemc/planners/trajectory.hpp"
 
 namespace flemc {

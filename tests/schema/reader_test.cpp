@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "config_test_util.hpp"
-#include "flemc/core/config_reader.hpp"
-#include "flemc/core/config_suggest.hpp"
-#include "flemc/core/config_validator.hpp"
-#include "flemc/core/config_writer.hpp"
+#include "support/config_test_util.hpp"
+#include "flemc/schema/reader.hpp"
+#include "flemc/schema/suggest.hpp"
+#include "flemc/schema/validator.hpp"
+#include "flemc/schema/writer.hpp"
 
 namespace flemc {
 

@@ -7,11 +7,11 @@
 #include <cstdlib>
 #include <new>
 
-#include "flemc/core/closed_loop.hpp"
-#include "flemc/core/fl_emc_controller.hpp"
-#include "flemc/core/se3_controller.hpp"
-#include "flemc/core/hover_reference.hpp"
-#include "sim_test_controller.hpp"
+#include "flemc/sim/closed_loop.hpp"
+#include "flemc/control/fl_emc_controller.hpp"
+#include "flemc/control/se3_controller.hpp"
+#include "flemc/sim/hover_reference.hpp"
+#include "sim/test_controller.hpp"
 
 namespace {
 std::atomic<bool> g_counting{false};

@@ -6,11 +6,11 @@
 #include <limits>
 #include <stdexcept>
 
-#include "flemc/core/closed_loop.hpp"
-#include "flemc/core/config_error.hpp"
-#include "flemc/core/hover_reference.hpp"
-#include "flemc/core/rotations.hpp"
-#include "sim_test_controller.hpp"
+#include "flemc/sim/closed_loop.hpp"
+#include "flemc/schema/error.hpp"
+#include "flemc/sim/hover_reference.hpp"
+#include "flemc/model/rotations.hpp"
+#include "sim/test_controller.hpp"
 
 namespace flemc {
 namespace {

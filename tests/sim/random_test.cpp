@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include "flemc/core/random.hpp"
+#include "flemc/sim/random.hpp"
 
 namespace flemc {
 namespace {

@@ -4,9 +4,9 @@
 
 #include <cmath>
 
-#include "flemc/core/figure_eight_reference.hpp"
-#include "flemc/core/flat_map.hpp"
-#include "flemc/core/hover_reference.hpp"
+#include "flemc/sim/figure_eight_reference.hpp"
+#include "flemc/model/flat_map.hpp"
+#include "flemc/sim/hover_reference.hpp"
 
 namespace flemc {
 namespace {

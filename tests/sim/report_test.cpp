@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <vector>
 
-#include "flemc/core/simulation_report.hpp"
+#include "flemc/sim/simulation_report.hpp"
 
 namespace flemc {
 namespace {

@@ -5,9 +5,9 @@
 #include <functional>
 #include <stdexcept>
 
-#include "flemc/core/config_error.hpp"
-#include "flemc/core/sensors.hpp"
-#include "flemc/core/truth_model.hpp"
+#include "flemc/schema/error.hpp"
+#include "flemc/sim/sensors.hpp"
+#include "flemc/sim/truth_model.hpp"
 
 namespace flemc {
 namespace {

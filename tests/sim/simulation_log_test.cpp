@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "flemc/core/simulation_log.hpp"
+#include "flemc/sim/simulation_log.hpp"
 
 namespace flemc {
 namespace {

@@ -6,8 +6,8 @@
 #include <Eigen/LU>
 #include <string_view>
 
-#include "flemc/core/control_interface.hpp"
-#include "flemc/core/vehicle.hpp"
+#include "flemc/control/controller.hpp"
+#include "flemc/model/vehicle.hpp"
 
 namespace flemc::testing {
 

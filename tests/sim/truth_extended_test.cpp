@@ -5,9 +5,9 @@
 #include <cmath>
 #include <random>
 
-#include "flemc/core/extended_model.hpp"
-#include "flemc/core/rotations.hpp"
-#include "flemc/core/truth_model.hpp"
+#include "flemc/model/extended_model.hpp"
+#include "flemc/model/rotations.hpp"
+#include "flemc/sim/truth_model.hpp"
 
 namespace flemc {
 namespace {

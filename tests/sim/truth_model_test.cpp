@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "flemc/core/truth_model.hpp"
-#include "flemc/core/vehicle.hpp"
+#include "flemc/sim/truth_model.hpp"
+#include "flemc/model/vehicle.hpp"
 
 namespace flemc {
 namespace {

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "flemc/core/config_error.hpp"
-#include "flemc/core/wind.hpp"
+#include "flemc/schema/error.hpp"
+#include "flemc/sim/wind.hpp"
 
 namespace flemc {
 namespace {

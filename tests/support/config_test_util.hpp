@@ -10,7 +10,7 @@
 
 #include <unistd.h>
 
-#include "flemc/core/config_error.hpp"
+#include "flemc/schema/error.hpp"
 
 namespace flemc::testing {
 

@@ -1,6 +1,6 @@
 #pragma once
 // Vehicles for the controller tests (the data/ presets are the config branch's business).
-#include "flemc/core/vehicle.hpp"
+#include "flemc/model/vehicle.hpp"
 
 namespace flemc::testing {
 

@@ -4,12 +4,12 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/sim_test_controller.hpp"
-#include "flemc/core/hover_reference.hpp"
-#include "flemc/optim/closed_loop_cost.hpp"
-#include "flemc/optim/thread_pool.hpp"
-#include "flemc/optim/tuner.hpp"
-#include "optim/tune_test_functions.hpp"
+#include "sim/test_controller.hpp"
+#include "flemc/sim/hover_reference.hpp"
+#include "flemc/tune/closed_loop_cost.hpp"
+#include "flemc/tune/thread_pool.hpp"
+#include "flemc/tune/tuner.hpp"
+#include "tune/test_functions.hpp"
 
 namespace flemc {
 namespace {

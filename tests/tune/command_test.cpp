@@ -15,16 +15,16 @@
 #include <string>
 #include <thread>
 
-#include "flemc/core/config.hpp"
-#include "flemc/core/config_reader.hpp"
-#include "flemc/core/fl_emc_options.hpp"
-#include "flemc/core/se3_controller.hpp"
-#include "flemc/optim/text_io.hpp"
-#include "flemc/optim/tune_history.hpp"
+#include "flemc/config/config.hpp"
+#include "flemc/schema/reader.hpp"
+#include "flemc/control/fl_emc_options.hpp"
+#include "flemc/control/se3_controller.hpp"
+#include "flemc/tune/text_io.hpp"
+#include "flemc/tune/history.hpp"
 
 extern char** environ;
 
-#include "command_test_fixture.hpp"
+#include "support/command_test_fixture.hpp"
 
 namespace flemc {
 namespace {

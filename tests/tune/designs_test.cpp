@@ -2,14 +2,14 @@
 
 #include <string>
 
-#include "flemc/core/config.hpp"
-#include "flemc/core/config_reader.hpp"
-#include "flemc/core/hover_reference.hpp"
-#include "flemc/optim/closed_loop_cost.hpp"
-#include "flemc/optim/controller_designs.hpp"
-#include "flemc/optim/fl_emc_tunable.hpp"
-#include "flemc/optim/se3_tunable.hpp"
-#include "optim/tune_test_functions.hpp"
+#include "flemc/config/config.hpp"
+#include "flemc/schema/reader.hpp"
+#include "flemc/sim/hover_reference.hpp"
+#include "flemc/tune/closed_loop_cost.hpp"
+#include "flemc/tune/controller_designs.hpp"
+#include "flemc/tune/fl_emc_tunable.hpp"
+#include "flemc/tune/se3_tunable.hpp"
+#include "tune/test_functions.hpp"
 
 namespace flemc {
 namespace {

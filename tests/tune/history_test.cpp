@@ -1,4 +1,4 @@
-#include "flemc/optim/tune_history.hpp"
+#include "flemc/tune/history.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,10 +7,10 @@
 #include <random>
 #include <stdexcept>
 
-#include "flemc/core/atomic_file.hpp"
-#include "flemc/core/config_rules.hpp"
-#include "flemc/optim/text_io.hpp"
-#include "optim/tune_test_functions.hpp"
+#include "flemc/logs/atomic_file.hpp"
+#include "flemc/schema/rules.hpp"
+#include "flemc/tune/text_io.hpp"
+#include "tune/test_functions.hpp"
 
 namespace flemc {
 namespace {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "flemc/optim/parameter_space.hpp"
+#include "flemc/tune/parameter_space.hpp"
 
 namespace flemc {
 namespace {

@@ -1,11 +1,11 @@
-#include "flemc/optim/tune_progress.hpp"
+#include "flemc/tune/progress.hpp"
 
 #include <gtest/gtest.h>
 
 #include <csignal>
 #include <sstream>
 
-#include "flemc/optim/interrupt.hpp"
+#include "flemc/tune/interrupt.hpp"
 
 namespace flemc {
 namespace {

@@ -1,13 +1,13 @@
-#include "flemc/optim/tune_report.hpp"
+#include "flemc/tune/report.hpp"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
 
-#include "flemc/optim/text_io.hpp"
-#include "flemc/optim/tune_recorder.hpp"
-#include "optim/tune_test_functions.hpp"
+#include "flemc/tune/text_io.hpp"
+#include "flemc/tune/recorder.hpp"
+#include "tune/test_functions.hpp"
 
 namespace flemc {
 namespace {

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "flemc/core/tune_config.hpp"
-#include "flemc/optim/cost_evaluator.hpp"
-#include "flemc/optim/parameter_space.hpp"
+#include "flemc/config/tune.hpp"
+#include "flemc/tune/cost_evaluator.hpp"
+#include "flemc/tune/parameter_space.hpp"
 
 namespace flemc::test {
 

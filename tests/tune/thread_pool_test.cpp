@@ -5,9 +5,9 @@
 #include <stdexcept>
 #include <vector>
 
-#include "flemc/optim/cost_evaluator.hpp"
-#include "flemc/optim/thread_pool.hpp"
-#include "optim/tune_test_functions.hpp"
+#include "flemc/tune/cost_evaluator.hpp"
+#include "flemc/tune/thread_pool.hpp"
+#include "tune/test_functions.hpp"
 
 namespace flemc {
 namespace {

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "flemc/optim/thread_pool.hpp"
-#include "flemc/optim/tune_history.hpp"
-#include "flemc/optim/tuner.hpp"
-#include "optim/tune_test_functions.hpp"
+#include "flemc/tune/thread_pool.hpp"
+#include "flemc/tune/history.hpp"
+#include "flemc/tune/tuner.hpp"
+#include "tune/test_functions.hpp"
 
 namespace flemc {
 namespace {

@@ -1,7 +1,7 @@
-#include "flemc/core/controller_config.hpp"
+#include "flemc/config/controller.hpp"
 
-#include "flemc/core/config_validator.hpp"
-#include "flemc/core/config_writer.hpp"
+#include "flemc/schema/validator.hpp"
+#include "flemc/schema/writer.hpp"
 
 namespace flemc {
 

@@ -1,4 +1,4 @@
-#include "flemc/core/plan_config.hpp"
+#include "flemc/config/plan.hpp"
 
 #include <string>
 

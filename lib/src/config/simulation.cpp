@@ -1,4 +1,4 @@
-#include "flemc/core/simulation_config.hpp"
+#include "flemc/config/simulation.hpp"
 
 #include <algorithm>
 

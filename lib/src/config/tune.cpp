@@ -1,4 +1,4 @@
-#include "flemc/core/tune_config.hpp"
+#include "flemc/config/tune.hpp"
 
 namespace flemc {
 

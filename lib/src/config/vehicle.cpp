@@ -1,4 +1,4 @@
-#include "flemc/core/vehicle_config.hpp"
+#include "flemc/config/vehicle.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
@@ -8,8 +8,8 @@
 #include <cstdlib>
 #include <limits>
 
-#include "flemc/core/config_validator.hpp"
-#include "flemc/core/config_writer.hpp"
+#include "flemc/schema/validator.hpp"
+#include "flemc/schema/writer.hpp"
 
 namespace flemc {
 

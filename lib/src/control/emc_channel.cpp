@@ -1,11 +1,11 @@
-#include "flemc/core/emc_channel.hpp"
+#include "flemc/control/emc_channel.hpp"
 
 #include <Eigen/LU>
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 
-#include "flemc/core/pole_placement.hpp"
+#include "flemc/control/pole_placement.hpp"
 
 namespace flemc {
 namespace {

@@ -1,4 +1,4 @@
-#include "flemc/core/emc_model.hpp"
+#include "flemc/control/emc_model.hpp"
 
 #include <algorithm>
 #include <cassert>

@@ -1,4 +1,4 @@
-#include "flemc/core/emc_stability.hpp"
+#include "flemc/control/emc_stability.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>

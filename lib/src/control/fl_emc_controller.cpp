@@ -1,4 +1,4 @@
-#include "flemc/core/fl_emc_controller.hpp"
+#include "flemc/control/fl_emc_controller.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,9 +8,9 @@
 
 #include <Eigen/Geometry>
 
-#include "flemc/core/normal_form.hpp"
-#include "flemc/core/normal_form_math.hpp"
-#include "flemc/core/rotations.hpp"
+#include "flemc/model/normal_form.hpp"
+#include "flemc/model/normal_form_math.hpp"
+#include "flemc/model/rotations.hpp"
 
 namespace flemc {
 namespace {

@@ -1,4 +1,4 @@
-#include "flemc/core/fl_emc_design.hpp"
+#include "flemc/control/fl_emc_design.hpp"
 
 #include <algorithm>
 #include <cmath>

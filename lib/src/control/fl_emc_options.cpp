@@ -1,11 +1,11 @@
-#include "flemc/core/fl_emc_options.hpp"
+#include "flemc/control/fl_emc_options.hpp"
 
 #include <cassert>
 #include <cmath>
 #include <string>
 
-#include "flemc/core/config_validator.hpp"
-#include "flemc/core/pole_placement.hpp"
+#include "flemc/schema/validator.hpp"
+#include "flemc/control/pole_placement.hpp"
 
 namespace flemc {
 

@@ -1,4 +1,4 @@
-#include "flemc/core/mixer.hpp"
+#include "flemc/control/mixer.hpp"
 
 #include <Eigen/LU>
 #include <algorithm>

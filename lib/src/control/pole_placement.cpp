@@ -1,4 +1,4 @@
-#include "flemc/core/pole_placement.hpp"
+#include "flemc/control/pole_placement.hpp"
 
 #include <Eigen/LU>
 #include <cassert>

@@ -1,13 +1,13 @@
-#include "flemc/core/se3_controller.hpp"
+#include "flemc/control/se3_controller.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "flemc/core/config_validator.hpp"
-#include "flemc/core/pole_placement.hpp"
-#include "flemc/core/rotations.hpp"
+#include "flemc/schema/validator.hpp"
+#include "flemc/control/pole_placement.hpp"
+#include "flemc/model/rotations.hpp"
 
 namespace flemc {
 namespace {

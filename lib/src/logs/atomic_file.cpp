@@ -1,4 +1,4 @@
-#include "flemc/core/atomic_file.hpp"
+#include "flemc/logs/atomic_file.hpp"
 
 #include <unistd.h>
 

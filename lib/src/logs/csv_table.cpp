@@ -1,4 +1,4 @@
-#include "flemc/core/csv_table.hpp"
+#include "flemc/logs/csv_table.hpp"
 
 #include <algorithm>
 #include <array>
@@ -9,7 +9,7 @@
 #include <optional>
 #include <sstream>
 
-#include "flemc/core/atomic_file.hpp"
+#include "flemc/logs/atomic_file.hpp"
 
 namespace flemc {
 namespace {

@@ -1,4 +1,4 @@
-#include "flemc/core/flight_log.hpp"
+#include "flemc/logs/flight_log.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,10 +1,10 @@
-#include "flemc/core/flight_log_csv.hpp"
+#include "flemc/logs/flight_log_csv.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "flemc/core/atomic_file.hpp"
+#include "flemc/logs/atomic_file.hpp"
 
 namespace flemc {
 namespace {

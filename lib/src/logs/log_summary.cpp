@@ -1,4 +1,4 @@
-#include "flemc/core/log_summary.hpp"
+#include "flemc/logs/log_summary.hpp"
 
 #include <algorithm>
 #include <array>
@@ -8,11 +8,11 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "flemc/core/csv_table.hpp"
-#include "flemc/core/flight_log.hpp"
-#include "flemc/core/flight_log_csv.hpp"
-#include "flemc/core/ulog_flight_log.hpp"
-#include "flemc/core/ulog_reader.hpp"
+#include "flemc/logs/csv_table.hpp"
+#include "flemc/logs/flight_log.hpp"
+#include "flemc/logs/flight_log_csv.hpp"
+#include "flemc/logs/ulog_flight_log.hpp"
+#include "flemc/logs/ulog_reader.hpp"
 
 namespace flemc {
 namespace {

@@ -1,4 +1,4 @@
-#include "flemc/core/time_series.hpp"
+#include "flemc/logs/time_series.hpp"
 
 #include <algorithm>
 #include <cassert>

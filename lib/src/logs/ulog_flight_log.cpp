@@ -1,4 +1,4 @@
-#include "flemc/core/ulog_flight_log.hpp"
+#include "flemc/logs/ulog_flight_log.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "flemc/core/ned_frames.hpp"
+#include "flemc/model/ned_frames.hpp"
 
 namespace flemc {
 namespace {

@@ -1,4 +1,4 @@
-#include "flemc/core/ulog_format.hpp"
+#include "flemc/logs/ulog_format.hpp"
 
 #include <algorithm>
 #include <array>

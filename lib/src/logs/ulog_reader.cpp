@@ -1,4 +1,4 @@
-#include "flemc/core/ulog_reader.hpp"
+#include "flemc/logs/ulog_reader.hpp"
 
 #include <algorithm>
 #include <bit>

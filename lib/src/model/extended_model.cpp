@@ -1,9 +1,9 @@
-#include "flemc/core/extended_model.hpp"
+#include "flemc/model/extended_model.hpp"
 
 #include <Eigen/Cholesky>
 #include <stdexcept>
 
-#include "flemc/core/rotations.hpp"
+#include "flemc/model/rotations.hpp"
 
 namespace flemc {
 

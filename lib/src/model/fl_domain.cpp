@@ -1,4 +1,4 @@
-#include "flemc/core/fl_domain.hpp"
+#include "flemc/model/fl_domain.hpp"
 
 namespace flemc {
 

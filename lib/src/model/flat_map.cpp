@@ -1,4 +1,4 @@
-#include "flemc/core/flat_map.hpp"
+#include "flemc/model/flat_map.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,10 +1,10 @@
-#include "flemc/core/normal_form.hpp"
+#include "flemc/model/normal_form.hpp"
 
 #include <cmath>
 #include <numbers>
 
-#include "flemc/core/normal_form_math.hpp"
-#include "flemc/core/rotations.hpp"
+#include "flemc/model/normal_form_math.hpp"
+#include "flemc/model/rotations.hpp"
 
 namespace flemc {
 

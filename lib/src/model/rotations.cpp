@@ -1,4 +1,4 @@
-#include "flemc/core/rotations.hpp"
+#include "flemc/model/rotations.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "flemc/core/vehicle.hpp"
+#include "flemc/model/vehicle.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "flemc/core/config_error.hpp"
+#include "flemc/schema/error.hpp"
 
 #include <utility>
 

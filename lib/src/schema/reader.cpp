@@ -1,4 +1,4 @@
-#include "flemc/core/config_reader.hpp"
+#include "flemc/schema/reader.hpp"
 
 #include <algorithm>
 #include <array>
@@ -8,7 +8,7 @@
 #include <limits>
 #include <sstream>
 
-#include "flemc/core/config_suggest.hpp"
+#include "flemc/schema/suggest.hpp"
 
 #ifndef FLEMC_DEFAULT_DATA_DIR
 #define FLEMC_DEFAULT_DATA_DIR ""

@@ -1,4 +1,4 @@
-#include "flemc/core/config_rules.hpp"
+#include "flemc/schema/rules.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>

@@ -1,4 +1,4 @@
-#include "flemc/core/config_suggest.hpp"
+#include "flemc/schema/suggest.hpp"
 
 #include <algorithm>
 #include <cctype>

@@ -1,4 +1,4 @@
-#include "flemc/core/config_writer.hpp"
+#include "flemc/schema/writer.hpp"
 
 #include <algorithm>
 #include <cstdio>

@@ -1,4 +1,4 @@
-#include "flemc/core/closed_loop.hpp"
+#include "flemc/sim/closed_loop.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -7,9 +7,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "flemc/core/flat_map.hpp"
-#include "flemc/core/normal_form_math.hpp"
-#include "flemc/core/rotations.hpp"
+#include "flemc/model/flat_map.hpp"
+#include "flemc/model/normal_form_math.hpp"
+#include "flemc/model/rotations.hpp"
 
 namespace flemc {
 namespace {

@@ -1,4 +1,4 @@
-#include "flemc/core/mt19937_64.hpp"
+#include "flemc/sim/mt19937_64.hpp"
 
 namespace flemc {
 namespace {

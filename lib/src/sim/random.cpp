@@ -1,4 +1,4 @@
-#include "flemc/core/random.hpp"
+#include "flemc/sim/random.hpp"
 
 #include <array>
 #include <cmath>

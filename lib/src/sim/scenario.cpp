@@ -1,8 +1,8 @@
-#include "flemc/core/scenario.hpp"
+#include "flemc/sim/scenario.hpp"
 
 #include <cmath>
 
-#include "flemc/core/config_validator.hpp"
+#include "flemc/schema/validator.hpp"
 
 namespace flemc {
 namespace {

@@ -1,12 +1,12 @@
-#include "flemc/core/sensors.hpp"
+#include "flemc/sim/sensors.hpp"
 
 #include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "flemc/core/config_validator.hpp"
-#include "flemc/core/rotations.hpp"
+#include "flemc/schema/validator.hpp"
+#include "flemc/model/rotations.hpp"
 
 namespace flemc {
 namespace {

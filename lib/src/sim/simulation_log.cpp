@@ -1,10 +1,10 @@
-#include "flemc/core/simulation_log.hpp"
+#include "flemc/sim/simulation_log.hpp"
 
 #include <cassert>
 #include <charconv>
 #include <cmath>
 
-#include "flemc/core/atomic_file.hpp"
+#include "flemc/logs/atomic_file.hpp"
 
 namespace flemc {
 

@@ -1,4 +1,4 @@
-#include "flemc/core/simulation_report.hpp"
+#include "flemc/sim/simulation_report.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-#include "flemc/core/config_rules.hpp"
+#include "flemc/schema/rules.hpp"
 
 namespace flemc {
 namespace {

@@ -1,4 +1,4 @@
-#include "flemc/core/truth_model.hpp"
+#include "flemc/sim/truth_model.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>

@@ -1,4 +1,4 @@
-#include "flemc/core/wind.hpp"
+#include "flemc/sim/wind.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "flemc/core/config_validator.hpp"
+#include "flemc/schema/validator.hpp"
 
 namespace flemc {
 void WindOptions::validate() const { validateConfigStruct(*this, "wind"); }

@@ -1,12 +1,12 @@
-#include "flemc/optim/column_map.hpp"
+#include "flemc/identify/column_map.hpp"
 
 #include <cmath>
 #include <map>
 #include <numbers>
 #include <stdexcept>
 
-#include "flemc/core/ned_frames.hpp"
-#include "flemc/core/rotations.hpp"
+#include "flemc/model/ned_frames.hpp"
+#include "flemc/model/rotations.hpp"
 
 namespace flemc {
 namespace {

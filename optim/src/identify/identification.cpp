@@ -1,4 +1,4 @@
-#include "flemc/optim/identification.hpp"
+#include "flemc/identify/identification.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -7,12 +7,12 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "flemc/core/atomic_file.hpp"
-#include "flemc/core/config_rules.hpp"
-#include "flemc/core/csv_table.hpp"
-#include "flemc/core/flight_log_csv.hpp"
-#include "flemc/core/ulog_flight_log.hpp"
-#include "flemc/core/vehicle_config.hpp"
+#include "flemc/logs/atomic_file.hpp"
+#include "flemc/schema/rules.hpp"
+#include "flemc/logs/csv_table.hpp"
+#include "flemc/logs/flight_log_csv.hpp"
+#include "flemc/logs/ulog_flight_log.hpp"
+#include "flemc/config/vehicle.hpp"
 
 namespace flemc {
 namespace {

@@ -1,4 +1,4 @@
-#include "flemc/optim/motor_lag_fit.hpp"
+#include "flemc/identify/motor_lag_fit.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "flemc/optim/parameter_uncertainty.hpp"
+#include "flemc/identify/parameter_uncertainty.hpp"
 
 #include <algorithm>
 #include <cmath>

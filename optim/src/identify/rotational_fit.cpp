@@ -1,4 +1,4 @@
-#include "flemc/optim/rotational_fit.hpp"
+#include "flemc/identify/rotational_fit.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "flemc/optim/translational_fit.hpp"
+#include "flemc/identify/translational_fit.hpp"
 
 #include <algorithm>
 #include <cmath>

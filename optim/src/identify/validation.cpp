@@ -1,4 +1,4 @@
-#include "flemc/optim/validation.hpp"
+#include "flemc/identify/validation.hpp"
 
 #include <cmath>
 #include <stdexcept>

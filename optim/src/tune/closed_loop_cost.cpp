@@ -1,10 +1,10 @@
-#include "flemc/optim/closed_loop_cost.hpp"
+#include "flemc/tune/closed_loop_cost.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "flemc/optim/thread_pool.hpp"
+#include "flemc/tune/thread_pool.hpp"
 
 namespace flemc {
 

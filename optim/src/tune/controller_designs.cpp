@@ -1,10 +1,10 @@
-#include "flemc/optim/controller_designs.hpp"
+#include "flemc/tune/controller_designs.hpp"
 
 #include <stdexcept>
 
-#include "flemc/core/config_writer.hpp"
-#include "flemc/optim/fl_emc_tunable.hpp"
-#include "flemc/optim/se3_tunable.hpp"
+#include "flemc/schema/writer.hpp"
+#include "flemc/tune/fl_emc_tunable.hpp"
+#include "flemc/tune/se3_tunable.hpp"
 
 namespace flemc {
 

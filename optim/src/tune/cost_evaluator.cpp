@@ -1,10 +1,10 @@
-#include "flemc/optim/cost_evaluator.hpp"
+#include "flemc/tune/cost_evaluator.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "flemc/optim/thread_pool.hpp"
+#include "flemc/tune/thread_pool.hpp"
 
 namespace flemc {
 

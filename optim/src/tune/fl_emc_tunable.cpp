@@ -1,10 +1,10 @@
-#include "flemc/optim/fl_emc_tunable.hpp"
+#include "flemc/tune/fl_emc_tunable.hpp"
 
 #include <array>
 #include <stdexcept>
 
-#include "flemc/core/fl_emc_controller.hpp"
-#include "flemc/core/fl_emc_design.hpp"
+#include "flemc/control/fl_emc_controller.hpp"
+#include "flemc/control/fl_emc_design.hpp"
 
 namespace flemc {
 

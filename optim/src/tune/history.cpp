@@ -1,9 +1,9 @@
-#include "flemc/optim/tune_history.hpp"
+#include "flemc/tune/history.hpp"
 
 #include <stdexcept>
 
-#include "flemc/core/config_rules.hpp"
-#include "flemc/optim/text_io.hpp"
+#include "flemc/schema/rules.hpp"
+#include "flemc/tune/text_io.hpp"
 
 namespace flemc {
 

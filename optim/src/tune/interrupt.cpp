@@ -1,4 +1,4 @@
-#include "flemc/optim/interrupt.hpp"
+#include "flemc/tune/interrupt.hpp"
 
 #include <cassert>
 #include <csignal>

@@ -1,4 +1,4 @@
-#include "flemc/optim/parameter_space.hpp"
+#include "flemc/tune/parameter_space.hpp"
 
 #include <algorithm>
 #include <cmath>

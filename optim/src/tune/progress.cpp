@@ -1,4 +1,4 @@
-#include "flemc/optim/tune_progress.hpp"
+#include "flemc/tune/progress.hpp"
 
 #include <algorithm>
 #include <cmath>

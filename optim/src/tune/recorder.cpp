@@ -1,9 +1,9 @@
-#include "flemc/optim/tune_recorder.hpp"
+#include "flemc/tune/recorder.hpp"
 
 #include <stdexcept>
 
-#include "flemc/core/atomic_file.hpp"
-#include "flemc/optim/text_io.hpp"
+#include "flemc/logs/atomic_file.hpp"
+#include "flemc/tune/text_io.hpp"
 
 namespace flemc {
 

@@ -1,11 +1,11 @@
-#include "flemc/optim/tune_report.hpp"
+#include "flemc/tune/report.hpp"
 
 #include <yaml-cpp/yaml.h>
 
 #include <stdexcept>
 
-#include "flemc/core/config_rules.hpp"
-#include "flemc/optim/text_io.hpp"
+#include "flemc/schema/rules.hpp"
+#include "flemc/tune/text_io.hpp"
 
 namespace flemc {
 

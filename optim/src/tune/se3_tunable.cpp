@@ -1,4 +1,4 @@
-#include "flemc/optim/se3_tunable.hpp"
+#include "flemc/tune/se3_tunable.hpp"
 
 #include <array>
 #include <stdexcept>

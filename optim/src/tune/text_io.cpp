@@ -1,4 +1,4 @@
-#include "flemc/optim/text_io.hpp"
+#include "flemc/tune/text_io.hpp"
 
 #include <array>
 #include <cerrno>

@@ -1,4 +1,4 @@
-#include "flemc/optim/thread_pool.hpp"
+#include "flemc/tune/thread_pool.hpp"
 
 #include <cassert>
 

@@ -1,4 +1,4 @@
-#include "flemc/optim/tunable_controller.hpp"
+#include "flemc/tune/tunable_controller.hpp"
 
 #include <sstream>
 #include <stdexcept>

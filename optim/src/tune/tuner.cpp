@@ -1,4 +1,4 @@
-#include "flemc/optim/tuner.hpp"
+#include "flemc/tune/tuner.hpp"
 
 #include <nlopt.h>
 
@@ -10,7 +10,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include "flemc/optim/thread_pool.hpp"
+#include "flemc/tune/thread_pool.hpp"
 
 namespace flemc {
 

@@ -1,6 +1,6 @@
 #pragma once
 // The root of a flemc configuration file: one member per section. Sections are config structs
-// (config_types.hpp): defaults in member initialisers, fields listed once in visit().
+// (schema/fields.hpp): defaults in member initialisers, fields listed once in visit().
 //
 // Adding a section (e.g. `plan:`) takes three lines here: include its header, add the member
 // `PlanConfig plan;`, and add `v.field("plan", plan, "what it is");` to visit().
@@ -9,14 +9,14 @@
 #include <string>
 #include <string_view>
 
-#include "flemc/core/config_reader.hpp"
-#include "flemc/core/controller_config.hpp"
-#include "flemc/core/identify_config.hpp"
-#include "flemc/core/plan_config.hpp"
-#include "flemc/core/simulation_config.hpp"
-#include "flemc/core/tune_config.hpp"
-#include "flemc/core/vehicle.hpp"
-#include "flemc/core/vehicle_config.hpp"
+#include "flemc/schema/reader.hpp"
+#include "flemc/config/controller.hpp"
+#include "flemc/config/identify.hpp"
+#include "flemc/config/plan.hpp"
+#include "flemc/config/simulation.hpp"
+#include "flemc/config/tune.hpp"
+#include "flemc/model/vehicle.hpp"
+#include "flemc/config/vehicle.hpp"
 
 namespace flemc {
 

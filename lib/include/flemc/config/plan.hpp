@@ -16,9 +16,9 @@
 #include <utility>
 #include <vector>
 
-#include "flemc/core/config_rules.hpp"
-#include "flemc/core/config_types.hpp"
-#include "flemc/core/types.hpp"
+#include "flemc/schema/rules.hpp"
+#include "flemc/schema/fields.hpp"
+#include "flemc/model/types.hpp"
 
 namespace flemc {
 

@@ -16,10 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "flemc/core/config_rules.hpp"
-#include "flemc/core/config_types.hpp"
-#include "flemc/core/scenario.hpp"
-#include "flemc/core/types.hpp"
+#include "flemc/schema/rules.hpp"
+#include "flemc/schema/fields.hpp"
+#include "flemc/sim/scenario.hpp"
+#include "flemc/model/types.hpp"
 
 namespace flemc {
 

@@ -1,8 +1,8 @@
 #pragma once
 // The `tune:` configuration section: which controller to tune, the NLopt stages and budgets,
 // the searched parameters with their bounds, the cost weights, and the training and held-out
-// validation scenarios. Plain data (config structs, config_types.hpp); the tuner itself lives in
-// optim/ (flemc/optim/tuner.hpp), which also names the parameters each controller offers.
+// validation scenarios. Plain data (config structs, schema/fields.hpp); the tuner itself lives in
+// optim/ (flemc/tune/tuner.hpp), which also names the parameters each controller offers.
 //
 //   tune:
 //     controllers: [fl_emc]            # fl_emc, se3 or both (each tuned on its own)
@@ -24,10 +24,10 @@
 #include <utility>
 #include <vector>
 
-#include "flemc/core/config_rules.hpp"
-#include "flemc/core/config_types.hpp"
-#include "flemc/core/scenario.hpp"
-#include "flemc/core/simulation_config.hpp"  // ControllerKind
+#include "flemc/schema/rules.hpp"
+#include "flemc/schema/fields.hpp"
+#include "flemc/sim/scenario.hpp"
+#include "flemc/config/simulation.hpp"  // ControllerKind
 
 namespace flemc {
 

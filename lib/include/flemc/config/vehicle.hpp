@@ -15,10 +15,10 @@
 #include <string_view>
 #include <vector>
 
-#include "flemc/core/config_reader.hpp"
-#include "flemc/core/config_rules.hpp"
-#include "flemc/core/config_types.hpp"
-#include "flemc/core/vehicle.hpp"
+#include "flemc/schema/reader.hpp"
+#include "flemc/schema/rules.hpp"
+#include "flemc/schema/fields.hpp"
+#include "flemc/model/vehicle.hpp"
 
 namespace flemc {
 

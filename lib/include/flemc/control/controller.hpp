@@ -4,8 +4,8 @@
 
 #include <string_view>
 
-#include "flemc/core/flat_map.hpp"
-#include "flemc/core/types.hpp"
+#include "flemc/model/flat_map.hpp"
+#include "flemc/model/types.hpp"
 
 namespace flemc {
 

@@ -33,7 +33,7 @@
 #include <array>
 #include <span>
 
-#include "flemc/core/emc_model.hpp"
+#include "flemc/control/emc_model.hpp"
 
 namespace flemc {
 

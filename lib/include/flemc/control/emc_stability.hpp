@@ -17,7 +17,7 @@
 #include <array>
 #include <limits>
 
-#include "flemc/core/emc_channel.hpp"
+#include "flemc/control/emc_channel.hpp"
 
 namespace flemc {
 

@@ -30,14 +30,14 @@
 #include <bit>
 #include <string_view>
 
-#include "flemc/core/control_interface.hpp"
-#include "flemc/core/emc_channel.hpp"
-#include "flemc/core/extended_model.hpp"
-#include "flemc/core/fl_emc_design.hpp"
-#include "flemc/core/flat_map.hpp"
-#include "flemc/core/mixer.hpp"
-#include "flemc/core/rotations.hpp"
-#include "flemc/core/vehicle.hpp"
+#include "flemc/control/controller.hpp"
+#include "flemc/control/emc_channel.hpp"
+#include "flemc/model/extended_model.hpp"
+#include "flemc/control/fl_emc_design.hpp"
+#include "flemc/model/flat_map.hpp"
+#include "flemc/control/mixer.hpp"
+#include "flemc/model/rotations.hpp"
+#include "flemc/model/vehicle.hpp"
 
 namespace flemc {
 

@@ -6,11 +6,11 @@
 
 #include <array>
 
-#include "flemc/core/emc_channel.hpp"
-#include "flemc/core/emc_stability.hpp"
-#include "flemc/core/fl_emc_options.hpp"
-#include "flemc/core/scenario.hpp"
-#include "flemc/core/vehicle.hpp"
+#include "flemc/control/emc_channel.hpp"
+#include "flemc/control/emc_stability.hpp"
+#include "flemc/control/fl_emc_options.hpp"
+#include "flemc/sim/scenario.hpp"
+#include "flemc/model/vehicle.hpp"
 
 namespace flemc {
 

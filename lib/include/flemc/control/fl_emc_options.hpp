@@ -10,9 +10,9 @@
 #include <utility>
 #include <vector>
 
-#include "flemc/core/config_rules.hpp"
-#include "flemc/core/config_types.hpp"
-#include "flemc/core/emc_model.hpp"
+#include "flemc/schema/rules.hpp"
+#include "flemc/schema/fields.hpp"
+#include "flemc/control/emc_model.hpp"
 
 namespace flemc {
 

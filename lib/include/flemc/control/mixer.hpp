@@ -9,9 +9,9 @@
 // the largest scale s_yaw of the yaw part on top of it. So yaw gives way first, roll/pitch
 // next (its direction kept), thrust last. Allocation-free.
 
-#include "flemc/core/control_interface.hpp"
-#include "flemc/core/types.hpp"
-#include "flemc/core/vehicle.hpp"
+#include "flemc/control/controller.hpp"
+#include "flemc/model/types.hpp"
+#include "flemc/model/vehicle.hpp"
 
 namespace flemc {
 

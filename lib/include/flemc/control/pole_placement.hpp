@@ -7,7 +7,7 @@
 
 #include <span>
 
-#include "flemc/core/emc_model.hpp"
+#include "flemc/control/emc_model.hpp"
 
 namespace flemc {
 

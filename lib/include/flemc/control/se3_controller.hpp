@@ -23,13 +23,13 @@
 #include <array>
 #include <string_view>
 
-#include "flemc/core/config_rules.hpp"
-#include "flemc/core/config_types.hpp"
-#include "flemc/core/control_interface.hpp"
-#include "flemc/core/emc_channel.hpp"
-#include "flemc/core/flat_map.hpp"
-#include "flemc/core/mixer.hpp"
-#include "flemc/core/vehicle.hpp"
+#include "flemc/schema/rules.hpp"
+#include "flemc/schema/fields.hpp"
+#include "flemc/control/controller.hpp"
+#include "flemc/control/emc_channel.hpp"
+#include "flemc/model/flat_map.hpp"
+#include "flemc/control/mixer.hpp"
+#include "flemc/model/vehicle.hpp"
 
 namespace flemc {
 

@@ -13,7 +13,7 @@
 
 #include <Eigen/Core>
 
-#include "flemc/core/time_series.hpp"
+#include "flemc/logs/time_series.hpp"
 
 namespace flemc {
 

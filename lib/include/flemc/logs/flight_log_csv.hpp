@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "flemc/core/csv_table.hpp"
-#include "flemc/core/flight_log.hpp"
+#include "flemc/logs/csv_table.hpp"
+#include "flemc/logs/flight_log.hpp"
 
 namespace flemc {
 

@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "flemc/core/time_series.hpp"
+#include "flemc/logs/time_series.hpp"
 
 namespace flemc {
 

@@ -28,8 +28,8 @@
 #include <string>
 #include <vector>
 
-#include "flemc/core/flight_log.hpp"
-#include "flemc/core/ulog_reader.hpp"
+#include "flemc/logs/flight_log.hpp"
+#include "flemc/logs/ulog_reader.hpp"
 
 namespace flemc {
 

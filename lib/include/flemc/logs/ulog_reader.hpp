@@ -32,7 +32,7 @@
 #include <string_view>
 #include <vector>
 
-#include "flemc/core/ulog_format.hpp"
+#include "flemc/logs/ulog_format.hpp"
 
 namespace flemc {
 

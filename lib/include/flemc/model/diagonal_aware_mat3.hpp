@@ -5,7 +5,7 @@
 // number either way: each dropped term is an exact zero added to a sum (no fused multiply-add
 // in this build), so the diagonal path is a pure speed-up, not an approximation.
 
-#include "flemc/core/types.hpp"
+#include "flemc/model/types.hpp"
 
 namespace flemc {
 

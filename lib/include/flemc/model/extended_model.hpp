@@ -4,8 +4,8 @@
 // and explicit disturbance inputs d_B (angular acceleration) and a_d_W (linear acceleration):
 //   x_dot = f(x) + G(x) u_bar + G_d(x) d_B + G_a a_d_W.
 
-#include "flemc/core/diagonal_aware_mat3.hpp"
-#include "flemc/core/types.hpp"
+#include "flemc/model/diagonal_aware_mat3.hpp"
+#include "flemc/model/types.hpp"
 
 namespace flemc {
 

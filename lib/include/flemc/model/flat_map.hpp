@@ -8,10 +8,10 @@
 
 #include <span>
 
-#include "flemc/core/extended_model.hpp"
-#include "flemc/core/fl_domain.hpp"
-#include "flemc/core/flat_map_math.hpp"
-#include "flemc/core/types.hpp"
+#include "flemc/model/extended_model.hpp"
+#include "flemc/model/fl_domain.hpp"
+#include "flemc/model/flat_map_math.hpp"
+#include "flemc/model/types.hpp"
 
 namespace flemc {
 

@@ -7,8 +7,8 @@
 // the input from (snap, psi_acc) (flatInputMath); both are the same code fromFlatState and
 // normalForm use. No value checks here: FlatMap::evaluate checks the domain first.
 
-#include "flemc/core/normal_form_math.hpp"
-#include "flemc/core/types.hpp"
+#include "flemc/model/normal_form_math.hpp"
+#include "flemc/model/types.hpp"
 
 namespace flemc {
 

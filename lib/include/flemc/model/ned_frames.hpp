@@ -12,7 +12,7 @@
 // x north is kept (rather than ENU's x east) so the two frames share the x axis and a yaw
 // changes sign only.
 
-#include "flemc/core/types.hpp"
+#include "flemc/model/types.hpp"
 
 namespace flemc {
 

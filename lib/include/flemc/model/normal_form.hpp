@@ -5,11 +5,11 @@
 // The arithmetic lives in normal_form_math.hpp (scalar-generic, shared with the flat map); the
 // functions here are the double entry points: they check the domain first and never return NaN.
 
-#include "flemc/core/extended_model.hpp"
-#include "flemc/core/fl_domain.hpp"
-#include "flemc/core/normal_form_math.hpp"
-#include "flemc/core/rotations.hpp"
-#include "flemc/core/types.hpp"
+#include "flemc/model/extended_model.hpp"
+#include "flemc/model/fl_domain.hpp"
+#include "flemc/model/normal_form_math.hpp"
+#include "flemc/model/rotations.hpp"
+#include "flemc/model/types.hpp"
 
 namespace flemc {
 

@@ -8,10 +8,10 @@
 // not branch on values: they are valid only inside D, which the double entry points check first
 // (checkThrustVector, checkDomain) so that no NaN is ever produced.
 
-#include "flemc/core/extended_model.hpp"
-#include "flemc/core/fl_domain.hpp"
-#include "flemc/core/rotations.hpp"
-#include "flemc/core/types.hpp"
+#include "flemc/model/extended_model.hpp"
+#include "flemc/model/fl_domain.hpp"
+#include "flemc/model/rotations.hpp"
+#include "flemc/model/types.hpp"
 
 namespace flemc {
 

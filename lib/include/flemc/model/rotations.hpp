@@ -11,7 +11,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "flemc/core/types.hpp"
+#include "flemc/model/types.hpp"
 
 namespace flemc {
 

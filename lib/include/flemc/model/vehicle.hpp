@@ -5,7 +5,7 @@
 #include <array>
 #include <string>
 
-#include "flemc/core/types.hpp"
+#include "flemc/model/types.hpp"
 
 namespace flemc {
 

@@ -1,6 +1,6 @@
 #pragma once
 // What a type must provide to appear in a flemc configuration. The YAML reader, the YAML writer
-// and the validator (config_reader.hpp, config_writer.hpp, config_validator.hpp) dispatch on it.
+// and the validator (schema/reader.hpp, schema/writer.hpp, schema/validator.hpp) dispatch on it.
 //
 // Supported field types: double, integers, bool, std::string, Vec3 ([x, y, z]), Mat3 ([a, b, c]
 // = diagonal, or a 3x3 list of lists), named enums (EnumNames), std::vector<T>, std::optional<T>
@@ -35,7 +35,7 @@
 #include <type_traits>
 #include <utility>
 
-#include "flemc/core/config_rules.hpp"
+#include "flemc/schema/rules.hpp"
 
 namespace flemc {
 

@@ -2,7 +2,7 @@
 // Strict YAML -> config struct reader. Every error is a ConfigError naming the key path, the
 // file and the 1-based line and column: an unknown key (with the closest known key suggested),
 // a duplicate key, a wrong type, a NaN or infinity, a value outside its rule, a missing required
-// key, a cross-field rule of the struct's check(). See config_types.hpp for what a struct needs.
+// key, a cross-field rule of the struct's check(). See schema/fields.hpp for what a struct needs.
 
 #include <yaml-cpp/yaml.h>
 
@@ -12,8 +12,8 @@
 #include <string_view>
 #include <vector>
 
-#include "flemc/core/config_rules.hpp"
-#include "flemc/core/config_types.hpp"
+#include "flemc/schema/rules.hpp"
+#include "flemc/schema/fields.hpp"
 
 namespace flemc {
 

@@ -20,8 +20,8 @@
 #include <type_traits>
 #include <vector>
 
-#include "flemc/core/config_error.hpp"
-#include "flemc/core/types.hpp"
+#include "flemc/schema/error.hpp"
+#include "flemc/model/types.hpp"
 
 namespace flemc {
 

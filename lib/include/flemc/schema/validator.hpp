@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "flemc/core/config_rules.hpp"
-#include "flemc/core/config_types.hpp"
+#include "flemc/schema/rules.hpp"
+#include "flemc/schema/fields.hpp"
 
 namespace flemc {
 

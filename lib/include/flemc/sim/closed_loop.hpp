@@ -12,14 +12,14 @@
 
 #include <cstddef>
 
-#include "flemc/core/control_interface.hpp"
-#include "flemc/core/fl_domain.hpp"
-#include "flemc/core/simulation_log.hpp"
-#include "flemc/core/scenario.hpp"
-#include "flemc/core/sensors.hpp"
-#include "flemc/core/truth_model.hpp"
-#include "flemc/core/vehicle.hpp"
-#include "flemc/core/wind.hpp"
+#include "flemc/control/controller.hpp"
+#include "flemc/model/fl_domain.hpp"
+#include "flemc/sim/simulation_log.hpp"
+#include "flemc/sim/scenario.hpp"
+#include "flemc/sim/sensors.hpp"
+#include "flemc/sim/truth_model.hpp"
+#include "flemc/model/vehicle.hpp"
+#include "flemc/sim/wind.hpp"
 
 namespace flemc {
 

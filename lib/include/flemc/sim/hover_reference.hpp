@@ -1,7 +1,7 @@
 #pragma once
 // The simplest FlatReference: hold a position and heading (all derivatives zero).
 
-#include "flemc/core/control_interface.hpp"
+#include "flemc/control/controller.hpp"
 
 namespace flemc {
 

@@ -1,16 +1,16 @@
 #pragma once
 // A closed-loop simulation scenario: timing, initial error, wind, torque disturbance, the
 // truth's mismatch against the vehicle the controller believes in, sensors, seed, divergence
-// bound. Config structs (config_types.hpp): defaults in member initialisers, keys in visit().
+// bound. Config structs (schema/fields.hpp): defaults in member initialisers, keys in visit().
 
 #include <cstdint>
 #include <string>
 
-#include "flemc/core/config_rules.hpp"
-#include "flemc/core/sensors.hpp"
-#include "flemc/core/types.hpp"
-#include "flemc/core/vehicle.hpp"
-#include "flemc/core/wind.hpp"
+#include "flemc/schema/rules.hpp"
+#include "flemc/sim/sensors.hpp"
+#include "flemc/model/types.hpp"
+#include "flemc/model/vehicle.hpp"
+#include "flemc/sim/wind.hpp"
 
 namespace flemc {
 

@@ -6,12 +6,12 @@
 #include <cstdint>
 #include <string_view>
 
-#include "flemc/core/config_rules.hpp"
-#include "flemc/core/control_interface.hpp"
-#include "flemc/core/random.hpp"
-#include "flemc/core/sensor_timing.hpp"
-#include "flemc/core/truth_model.hpp"
-#include "flemc/core/types.hpp"
+#include "flemc/schema/rules.hpp"
+#include "flemc/control/controller.hpp"
+#include "flemc/sim/random.hpp"
+#include "flemc/sim/sensor_timing.hpp"
+#include "flemc/sim/truth_model.hpp"
+#include "flemc/model/types.hpp"
 
 namespace flemc {
 

@@ -5,7 +5,7 @@
 #include <span>
 #include <string>
 
-#include "flemc/core/closed_loop.hpp"
+#include "flemc/sim/closed_loop.hpp"
 
 namespace flemc {
 

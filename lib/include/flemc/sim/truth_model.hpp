@@ -9,9 +9,9 @@
 // each rotor speed follows one exponential and the RK4 stages see its exact value).
 // Everything is fixed-size; nothing allocates after construction.
 
-#include "flemc/core/diagonal_aware_mat3.hpp"
-#include "flemc/core/types.hpp"
-#include "flemc/core/vehicle.hpp"
+#include "flemc/model/diagonal_aware_mat3.hpp"
+#include "flemc/model/types.hpp"
+#include "flemc/model/vehicle.hpp"
 
 namespace flemc {
 

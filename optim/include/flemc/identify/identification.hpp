@@ -8,15 +8,15 @@
 #include <string>
 #include <vector>
 
-#include "flemc/core/identify_config.hpp"
-#include "flemc/core/vehicle.hpp"
-#include "flemc/optim/column_map.hpp"
-#include "flemc/optim/disturbance_model.hpp"
-#include "flemc/optim/identification_data.hpp"
-#include "flemc/optim/motor_lag_fit.hpp"
-#include "flemc/optim/rotational_fit.hpp"
-#include "flemc/optim/translational_fit.hpp"
-#include "flemc/optim/validation.hpp"
+#include "flemc/config/identify.hpp"
+#include "flemc/model/vehicle.hpp"
+#include "flemc/identify/column_map.hpp"
+#include "flemc/identify/disturbance_model.hpp"
+#include "flemc/identify/identification_data.hpp"
+#include "flemc/identify/motor_lag_fit.hpp"
+#include "flemc/identify/rotational_fit.hpp"
+#include "flemc/identify/translational_fit.hpp"
+#include "flemc/identify/validation.hpp"
 
 namespace flemc {
 

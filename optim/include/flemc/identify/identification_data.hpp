@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "flemc/core/types.hpp"
+#include "flemc/model/types.hpp"
 
 namespace flemc {
 

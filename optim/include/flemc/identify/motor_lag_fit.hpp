@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "flemc/optim/identification_data.hpp"
-#include "flemc/optim/parameter_uncertainty.hpp"
+#include "flemc/identify/identification_data.hpp"
+#include "flemc/identify/parameter_uncertainty.hpp"
 
 namespace flemc {
 

@@ -17,11 +17,11 @@
 #include <optional>
 #include <vector>
 
-#include "flemc/core/vehicle.hpp"
-#include "flemc/optim/identification_data.hpp"
-#include "flemc/optim/motor_lag_fit.hpp"
-#include "flemc/optim/parameter_uncertainty.hpp"
-#include "flemc/optim/translational_fit.hpp"
+#include "flemc/model/vehicle.hpp"
+#include "flemc/identify/identification_data.hpp"
+#include "flemc/identify/motor_lag_fit.hpp"
+#include "flemc/identify/parameter_uncertainty.hpp"
+#include "flemc/identify/translational_fit.hpp"
 
 namespace flemc {
 

@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "flemc/optim/identification_data.hpp"
-#include "flemc/optim/motor_lag_fit.hpp"
-#include "flemc/optim/parameter_uncertainty.hpp"
-#include "flemc/optim/translational_model.hpp"
+#include "flemc/identify/identification_data.hpp"
+#include "flemc/identify/motor_lag_fit.hpp"
+#include "flemc/identify/parameter_uncertainty.hpp"
+#include "flemc/identify/translational_model.hpp"
 
 namespace flemc {
 

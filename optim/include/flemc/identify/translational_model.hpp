@@ -14,7 +14,7 @@
 #include <cmath>
 #include <string_view>
 
-#include "flemc/core/types.hpp"
+#include "flemc/model/types.hpp"
 
 namespace flemc {
 

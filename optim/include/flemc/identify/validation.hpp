@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "flemc/optim/identification_data.hpp"
+#include "flemc/identify/identification_data.hpp"
 
 namespace flemc {
 

@@ -9,13 +9,13 @@
 #include <string>
 #include <vector>
 
-#include "flemc/core/closed_loop.hpp"
-#include "flemc/core/control_interface.hpp"
-#include "flemc/core/scenario.hpp"
-#include "flemc/core/tune_config.hpp"
-#include "flemc/core/vehicle.hpp"
-#include "flemc/optim/cost_evaluator.hpp"
-#include "flemc/optim/tunable_controller.hpp"
+#include "flemc/sim/closed_loop.hpp"
+#include "flemc/control/controller.hpp"
+#include "flemc/sim/scenario.hpp"
+#include "flemc/config/tune.hpp"
+#include "flemc/model/vehicle.hpp"
+#include "flemc/tune/cost_evaluator.hpp"
+#include "flemc/tune/tunable_controller.hpp"
 
 namespace flemc {
 

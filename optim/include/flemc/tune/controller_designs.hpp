@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "flemc/core/config.hpp"
-#include "flemc/core/simulation_config.hpp"
-#include "flemc/optim/tunable_controller.hpp"
+#include "flemc/config/config.hpp"
+#include "flemc/config/simulation.hpp"
+#include "flemc/tune/tunable_controller.hpp"
 
 namespace flemc {
 

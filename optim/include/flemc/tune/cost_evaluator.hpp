@@ -10,8 +10,8 @@
 #include <string_view>
 #include <vector>
 
-#include "flemc/core/tune_config.hpp"  // CostAggregate
-#include "flemc/optim/parameter_space.hpp"
+#include "flemc/config/tune.hpp"  // CostAggregate
+#include "flemc/tune/parameter_space.hpp"
 
 namespace flemc {
 

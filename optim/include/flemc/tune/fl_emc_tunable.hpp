@@ -10,9 +10,9 @@
 
 #include <memory>
 
-#include "flemc/core/fl_emc_options.hpp"
-#include "flemc/core/vehicle.hpp"
-#include "flemc/optim/tunable_controller.hpp"
+#include "flemc/control/fl_emc_options.hpp"
+#include "flemc/model/vehicle.hpp"
+#include "flemc/tune/tunable_controller.hpp"
 
 namespace flemc {
 

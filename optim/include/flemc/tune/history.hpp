@@ -9,8 +9,8 @@
 #include <string_view>
 #include <vector>
 
-#include "flemc/optim/cost_evaluator.hpp"
-#include "flemc/optim/parameter_space.hpp"
+#include "flemc/tune/cost_evaluator.hpp"
+#include "flemc/tune/parameter_space.hpp"
 
 namespace flemc {
 

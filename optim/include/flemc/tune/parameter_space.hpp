@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "flemc/core/tune_config.hpp"  // ParameterScale
+#include "flemc/config/tune.hpp"  // ParameterScale
 
 namespace flemc {
 

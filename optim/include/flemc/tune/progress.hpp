@@ -6,7 +6,7 @@
 #include <iosfwd>
 #include <string>
 
-#include "flemc/optim/tuner.hpp"
+#include "flemc/tune/tuner.hpp"
 
 namespace flemc {
 

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "flemc/optim/parameter_space.hpp"
-#include "flemc/optim/tune_history.hpp"
-#include "flemc/optim/tuner.hpp"
+#include "flemc/tune/parameter_space.hpp"
+#include "flemc/tune/history.hpp"
+#include "flemc/tune/tuner.hpp"
 
 namespace flemc {
 

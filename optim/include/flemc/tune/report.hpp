@@ -8,10 +8,10 @@
 #include <string_view>
 #include <vector>
 
-#include "flemc/core/closed_loop.hpp"
-#include "flemc/optim/cost_evaluator.hpp"
-#include "flemc/optim/parameter_space.hpp"
-#include "flemc/optim/tuner.hpp"
+#include "flemc/sim/closed_loop.hpp"
+#include "flemc/tune/cost_evaluator.hpp"
+#include "flemc/tune/parameter_space.hpp"
+#include "flemc/tune/tuner.hpp"
 
 namespace flemc {
 

@@ -6,9 +6,9 @@
 
 #include <memory>
 
-#include "flemc/core/se3_controller.hpp"
-#include "flemc/core/vehicle.hpp"
-#include "flemc/optim/tunable_controller.hpp"
+#include "flemc/control/se3_controller.hpp"
+#include "flemc/model/vehicle.hpp"
+#include "flemc/tune/tunable_controller.hpp"
 
 namespace flemc {
 

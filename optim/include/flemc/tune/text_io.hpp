@@ -1,7 +1,7 @@
 #pragma once
 // Small text helpers for the files the tuner writes: parsing exactly formatted numbers back and
-// whole-file reads. Numbers are written with formatConfigNumber (flemc/core/config_rules.hpp,
-// shortest exact form) and files with writeFileAtomically (flemc/core/atomic_file.hpp).
+// whole-file reads. Numbers are written with formatConfigNumber (flemc/schema/rules.hpp,
+// shortest exact form) and files with writeFileAtomically (flemc/logs/atomic_file.hpp).
 
 #include <filesystem>
 #include <string>

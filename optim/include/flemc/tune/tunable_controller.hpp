@@ -10,10 +10,10 @@
 #include <string_view>
 #include <vector>
 
-#include "flemc/core/control_interface.hpp"
-#include "flemc/core/scenario.hpp"
-#include "flemc/core/tune_config.hpp"
-#include "flemc/optim/parameter_space.hpp"
+#include "flemc/control/controller.hpp"
+#include "flemc/sim/scenario.hpp"
+#include "flemc/config/tune.hpp"
+#include "flemc/tune/parameter_space.hpp"
 
 namespace flemc {
 

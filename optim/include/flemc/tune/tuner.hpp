@@ -21,10 +21,10 @@
 #include <string_view>
 #include <vector>
 
-#include "flemc/core/tune_config.hpp"  // GlobalAlgorithm, LocalAlgorithm
-#include "flemc/optim/cost_evaluator.hpp"
-#include "flemc/optim/parameter_space.hpp"
-#include "flemc/optim/tune_history.hpp"
+#include "flemc/config/tune.hpp"  // GlobalAlgorithm, LocalAlgorithm
+#include "flemc/tune/cost_evaluator.hpp"
+#include "flemc/tune/parameter_space.hpp"
+#include "flemc/tune/history.hpp"
 
 namespace flemc {
 

@@ -11,7 +11,7 @@
 
 #include <Eigen/Core>
 
-#include "flemc/core/vehicle.hpp"
+#include "flemc/model/vehicle.hpp"
 #include "flemc/planners/feasibility.hpp"
 #include "flemc/planners/trajectory_builder.hpp"
 

@@ -11,8 +11,8 @@
 #include <string_view>
 #include <vector>
 
-#include "flemc/core/flat_map_math.hpp"
-#include "flemc/core/vehicle.hpp"
+#include "flemc/model/flat_map_math.hpp"
+#include "flemc/model/vehicle.hpp"
 #include "flemc/planners/trajectory.hpp"
 
 namespace flemc {

@@ -4,8 +4,8 @@
 
 #include <vector>
 
-#include "flemc/core/plan_config.hpp"
-#include "flemc/core/vehicle.hpp"
+#include "flemc/config/plan.hpp"
+#include "flemc/model/vehicle.hpp"
 #include "flemc/planners/time_allocation.hpp"
 #include "flemc/planners/trajectory.hpp"
 #include "flemc/planners/trajectory_builder.hpp"

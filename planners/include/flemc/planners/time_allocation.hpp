@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "flemc/core/vehicle.hpp"
+#include "flemc/model/vehicle.hpp"
 #include "flemc/planners/feasibility.hpp"
 #include "flemc/planners/trajectory_builder.hpp"
 

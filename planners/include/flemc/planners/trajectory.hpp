@@ -5,8 +5,8 @@
 
 #include <vector>
 
-#include "flemc/core/control_interface.hpp"
-#include "flemc/core/flat_map.hpp"
+#include "flemc/control/controller.hpp"
+#include "flemc/model/flat_map.hpp"
 #include "flemc/planners/piecewise_polynomial.hpp"
 #include "flemc/planners/yaw.hpp"
 

@@ -10,7 +10,7 @@
 
 #include <Eigen/Core>
 
-#include "flemc/core/plan_config.hpp"
+#include "flemc/config/plan.hpp"
 #include "flemc/planners/min_derivative.hpp"
 #include "flemc/planners/trajectory.hpp"
 #include "flemc/planners/yaw.hpp"

@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-#include "flemc/core/vehicle.hpp"
+#include "flemc/model/vehicle.hpp"
 #include "flemc/planners/plan_request.hpp"
 
 namespace flemc {

@@ -21,7 +21,7 @@
 
 #include <Eigen/Core>
 
-#include "flemc/core/types.hpp"
+#include "flemc/model/types.hpp"
 #include "flemc/planners/time_jet.hpp"
 
 namespace flemc {
