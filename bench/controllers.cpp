@@ -5,8 +5,9 @@
 #include <benchmark/benchmark.h>
 
 #include "flemc/control/fl_emc_controller.hpp"
-#include "flemc/sim/hover_reference.hpp"
 #include "flemc/control/se3_controller.hpp"
+#include "flemc/sim/hover_reference.hpp"
+#include "flemc/sim/loop_conditions.hpp"
 #include "bench_scenario.hpp"
 
 namespace flemc {
@@ -50,7 +51,7 @@ BENCHMARK(BM_Se3Update);
 /// What a tuner pays per candidate before simulating: place every gain, then the pre-check.
 void BM_FlEmcDesignAndStabilityCheck(benchmark::State& state) {
   const FlEmcLoopConditions conditions =
-      FlEmcLoopConditions::fromScenario(benchScenario(), benchVehicle());
+      loopConditionsFromScenario(benchScenario(), benchVehicle());
   for (auto _ : state) {
     const FlEmcDesign design(FlEmcOptions{}, kControlRate_hz);
     benchmark::DoNotOptimize(checkFlEmcStability(design, conditions));

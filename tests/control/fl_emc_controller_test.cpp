@@ -10,11 +10,12 @@
 
 #include "control/controller_test_references.hpp"
 #include "control/controller_test_scenarios.hpp"
-#include "flemc/sim/closed_loop.hpp"
-#include "flemc/schema/error.hpp"
-#include "flemc/sim/hover_reference.hpp"
 #include "flemc/control/pole_placement.hpp"
 #include "flemc/model/rotations.hpp"
+#include "flemc/schema/error.hpp"
+#include "flemc/sim/closed_loop.hpp"
+#include "flemc/sim/hover_reference.hpp"
+#include "flemc/sim/loop_conditions.hpp"
 
 namespace flemc {
 namespace {
@@ -193,7 +194,7 @@ TEST(FlEmcStabilityCheck, AgreesWithTheSimulator) {
   const Vehicle v;
   Scenario scenario = testing::defaultScenario(6.0);
   scenario.initial_error.position_W_m = Vec3(0.05, -0.05, 0.1);
-  const FlEmcLoopConditions conditions = FlEmcLoopConditions::fromScenario(scenario, v);
+  const FlEmcLoopConditions conditions = loopConditionsFromScenario(scenario, v);
   const HoverReference reference(Vec3(0.0, 0.0, 1.0), 0.0, 6.0);
 
   const FlEmcOptions good;
@@ -227,7 +228,7 @@ TEST(FlEmcStabilityCheck, ConditionsFromAScenario) {
   s.mismatch.mass_scale = 1.25;
   s.mismatch.inertia_scale = 0.8;
   s.mismatch.motor_time_constant_scale = 2.0;
-  const FlEmcLoopConditions c = FlEmcLoopConditions::fromScenario(s, v);
+  const FlEmcLoopConditions c = loopConditionsFromScenario(s, v);
   EXPECT_EQ(c.position_rate_hz, s.sensors.position.rate_hz);
   EXPECT_EQ(c.gyro_rate_hz, 0.0);
   EXPECT_EQ(c.position_latency_s, 0.01);

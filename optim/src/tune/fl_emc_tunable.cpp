@@ -5,6 +5,7 @@
 
 #include "flemc/control/fl_emc_controller.hpp"
 #include "flemc/control/fl_emc_design.hpp"
+#include "flemc/sim/loop_conditions.hpp"
 
 namespace flemc {
 
@@ -109,7 +110,7 @@ FlEmcOptions FlEmcTunable::optionsWith(std::span<const double> values) const {
 std::optional<double> FlEmcTunable::linearSpectralRadius(std::span<const double> values,
                                                          const Scenario& scenario) const {
   const FlEmcDesign design(optionsWith(values), scenario.controller_rate_hz);
-  return checkFlEmcStability(design, FlEmcLoopConditions::fromScenario(scenario, vehicle_))
+  return checkFlEmcStability(design, loopConditionsFromScenario(scenario, vehicle_))
       .worst_spectral_radius;
 }
 

@@ -1,15 +1,14 @@
 #pragma once
 // The FL-EMC design: the three channel-group designs (horizontal x/y, vertical z, yaw) placed
 // from FlEmcOptions at one controller rate, and the tuner's cheap linear stability pre-check of
-// that design against the conditions of a scenario (sensor rates and latencies, rotor lag,
-// model mismatch).
+// that design against the conditions of a loop (sensor rates and latencies, rotor lag, model
+// mismatch; a simulation scenario's: sim/loop_conditions.hpp).
 
 #include <array>
 
 #include "flemc/control/emc_channel.hpp"
 #include "flemc/control/emc_stability.hpp"
 #include "flemc/control/fl_emc_options.hpp"
-#include "flemc/sim/scenario.hpp"
 #include "flemc/model/vehicle.hpp"
 
 namespace flemc {
@@ -72,11 +71,6 @@ struct FlEmcLoopConditions {
   double rotor_time_constant_s = 0.0;  ///< first-order rotor lag seen by every channel [s]
   /// True command effectiveness / modelled, per group (horizontal, vertical, yaw).
   std::array<double, kNumChannelGroups> plant_gain{1.0, 1.0, 1.0};
-
-  /// The conditions of a simulation scenario for a controller built on `nominal`: its sensor
-  /// rates and latencies, the truth's mean rotor lag (up and down), and plant gains from the
-  /// mismatch (horizontal k_f/J, vertical k_f/m, yaw k_m/J scales).
-  static FlEmcLoopConditions fromScenario(const Scenario& scenario, const Vehicle& nominal);
 };
 
 struct FlEmcStability {
