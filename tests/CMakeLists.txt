@@ -27,3 +27,7 @@ flemc_add_test_suite(apps flemc::core flemc_figures)
 if(TARGET flemc_apps_tests)
   add_dependencies(flemc_apps_tests flemc)
 endif()
+# The dependency direction of the folders (README, Layout).
+add_test(NAME Layout.IncludeDirection
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/layout/include_direction.cmake)
