@@ -18,8 +18,8 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "flemc/config/config.hpp"
-#include "flemc/sim/scenario.hpp"
 #include "flemc/config/vehicle.hpp"
+#include "flemc/sim/scenario.hpp"
 
 namespace flemc::cli {
 

@@ -13,8 +13,8 @@
 #include "figures/figures.hpp"
 #include "figures/plot_option.hpp"
 #include "flemc/config/config.hpp"
-#include "flemc/logs/csv_table.hpp"
 #include "flemc/identify/identification.hpp"
+#include "flemc/logs/csv_table.hpp"
 
 namespace flemc::cli {
 

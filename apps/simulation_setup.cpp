@@ -7,12 +7,12 @@
 #include <utility>
 
 #include "cli.hpp"
-#include "flemc/sim/figure_eight_reference.hpp"
 #include "flemc/control/fl_emc_controller.hpp"
-#include "flemc/sim/hover_reference.hpp"
 #include "flemc/control/se3_controller.hpp"
 #include "flemc/planners/plan_request.hpp"
 #include "flemc/planners/trajectory_file.hpp"
+#include "flemc/sim/figure_eight_reference.hpp"
+#include "flemc/sim/hover_reference.hpp"
 
 namespace flemc::cli {
 

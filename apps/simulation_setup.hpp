@@ -6,9 +6,9 @@
 #include <memory>
 
 #include "flemc/config/config.hpp"
+#include "flemc/config/simulation.hpp"
 #include "flemc/control/controller.hpp"
 #include "flemc/sim/scenario.hpp"
-#include "flemc/config/simulation.hpp"
 
 namespace flemc::cli {
 

@@ -4,8 +4,8 @@
 // and 3 m/s wind with turbulence: everything the simulator can do costs its time. One definition
 // for bench/simulation.cpp and bench/controllers.cpp.
 
-#include "flemc/sim/scenario.hpp"
 #include "flemc/model/vehicle.hpp"
+#include "flemc/sim/scenario.hpp"
 
 namespace flemc::bench {
 

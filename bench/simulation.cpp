@@ -6,11 +6,11 @@
 #include <algorithm>
 #include <random>
 
-#include "flemc/sim/closed_loop.hpp"
 #include "flemc/control/fl_emc_controller.hpp"
+#include "flemc/control/se3_controller.hpp"
+#include "flemc/sim/closed_loop.hpp"
 #include "flemc/sim/hover_reference.hpp"
 #include "flemc/sim/mt19937_64.hpp"
-#include "flemc/control/se3_controller.hpp"
 #include "bench_scenario.hpp"
 
 namespace flemc {

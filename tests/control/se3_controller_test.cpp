@@ -8,10 +8,10 @@
 
 #include "control/controller_test_references.hpp"
 #include "control/controller_test_scenarios.hpp"
-#include "flemc/sim/closed_loop.hpp"
-#include "flemc/schema/error.hpp"
-#include "flemc/sim/hover_reference.hpp"
 #include "flemc/model/rotations.hpp"
+#include "flemc/schema/error.hpp"
+#include "flemc/sim/closed_loop.hpp"
+#include "flemc/sim/hover_reference.hpp"
 
 namespace flemc {
 namespace {

@@ -1,10 +1,10 @@
 // The two foreign logs of the issue reach their held-out R^2 targets through a column map.
 #include <gtest/gtest.h>
 
-#include "flemc/logs/csv_table.hpp"
 #include "flemc/identify/column_map.hpp"
 #include "flemc/identify/translational_fit.hpp"
 #include "flemc/identify/validation.hpp"
+#include "flemc/logs/csv_table.hpp"
 
 namespace flemc {
 namespace {

@@ -19,10 +19,10 @@
 #include <string>
 #include <vector>
 
+#include "flemc/identify/identification.hpp"
 #include "flemc/logs/csv_table.hpp"
 #include "flemc/logs/flight_log_csv.hpp"
 #include "flemc/logs/ulog_reader.hpp"
-#include "flemc/identify/identification.hpp"
 #include "identify/synthetic_6dof.hpp"
 #include "identify/synthetic_flight_log.hpp"
 

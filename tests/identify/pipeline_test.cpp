@@ -8,8 +8,8 @@
 
 #include <filesystem>
 
-#include "flemc/logs/flight_log_csv.hpp"
 #include "flemc/config/vehicle.hpp"
+#include "flemc/logs/flight_log_csv.hpp"
 #include "identify/synthetic_6dof.hpp"
 #include "identify/synthetic_flight_log.hpp"
 

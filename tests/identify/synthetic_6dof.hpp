@@ -11,8 +11,8 @@
 
 #include <Eigen/Dense>
 
-#include "flemc/model/vehicle.hpp"
 #include "flemc/identify/identification_data.hpp"
+#include "flemc/model/vehicle.hpp"
 
 namespace flemc::test {
 

@@ -2,8 +2,8 @@
 // A synthetic flight (synthetic_6dof.hpp) as a canonical FlightLog, the form `flemc simulate`
 // writes: rotor-speed commands in m1..m4, measured rotor speeds in rpm1..rpm4 [rad/s].
 
-#include "flemc/logs/flight_log.hpp"
 #include "flemc/identify/identification_data.hpp"
+#include "flemc/logs/flight_log.hpp"
 
 namespace flemc::test {
 

@@ -12,9 +12,9 @@
 #include <Eigen/Geometry>
 
 #include "flemc/logs/flight_log_csv.hpp"
-#include "flemc/model/ned_frames.hpp"
 #include "flemc/logs/time_series.hpp"
 #include "flemc/logs/ulog_flight_log.hpp"
+#include "flemc/model/ned_frames.hpp"
 #include "support/test_paths.hpp"
 
 namespace flemc {

@@ -7,9 +7,9 @@
 #include <cstdlib>
 #include <new>
 
-#include "flemc/sim/closed_loop.hpp"
 #include "flemc/control/fl_emc_controller.hpp"
 #include "flemc/control/se3_controller.hpp"
+#include "flemc/sim/closed_loop.hpp"
 #include "flemc/sim/hover_reference.hpp"
 #include "sim/test_controller.hpp"
 

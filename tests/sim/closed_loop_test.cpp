@@ -6,10 +6,10 @@
 #include <limits>
 #include <stdexcept>
 
-#include "flemc/sim/closed_loop.hpp"
-#include "flemc/schema/error.hpp"
-#include "flemc/sim/hover_reference.hpp"
 #include "flemc/model/rotations.hpp"
+#include "flemc/schema/error.hpp"
+#include "flemc/sim/closed_loop.hpp"
+#include "flemc/sim/hover_reference.hpp"
 #include "sim/test_controller.hpp"
 
 namespace flemc {

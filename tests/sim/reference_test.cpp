@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "flemc/sim/figure_eight_reference.hpp"
 #include "flemc/model/flat_map.hpp"
+#include "flemc/sim/figure_eight_reference.hpp"
 #include "flemc/sim/hover_reference.hpp"
 
 namespace flemc {

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "flemc/sim/truth_model.hpp"
 #include "flemc/model/vehicle.hpp"
+#include "flemc/sim/truth_model.hpp"
 
 namespace flemc {
 namespace {

@@ -16,11 +16,11 @@
 #include <thread>
 
 #include "flemc/config/config.hpp"
-#include "flemc/schema/reader.hpp"
 #include "flemc/control/fl_emc_options.hpp"
 #include "flemc/control/se3_controller.hpp"
-#include "flemc/tune/text_io.hpp"
+#include "flemc/schema/reader.hpp"
 #include "flemc/tune/history.hpp"
+#include "flemc/tune/text_io.hpp"
 
 extern char** environ;
 

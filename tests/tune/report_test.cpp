@@ -5,8 +5,8 @@
 
 #include <filesystem>
 
-#include "flemc/tune/text_io.hpp"
 #include "flemc/tune/recorder.hpp"
+#include "flemc/tune/text_io.hpp"
 #include "tune/test_functions.hpp"
 
 namespace flemc {

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "flemc/tune/thread_pool.hpp"
 #include "flemc/tune/history.hpp"
+#include "flemc/tune/thread_pool.hpp"
 #include "flemc/tune/tuner.hpp"
 #include "tune/test_functions.hpp"
 

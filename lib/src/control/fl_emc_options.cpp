@@ -4,8 +4,8 @@
 #include <cmath>
 #include <string>
 
-#include "flemc/schema/validator.hpp"
 #include "flemc/control/pole_placement.hpp"
+#include "flemc/schema/validator.hpp"
 
 namespace flemc {
 

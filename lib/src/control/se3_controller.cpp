@@ -5,9 +5,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "flemc/schema/validator.hpp"
 #include "flemc/control/pole_placement.hpp"
 #include "flemc/model/rotations.hpp"
+#include "flemc/schema/validator.hpp"
 
 namespace flemc {
 namespace {

@@ -5,8 +5,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "flemc/schema/validator.hpp"
 #include "flemc/model/rotations.hpp"
+#include "flemc/schema/validator.hpp"
 
 namespace flemc {
 namespace {

@@ -7,12 +7,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "flemc/config/vehicle.hpp"
 #include "flemc/logs/atomic_file.hpp"
-#include "flemc/schema/rules.hpp"
 #include "flemc/logs/csv_table.hpp"
 #include "flemc/logs/flight_log_csv.hpp"
 #include "flemc/logs/ulog_flight_log.hpp"
-#include "flemc/config/vehicle.hpp"
+#include "flemc/schema/rules.hpp"
 
 namespace flemc {
 namespace {

@@ -9,14 +9,14 @@
 #include <string>
 #include <string_view>
 
-#include "flemc/schema/reader.hpp"
 #include "flemc/config/controller.hpp"
 #include "flemc/config/identify.hpp"
 #include "flemc/config/plan.hpp"
 #include "flemc/config/simulation.hpp"
 #include "flemc/config/tune.hpp"
-#include "flemc/model/vehicle.hpp"
 #include "flemc/config/vehicle.hpp"
+#include "flemc/model/vehicle.hpp"
+#include "flemc/schema/reader.hpp"
 
 namespace flemc {
 

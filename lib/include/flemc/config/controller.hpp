@@ -10,9 +10,9 @@
 #include <string>
 #include <string_view>
 
-#include "flemc/schema/reader.hpp"
 #include "flemc/control/fl_emc_options.hpp"
 #include "flemc/control/se3_controller.hpp"
+#include "flemc/schema/reader.hpp"
 
 namespace flemc {
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "flemc/schema/rules.hpp"
 #include "flemc/schema/fields.hpp"
+#include "flemc/schema/rules.hpp"
 
 namespace flemc {
 

@@ -16,9 +16,9 @@
 #include <utility>
 #include <vector>
 
-#include "flemc/schema/rules.hpp"
-#include "flemc/schema/fields.hpp"
 #include "flemc/model/types.hpp"
+#include "flemc/schema/fields.hpp"
+#include "flemc/schema/rules.hpp"
 
 namespace flemc {
 

@@ -16,10 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "flemc/schema/rules.hpp"
-#include "flemc/schema/fields.hpp"
-#include "flemc/sim/scenario.hpp"
 #include "flemc/model/types.hpp"
+#include "flemc/schema/fields.hpp"
+#include "flemc/schema/rules.hpp"
+#include "flemc/sim/scenario.hpp"
 
 namespace flemc {
 

@@ -24,10 +24,10 @@
 #include <utility>
 #include <vector>
 
-#include "flemc/schema/rules.hpp"
-#include "flemc/schema/fields.hpp"
-#include "flemc/sim/scenario.hpp"
 #include "flemc/config/simulation.hpp"  // ControllerKind
+#include "flemc/schema/fields.hpp"
+#include "flemc/schema/rules.hpp"
+#include "flemc/sim/scenario.hpp"
 
 namespace flemc {
 

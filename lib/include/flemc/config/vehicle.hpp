@@ -15,10 +15,10 @@
 #include <string_view>
 #include <vector>
 
+#include "flemc/model/vehicle.hpp"
+#include "flemc/schema/fields.hpp"
 #include "flemc/schema/reader.hpp"
 #include "flemc/schema/rules.hpp"
-#include "flemc/schema/fields.hpp"
-#include "flemc/model/vehicle.hpp"
 
 namespace flemc {
 

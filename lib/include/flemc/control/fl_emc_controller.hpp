@@ -32,10 +32,10 @@
 
 #include "flemc/control/controller.hpp"
 #include "flemc/control/emc_channel.hpp"
-#include "flemc/model/extended_model.hpp"
 #include "flemc/control/fl_emc_design.hpp"
-#include "flemc/model/flat_map.hpp"
 #include "flemc/control/mixer.hpp"
+#include "flemc/model/extended_model.hpp"
+#include "flemc/model/flat_map.hpp"
 #include "flemc/model/rotations.hpp"
 #include "flemc/model/vehicle.hpp"
 

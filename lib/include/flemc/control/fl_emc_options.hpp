@@ -10,9 +10,9 @@
 #include <utility>
 #include <vector>
 
-#include "flemc/schema/rules.hpp"
-#include "flemc/schema/fields.hpp"
 #include "flemc/control/emc_model.hpp"
+#include "flemc/schema/fields.hpp"
+#include "flemc/schema/rules.hpp"
 
 namespace flemc {
 
@@ -111,7 +111,7 @@ struct MeasurementLatency {
   bool operator==(const MeasurementLatency&) const = default;
 };
 
-/// Defaults: chosen for the hummingbird at 500 Hz with the default sensors (position 200 Hz,
+/// Defaults: chosen for the hummingbird at 500 Hz with the default sensors (position 250 Hz,
 /// attitude 500 Hz, accelerometer and gyro 1 kHz) and its rotor lag (12.5/25 ms), on an
 /// aggressive figure-eight with 15 % mass and inertia mismatch, wind and sensor noise: the
 /// control law (1.2 Hz) slower than the predictor (5 Hz), both well below the rotor lag, which

@@ -23,13 +23,13 @@
 #include <array>
 #include <string_view>
 
-#include "flemc/schema/rules.hpp"
-#include "flemc/schema/fields.hpp"
 #include "flemc/control/controller.hpp"
 #include "flemc/control/emc_channel.hpp"
-#include "flemc/model/flat_map.hpp"
 #include "flemc/control/mixer.hpp"
+#include "flemc/model/flat_map.hpp"
 #include "flemc/model/vehicle.hpp"
+#include "flemc/schema/fields.hpp"
+#include "flemc/schema/rules.hpp"
 
 namespace flemc {
 

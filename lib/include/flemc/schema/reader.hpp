@@ -12,8 +12,8 @@
 #include <string_view>
 #include <vector>
 
-#include "flemc/schema/rules.hpp"
 #include "flemc/schema/fields.hpp"
+#include "flemc/schema/rules.hpp"
 
 namespace flemc {
 

@@ -20,8 +20,8 @@
 #include <type_traits>
 #include <vector>
 
-#include "flemc/schema/error.hpp"
 #include "flemc/model/types.hpp"
+#include "flemc/schema/error.hpp"
 
 namespace flemc {
 

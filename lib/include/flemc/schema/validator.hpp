@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "flemc/schema/rules.hpp"
 #include "flemc/schema/fields.hpp"
+#include "flemc/schema/rules.hpp"
 
 namespace flemc {
 

@@ -8,8 +8,8 @@
 #include <algorithm>
 #include <vector>
 
-#include "flemc/schema/rules.hpp"
 #include "flemc/schema/fields.hpp"
+#include "flemc/schema/rules.hpp"
 
 namespace flemc {
 

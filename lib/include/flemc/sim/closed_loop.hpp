@@ -14,11 +14,11 @@
 
 #include "flemc/control/controller.hpp"
 #include "flemc/model/fl_domain.hpp"
-#include "flemc/sim/simulation_log.hpp"
+#include "flemc/model/vehicle.hpp"
 #include "flemc/sim/scenario.hpp"
 #include "flemc/sim/sensors.hpp"
+#include "flemc/sim/simulation_log.hpp"
 #include "flemc/sim/truth_model.hpp"
-#include "flemc/model/vehicle.hpp"
 #include "flemc/sim/wind.hpp"
 
 namespace flemc {

@@ -7,8 +7,8 @@
 #include <bit>
 #include <cstdint>
 
-#include "flemc/sim/mt19937_64.hpp"
 #include "flemc/model/types.hpp"
+#include "flemc/sim/mt19937_64.hpp"
 
 namespace flemc {
 

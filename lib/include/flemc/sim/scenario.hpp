@@ -6,10 +6,10 @@
 #include <cstdint>
 #include <string>
 
-#include "flemc/schema/rules.hpp"
-#include "flemc/sim/sensors.hpp"
 #include "flemc/model/types.hpp"
 #include "flemc/model/vehicle.hpp"
+#include "flemc/schema/rules.hpp"
+#include "flemc/sim/sensors.hpp"
 #include "flemc/sim/wind.hpp"
 
 namespace flemc {

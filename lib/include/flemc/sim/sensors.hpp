@@ -6,12 +6,12 @@
 #include <cstdint>
 #include <string_view>
 
-#include "flemc/schema/rules.hpp"
 #include "flemc/control/controller.hpp"
+#include "flemc/model/types.hpp"
+#include "flemc/schema/rules.hpp"
 #include "flemc/sim/random.hpp"
 #include "flemc/sim/sensor_timing.hpp"
 #include "flemc/sim/truth_model.hpp"
-#include "flemc/model/types.hpp"
 
 namespace flemc {
 

@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "flemc/model/types.hpp"
 #include "flemc/schema/rules.hpp"
 #include "flemc/sim/random.hpp"
-#include "flemc/model/types.hpp"
 
 namespace flemc {
 

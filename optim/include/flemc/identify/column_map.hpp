@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "flemc/identify/identification_data.hpp"
 #include "flemc/logs/csv_table.hpp"
 #include "flemc/logs/flight_log.hpp"
-#include "flemc/identify/identification_data.hpp"
 
 namespace flemc {
 

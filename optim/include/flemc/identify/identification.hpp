@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "flemc/config/identify.hpp"
-#include "flemc/model/vehicle.hpp"
 #include "flemc/identify/column_map.hpp"
 #include "flemc/identify/disturbance_model.hpp"
 #include "flemc/identify/identification_data.hpp"
@@ -17,6 +16,7 @@
 #include "flemc/identify/rotational_fit.hpp"
 #include "flemc/identify/translational_fit.hpp"
 #include "flemc/identify/validation.hpp"
+#include "flemc/model/vehicle.hpp"
 
 namespace flemc {
 

@@ -17,11 +17,11 @@
 #include <optional>
 #include <vector>
 
-#include "flemc/model/vehicle.hpp"
 #include "flemc/identify/identification_data.hpp"
 #include "flemc/identify/motor_lag_fit.hpp"
 #include "flemc/identify/parameter_uncertainty.hpp"
 #include "flemc/identify/translational_fit.hpp"
+#include "flemc/model/vehicle.hpp"
 
 namespace flemc {
 

@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "flemc/sim/closed_loop.hpp"
-#include "flemc/control/controller.hpp"
-#include "flemc/sim/scenario.hpp"
 #include "flemc/config/tune.hpp"
+#include "flemc/control/controller.hpp"
 #include "flemc/model/vehicle.hpp"
+#include "flemc/sim/closed_loop.hpp"
+#include "flemc/sim/scenario.hpp"
 #include "flemc/tune/cost_evaluator.hpp"
 #include "flemc/tune/tunable_controller.hpp"
 

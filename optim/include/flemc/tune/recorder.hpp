@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "flemc/tune/parameter_space.hpp"
 #include "flemc/tune/history.hpp"
+#include "flemc/tune/parameter_space.hpp"
 #include "flemc/tune/tuner.hpp"
 
 namespace flemc {

@@ -10,9 +10,9 @@
 #include <string_view>
 #include <vector>
 
+#include "flemc/config/tune.hpp"
 #include "flemc/control/controller.hpp"
 #include "flemc/sim/scenario.hpp"
-#include "flemc/config/tune.hpp"
 #include "flemc/tune/parameter_space.hpp"
 
 namespace flemc {

@@ -23,8 +23,8 @@
 
 #include "flemc/config/tune.hpp"  // GlobalAlgorithm, LocalAlgorithm
 #include "flemc/tune/cost_evaluator.hpp"
-#include "flemc/tune/parameter_space.hpp"
 #include "flemc/tune/history.hpp"
+#include "flemc/tune/parameter_space.hpp"
 
 namespace flemc {
 
