@@ -65,7 +65,7 @@ simulation:
         accelerometer: {noise: 0.05}
       seed: 2
 
-# Auto-tune (issue 5) on a small budget: FL-EMC and SE(3), each from the controller section's
+# Auto-tune on a small budget: FL-EMC and SE(3), each from the controller section's
 # values (the defaults), searched by CRS2 then polished by BOBYQA against the plan above in three
 # training scenarios, and reported on two held-out validation scenarios (other seeds, winds and
 # mismatches). About 15 s on the 2-core dev machine; `flemc tune data/configs/demo.yaml -o

@@ -1,7 +1,7 @@
 # Closed-loop experiment 3: an aggressive figure-eight (4.4 m/s peak speed, 40 deg peak tilt)
 # in wind with turbulence, 15 % mass and inertia mismatch and realistic sensor noise (position
-# 2 mm, attitude 2 mrad, gyro 5 mrad/s, accelerometer 0.05 m/s^2; issue 6's figures) - issue 4,
-# "Quality": FL-EMC RMS position error <= 0.5 x that of SE(3) with its default gains.
+# 2 mm, attitude 2 mrad, gyro 5 mrad/s, accelerometer 0.05 m/s^2). Goal: FL-EMC RMS position
+# error <= 0.5 x that of SE(3) with its default gains.
 # Three seeds and wind directions, so one lucky draw does not decide.
 #   flemc simulate experiments/closed_loop/figure_eight.yaml -o out/closed_loop/figure_eight
 vehicle: hummingbird

@@ -1,5 +1,5 @@
 # Closed-loop experiment 2: hover with a 20 % mass error in 3 m/s wind plus turbulence
-# (issue 4, "Quality"): FL-EMC position error below 1 cm RMS after the transient (metrics from
+#: FL-EMC position error below 1 cm RMS after the transient (metrics from
 # 5 s on). The truth has the hummingbird's rotor drag (0.21 1/s) and motor lag; the controller
 # believes the nominal mass. A second pair adds realistic sensor noise, a third makes the truth
 # lighter instead of heavier.

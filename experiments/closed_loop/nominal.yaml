@@ -1,4 +1,4 @@
-# Closed-loop experiment 1: nominal tracking of the demo trajectory (issue 4, "Quality").
+# Closed-loop experiment 1: nominal tracking of the demo trajectory.
 # The reference is the plan: section of data/configs/demo.yaml, planned by `flemc plan` and
 # read back from its trajectory.yaml (run.sh does both):
 #   flemc plan data/configs/demo.yaml -o out/closed_loop/plan

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs the three closed-loop experiments of issue 4 and checks their quality targets (the
+# Runs the three closed-loop experiments and checks their quality goals (the
 # verdicts are printed, not enforced: a FAIL is a measured result to report).
 #   experiments/closed_loop/run.sh [OUT_DIR]      (default out/closed_loop)
 # Uses $FLEMC, else build/apps/flemc (build first: scripts/dev build).

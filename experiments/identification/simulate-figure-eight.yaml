@@ -1,6 +1,6 @@
 # flemc simulate experiments/identification/simulate-figure-eight.yaml -o out/sim-eight
 # 60 s of an exciting flight for identification: the hummingbird flies a figure-eight (2 m x 1 m,
-# 6 s per loop: up to 2 m/s and 4.4 m/s^2) in a constant wind, with the identify issue's sensor
+# 6 s per loop: up to 2 m/s and 4.4 m/s^2) in a constant wind, with the sensor
 # noise (position 2 mm, gyro 0.005 rad/s, accelerometer 0.05 m/s^2), logged at 200 Hz. The
 # simulated truth differs from the hummingbird preset (the prior identify starts from), so a
 # fit that returned the prior would fail the bounds:

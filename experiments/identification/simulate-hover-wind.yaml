@@ -1,6 +1,6 @@
 # flemc simulate experiments/identification/simulate-hover-wind.yaml -o out/sim
 # 60 s hover of the hummingbird with an initial error and a constant wind, sensors at the
-# identify issue's noise levels (position 2 mm, gyro 0.005 rad/s, accelerometer 0.05 m/s^2).
+# noise levels used throughout the identification experiment (position 2 mm, gyro 0.005 rad/s, accelerometer 0.05 m/s^2).
 vehicle: hummingbird
 simulation:
   controllers: [fl_emc]

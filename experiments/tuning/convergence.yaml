@@ -1,4 +1,4 @@
-# Tuning convergence per NLopt global algorithm (issue 5): FL-EMC from the poor initial design of
+# Tuning convergence per NLopt global algorithm: FL-EMC from the poor initial design of
 # train_validate.yaml on its training scenarios, the global stage only (no local polish), so the
 # history's best_cost column shows how fast each algorithm finds good designs. run.sh swaps the
 # algorithm: line for GN_CRS2_LM, GN_ISRES, GN_DIRECT_L and GN_ESCH.

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Times the demo's short tune: data/configs/demo.yaml's tune: section (both controllers against
-# the plan: section's trajectory); issue 5 asks for <= 60 s.
+# the plan: section's trajectory); the goal is <= 60 s.
 #   experiments/tuning/demo_time.sh [OUT_DIR]      (default out/tuning/demo)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"

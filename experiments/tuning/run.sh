@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs the tuning experiment of issue 5 and checks its quality targets.
+# Runs the tuning experiment and checks its quality goals.
 #   experiments/tuning/run.sh [OUT_DIR]      (default out/tuning)
 # 1. train_validate.yaml: FL-EMC and SE(3) tuned from poor initial designs; tuned/initial cost
 #    on the training (target <= 0.5) and held-out validation scenarios (target <= 0.6), and

@@ -1,4 +1,4 @@
-# Tuning experiment (issue 5, "Quality"): from a deliberately poor but stable initial design,
+# Tuning experiment: from a deliberately poor but stable initial design,
 # tune FL-EMC and SE(3) on three training scenarios and report both on three held-out
 # validation scenarios (other seeds, wind directions and strengths, mismatches).
 #   flemc tune experiments/tuning/train_validate.yaml -o out/tuning/train_validate
