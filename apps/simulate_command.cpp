@@ -1,5 +1,6 @@
 // flemc simulate CONFIG -o DIR: every scenario of the config's simulation: section with every
-// listed controller; writes DIR/<scenario>/<controller>/log.csv and DIR/metrics.yaml and prints
+// listed controller; writes DIR/<scenario>/<controller>/log.csv, DIR/metrics.yaml and
+// DIR/metrics.csv and prints
 // a side-by-side table.
 #include <filesystem>
 #include <iostream>
@@ -71,8 +72,9 @@ void runSimulate(const SimulateOptions& options) {
     }
   }
   writeFileAtomically(out_dir / "metrics.yaml", simulationMetricsYaml(records));
+  writeFileAtomically(out_dir / "metrics.csv", simulationMetricsCsv(records));
   std::cout << simulationMetricsTable(records);
-  std::cout << "wrote " << (out_dir / "metrics.yaml").string();
+  std::cout << "wrote " << (out_dir / "metrics.yaml").string() << ", metrics.csv";
   if (sim.write_logs) std::cout << " and " << records.size() << " flight logs";
   std::cout << "\n";
   if (options.plot) {

@@ -1,8 +1,10 @@
-// metrics.yaml and the side-by-side table.
+// metrics.yaml, metrics.csv and the side-by-side table.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "flemc/sim/simulation_report.hpp"
@@ -42,6 +44,52 @@ TEST(SimReport, MetricsYamlHoldsEveryRunAndParses) {
   for (const char* key : {"rms_yaw_error_rad", "max_tilt_rad", "saturation_fraction",
                           "rms_torque_Nm", "wall_time_s"})
     EXPECT_TRUE(gusty[key].IsScalar()) << key;
+}
+
+/// Splits one CSV line holding no quoted fields.
+std::vector<std::string> splitCsvLine(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream in(line);
+  std::string field;
+  while (std::getline(in, field, ',')) fields.push_back(field);
+  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  return fields;
+}
+
+TEST(SimReport, MetricsCsvHoldsTheYamlValuesOneRowPerRun) {
+  const auto records = sampleRecords();
+  const YAML::Node yaml = YAML::Load(simulationMetricsYaml(records))["scenarios"];
+  std::stringstream csv(simulationMetricsCsv(records));
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  const std::vector<std::string> header = splitCsvLine(line);
+  ASSERT_GE(header.size(), 3u);
+  EXPECT_EQ(header[0], "scenario");
+  EXPECT_EQ(header[1], "controller");
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    const std::vector<std::string> row = splitCsvLine(line);
+    ASSERT_EQ(row.size(), header.size()) << line;
+    const YAML::Node run = yaml[row[0]][row[1]];
+    ASSERT_TRUE(run) << line;
+    // Every YAML key is a column, in the same order, with the same text (null -> empty).
+    ASSERT_EQ(run.size() + 2, header.size());
+    std::size_t k = 2;
+    for (const auto& entry : run) {
+      EXPECT_EQ(entry.first.as<std::string>(), header[k]);
+      EXPECT_EQ(entry.second.IsNull() ? std::string() : entry.second.as<std::string>(), row[k])
+          << header[k];
+      ++k;
+    }
+    ++rows;
+  }
+  EXPECT_EQ(rows, 3);
+}
+
+TEST(SimReport, MetricsCsvQuotesNamesThatNeedIt) {
+  SimulationRecord r{"wind, gusty \"b\"", "fl_emc", {}};
+  const std::string csv = simulationMetricsCsv(std::vector<SimulationRecord>{r});
+  EXPECT_NE(csv.find("\n\"wind, gusty \"\"b\"\"\",fl_emc,"), std::string::npos) << csv;
 }
 
 TEST(SimReport, TableShowsSideBySideRowsAndRatio) {

@@ -1,8 +1,10 @@
 #include "flemc/sim/simulation_report.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -24,6 +26,44 @@ std::string yamlQuoted(std::string_view text) {
   std::string out = "\"";
   for (const char ch : text) {
     if (ch == '"' || ch == '\\') out += '\\';
+    out += ch;
+  }
+  return out + "\"";
+}
+
+/// One metric of a run as text: its key, its value (nullopt: not applicable, e.g. the
+/// divergence time of a run that held) and whether it is a string (quoted in YAML and CSV).
+struct MetricField {
+  std::string_view key;
+  std::optional<std::string> value;
+  bool quoted = false;
+};
+
+/// The metrics of one run, in file order; the one list both metrics.yaml and metrics.csv write.
+std::array<MetricField, 11> metricFields(const SimulationRecord& r) {
+  const SimulationMetrics& m = r.result.metrics;
+  const auto number = [](double x) { return std::optional<std::string>(yamlNumber(x)); };
+  const std::optional<std::string> none;
+  return {{{"rms_position_error_m", number(m.rms_position_error_m)},
+           {"max_position_error_m", number(m.max_position_error_m)},
+           {"rms_yaw_error_rad", number(m.rms_yaw_error_rad)},
+           {"max_tilt_rad", number(m.max_tilt_rad)},
+           {"saturation_fraction", number(m.saturation_fraction)},
+           {"rms_torque_Nm", number(m.rms_torque_Nm)},
+           {"diverged", std::string(m.diverged ? "true" : "false")},
+           {"diverged_at_s", m.diverged ? number(m.diverged_at_s) : none},
+           {"divergence_cause",
+            m.diverged ? std::optional<std::string>(describe(r.result.cause)) : none, true},
+           {"simulated_s", number(r.result.simulated_s)},
+           {"wall_time_s", number(m.wall_time_s)}}};
+}
+
+/// A CSV field (RFC 4180): quoted when it holds a comma, a quote or a line break.
+std::string csvField(std::string_view text) {
+  if (text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);
+  std::string out = "\"";
+  for (const char ch : text) {
+    if (ch == '"') out += '"';
     out += ch;
   }
   return out + "\"";
@@ -61,25 +101,37 @@ std::string simulationMetricsYaml(std::span<const SimulationRecord> records) {
   for (const auto& group : groupByScenario(records)) {
     out += "  " + yamlQuoted(group.front()->scenario) + ":\n";
     for (const SimulationRecord* r : group) {
-      const SimulationMetrics& m = r->result.metrics;
       out += "    " + yamlQuoted(r->controller) + ":\n";
-      const auto line = [&](std::string_view key, const std::string& value) {
+      for (const MetricField& field : metricFields(*r)) {
         out += "      ";
-        out += key;
-        out += ": " + value + "\n";
-      };
-      line("rms_position_error_m", yamlNumber(m.rms_position_error_m));
-      line("max_position_error_m", yamlNumber(m.max_position_error_m));
-      line("rms_yaw_error_rad", yamlNumber(m.rms_yaw_error_rad));
-      line("max_tilt_rad", yamlNumber(m.max_tilt_rad));
-      line("saturation_fraction", yamlNumber(m.saturation_fraction));
-      line("rms_torque_Nm", yamlNumber(m.rms_torque_Nm));
-      line("diverged", m.diverged ? "true" : "false");
-      line("diverged_at_s", m.diverged ? yamlNumber(m.diverged_at_s) : "null");
-      line("divergence_cause", m.diverged ? yamlQuoted(describe(r->result.cause)) : "null");
-      line("simulated_s", yamlNumber(r->result.simulated_s));
-      line("wall_time_s", yamlNumber(m.wall_time_s));
+        out += field.key;
+        out += ": ";
+        out += !field.value ? std::string("null")
+               : field.quoted ? yamlQuoted(*field.value)
+                              : *field.value;
+        out += "\n";
+      }
     }
+  }
+  return out;
+}
+
+std::string simulationMetricsCsv(std::span<const SimulationRecord> records) {
+  std::string out = "scenario,controller";
+  for (const MetricField& field : metricFields(SimulationRecord{})) {
+    out += ',';
+    out += field.key;
+  }
+  out += "\n";
+  for (const SimulationRecord& r : records) {
+    out += csvField(r.scenario);
+    out += ',';
+    out += csvField(r.controller);
+    for (const MetricField& field : metricFields(r)) {
+      out += ',';
+      if (field.value) out += field.quoted ? csvField(*field.value) : *field.value;
+    }
+    out += "\n";
   }
   return out;
 }

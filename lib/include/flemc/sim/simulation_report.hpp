@@ -1,6 +1,6 @@
 #pragma once
-// What `flemc simulate` reports: metrics.yaml (per scenario and controller, SI units, no NaN)
-// and a side-by-side table for the terminal.
+// What `flemc simulate` reports: metrics.yaml and metrics.csv (per scenario and controller, SI
+// units, no NaN) and a side-by-side table for the terminal.
 
 #include <span>
 #include <string>
@@ -19,6 +19,11 @@ struct SimulationRecord {
 /// metrics.yaml: scenarios -> <scenario> -> <controller> -> the SimulationMetrics fields
 /// (diverged_at_s is null when the run did not diverge) and divergence_cause.
 std::string simulationMetricsYaml(std::span<const SimulationRecord> records);
+
+/// metrics.csv: the same metrics, one row per record (scenario, controller, then the fields of
+/// metrics.yaml in its order); a field that does not apply (diverged_at_s and divergence_cause
+/// of a run that held) is empty. Reads directly into pandas, MATLAB or gnuplot.
+std::string simulationMetricsCsv(std::span<const SimulationRecord> records);
 
 /// A fixed-width table, one row per record grouped by scenario, in readable units (mm, deg,
 /// %, mN m, ms); with two or more controllers, each scenario ends with the RMS position error
