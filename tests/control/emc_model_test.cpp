@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
+#include <cstdlib>
 #include <unsupported/Eigen/MatrixFunctions>
 
 namespace flemc {
@@ -85,6 +87,75 @@ TEST(EmbeddedModel, OneStepIsTheExactSolutionWithCommandAndDisturbanceHeld) {
   }
 }
 
+TEST(ZohDiscretise, MatchesMatrixExponentialOfTheAugmentedGenerator) {
+  // Random dense systems of every size, with norms from small to large (many squarings).
+  std::srand(7);
+  for (int N = 1; N <= kMaxEmcStates; ++N) {
+    for (double step_s : {0.002, 0.3, 4.0}) {
+      const EmcMatrix A = EmcMatrix::Random(N, N);
+      const EmcVector B = EmcVector::Random(N);
+      Eigen::MatrixXd generator = Eigen::MatrixXd::Zero(N + 1, N + 1);
+      generator.topLeftCorner(N, N) = A;
+      generator.topRightCorner(N, 1) = B;
+      const Eigen::MatrixXd expected = (generator * step_s).exp();
+      const DiscreteChain zoh = zohDiscretise(A, B, step_s);
+      const double scale = std::max(1.0, expected.cwiseAbs().maxCoeff());
+      EXPECT_LT((zoh.A - expected.topLeftCorner(N, N)).cwiseAbs().maxCoeff(),
+                kExpmTolerance * scale)
+          << "N " << N << " T " << step_s;
+      EXPECT_LT((zoh.B - expected.topRightCorner(N, 1)).cwiseAbs().maxCoeff(),
+                kExpmTolerance * scale)
+          << "N " << N << " T " << step_s;
+    }
+  }
+}
+
+TEST(EmbeddedModel, WithLagOneStepIsTheExactSolutionOfChainLagAndDisturbance) {
+  // x^(n) = q + d, tau dq/dt = v - q, d constant (random walk) or ramping (drift): integrated
+  // over one step with RK4 at a fine sub-step, an independent computation.
+  const double T = 0.02;
+  const double tau = 0.035;
+  for (int n : {2, 4}) {
+    for (DisturbanceOrder order : {DisturbanceOrder::kRandomWalk, DisturbanceOrder::kRandomDrift}) {
+      EmbeddedModelSpec spec;
+      spec.chain_order = n;
+      spec.disturbance_order = order;
+      spec.step_s = T;
+      spec.actuator_time_constant_s = tau;
+      const EmbeddedModel model = makeEmbeddedModel(spec);
+      const int N = model.num_states;
+      ASSERT_EQ(N, n + 1 + stateCount(order));
+      ASSERT_EQ(model.disturbanceIndex(), n + 1);
+      EmcVector x(N);
+      for (int k = 0; k < N; ++k) x(k) = 0.3 * (k + 1) - 0.7 * k * k;
+      const double v = -1.7;
+      const EmcVector next = model.A * x + model.B * v;
+      const auto rate = [&](const Eigen::VectorXd& s) {
+        Eigen::VectorXd ds = Eigen::VectorXd::Zero(N);
+        for (int k = 0; k + 1 < n; ++k) ds(k) = s(k + 1);
+        ds(n - 1) = s(n) + s(n + 1);
+        ds(n) = (v - s(n)) / tau;
+        if (order == DisturbanceOrder::kRandomDrift) ds(n + 1) = s(n + 2);
+        return ds;
+      };
+      Eigen::VectorXd s = x;
+      constexpr int kSubsteps = 2000;
+      const double h = T / kSubsteps;
+      for (int k = 0; k < kSubsteps; ++k) {
+        const Eigen::VectorXd k1 = rate(s), k2 = rate(s + 0.5 * h * k1),
+                              k3 = rate(s + 0.5 * h * k2), k4 = rate(s + h * k3);
+        s += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+      }
+      // RK4 with h = 1e-5 s: truncation ~ (h / tau)^4 per step, far below this.
+      constexpr double kRk4Tolerance = 1e-11;
+      for (int k = 0; k < N; ++k) EXPECT_NEAR(next(k), s(k), kRk4Tolerance) << "state " << k;
+      // Scale: chain T^k, then q and d T^n, d's rate T^(n+1).
+      EXPECT_DOUBLE_EQ(model.scale(n), std::pow(T, n));
+      EXPECT_DOUBLE_EQ(model.scale(n + 1), std::pow(T, n));
+    }
+  }
+}
+
 TEST(EmbeddedModel, OutputsSelectTheMeasuredDerivativesAndScaleIsPowersOfT) {
   EmbeddedModelSpec spec;
   spec.measured = MeasuredDerivatives::of(std::array{0, 2, 3});
@@ -113,6 +184,9 @@ TEST(EmbeddedModelSpec, NamesTheBrokenRule) {
   spec.step_s = 0.0;
   EXPECT_STREQ(spec.violatedRule(), "step must be positive");
   spec.step_s = 0.002;
+  spec.actuator_time_constant_s = -0.01;
+  EXPECT_STREQ(spec.violatedRule(), "actuator time constant must be non-negative (0: no lag)");
+  spec.actuator_time_constant_s = 0.0;
   spec.chain_order = 5;
   EXPECT_STREQ(spec.violatedRule(), "chain order must be in [1, 4]");
 }

@@ -68,17 +68,23 @@ double simulatedGrowthRate(const EmcChannelDesign& design, const ChannelLoopCond
   const EmbeddedModel& m = design.model();
   const int n = m.chain_order;
   const double T = m.spec.step_s;
-  const double alpha =
-      c.actuator_time_constant_s > 0 ? std::exp(-T / c.actuator_time_constant_s) : 0;
-  const double beta =
-      c.actuator_time_constant_s > 0 ? c.actuator_time_constant_s / T * (1 - alpha) : 0;
-  EmcVector x = EmcVector::Zero(n);
+  const bool lag = c.actuator_time_constant_s > 0.0;
+  // The plant integrated in continuous time with RK4 sub-steps (independent of the check's
+  // exact ZOH): chain x^(n) = gain u_a, tau du_a/dt = w - u_a (u_a = w without lag).
+  constexpr int kSubsteps = 20;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n + 1);  // [chain; u_a]
   x(0) = 1e-3;
-  double u_lag = 0.0;
+  const auto rate = [&](const Eigen::VectorXd& s, double w) {
+    Eigen::VectorXd ds = Eigen::VectorXd::Zero(n + 1);
+    for (int k = 0; k + 1 < n; ++k) ds(k) = s(k + 1);
+    ds(n - 1) = c.plant_gain * (lag ? s(n) : w);
+    if (lag) ds(n) = (w - s(n)) / c.actuator_time_constant_s;
+    return ds;
+  };
   std::array<std::deque<double>, kMaxEmcOutputs> delayed;
   EmcChannel channel;
   channel.reset(design, EmcVector::Zero(m.num_states));
-  const EmcVector zero_ref = EmcVector::Zero(n);
+  const EmcVector zero_ref = EmcVector::Zero(m.controlledStates());
   double norm_start = 0.0;
   for (int i = 0; i < steps; ++i) {
     if (i == window_start) norm_start = x.norm() + channel.state().norm();
@@ -94,9 +100,12 @@ double simulatedGrowthRate(const EmcChannelDesign& design, const ChannelLoopCond
     }
     const double w = channel.control(design, zero_ref, 0.0);
     channel.predict(design, w, y_measured, fresh);
-    const double u_plant = beta * u_lag + (1 - beta) * w;
-    u_lag = alpha * u_lag + (1 - alpha) * w;
-    x = m.A.topLeftCorner(n, n) * x + m.B.head(n) * (c.plant_gain * u_plant);
+    const double h = T / kSubsteps;
+    for (int k = 0; k < kSubsteps; ++k) {
+      const Eigen::VectorXd k1 = rate(x, w), k2 = rate(x + 0.5 * h * k1, w),
+                            k3 = rate(x + 0.5 * h * k2, w), k4 = rate(x + h * k3, w);
+      x += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
   }
   const double norm_end = x.norm() + channel.state().norm();
   return std::pow(norm_end / norm_start, 1.0 / (steps - window_start));
@@ -126,6 +135,40 @@ TEST(ChannelStability, SpectralRadiusMatchesTheSimulatedRunTimeChannel) {
   }
   EXPECT_GT(checkChannelStability(design, cases[0]).spectral_radius, 1.0);
   EXPECT_LT(checkChannelStability(design, cases[1]).spectral_radius, 1.0);
+}
+
+TEST(ChannelStability, LagInTheModelAndThePlantGivesThePlacedEigenvalues) {
+  // Separation with the lag state: the plant's lag equals the model's, so the loop's eigenvalues
+  // are the control law's (the chain's and the lag's) and the predictor's.
+  constexpr double kTau = 0.03;
+  const double T = 0.002;
+  const double lag_pole = std::exp(-T / kTau);
+  EmbeddedModelSpec spec;
+  spec.measured = MeasuredDerivatives::of(std::vector<int>{0, 2});
+  spec.actuator_time_constant_s = kTau;
+  const std::array<double, 5> control{0.6, 0.95, 0.72, 0.85, lag_pole};
+  const std::array<double, 6> predictor{0.3, 0.8, 0.5, 0.97, lag_pole, 0.9};
+  const EmcChannelDesign design(spec, control, predictor);
+  ChannelLoopConditions conditions;
+  conditions.actuator_time_constant_s = kTau;
+  std::vector<double> expected(control.begin(), control.end());
+  expected.insert(expected.end(), predictor.begin(), predictor.end());
+  // The lag pole appears twice in each set: a double eigenvalue, resolved to ~sqrt(eps).
+  const ChannelStability s = checkChannelStability(design, conditions);
+  ASSERT_EQ(s.monodromy_eigenvalues.size(), static_cast<Eigen::Index>(expected.size()));
+  std::vector<double> re;
+  for (const auto& z : s.monodromy_eigenvalues) re.push_back(std::abs(z));
+  std::sort(re.begin(), re.end());
+  std::sort(expected.begin(), expected.end());
+  // A double eigenvalue moves by ~sqrt(eps x its conditioning) under round-off (measured
+  // 1.6e-6), not by eps.
+  constexpr double kRepeatedEigenvalueTolerance = 1e-5;
+  for (size_t k = 0; k < re.size(); ++k) EXPECT_NEAR(re[k], expected[k], kRepeatedEigenvalueTolerance);
+  // And the run-time channel on a simulated plant with twice the lag grows as the check says.
+  ChannelLoopConditions slower = conditions;
+  slower.actuator_time_constant_s = 2.0 * kTau;
+  EXPECT_NEAR(simulatedGrowthRate(design, slower, 2000, 3000),
+              checkChannelStability(design, slower).spectral_radius, 2e-3);
 }
 
 TEST(ChannelStability, ActuatorLagErodesTheMargin) {

@@ -40,9 +40,10 @@ EmcChannelDesign::EmcChannelDesign(const EmbeddedModelSpec& spec,
                                    std::span<const double> predictor_eigenvalues)
     : model_(makeEmbeddedModel(spec)) {
   const int n = model_.chain_order;
+  const int c = model_.controlledStates();
   const int N = model_.num_states;
   const int p = model_.num_outputs;
-  assert(static_cast<int>(control_eigenvalues.size()) == n);
+  assert(static_cast<int>(control_eigenvalues.size()) == c);
   assert(static_cast<int>(predictor_eigenvalues.size()) == N);
   std::copy(control_eigenvalues.begin(), control_eigenvalues.end(), control_eigenvalues_.begin());
   std::copy(predictor_eigenvalues.begin(), predictor_eigenvalues.end(),
@@ -54,9 +55,9 @@ EmcChannelDesign::EmcChannelDesign(const EmbeddedModelSpec& spec,
   const EmcMatrix A_n = d.asDiagonal() * model_.A * d.cwiseInverse().asDiagonal();
   const EmcVector B_n = d.cwiseProduct(model_.B) / T_n;
 
-  // K = K~ D_c / T^n.
-  const EmcRow K_n = placeStateFeedback(A_n.topLeftCorner(n, n), B_n.head(n), control_eigenvalues);
-  K_ = K_n.cwiseProduct(d.head(n).transpose()) / T_n;
+  // K = K~ D_c / T^n (the controlled states: the chain, and the lag state).
+  const EmcRow K_n = placeStateFeedback(A_n.topLeftCorner(c, c), B_n.head(c), control_eigenvalues);
+  K_ = K_n.cwiseProduct(d.head(c).transpose()) / T_n;
 
   // L = D^-1 L~ D_y, column by column and block by block; A_b^(gap-1) carried across gaps.
   for (EmcFixedGain& L : L_by_gap_) L.setZero();
@@ -108,9 +109,13 @@ void EmcChannel::reset(const EmcChannelDesign& design, const EmcVector& x0) {
 
 double EmcChannel::control(const EmcChannelDesign& design, const EmcVector& x_ref,
                            double u_ref) const {
-  const int n = design.model().chain_order;
-  assert(x_ref.size() == n);
-  return u_ref - design.stateFeedback().dot(x_hat_.head(n) - x_ref) - x_hat_(n);
+  const EmbeddedModel& model = design.model();
+  const int c = model.controlledStates();
+  assert(x_ref.size() == c);
+  const double d_hat = x_hat_(model.disturbanceIndex());
+  EmcVector error = x_hat_.head(c) - x_ref;
+  if (model.lag_states > 0) error(model.chain_order) += d_hat;  // q + d follows q_ref
+  return u_ref - design.stateFeedback().dot(error) - d_hat;
 }
 
 void EmcChannel::predict(const EmcChannelDesign& design, double w, const EmcOutputVector& y,

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -12,6 +13,9 @@
 namespace flemc {
 
 namespace {
+
+using Complex = std::complex<double>;
+using ComplexMatrix = Eigen::MatrixXcd;
 
 /// Relative slack for "period x rate / controller rate is an integer" and for sample instants
 /// that fall on a control instant (both exact up to round-off).
@@ -32,6 +36,10 @@ const char* ChannelLoopConditions::violatedRule() const {
   for (int delay : delay_steps) {
     if (delay < 0) return "measurement delays must be non-negative";
   }
+  if (!(extra_delay_steps >= 0.0) || !std::isfinite(extra_delay_steps)) {
+    return "the extra delay must be non-negative";
+  }
+  if (!std::isfinite(plant_phase_rad)) return "the plant phase must be finite";
   if (!(actuator_time_constant_s >= 0.0) || !std::isfinite(actuator_time_constant_s)) {
     return "actuator time constant must be non-negative";
   }
@@ -88,80 +96,127 @@ ChannelStability checkChannelStability(const EmcChannelDesign& design,
     }
   }
 
-  // Closed-loop state: [plant x_p (n) | lag u_a (0/1) | delay lines y_j(i-1..i-d_j) | x^ (N)].
-  std::array<int, kMaxEmcOutputs> i_delay{};
-  int next = n + (lag ? 1 : 0);
+  // The predictor runs D steps in the past (emc_channel.hpp): output j's samples reach its
+  // innovation after the true delay and the channel's own alignment, D - d_j more steps, and the
+  // sample pattern is shifted by the alignment.
+  const EmbeddedModelSpec& spec = model.spec;
+  const int D = spec.maxDelay();
+  std::array<int, kMaxEmcOutputs> whole_delay{};
+  double fraction = conditions.extra_delay_steps - std::floor(conditions.extra_delay_steps);
+  if (fraction < kScheduleTolerance) fraction = 0.0;
+  const int extra_whole = static_cast<int>(std::floor(conditions.extra_delay_steps + kScheduleTolerance));
+  std::array<int, kMaxEmcOutputs> line_length{};
   for (int j = 0; j < p; ++j) {
-    i_delay[j] = next;
-    next += conditions.delay_steps[j];
+    whole_delay[j] = conditions.delay_steps[j] + extra_whole + (D - spec.delay_steps[j]);
+    line_length[j] = whole_delay[j] + (fraction > 0.0 ? 1 : 0);
   }
-  const int i_lag = n;
-  const int i_hat = next;
+
+  // Closed-loop state s: [plant (n, + 1 with lag) | delay line j: y_j(i-1) .. y_j(i-L_j) |
+  // commands w(i-D) .. w(i-1) | x^_D (N)].
+  const int plant_states = n + (lag ? 1 : 0);
+  std::array<int, kMaxEmcOutputs> i_line{};
+  int next = plant_states;
+  for (int j = 0; j < p; ++j) {
+    i_line[j] = next;
+    next += line_length[j];
+  }
+  const int i_history = next;
+  const int i_hat = i_history + D;
   const int dim = i_hat + N;
 
-  // Command w = -F x^ with F = [K, 1, 0...]: the control law with a zero reference.
+  // Command w = -F x^ with a zero reference: F = [K, 1, 0...]; with a lag state q,
+  // F = [K_c, K_q, 1 + K_q, 0...] (K_q multiplies q^ + d^). x^ = A^D x^_D + sum_k A^(D-1-k) B
+  // w(i-D+k), so w = W s.
+  const int c = model.controlledStates();
   Eigen::RowVectorXd F = Eigen::RowVectorXd::Zero(N);
-  F.head(n) = design.stateFeedback();
-  F(n) = 1.0;
-
-  // Lag: u_a(i+1) = alpha u_a + (1 - alpha) w; the plant sees its mean over the step,
-  // beta u_a + (1 - beta) w.
-  const double alpha = lag ? std::exp(-T / conditions.actuator_time_constant_s) : 0.0;
-  const double beta = lag ? conditions.actuator_time_constant_s / T * (1.0 - alpha) : 0.0;
-  const Eigen::MatrixXd A_c = model.A.topLeftCorner(n, n);
-  const Eigen::VectorXd B_c = model.B.head(n) * conditions.plant_gain;
-
-  Eigen::MatrixXd base = Eigen::MatrixXd::Zero(dim, dim);
-  base.block(0, 0, n, n) = A_c;
-  if (lag) {
-    base.block(0, i_lag, n, 1) = B_c * beta;
-    base.block(0, i_hat, n, N) = -(1.0 - beta) * B_c * F;
-    base(i_lag, i_lag) = alpha;
-    base.block(i_lag, i_hat, 1, N) = -(1.0 - alpha) * F;
-  } else {
-    base.block(0, i_hat, n, N) = -B_c * F;
-  }
-  for (int j = 0; j < p; ++j) {
-    const int delay = conditions.delay_steps[j];
-    if (delay == 0) continue;
-    base(i_delay[j], model.spec.measured.index[j]) = 1.0;  // y_j(i - 1)
-    for (int k = 1; k < delay; ++k) base(i_delay[j] + k, i_delay[j] + k - 1) = 1.0;
-  }
+  F.head(c) = design.stateFeedback();
+  F(model.disturbanceIndex()) = 1.0 + (model.lag_states > 0 ? design.stateFeedback()(n) : 0.0);
   const Eigen::MatrixXd A_model = model.A;
-  base.block(i_hat, i_hat, N, N) = A_model - Eigen::VectorXd(model.B) * F;
+  const Eigen::VectorXd B_model = model.B;
+  Eigen::RowVectorXd W = Eigen::RowVectorXd::Zero(dim);
+  {
+    Eigen::RowVectorXd F_power = F;  // F A^m, m = 0 .. D
+    for (int k = D - 1; k >= 0; --k) {
+      W(i_history + k) = -(F_power * B_model)(0);
+      F_power = (F_power * A_model).eval();
+    }
+    W.segment(i_hat, N) = -F_power;
+  }
 
-  // Work in normalised coordinates (emc_model.hpp): each state scaled by T^(its derivative
-  // order), the lag state like the command (T^n), so every entry is O(1) and the eigenvalue
-  // solver's backward error stays at round-off level.
+  // The plant: the chain driven by plant_gain x the command, through the lag when there is one
+  // (continuous model [x_p; u_a], tau du_a/dt = w - u_a), discretised exactly with w held over
+  // the step; the (possibly complex) gain multiplies its input.
+  DiscreteChain plant;
+  if (lag) {
+    EmcMatrix A_continuous = EmcMatrix::Zero(plant_states, plant_states);
+    for (int k = 0; k < n; ++k) A_continuous(k, k + 1) = 1.0;
+    A_continuous(n, n) = -1.0 / conditions.actuator_time_constant_s;
+    EmcVector B_continuous = EmcVector::Zero(plant_states);
+    B_continuous(n) = 1.0 / conditions.actuator_time_constant_s;
+    plant = zohDiscretise(A_continuous, B_continuous, T);
+  } else {
+    plant = zohIntegratorChain(n, T);
+  }
+  const Complex gain = std::polar(conditions.plant_gain, conditions.plant_phase_rad);
+
+  ComplexMatrix base = ComplexMatrix::Zero(dim, dim);
+  base.topLeftCorner(plant_states, plant_states) = Eigen::MatrixXd(plant.A).cast<Complex>();
+  base.topRows(plant_states) +=
+      gain * (Eigen::VectorXd(plant.B) * W).cast<Complex>();
+  // Measurement row of output j: y_j delayed by whole_delay[j] + fraction steps (linear
+  // interpolation between the two neighbouring samples).
+  std::vector<Eigen::RowVectorXd> measurement(p, Eigen::RowVectorXd::Zero(dim));
+  const auto delayedColumn = [&](int j, int steps) {
+    return steps == 0 ? spec.measured.index[j] : i_line[j] + steps - 1;
+  };
+  for (int j = 0; j < p; ++j) {
+    if (line_length[j] > 0) {
+      base(i_line[j], spec.measured.index[j]) = 1.0;  // y_j(i - 1) next step
+      for (int k = 1; k < line_length[j]; ++k) base(i_line[j] + k, i_line[j] + k - 1) = 1.0;
+    }
+    measurement[j](delayedColumn(j, whole_delay[j])) += 1.0 - fraction;
+    if (fraction > 0.0) measurement[j](delayedColumn(j, whole_delay[j] + 1)) += fraction;
+  }
+  for (int k = 0; k + 1 < D; ++k) base(i_history + k, i_history + k + 1) = 1.0;
+  if (D > 0) base.row(i_history + D - 1) = W.cast<Complex>();
+  base.block(i_hat, i_hat, N, N) = A_model.cast<Complex>();
+  base.middleRows(i_hat, N) +=
+      (B_model * (D > 0 ? Eigen::RowVectorXd(Eigen::RowVectorXd::Unit(dim, i_history)) : W))
+          .cast<Complex>();
+
+  // Normalised coordinates (emc_model.hpp): each state scaled by T^(its derivative order), the
+  // lag state and the commands like the command (T^n), so every entry is O(1) and the
+  // eigenvalue solver's backward error stays at round-off level.
   Eigen::VectorXd scale(dim);
   scale.head(n) = model.scale.head(n);
-  if (lag) scale(i_lag) = model.scale(n - 1) * T;
+  if (lag) scale(n) = model.scale(n - 1) * T;
   for (int j = 0; j < p; ++j) {
-    scale.segment(i_delay[j], conditions.delay_steps[j])
-        .setConstant(model.scale(model.spec.measured.index[j]));
+    scale.segment(i_line[j], line_length[j]).setConstant(model.scale(spec.measured.index[j]));
   }
+  scale.segment(i_history, D).setConstant(model.scale(n - 1) * T);
   scale.tail(N) = model.scale;
-  const auto toNormalised = [&](const Eigen::MatrixXd& M) {
-    return Eigen::MatrixXd(scale.asDiagonal() * M * scale.cwiseInverse().asDiagonal());
+  const auto toNormalised = [&](const ComplexMatrix& M) {
+    return ComplexMatrix(scale.cast<Complex>().asDiagonal() * M *
+                         scale.cwiseInverse().cast<Complex>().asDiagonal());
   };
 
   // The product is renormalised every step (eig(c M) = c eig(M)); log_scale accumulates the
   // factors, so long periods neither overflow nor underflow.
-  Eigen::MatrixXd monodromy = Eigen::MatrixXd::Identity(dim, dim);
+  ComplexMatrix monodromy = ComplexMatrix::Identity(dim, dim);
   double log_scale = 0.0;
   for (int step = 0; step < period; ++step) {
-    Eigen::MatrixXd M = base;
+    ComplexMatrix M = base;
     for (int j = 0; j < p; ++j) {
-      if (!fresh[step][j]) continue;
-      const Eigen::VectorXd L_j = design.predictorGain(gap[step][j]).col(j);
-      const int delay = conditions.delay_steps[j];
-      const int measured_column =
-          delay == 0 ? model.spec.measured.index[j] : i_delay[j] + delay - 1;
-      M.block(i_hat, measured_column, N, 1) += L_j;
-      M.block(i_hat, i_hat + model.spec.measured.index[j], N, 1) -= L_j;
+      // The sample pattern as the innovation sees it: shifted by the channel's alignment.
+      const int shifted = ((step - (D - spec.delay_steps[j])) % period + period) % period;
+      if (!fresh[shifted][j]) continue;
+      const Eigen::VectorXd L_j = design.predictorGain(gap[shifted][j]).col(j);
+      Eigen::RowVectorXd innovation = measurement[j];
+      innovation(i_hat + spec.measured.index[j]) -= 1.0;
+      M.middleRows(i_hat, N) += (L_j * innovation).cast<Complex>();
     }
     monodromy = (toNormalised(M) * monodromy).eval();
-    const double norm = monodromy.lpNorm<Eigen::Infinity>();
+    const double norm = monodromy.cwiseAbs().rowwise().sum().maxCoeff();
     if (!(norm > 0.0) || !std::isfinite(norm)) break;  // nilpotent or non-finite: handled below
     monodromy /= norm;
     log_scale += std::log(norm);
@@ -173,8 +228,7 @@ ChannelStability checkChannelStability(const EmcChannelDesign& design,
     result.spectral_radius = std::numeric_limits<double>::infinity();
     return result;
   }
-  const Eigen::VectorXcd scaled =
-      Eigen::EigenSolver<Eigen::MatrixXd>(monodromy, false).eigenvalues();
+  const Eigen::VectorXcd scaled = Eigen::ComplexEigenSolver<ComplexMatrix>(monodromy, false).eigenvalues();
   result.monodromy_eigenvalues = scaled * std::exp(log_scale);
   const double rho_scaled = scaled.cwiseAbs().maxCoeff();
   result.spectral_radius =

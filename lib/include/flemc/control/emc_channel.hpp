@@ -4,11 +4,14 @@
 // predictor and control law; allocation-free).
 //
 // Control law (the chain part x_c of the state):  v = u_ref - K (x^_c - x_ref) - d^.
+// With an actuator lag (emc_model.hpp) K also feeds back the lag state, through q^ + d^ - q_ref:
+// the chain is driven by q + d, so q + d is what has to follow the reference input q_ref, and
+// u_ref is the command that makes the lag's output follow it (u_ref = q_ref + tau dq_ref/dt).
 // State predictor (prediction form, DESIGN.md):   x^(i+1) = A x^ + B v + sum_j L_j (y_j - C_j x^),
 // the sum over the outputs j with a fresh sample this step (a missing sample: no correction).
 //
 // Gain placement.
-// - K places eig(A_c - B_c K) at the n control eigenvalues.
+// - K places eig(A_c - B_c K) at the control eigenvalues (n of them; n + 1 with the lag state).
 // - L is block-triangular: output j (chain derivative k_j) corrects only the states from k_j up to
 //   the next measured derivative (the last output also corrects the disturbance states). The chain
 //   is upper triangular, so A - L C is block upper triangular and its eigenvalues are those of the
@@ -47,15 +50,17 @@ using EmcFixedGain = Eigen::Matrix<double, kMaxEmcStates, kMaxEmcOutputs>;
 
 class EmcChannelDesign {
  public:
-  /// control_eigenvalues: spec.chain_order values; predictor_eigenvalues: chain order +
-  /// disturbance order values, per control step, in state order. All real, |lambda| < 1 is not
+  /// control_eigenvalues: model().controlledStates() values (the chain's, then the lag state's);
+  /// predictor_eigenvalues: model().num_states values, per control step, in state order (chain,
+  /// lag state, disturbance). All real, |lambda| < 1 is not
   /// required here (the stability check reports it); callers validate user input first (asserted
   /// sizes and spec consistency).
   EmcChannelDesign(const EmbeddedModelSpec& spec, std::span<const double> control_eigenvalues,
                    std::span<const double> predictor_eigenvalues);
 
   const EmbeddedModel& model() const { return model_; }
-  /// K (1 x n) in physical units: v [unit/s^n] = -K (x_c - x_ref).
+  /// K (1 x controlled states) in physical units: v [unit/s^n] = -K (x_c - x_ref) (with the lag
+  /// state's entry last).
   const EmcRow& stateFeedback() const { return K_; }
   /// The N x p predictor gain used when output j's sample arrives gap_steps after its previous
   /// one (column j; gap_steps clamped to [1, kMaxSampleGap]).
@@ -71,7 +76,7 @@ class EmcChannelDesign {
   int blockEnd(int output) const;
 
   std::span<const double> controlEigenvalues() const {
-    return {control_eigenvalues_.data(), static_cast<size_t>(model_.chain_order)};
+    return {control_eigenvalues_.data(), static_cast<size_t>(model_.controlledStates())};
   }
   std::span<const double> predictorEigenvalues() const {
     return {predictor_eigenvalues_.data(), static_cast<size_t>(model_.num_states)};
@@ -124,7 +129,9 @@ class EmcChannel {
   /// history is filled with the first command predict() receives.
   void reset(const EmcChannelDesign& design, const EmcVector& x0);
 
-  /// w = u_ref - K (x^_c - x_ref) - d^ (x_ref: the chain part, size n).
+  /// w = u_ref - K (x^_c - x_ref) - d^. x_ref: the chain part (size n), then with a lag state
+  /// the reference of the chain input, q_ref; u_ref: the command that realises the reference
+  /// (the chain input itself without lag).
   double control(const EmcChannelDesign& design, const EmcVector& x_ref, double u_ref) const;
 
   /// One predictor step with the command w that was actually applied; y holds one value per
@@ -135,7 +142,7 @@ class EmcChannel {
   /// x^ (the N states of the channel), the prediction for the current step.
   Eigen::VectorBlock<const EmcFixedVector> state() const { return x_hat_.head(num_states_); }
   double disturbance(const EmcChannelDesign& design) const {
-    return x_hat_(design.model().chain_order);
+    return x_hat_(design.model().disturbanceIndex());
   }
 
  private:

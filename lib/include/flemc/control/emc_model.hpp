@@ -11,6 +11,14 @@
 // The full state is x = [x_c; x_d] (N = n + m <= kMaxEmcStates). Matrices are Eigen types with a
 // fixed maximum size and a run-time size: they live inline and never touch the heap.
 //
+// Actuator lag (spec.actuator_time_constant_s = tau > 0). The rotors do not realise a command at
+// once: the chain is driven by q + d, where q follows the command through a first-order lag,
+//   tau dq/dt = v - q,
+// and the disturbance enters after the lag (it is what acts on the vehicle). The state is then
+// x = [x_c; q; x_d] (N = n + 1 + m) and A, B are the exact ZOH of this continuous model (v held
+// over the step, q and the chain moving within it). Without the lag state a slow actuator
+// looks to the predictor like a fast disturbance, which it fights.
+//
 // Normalised coordinates: with D = diag(1, T, T^2, ..., T^(N-1)) and v~ = T^n v, the model in
 // x~ = D x has matrices that do not depend on T (entries 1/k!). Gains are placed there, where the
 // numbers are O(1), and mapped back exactly (emc_channel.hpp).
@@ -23,7 +31,8 @@ namespace flemc {
 
 inline constexpr int kMaxChainOrder = 4;        ///< position channels: r, v, a, s
 inline constexpr int kMaxDisturbanceOrder = 2;  ///< random drift: d and its rate
-inline constexpr int kMaxEmcStates = kMaxChainOrder + kMaxDisturbanceOrder;
+inline constexpr int kMaxLagStates = 1;         ///< first-order actuator lag
+inline constexpr int kMaxEmcStates = kMaxChainOrder + kMaxLagStates + kMaxDisturbanceOrder;
 inline constexpr int kMaxEmcOutputs = kMaxChainOrder;  ///< at most one per chain derivative
 
 using EmcVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxEmcStates, 1>;
@@ -47,6 +56,11 @@ struct DiscreteChain {
 };
 /// order in [1, kMaxEmcStates], step_s > 0 (asserted: both come from validated options).
 DiscreteChain zohIntegratorChain(int order, double step_s);
+
+/// Exact ZOH of dx/dt = A x + B u with u held over step_s: [A_d B_d] is the top of
+/// exp([[A, B], [0, 0]] step_s) (scaling and squaring of its Taylor series; sizes up to
+/// kMaxEmcStates, asserted).
+DiscreteChain zohDiscretise(const EmcMatrix& A, const EmcVector& B, double step_s);
 
 /// Disturbance dynamics of the embedded model.
 enum class DisturbanceOrder {
@@ -80,7 +94,10 @@ struct EmbeddedModelSpec {
   /// Output j's samples describe the state delay_steps[j] control steps earlier (sensor
   /// latency); the predictor compensates it (emc_channel.hpp). In [0, kMaxCompensatedDelay].
   std::array<int, kMaxEmcOutputs> delay_steps{};
+  /// First-order actuator lag between the command and the chain [s]; 0: none (no lag state).
+  double actuator_time_constant_s = 0.0;
 
+  bool hasLag() const { return actuator_time_constant_s > 0.0; }
   /// The largest delay over the outputs.
   int maxDelay() const;
 
@@ -88,16 +105,23 @@ struct EmbeddedModelSpec {
   const char* violatedRule() const;
 };
 
-/// The embedded model of one channel, x = [x_c; x_d].
+/// The embedded model of one channel, x = [x_c; q; x_d] (q only with an actuator lag).
 struct EmbeddedModel {
   EmbeddedModelSpec spec;
   int chain_order = 0;
-  int num_states = 0;   ///< N = chain order + disturbance order
+  int lag_states = 0;   ///< 1 with an actuator lag, else 0
+  int num_states = 0;   ///< N = chain order + lag states + disturbance order
   int num_outputs = 0;  ///< p
   EmcMatrix A;          ///< N x N
-  EmcVector B;          ///< N: the command v enters like the disturbance (B_c on top, 0 below)
+  EmcVector B;          ///< N: without lag the command enters like the disturbance
   EmcOutputMatrix C;    ///< p x N: row j selects chain derivative spec.measured.index[j]
-  EmcVector scale;      ///< D's diagonal: T^k for state k (x~ = D x)
+  /// D's diagonal (x~ = D x): T^k for chain state k, T^n for q and d, T^(n+1) for d's rate.
+  EmcVector scale;
+
+  /// The states the control law feeds back: the chain and the lag state.
+  int controlledStates() const { return chain_order + lag_states; }
+  /// Index of the disturbance d (the first disturbance state).
+  int disturbanceIndex() const { return chain_order + lag_states; }
 };
 /// spec must be consistent (asserted).
 EmbeddedModel makeEmbeddedModel(const EmbeddedModelSpec& spec);
