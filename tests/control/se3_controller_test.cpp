@@ -162,7 +162,7 @@ TEST(Se3Controller, OnTheReferenceItCommandsTheFlatMapWrench) {
   controller.reset(shifted);
   const RotorSpeeds omega = controller.update(perfect(0.0, y.r_W, R_ref, ff.x.w_B, y.a_W), shifted);
   EXPECT_LT(controller.attitudeError().norm(), 1e-12);
-  const Vec4 expected = wrenchOf(v, Mixer(v).mix(ff.thrust_N, ff.torque_B_Nm).rotor_speeds_rad_s);
+  const Vec4 expected = wrenchOf(v, Mixer(v, MixerPriority::kThrustFirst).mix(ff.thrust_N, ff.torque_B_Nm).rotor_speeds_rad_s);
   const Vec4 actual = wrenchOf(v, omega);
   EXPECT_NEAR(actual[0], expected[0], 1e-9 * expected[0]);
   for (int a = 1; a < 4; ++a) EXPECT_NEAR(actual[a], expected[a], 1e-9 * expected[0]);

@@ -30,8 +30,9 @@ double largestFeasibleScale(const Vec4& base, const Vec4& dir, double lo, double
 
 }  // namespace
 
-Mixer::Mixer(const Vehicle& vehicle)
-    : allocation_(vehicle.allocationMatrix()),
+Mixer::Mixer(const Vehicle& vehicle, MixerPriority priority)
+    : priority_(priority),
+      allocation_(vehicle.allocationMatrix()),
       w2_min_(vehicle.rotor_speed_min_rad_s * vehicle.rotor_speed_min_rad_s),
       w2_max_(vehicle.rotor_speed_max_rad_s * vehicle.rotor_speed_max_rad_s) {
   // Row-equilibrate before judging the pivots: thrust and torque rows differ by orders of
@@ -64,17 +65,53 @@ Mixer::Mixer(const Vehicle& vehicle)
   }
 }
 
-MixerResult Mixer::mix(double thrust_N, const Vec3& torque_B_Nm) const {
+MixerResult Mixer::mixThrustFirst(double thrust_N, const Vec4& roll_pitch) const {
   MixerResult result;
   const double thrust = std::clamp(thrust_N, thrust_min_N_, thrust_max_N_);
   result.thrust_clamped = thrust != thrust_N;
   const Vec4 base = allocation_inverse_.col(0) * thrust;
+  result.roll_pitch_scale = largestFeasibleScale(base, roll_pitch, w2_min_, w2_max_);
+  result.thrust_N = thrust;
+  return result;
+}
+
+MixerResult Mixer::mixAttitudeFirst(double thrust_N, const Vec4& roll_pitch) const {
+  MixerResult result;
+  const Vec4 c = allocation_inverse_.col(0);  // > 0 entrywise (constructor)
+  // Thrusts that keep rotor i in its box with roll/pitch scale s:
+  //   (w2_min - s r_i) / c_i <= T <= (w2_max - s r_i) / c_i.
+  // The interval is non-empty while every lower bound stays below every upper bound: for rotors
+  // i, j, s (a_j - a_i) <= w2_max / c_j - w2_min / c_i with a = r / c. The right side is >= 0
+  // (the thrust range is not empty), so each pair with a_j > a_i caps s.
+  const Eigen::Array4d a = roll_pitch.array() / c.array();
+  const Eigen::Array4d lowest = w2_min_ / c.array();
+  const Eigen::Array4d highest = w2_max_ / c.array();
+  double scale = 1.0;
+  for (int i = 0; i < kNumRotors; ++i) {
+    for (int j = 0; j < kNumRotors; ++j) {
+      const double slope = a[j] - a[i];
+      if (slope > 0.0) scale = std::min(scale, (highest[j] - lowest[i]) / slope);
+    }
+  }
+  result.roll_pitch_scale = std::max(scale, 0.0);
+  const double thrust_low = (lowest - result.roll_pitch_scale * a).maxCoeff();
+  const double thrust_high = (highest - result.roll_pitch_scale * a).minCoeff();
+  // Round-off may cross the two by an ulp at the largest scale: their mean is then the thrust.
+  result.thrust_N = thrust_low <= thrust_high ? std::clamp(thrust_N, thrust_low, thrust_high)
+                                              : 0.5 * (thrust_low + thrust_high);
+  result.thrust_clamped = result.thrust_N != thrust_N;
+  return result;
+}
+
+MixerResult Mixer::mix(double thrust_N, const Vec3& torque_B_Nm) const {
   const Vec4 roll_pitch =
       allocation_inverse_.col(1) * torque_B_Nm.x() + allocation_inverse_.col(2) * torque_B_Nm.y();
   const Vec4 yaw = allocation_inverse_.col(3) * torque_B_Nm.z();
-
-  result.roll_pitch_scale = largestFeasibleScale(base, roll_pitch, w2_min_, w2_max_);
-  const Vec4 with_roll_pitch = base + result.roll_pitch_scale * roll_pitch;
+  MixerResult result = priority_ == MixerPriority::kAttitudeFirst
+                           ? mixAttitudeFirst(thrust_N, roll_pitch)
+                           : mixThrustFirst(thrust_N, roll_pitch);
+  const Vec4 with_roll_pitch =
+      allocation_inverse_.col(0) * result.thrust_N + result.roll_pitch_scale * roll_pitch;
   result.yaw_scale = largestFeasibleScale(with_roll_pitch, yaw, w2_min_, w2_max_);
   // Round-off may step a bound by an ulp; the clamp keeps sqrt defined.
   const Vec4 w2 = (with_roll_pitch + result.yaw_scale * yaw).cwiseMax(w2_min_).cwiseMin(w2_max_);

@@ -58,7 +58,7 @@ Se3Controller::Se3Controller(const Se3Options& options, const Vehicle& vehicle,
       vehicle_(vehicle),
       step_s_(1.0 / control_rate_hz),
       flat_map_(vehicle.mass_kg, vehicle.inertia_kgm2),
-      mixer_(vehicle),
+      mixer_(vehicle, MixerPriority::kThrustFirst),
       estimator_design_(estimatorDesign(options.estimator_bandwidth_hz, 1.0 / control_rate_hz)) {}
 
 void Se3Controller::reset(const FlatReference& reference) {
