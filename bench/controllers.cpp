@@ -53,7 +53,8 @@ void BM_FlEmcDesignAndStabilityCheck(benchmark::State& state) {
   const FlEmcLoopConditions conditions =
       loopConditionsFromScenario(benchScenario(), benchVehicle());
   for (auto _ : state) {
-    const FlEmcDesign design(FlEmcOptions{}, kControlRate_hz);
+    const FlEmcDesign design(FlEmcOptions{}, kControlRate_hz,
+                             vehicleRotorTimeConstant(benchVehicle()));
     benchmark::DoNotOptimize(checkFlEmcStability(design, conditions));
   }
 }
@@ -61,7 +62,8 @@ BENCHMARK(BM_FlEmcDesignAndStabilityCheck)->Unit(benchmark::kMicrosecond);
 
 void BM_FlEmcDesign(benchmark::State& state) {
   for (auto _ : state) {
-    const FlEmcDesign design(FlEmcOptions{}, kControlRate_hz);
+    const FlEmcDesign design(FlEmcOptions{}, kControlRate_hz,
+                             vehicleRotorTimeConstant(benchVehicle()));
     benchmark::DoNotOptimize(&design);
   }
 }

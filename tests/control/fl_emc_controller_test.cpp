@@ -27,6 +27,14 @@ SimulationResult fly(const FlEmcOptions& options, const Vehicle& vehicle, const 
   return sim.run(controller, reference);
 }
 
+/// The defaults for a truth with instantaneous rotors (idealScenario): no lag state, so the
+/// embedded model is the truth's.
+FlEmcOptions instantRotors() {
+  FlEmcOptions options;
+  options.rotor_time_constant_s = 0.0;
+  return options;
+}
+
 TEST(FlEmcClosedLoop, TracksExactlyWhenTruthIsTheEmbeddedModelToSecondOrderInTheStep) {
   // Truth = the controller's model, no disturbance, started on the reference. What remains is
   // the sample-and-hold of the command: the rotors hold u_bar over a step while the FL terms
@@ -36,7 +44,7 @@ TEST(FlEmcClosedLoop, TracksExactlyWhenTruthIsTheEmbeddedModelToSecondOrderInThe
   // the order (first order would give 2, measured 4.0).
   const Vehicle v;
   const testing::SineReference reference = testing::gentleFigureEight(4.0);
-  const FlEmcOptions options;
+  const FlEmcOptions options = instantRotors();
   const SimulationResult slow = fly(options, v, testing::idealScenario(4.0, 250.0), reference);
   const SimulationResult fast = fly(options, v, testing::idealScenario(4.0, 500.0), reference);
   ASSERT_FALSE(slow.metrics.diverged);
@@ -57,7 +65,7 @@ TEST(FlEmcClosedLoop, EveryMeasurementSetAndDisturbanceOrderTracksTheIdealTruth)
         PositionMeasurementSet::kPositionAccelerationJerk}) {
     for (int order : {1, 2}) {
       for (YawMeasurementSet yaw : {YawMeasurementSet::kAngle, YawMeasurementSet::kAngleRate}) {
-        FlEmcOptions options;
+        FlEmcOptions options = instantRotors();
         options.position_measurements = set;
         options.disturbance_order = order;
         options.yaw_measurements = yaw;
@@ -77,8 +85,8 @@ TEST(FlEmcClosedLoop, LeavingTheKnownTermsToTheDisturbanceEstimateStillTracks) {
   // with its bandwidth, so the error grows from 6.5e-8 m to 3.1e-4 m on this trajectory.
   const Vehicle v;
   const testing::SineReference reference = testing::gentleFigureEight(6.0);
-  FlEmcOptions cancel;
-  FlEmcOptions keep;
+  const FlEmcOptions cancel = instantRotors();
+  FlEmcOptions keep = instantRotors();
   keep.cancel_known_terms = false;
   const SimulationResult with = fly(cancel, v, testing::idealScenario(6.0), reference);
   const SimulationResult without = fly(keep, v, testing::idealScenario(6.0), reference);
@@ -188,36 +196,48 @@ TEST(FlEmcController, OutsideTheDomainHoldsTheLastCommandAndNeverReturnsNaN) {
 }
 
 TEST(FlEmcStabilityCheck, AgreesWithTheSimulator) {
-  // The default design is stable with the default sensors and the real rotor lag; a vertical
-  // control bandwidth of 3 Hz is not (the rotor lag eats the phase margin): the check says so
-  // and the simulator confirms both.
+  // The default design is stable with the default sensors and the real rotor lag. A vertical
+  // control bandwidth of 3 Hz designed without the lag state is not (the rotor lag eats the
+  // phase margin); with the lag in the embedded model the same bandwidth is. The check says so
+  // and the simulator confirms all three.
   const Vehicle v;
   Scenario scenario = testing::defaultScenario(6.0);
   scenario.initial_error.position_W_m = Vec3(0.05, -0.05, 0.1);
   const FlEmcLoopConditions conditions = loopConditionsFromScenario(scenario, v);
   const HoverReference reference(Vec3(0.0, 0.0, 1.0), 0.0, 6.0);
+  const auto check = [&](const FlEmcOptions& options) {
+    return checkFlEmcStability(
+        FlEmcDesign(options, scenario.controller_rate_hz, vehicleRotorTimeConstant(v)),
+        conditions);
+  };
 
   const FlEmcOptions good;
-  const FlEmcStability good_check =
-      checkFlEmcStability(FlEmcDesign(good, scenario.controller_rate_hz), conditions);
-  EXPECT_TRUE(good_check.stable());
+  EXPECT_TRUE(check(good).stable());
   const SimulationResult good_run = fly(good, v, scenario, reference);
   EXPECT_FALSE(good_run.metrics.diverged);
   EXPECT_LT(good_run.metrics.max_position_error_m, 0.2);
 
-  FlEmcOptions bad;
-  bad.vertical.control.bandwidth_hz = 3.0;
-  const FlEmcStability bad_check =
-      checkFlEmcStability(FlEmcDesign(bad, scenario.controller_rate_hz), conditions);
+  FlEmcOptions lag_blind = instantRotors();
+  lag_blind.vertical.control.bandwidth_hz = 3.0;
+  const FlEmcStability bad_check = check(lag_blind);
   EXPECT_FALSE(bad_check.stable());
   EXPECT_EQ(bad_check.worst_group, ChannelGroup::kVertical);
-  const SimulationResult bad_run = fly(bad, v, scenario, reference);
+  const SimulationResult bad_run = fly(lag_blind, v, scenario, reference);
   EXPECT_TRUE(bad_run.metrics.diverged || bad_run.metrics.max_position_error_m > 1.0);
 
-  // Without the rotor lag the same design is stable: the check is not just conservative.
+  FlEmcOptions lag_aware = good;
+  lag_aware.vertical.control.bandwidth_hz = 3.0;
+  EXPECT_TRUE(check(lag_aware).stable());
+  const SimulationResult aware_run = fly(lag_aware, v, scenario, reference);
+  EXPECT_FALSE(aware_run.metrics.diverged);
+  EXPECT_LT(aware_run.metrics.max_position_error_m, 0.2);
+
+  // Without the rotor lag the lag-blind design is stable: the check is not just conservative.
   FlEmcLoopConditions no_lag = conditions;
   no_lag.rotor_time_constant_s = 0.0;
-  EXPECT_TRUE(checkFlEmcStability(FlEmcDesign(bad, scenario.controller_rate_hz), no_lag).stable());
+  EXPECT_TRUE(checkFlEmcStability(FlEmcDesign(lag_blind, scenario.controller_rate_hz, 0.0),
+                                  no_lag)
+                  .stable());
 }
 
 TEST(FlEmcStabilityCheck, ConditionsFromAScenario) {
@@ -235,11 +255,17 @@ TEST(FlEmcStabilityCheck, ConditionsFromAScenario) {
   EXPECT_DOUBLE_EQ(c.rotor_time_constant_s,
                    v.motor_time_constant_up_s + v.motor_time_constant_down_s);
   EXPECT_DOUBLE_EQ(c.plant_gain[static_cast<int>(ChannelGroup::kVertical)], 0.8);
+  // Horizontal: k_f / J with the accelerometer, k_f^2 / (J m) = 1 / (0.8 x 1.25) without.
   EXPECT_DOUBLE_EQ(c.plant_gain[static_cast<int>(ChannelGroup::kHorizontal)], 1.25);
+  Scenario no_accelerometer = s;
+  no_accelerometer.sensors.accelerometer.enabled = false;
+  EXPECT_DOUBLE_EQ(loopConditionsFromScenario(no_accelerometer, v)
+                       .plant_gain[static_cast<int>(ChannelGroup::kHorizontal)],
+                   1.0);
   // Without a gyro the jerk output is never corrected: its block is marginally stable at best.
   FlEmcOptions jerk;
   jerk.position_measurements = PositionMeasurementSet::kPositionAccelerationJerk;
-  EXPECT_FALSE(checkFlEmcStability(FlEmcDesign(jerk, 500.0), c).stable());
+  EXPECT_FALSE(checkFlEmcStability(FlEmcDesign(jerk, 500.0, vehicleRotorTimeConstant(v)), c).stable());
 }
 
 TEST(FlEmcOptions, BandwidthsSpreadAndExplicitEigenvaluesMapToThePlacedOnes) {
@@ -253,7 +279,7 @@ TEST(FlEmcOptions, BandwidthsSpreadAndExplicitEigenvaluesMapToThePlacedOnes) {
   FlEmcOptions options;
   options.horizontal.control.complementary_eigenvalues = {0.01, 0.02, 0.03, 0.04};
   options.yaw.predictor.complementary_eigenvalues = {0.1, 0.2, 0.3};
-  const FlEmcDesign design(options, 1.0 / T);
+  const FlEmcDesign design(options, 1.0 / T, /*vehicle_rotor_time_constant_s=*/0.0);
   const auto control = design.group(ChannelGroup::kHorizontal).controlEigenvalues();
   for (int k = 0; k < 4; ++k) EXPECT_DOUBLE_EQ(control[k], 1.0 - 0.01 * (k + 1));
   const auto yaw = design.group(ChannelGroup::kYaw).predictorEigenvalues();
@@ -324,10 +350,10 @@ TEST(FlEmcClosedLoop, CompensatedSensorLatencyRemovesTheLatencyError) {
   late.sensors.attitude.latency_s = 0.004;
   late.sensors.gyro.latency_s = 0.002;
   late.sensors.accelerometer.latency_s = 0.006;
-  FlEmcOptions compensating;
+  FlEmcOptions compensating = instantRotors();
   compensating.measurement_latency = {0.010, 0.004, 0.002, 0.006};
-  const SimulationResult no_latency = fly(FlEmcOptions{}, v, ideal, reference);
-  const SimulationResult uncompensated = fly(FlEmcOptions{}, v, late, reference);
+  const SimulationResult no_latency = fly(instantRotors(), v, ideal, reference);
+  const SimulationResult uncompensated = fly(instantRotors(), v, late, reference);
   const SimulationResult compensated = fly(compensating, v, late, reference);
   ASSERT_FALSE(no_latency.metrics.diverged);
   ASSERT_FALSE(uncompensated.metrics.diverged);

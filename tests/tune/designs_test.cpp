@@ -87,13 +87,14 @@ TEST(TuneDesigns, FlEmcPreCheckSeesTheRotorLag) {
   const auto nominal = design.linearSpectralRadius(values, scenario);
   ASSERT_TRUE(nominal.has_value());
   EXPECT_LT(*nominal, 1.0);
-  // A control law far faster than the rotors can follow is unstable in the linear check.
+  // The rotor lag is in the embedded model: a control law at 5 Hz is stable on the lag the
+  // design models...
   values[indexOf(design, "horizontal.control.bandwidth")] = 5.0;
-  EXPECT_GE(*design.linearSpectralRadius(values, scenario), 1.0);
-  // ...and the same bandwidth with instantaneous rotors is fine.
-  Scenario ideal = scenario;
-  ideal.mismatch.motor_time_constant_scale = 0.0;
-  EXPECT_LT(*design.linearSpectralRadius(values, ideal), 1.0);
+  EXPECT_LT(*design.linearSpectralRadius(values, scenario), 1.0);
+  // ...and unstable on rotors four times slower than that: the check sees the truth's lag.
+  Scenario slow_rotors = scenario;
+  slow_rotors.mismatch.motor_time_constant_scale = 4.0;
+  EXPECT_GE(*design.linearSpectralRadius(values, slow_rotors), 1.0);
 }
 
 TEST(TuneDesigns, BothDesignsFlyTheirDefaultsAndPlugIntoTheCost) {

@@ -54,11 +54,11 @@ constexpr double kMinQuaternionNorm = 1e-6;
 
 FlEmcController::FlEmcController(const FlEmcOptions& options, const Vehicle& vehicle,
                                  double control_rate_hz)
-    : design_(options, control_rate_hz),
+    : design_(options, control_rate_hz, vehicleRotorTimeConstant(vehicle)),
       vehicle_(vehicle),
       model_(vehicle.inertia_kgm2),
       flat_map_(vehicle.mass_kg, vehicle.inertia_kgm2),
-      mixer_(vehicle),
+      mixer_(vehicle, options.mixer_priority),
       zeta_min_(std::max(vehicle.zetaMin(), options.min_thrust_to_weight * kGravity)),
       zeta_max_(options.max_thrust_fraction * vehicle.zetaMax()) {
   if (!(zeta_min_ < zeta_max_)) {
@@ -151,12 +151,15 @@ void FlEmcController::seed(const Measurements& m, const Fresh& fresh,
     x0.head(kPositionChainOrder) << y.r_W[axis], y.v_W[axis], y.a_W[axis], y.jerk_W[axis];
     if (fresh.position) x0(0) = m.p_W[axis];
     if (accel_set && fresh.accel && have_attitude_) x0(2) = a_measured_W[axis];
+    // The rotors are assumed to be doing what the reference asks.
+    if (channelDesign(axis).model().lag_states > 0) x0(kPositionChainOrder) = y.snap_W[axis];
     channels_[axis].reset(channelDesign(axis), x0);
   }
   const FlatOutputs y_psi = referenceFor(kPsi);
   EmcVector x0 = EmcVector::Zero(channelDesign(kPsi).model().num_states);
   x0.head(kYawChainOrder) << y_psi.psi, y_psi.psi_rate;
   if (have_attitude_) x0(0) = y_psi.psi + remainderTwoPi(attitude_.psi - y_psi.psi);
+  if (channelDesign(kPsi).model().lag_states > 0) x0(kYawChainOrder) = y_psi.psi_acc;
   channels_[kPsi].reset(channelDesign(kPsi), x0);
   seeded_ = true;
 }
@@ -191,7 +194,14 @@ RotorSpeeds FlEmcController::holdLastCommand() {
                                 .trig
                           : attitude_.trig;
   x.w_B = gyro_B_;
-  x.zeta = zeta_;
+  // The decoupling divides the horizontal commands by zeta. The controller's own zeta is the
+  // thrust it commands over its model mass; the truth's is that times k_f / m of the truth, so a
+  // light truth would be over-steered by m^ / m. With an accelerometer the truth's zeta is
+  // measured: the specific force along z_B, scaled from the thrust held when it was sampled
+  // to the thrust now.
+  x.zeta = have_accel_ && zeta_held_ > 0.0
+               ? std::max(zeta_min_, accel_B_.z() * zeta_ / zeta_held_)
+               : zeta_;
   x.chi = chi_;
   const EulerXyzTrigT<double>& trig = x.trig;
   const NormalFormResult normal_form = normalForm(model_, x);
@@ -205,15 +215,29 @@ RotorSpeeds FlEmcController::holdLastCommand() {
   // the embedded model's chain driven by it reproduces the reference's jerk exactly for a
   // linear snap.
   const FlatOutputs y_mid = reference.sample(m.t_s + 0.5 * T);
+  // With the rotor lag in the embedded models, the lag state's reference is the chain input at
+  // t_i and the command leads it by the lag: u_ref = q_ref + tau dq_ref/dt (the rate over the
+  // step, from the reference at t_i and t_i + T).
+  const double tau = design_.rotorTimeConstant();
+  const bool lag = tau > 0.0;
+  const FlatOutputs y_next = lag ? reference.sample(m.t_s + T) : y_mid;
+  const auto leadOverStep = [&](double now, double mid, double next) {
+    return lag ? mid + tau * (next - now) / T : mid;
+  };
   Vec4 w;
   for (int axis = 0; axis < 3; ++axis) {
-    EmcVector x_ref(kPositionChainOrder);
-    x_ref << y.r_W[axis], y.v_W[axis], y.a_W[axis], y.jerk_W[axis];
-    w[axis] = channels_[axis].control(channelDesign(axis), x_ref, y_mid.snap_W[axis]);
+    EmcVector x_ref(kPositionChainOrder + (lag ? 1 : 0));
+    x_ref.head<kPositionChainOrder>() << y.r_W[axis], y.v_W[axis], y.a_W[axis], y.jerk_W[axis];
+    if (lag) x_ref(kPositionChainOrder) = y.snap_W[axis];
+    w[axis] = channels_[axis].control(
+        channelDesign(axis), x_ref,
+        leadOverStep(y.snap_W[axis], y_mid.snap_W[axis], y_next.snap_W[axis]));
   }
-  EmcVector psi_ref(kYawChainOrder);
-  psi_ref << y.psi, y.psi_rate;
-  w[kPsi] = channels_[kPsi].control(channelDesign(kPsi), psi_ref, y_mid.psi_acc);
+  EmcVector psi_ref(kYawChainOrder + (lag ? 1 : 0));
+  psi_ref.head<kYawChainOrder>() << y.psi, y.psi_rate;
+  if (lag) psi_ref(kYawChainOrder) = y.psi_acc;
+  w[kPsi] = channels_[kPsi].control(channelDesign(kPsi), psi_ref,
+                                    leadOverStep(y.psi_acc, y_mid.psi_acc, y_next.psi_acc));
 
   // 3. Through the decoupling matrix, evaluated at the predicted mid-step state: the rotors
   // hold u_bar over the step while B_r(x(t)) and h(x(t)) move, and the mean of

@@ -34,23 +34,51 @@ FlEmcOptions validated(const FlEmcOptions& options, double control_rate_hz) {
   return options;
 }
 
+/// The eigenvalues with `lag_eigenvalue` inserted at index `at` when there is a lag state.
+std::array<double, kMaxEmcStates> withLagEigenvalue(std::array<double, kMaxEmcStates> values,
+                                                    int count, int at, bool lag,
+                                                    double lag_eigenvalue) {
+  if (!lag) return values;
+  for (int k = count; k > at; --k) values[k] = values[k - 1];
+  values[at] = lag_eigenvalue;
+  return values;
+}
+
 EmcChannelDesign makeGroup(const ChannelGroupOptions& group, int chain_order,
                            const MeasuredDerivatives& measured, DisturbanceOrder disturbance,
                            const std::array<int, kMaxChainOrder>& delay_by_derivative,
-                           double step_s) {
+                           double step_s, double rotor_time_constant_s) {
   EmbeddedModelSpec spec;
   spec.chain_order = chain_order;
   spec.disturbance_order = disturbance;
   spec.measured = measured;
   spec.step_s = step_s;
+  spec.actuator_time_constant_s = rotor_time_constant_s;
   for (int j = 0; j < measured.count; ++j) {
     spec.delay_steps[j] = delay_by_derivative[measured.index[j]];
   }
-  const int num_states = chain_order + stateCount(disturbance);
-  const auto control = group.control.eigenvalues(chain_order, step_s);
-  const auto predictor = group.predictor.eigenvalues(num_states, step_s);
-  return EmcChannelDesign(spec, std::span(control.data(), chain_order),
+  const bool lag = spec.hasLag();
+  const int lag_states = lag ? 1 : 0;
+  const double lag_eigenvalue = lag ? std::exp(-step_s / rotor_time_constant_s) : 0.0;
+  const int num_states = chain_order + lag_states + stateCount(disturbance);
+  const auto control =
+      withLagEigenvalue(group.control.eigenvalues(chain_order, step_s), chain_order,
+                        chain_order, lag, lag_eigenvalue);
+  const auto predictor = withLagEigenvalue(
+      group.predictor.eigenvalues(num_states - lag_states, step_s), num_states - lag_states,
+      chain_order, lag, lag_eigenvalue);
+  return EmcChannelDesign(spec, std::span(control.data(), chain_order + lag_states),
                           std::span(predictor.data(), num_states));
+}
+
+double rotorTimeConstantOf(const FlEmcOptions& options, double vehicle_rotor_time_constant_s) {
+  const double tau = options.rotor_time_constant_s.value_or(vehicle_rotor_time_constant_s);
+  if (!(tau >= 0.0) || !std::isfinite(tau)) {
+    throw std::invalid_argument(
+        "controller.fl_emc.rotor_time_constant: the rotor lag must be non-negative, got " +
+        std::to_string(tau) + " s");
+  }
+  return tau;
 }
 
 int steps(double latency_s, double step_s) {
@@ -90,22 +118,31 @@ const char* describe(ChannelGroup group) {
   return "?";
 }
 
-FlEmcDesign::FlEmcDesign(const FlEmcOptions& options, double control_rate_hz)
+double vehicleRotorTimeConstant(const Vehicle& vehicle) {
+  return 0.5 * (vehicle.motor_time_constant_up_s + vehicle.motor_time_constant_down_s);
+}
+
+FlEmcDesign::FlEmcDesign(const FlEmcOptions& options, double control_rate_hz,
+                         double vehicle_rotor_time_constant_s)
     : options_(validated(options, control_rate_hz)),
       step_s_(1.0 / control_rate_hz),
+      rotor_time_constant_s_(rotorTimeConstantOf(options_, vehicle_rotor_time_constant_s)),
       delays_(latencyDelays(options_.measurement_latency, step_s_)),
       groups_{makeGroup(options_.horizontal, kMaxChainOrder,
                         measuredDerivatives(options_.position_measurements),
-                        options_.disturbanceOrder(), delays_.position, step_s_),
+                        options_.disturbanceOrder(), delays_.position, step_s_,
+                        rotor_time_constant_s_),
               makeGroup(options_.vertical, kMaxChainOrder,
                         measuredDerivatives(options_.position_measurements),
-                        options_.disturbanceOrder(), delays_.position, step_s_),
+                        options_.disturbanceOrder(), delays_.position, step_s_,
+                        rotor_time_constant_s_),
               makeGroup(options_.yaw, kYawChainOrder,
                         measuredDerivatives(options_.yaw_measurements),
-                        options_.disturbanceOrder(), delays_.yaw, step_s_)} {}
+                        options_.disturbanceOrder(), delays_.yaw, step_s_,
+                        rotor_time_constant_s_)} {}
 
-FlEmcStability checkFlEmcStability(const FlEmcDesign& design,
-                                   const FlEmcLoopConditions& conditions) {
+double checkFlEmcGroupStability(const FlEmcDesign& design, const FlEmcLoopConditions& conditions,
+                                ChannelGroup group) {
   const double T = design.step_s();
   // Outputs by chain derivative (position channels: r, -, a, s; yaw: psi, eta) and the sensor
   // behind each: its rate, and its latency (outputDelaySteps).
@@ -116,23 +153,27 @@ FlEmcStability checkFlEmcStability(const FlEmcDesign& design,
   const OutputDelays delays =
       outputDelaySteps(conditions.position_latency_s, conditions.attitude_latency_s,
                        conditions.gyro_latency_s, conditions.accelerometer_latency_s, T);
-  const std::array<int, 4>& position_delay = delays.position;
-  const std::array<int, 4>& yaw_delay = delays.yaw;
+  const EmcChannelDesign& channel = design.group(group);
+  const bool is_yaw = group == ChannelGroup::kYaw;
+  ChannelLoopConditions loop;
+  for (int j = 0; j < channel.model().num_outputs; ++j) {
+    const int k = channel.model().spec.measured.index[j];
+    loop.sample_rate_hz[j] = is_yaw ? yaw_rate[k] : position_rate[k];
+    loop.delay_steps[j] = is_yaw ? delays.yaw[k] : delays.position[k];
+  }
+  loop.actuator_time_constant_s = conditions.rotor_time_constant_s;
+  loop.plant_gain = conditions.plant_gain[static_cast<int>(group)];
+  loop.plant_phase_rad = conditions.plant_phase_rad;
+  loop.extra_delay_steps = conditions.extra_latency_s / T;
+  return checkChannelStability(channel, loop).spectral_radius;
+}
 
+FlEmcStability checkFlEmcStability(const FlEmcDesign& design,
+                                   const FlEmcLoopConditions& conditions) {
   FlEmcStability result;
   for (int g = 0; g < kNumChannelGroups; ++g) {
     const auto group = static_cast<ChannelGroup>(g);
-    const EmcChannelDesign& channel = design.group(group);
-    const bool is_yaw = group == ChannelGroup::kYaw;
-    ChannelLoopConditions loop;
-    for (int j = 0; j < channel.model().num_outputs; ++j) {
-      const int k = channel.model().spec.measured.index[j];
-      loop.sample_rate_hz[j] = is_yaw ? yaw_rate[k] : position_rate[k];
-      loop.delay_steps[j] = is_yaw ? yaw_delay[k] : position_delay[k];
-    }
-    loop.actuator_time_constant_s = conditions.rotor_time_constant_s;
-    loop.plant_gain = conditions.plant_gain[g];
-    result.spectral_radius[g] = checkChannelStability(channel, loop).spectral_radius;
+    result.spectral_radius[g] = checkFlEmcGroupStability(design, conditions, group);
     if (g == 0 || result.spectral_radius[g] > result.worst_spectral_radius) {
       result.worst_spectral_radius = result.spectral_radius[g];
       result.worst_group = group;

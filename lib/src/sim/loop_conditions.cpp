@@ -7,6 +7,15 @@ double rateOf(bool enabled, double rate_hz) { return enabled ? rate_hz : 0.0; }
 
 }  // namespace
 
+double horizontalPlantGain(double thrust_coefficient_scale, double inertia_scale,
+                           double mass_scale, bool accelerometer) {
+  const double torque = thrust_coefficient_scale / inertia_scale;
+  // Without an accelerometer the decoupling divides by the controller's zeta (the thrust it
+  // commands over its model mass; T = m g / k_f-scale in equilibrium) instead of the truth's
+  // (g): it over-steers by k_f / m.
+  return accelerometer ? torque : torque * thrust_coefficient_scale / mass_scale;
+}
+
 FlEmcLoopConditions loopConditionsFromScenario(const Scenario& scenario, const Vehicle& nominal) {
   const SensorOptions& s = scenario.sensors;
   FlEmcLoopConditions c;
@@ -23,7 +32,8 @@ FlEmcLoopConditions loopConditionsFromScenario(const Scenario& scenario, const V
       0.5 * (truth.motor_time_constant_up_s + truth.motor_time_constant_down_s);
   const ModelMismatch& m = scenario.mismatch;
   c.plant_gain[static_cast<int>(ChannelGroup::kHorizontal)] =
-      m.thrust_coefficient_scale / m.inertia_scale;
+      horizontalPlantGain(m.thrust_coefficient_scale, m.inertia_scale, m.mass_scale,
+                          c.accelerometer_rate_hz > 0.0);
   c.plant_gain[static_cast<int>(ChannelGroup::kVertical)] =
       m.thrust_coefficient_scale / m.mass_scale;
   c.plant_gain[static_cast<int>(ChannelGroup::kYaw)] =

@@ -109,7 +109,8 @@ FlEmcOptions FlEmcTunable::optionsWith(std::span<const double> values) const {
 
 std::optional<double> FlEmcTunable::linearSpectralRadius(std::span<const double> values,
                                                          const Scenario& scenario) const {
-  const FlEmcDesign design(optionsWith(values), scenario.controller_rate_hz);
+  const FlEmcDesign design(optionsWith(values), scenario.controller_rate_hz,
+                           vehicleRotorTimeConstant(vehicle_));
   return checkFlEmcStability(design, loopConditionsFromScenario(scenario, vehicle_))
       .worst_spectral_radius;
 }

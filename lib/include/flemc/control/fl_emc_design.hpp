@@ -35,22 +35,33 @@ OutputDelays outputDelaySteps(double position_latency_s, double attitude_latency
                               double gyro_latency_s, double accelerometer_latency_s,
                               double step_s);
 
+/// The rotor lag the design uses when the options do not set one: the mean of the vehicle's
+/// up and down motor time constants [s].
+double vehicleRotorTimeConstant(const Vehicle& vehicle);
+
 class FlEmcDesign {
  public:
   /// Validates the options (ConfigError naming the key), control_rate_hz > 0 and the latencies
   /// within kMaxCompensatedDelay steps (std::invalid_argument naming the key), then places K and
-  /// L for every group, with the latencies' delays in the channel specs.
-  FlEmcDesign(const FlEmcOptions& options, double control_rate_hz);
+  /// L for every group, with the latencies' delays in the channel specs and, when the rotor lag
+  /// (options.rotor_time_constant_s, else vehicle_rotor_time_constant_s) is positive, a lag
+  /// state in every channel whose control and predictor eigenvalue is the lag's own,
+  /// exp(-T / tau): the design does not speed the rotors up, it stops fighting them.
+  FlEmcDesign(const FlEmcOptions& options, double control_rate_hz,
+              double vehicle_rotor_time_constant_s);
 
   const EmcChannelDesign& group(ChannelGroup g) const { return groups_[static_cast<int>(g)]; }
   const FlEmcOptions& options() const { return options_; }
   double step_s() const { return step_s_; }
   /// The compensated delays of options().measurement_latency.
   const OutputDelays& delays() const { return delays_; }
+  /// The rotor lag in the embedded models [s] (0: none).
+  double rotorTimeConstant() const { return rotor_time_constant_s_; }
 
  private:
   FlEmcOptions options_;
   double step_s_;
+  double rotor_time_constant_s_;
   OutputDelays delays_;
   std::array<EmcChannelDesign, kNumChannelGroups> groups_;
 };
@@ -71,6 +82,10 @@ struct FlEmcLoopConditions {
   double rotor_time_constant_s = 0.0;  ///< first-order rotor lag seen by every channel [s]
   /// True command effectiveness / modelled, per group (horizontal, vertical, yaw).
   std::array<double, kNumChannelGroups> plant_gain{1.0, 1.0, 1.0};
+  /// Phase of the loop gain, every group [rad] (margin analysis; 0 for a real plant).
+  double plant_phase_rad = 0.0;
+  /// Latency added to every sensor [s], not rounded (fractional steps interpolate).
+  double extra_latency_s = 0.0;
 };
 
 struct FlEmcStability {
@@ -87,5 +102,8 @@ struct FlEmcStability {
 /// std::invalid_argument for inconsistent conditions.
 FlEmcStability checkFlEmcStability(const FlEmcDesign& design,
                                    const FlEmcLoopConditions& conditions);
+/// The same for one group: its per-step spectral radius.
+double checkFlEmcGroupStability(const FlEmcDesign& design, const FlEmcLoopConditions& conditions,
+                                ChannelGroup group);
 
 }  // namespace flemc

@@ -6,11 +6,13 @@
 // eigenvalues gamma_k = 1 - lambda_k. docs/controllers.md explains how they map to K and L.
 
 #include <array>
+#include <optional>
 #include <string_view>
 #include <utility>
 #include <vector>
 
 #include "flemc/control/emc_model.hpp"
+#include "flemc/control/mixer.hpp"
 #include "flemc/schema/fields.hpp"
 #include "flemc/schema/rules.hpp"
 
@@ -111,21 +113,29 @@ struct MeasurementLatency {
   bool operator==(const MeasurementLatency&) const = default;
 };
 
-/// Defaults: chosen for the hummingbird at 500 Hz with the default sensors (position 250 Hz,
-/// attitude 500 Hz, accelerometer and gyro 1 kHz) and its rotor lag (12.5/25 ms), on an
-/// aggressive figure-eight with 15 % mass and inertia mismatch, wind and sensor noise: the
-/// control law (1.2 Hz) slower than the predictor (5 Hz), both well below the rotor lag, which
-/// is what limits them (the linear pre-check with the rotor lag puts the stability limit near a
-/// control bandwidth of 2 Hz).
+/// Defaults: the rotor lag is in the embedded models (the vehicle's, see rotor_time_constant_s),
+/// so the bandwidths need not sit far below it; they are chosen on the robustness grid
+/// (experiments/robustness: three presets, truth mass and inertia x0.7..x1.3, rotor lag x0.5..x2,
+/// wind up to 10 m/s, 10 ms of unstated latency): control 0.8 Hz, predictor 5 Hz for x/y/z (1.2 Hz
+/// control tracks closer but holds fewer cells), 2 and 6 Hz for yaw.
 struct FlEmcOptions {
-  ChannelGroupOptions horizontal{PoleSet{1.2, 1.0, {}}, PoleSet{5.0, 1.0, {}}};
-  ChannelGroupOptions vertical{PoleSet{1.2, 1.0, {}}, PoleSet{5.0, 1.0, {}}};
+  ChannelGroupOptions horizontal{PoleSet{0.8, 1.0, {}}, PoleSet{5.0, 1.0, {}}};
+  ChannelGroupOptions vertical{PoleSet{0.8, 1.0, {}}, PoleSet{5.0, 1.0, {}}};
   ChannelGroupOptions yaw{PoleSet{2.0, 1.0, {}}, PoleSet{6.0, 1.0, {}}};
   int disturbance_order = 1;  ///< 1: random walk, 2: random drift
   bool cancel_known_terms = true;
   PositionMeasurementSet position_measurements = PositionMeasurementSet::kPositionAcceleration;
   YawMeasurementSet yaw_measurements = YawMeasurementSet::kAngleRate;
   MeasurementLatency measurement_latency;
+  /// First-order rotor lag the embedded models include [s]; unset: the vehicle's, the mean of
+  /// its motor_time_constant_up and _down; 0: no lag state (the lag is left to the disturbance
+  /// estimate).
+  std::optional<double> rotor_time_constant_s;
+  /// Which gives way first when the rotors saturate (control/mixer.hpp; yaw always first). Thrust
+  /// first by default: measured on the robustness grid (experiments/robustness), attitude first
+  /// holds fewer cells, because the thrust the mixer moves is not what the dynamic extension and
+  /// the vertical predictor assume.
+  MixerPriority mixer_priority = MixerPriority::kThrustFirst;
   /// zeta (collective thrust / mass) is kept in [min_thrust_to_weight g, max_thrust_fraction
   /// zeta_max]: positive (FL domain) and below the rotors' limit with room for torque.
   double min_thrust_to_weight = 0.2;
@@ -146,6 +156,13 @@ struct FlEmcOptions {
     v.field("yaw_measurements", yaw_measurements, "what corrects the yaw predictor");
     v.field("measurement_latency", measurement_latency,
             "sensor latencies the predictors compensate, rounded to control steps (at most 32) [s]");
+    v.field("rotor_time_constant", rotor_time_constant_s,
+            "rotor lag the embedded models include [s]; unset: the vehicle's mean of "
+            "motor_time_constant_up and _down; 0: none",
+            NonNegative{});
+    v.field("mixer_priority", mixer_priority,
+            "kept when the rotors saturate, after yaw has given way: attitude (roll/pitch "
+            "torque before thrust) or thrust (thrust before roll/pitch)");
     v.field("min_thrust_to_weight", min_thrust_to_weight,
             "lowest collective thrust, as a fraction of the weight", InRange{0.01, 1.0});
     v.field("max_thrust_fraction", max_thrust_fraction,
