@@ -9,6 +9,8 @@
 #include "commands.hpp"
 #include "flemc/config/config.hpp"
 #include "flemc/schema/writer.hpp"
+#include "flemc/sim/robustness_analysis.hpp"
+#include "flemc/sim/robustness_report.hpp"
 
 namespace flemc::cli {
 
@@ -46,6 +48,22 @@ std::string vehicleSummary(const Vehicle& v) {
   return out.str();
 }
 
+/// The FL-EMC design's margins on the first scenario's sensors, as one YAML comment line.
+std::string marginsSummary(const Config& config) {
+  const Scenario scenario =
+      config.simulation.scenarios.empty() ? Scenario{} : config.simulation.scenarios.front();
+  try {
+    const FlEmcDesign design(config.controller.fl_emc, scenario.controller_rate_hz,
+                             vehicleRotorTimeConstant(config.vehicle));
+    return "#   fl_emc " +
+           marginsLine(flEmcMargins(design, nominalAnalysisConditions(scenario, config.vehicle)),
+                       nullptr) +
+           "  (flemc analyze: the whole analysis)\n";
+  } catch (const std::invalid_argument& e) {
+    throw CommandError(kExitUsageError, std::string("controller.fl_emc: ") + e.what());
+  }
+}
+
 void runConfig(const ConfigOptions& options) {
   if (options.defaults) {
     std::cout << defaultConfigYaml();
@@ -55,7 +73,7 @@ void runConfig(const ConfigOptions& options) {
   std::cout << configToYaml(config, options.check_file +
                                         ": OK\nresolved configuration (presets expanded):")
             << "\n"
-            << vehicleSummary(config.vehicle);
+            << vehicleSummary(config.vehicle) << marginsSummary(config);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@ std::unique_ptr<CLI::App> makeFlemcApp() {
   app->require_subcommand(1);
   registerPlanCommand(*app);
   registerSimulateCommand(*app);
+  registerAnalyzeCommand(*app);
   registerTuneCommand(*app);
   registerIdentifyCommand(*app);
   registerDemoCommand(*app);

@@ -47,4 +47,8 @@ std::vector<std::filesystem::path> writeTuneFigures(const std::filesystem::path&
 std::vector<Figure> identifyFigures(const std::filesystem::path& dir);
 std::vector<std::filesystem::path> writeIdentifyFigures(const std::filesystem::path& dir);
 
+/// From DIR/stability_map.csv (flemc analyze): DIR/stability_map.png (the worst spectral
+/// radius over the map's two uncertainty axes).
+std::vector<Figure> analyzeFigures(const std::filesystem::path& dir);
+std::vector<std::filesystem::path> writeAnalyzeFigures(const std::filesystem::path& dir);
 }  // namespace flemc::figures

@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "flemc/config/analyze.hpp"
 #include "flemc/config/controller.hpp"
 #include "flemc/config/identify.hpp"
 #include "flemc/config/plan.hpp"
@@ -27,6 +28,7 @@ struct Config {
   SimulationConfig simulation;
   TuneConfig tune;
   IdentifyConfig identify;
+  AnalyzeConfig analyze;
 
   template <class V>
   void visit(V& v) {
@@ -42,6 +44,8 @@ struct Config {
     v.field("tune", tune, "gain tuning (flemc tune): algorithms, budgets, parameters, cost, "
             "training and validation scenarios");
     v.field("identify", identify, "identification from a flight log (flemc identify)");
+    v.field("analyze", analyze,
+            "robustness analysis (flemc analyze): the uncertainty set and the stability map");
   }
 };
 
