@@ -47,17 +47,8 @@ std::string trajectoryCsv(const std::vector<TrajectorySample>& samples) {
   std::ostringstream out;
   out << kTrajectoryCsvColumns << "\n";
   for (const TrajectorySample& s : samples) {
-    const FlatOutputs& y = s.flat;
-    const FlatMapResult& r = s.state;
-    const double values[] = {s.t_s,       y.r_W.x(),    y.r_W.y(),    y.r_W.z(),    y.v_W.x(),
-                             y.v_W.y(),   y.v_W.z(),    y.a_W.x(),    y.a_W.y(),    y.a_W.z(),
-                             y.jerk_W.x(), y.jerk_W.y(), y.jerk_W.z(), y.snap_W.x(), y.snap_W.y(),
-                             y.snap_W.z(), y.psi,        y.psi_rate,   y.psi_acc,    r.x.euler_xyz[0],
-                             r.x.euler_xyz[1], r.x.w_B[0], r.x.w_B[1], r.x.w_B[2], r.x.zeta,
-                             r.x.chi,     r.u_bar.u1_ddot, r.u_bar.u_B[0], r.u_bar.u_B[1], r.u_bar.u_B[2],
-                             r.thrust_N,  r.torque_B_Nm[0], r.torque_B_Nm[1], r.torque_B_Nm[2]};
     bool first = true;
-    for (double v : values) {
+    for (double v : trajectoryCsvRow(s)) {
       out << (first ? "" : ",") << num(v);
       first = false;
     }
@@ -152,6 +143,18 @@ std::string summaryYaml(const PlanResult& result, const PlanRequest& request) {
 }
 
 }  // namespace
+
+std::array<double, kTrajectoryCsvColumnCount> trajectoryCsvRow(const TrajectorySample& s) {
+  const FlatOutputs& y = s.flat;
+  const FlatMapResult& r = s.state;
+  return {s.t_s,        y.r_W.x(),       y.r_W.y(),       y.r_W.z(),        y.v_W.x(),
+          y.v_W.y(),    y.v_W.z(),       y.a_W.x(),       y.a_W.y(),        y.a_W.z(),
+          y.jerk_W.x(), y.jerk_W.y(),    y.jerk_W.z(),    y.snap_W.x(),     y.snap_W.y(),
+          y.snap_W.z(), y.psi,           y.psi_rate,      y.psi_acc,        r.x.euler_xyz[0],
+          r.x.euler_xyz[1], r.x.w_B[0],  r.x.w_B[1],      r.x.w_B[2],       r.x.zeta,
+          r.x.chi,      r.u_bar.u1_ddot, r.u_bar.u_B[0],  r.u_bar.u_B[1],   r.u_bar.u_B[2],
+          r.thrust_N,   r.torque_B_Nm[0], r.torque_B_Nm[1], r.torque_B_Nm[2]};
+}
 
 YawExport exportYawPolynomial(const PlannedTrajectory& traj) {
   YawExport out;

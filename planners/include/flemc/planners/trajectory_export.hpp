@@ -11,6 +11,7 @@
 // carry a per-segment fit (degree 7, exact psi, psi', psi'' at the segment ends, least squares
 // between), whose largest deviation trajectory.yaml states.
 
+#include <array>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -23,6 +24,10 @@ namespace flemc {
 
 /// Column names of trajectory.csv, in order.
 extern const char* const kTrajectoryCsvColumns;
+inline constexpr int kTrajectoryCsvColumnCount = 34;
+
+/// The values of one trajectory.csv row, in kTrajectoryCsvColumns order.
+std::array<double, kTrajectoryCsvColumnCount> trajectoryCsvRow(const TrajectorySample& sample);
 
 /// Degree of the follow_velocity yaw fit (what Crazyswarm's format holds).
 inline constexpr int kYawFitDegree = 7;
