@@ -14,7 +14,6 @@
 #include "figures/plot_option.hpp"
 #include "flemc/config/config.hpp"
 #include "flemc/logs/atomic_file.hpp"
-#include "flemc/sim/closed_loop.hpp"
 #include "flemc/sim/simulation_log.hpp"
 #include "flemc/sim/simulation_report.hpp"
 #include "simulation_setup.hpp"
@@ -52,24 +51,10 @@ void runSimulate(const SimulateOptions& options) {
   const fs::path out_dir(options.out_dir);
   const SimulationConfig& sim = config.simulation;
 
-  std::vector<SimulationRecord> records;
-  SimulationLog log;
-  for (const Scenario& scenario : sim.scenarios) {
-    ClosedLoopSimulator simulator(config.vehicle, scenario);
-    log.reserve(simulator.logRowCount(*reference));
-    for (const ControllerKind kind : sim.controllers) {
-      SimulationRecord record{scenario.name, std::string(enumName(kind)), {}};
-      try {
-        const std::unique_ptr<Controller> controller = makeController(kind, config, scenario);
-        record.result = simulator.run(*controller, *reference, sim.write_logs ? &log : nullptr);
-      } catch (const std::invalid_argument& e) {
-        throw CommandError(kExitUsageError, "simulate: scenario " + scenario.name + ": " + e.what());
-      }
-      if (sim.write_logs)
-        writeSimulationLogCsv(log, out_dir / scenario.name / record.controller / "log.csv");
-      records.push_back(std::move(record));
-    }
-  }
+  const std::vector<SimulationRecord> records = flySimulationScenarios(
+      config, *reference, sim.write_logs, [&](const SimulationRecord& record, SimulationLog* log) {
+        if (log) writeSimulationLogCsv(*log, out_dir / record.scenario / record.controller / "log.csv");
+      });
   writeFileAtomically(out_dir / "metrics.yaml", simulationMetricsYaml(records));
   std::cout << simulationMetricsTable(records);
   std::cout << "wrote " << (out_dir / "metrics.yaml").string();

@@ -11,6 +11,7 @@
 #include "flemc/control/se3_controller.hpp"
 #include "flemc/planners/plan_request.hpp"
 #include "flemc/planners/trajectory_file.hpp"
+#include "flemc/sim/closed_loop.hpp"
 #include "flemc/sim/figure_eight_reference.hpp"
 #include "flemc/sim/hover_reference.hpp"
 
@@ -89,6 +90,30 @@ std::unique_ptr<Controller> makeController(ControllerKind kind, const Config& co
   }
   throw CommandError(kExitRuntimeFailure,
                      "simulate: unknown controller " + std::string(enumName(kind)));
+}
+
+std::vector<SimulationRecord> flySimulationScenarios(const Config& config,
+                                                     const FlatReference& reference,
+                                                     bool keep_logs,
+                                                     const FlightCallback& on_flight) {
+  std::vector<SimulationRecord> records;
+  SimulationLog log;
+  for (const Scenario& scenario : config.simulation.scenarios) {
+    ClosedLoopSimulator simulator(config.vehicle, scenario);
+    for (const ControllerKind kind : config.simulation.controllers) {
+      SimulationRecord record{scenario.name, std::string(enumName(kind)), {}};
+      if (keep_logs) log.reserve(simulator.logRowCount(reference));
+      try {
+        const std::unique_ptr<Controller> controller = makeController(kind, config, scenario);
+        record.result = simulator.run(*controller, reference, keep_logs ? &log : nullptr);
+      } catch (const std::invalid_argument& e) {
+        throw CommandError(kExitUsageError, "simulate: scenario " + scenario.name + ": " + e.what());
+      }
+      if (on_flight) on_flight(record, keep_logs ? &log : nullptr);
+      records.push_back(std::move(record));
+    }
+  }
+  return records;
 }
 
 }  // namespace flemc::cli

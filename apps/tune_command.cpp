@@ -33,6 +33,7 @@
 #include "flemc/tune/thread_pool.hpp"
 #include "flemc/tune/tuner.hpp"
 #include "simulation_setup.hpp"
+#include "tune_setup.hpp"
 
 namespace flemc::cli {
 namespace {
@@ -57,67 +58,16 @@ std::string shortNumber(double x) {
   return s.str();
 }
 
-/// Everything needed to tune one controller.
-struct Session {
-  ControllerKind kind = ControllerKind::kFlEmc;
-  std::string name;
-  std::unique_ptr<TunableController> design;
-  std::unique_ptr<TunedParameters> tuned;
-  std::unique_ptr<ClosedLoopCostEvaluator> training;
-  std::unique_ptr<ClosedLoopCostEvaluator> validation;  ///< null without validation scenarios
-  fs::path history_path;
-  ControllerTuneReport report;  ///< filled as the run proceeds
-  bool started = false;
-  bool finished = false;
-};
-
-TunerOptions tunerOptions(const TuneConfig& t) {
-  TunerOptions o;
-  o.global_algorithm = t.algorithm;
-  o.local_algorithm = t.local_algorithm;
-  o.max_evaluations = static_cast<std::size_t>(t.max_evaluations);
-  o.max_wall_time_s = t.max_wall_time_s;
-  o.global_fraction = t.global_fraction;
-  o.population = static_cast<unsigned>(t.population);
-  o.local_initial_step = t.local_initial_step;
-  o.local_xtol = t.local_xtol;
-  o.seed = static_cast<unsigned long>(t.seed);
-  o.aggregate = t.aggregate;
-  return o;
-}
-
-std::vector<std::string> scenarioNames(const std::vector<Scenario>& scenarios) {
-  std::vector<std::string> names;
-  for (const auto& s : scenarios) names.push_back(s.name);
-  return names;
-}
-
-/// Rethrows user-input problems found while setting up as exit-code-2 errors.
-template <class F>
-auto asUsageError(const std::string& what, F&& f) {
-  try {
-    return f();
-  } catch (const std::invalid_argument& e) {
-    throw CommandError(kExitUsageError, "tune: " + what + e.what());
-  }
-}
-
 /// Writes gains.yaml and summary.yaml from the sessions' current state.
 void writeCheckpoint(const Config& config, const fs::path& out_dir,
-                     const std::vector<Session>& sessions, TuneRunStatus status) {
-  std::vector<DesignValues> designs;
-  std::vector<ControllerTuneReport> reports;
-  for (const auto& s : sessions) {
-    if (!s.started || s.report.summary.evaluations == 0) continue;
-    designs.push_back({s.kind, s.tuned->fullValues(s.report.summary.best_parameters)});
-    reports.push_back(s.report);
-  }
-  if (reports.empty()) return;
-  writeFileAtomically(out_dir / "gains.yaml", tunedControllerYaml(config, designs));
-  writeFileAtomically(out_dir / "summary.yaml", formatTuneSummaryYaml(reports, status));
+                     const std::vector<TuneSession>& sessions, TuneRunStatus status) {
+  const TuneOutcome outcome = tuneOutcome(sessions);
+  if (outcome.reports.empty()) return;
+  writeFileAtomically(out_dir / "gains.yaml", tunedControllerYaml(config, outcome.designs));
+  writeFileAtomically(out_dir / "summary.yaml", formatTuneSummaryYaml(outcome.reports, status));
 }
 
-void listParameters(const std::vector<Session>& sessions) {
+void listParameters(const std::vector<TuneSession>& sessions) {
   for (const auto& s : sessions) {
     std::cout << s.name << ":\n";
     for (const auto& p : s.design->parameters()) {
@@ -130,7 +80,7 @@ void listParameters(const std::vector<Session>& sessions) {
   }
 }
 
-void printOutcome(const Session& s) {
+void printOutcome(const TuneSession& s) {
   const auto& r = s.report;
   const auto& sum = r.summary;
   std::cout << s.name << ": training cost " << shortNumber(sum.initial_cost.cost) << " -> "
@@ -162,14 +112,7 @@ void runTune(const TuneCliOptions& cli) {
                                             "empty (name at least one scenario)");
   }
 
-  std::vector<Session> sessions;
-  for (const ControllerKind kind : tune.controllers) {
-    Session s;
-    s.kind = kind;
-    s.name = std::string(enumName(kind));
-    s.design = makeTunableController(kind, config);
-    sessions.push_back(std::move(s));
-  }
+  std::vector<TuneSession> sessions = makeTuneSessions(config);
   if (cli.list_parameters) {
     listParameters(sessions);
     return;
@@ -180,28 +123,8 @@ void runTune(const TuneCliOptions& cli) {
 
   const bool several = sessions.size() > 1;
   for (auto& s : sessions) {
-    const auto& chosen =
-        s.kind == ControllerKind::kFlEmc ? tune.parameters.fl_emc : tune.parameters.se3;
-    s.tuned =
-        asUsageError("", [&] { return std::make_unique<TunedParameters>(*s.design, chosen); });
-    s.training = asUsageError("tune.training: ", [&] {
-      return std::make_unique<ClosedLoopCostEvaluator>(*s.design, *s.tuned, config.vehicle,
-                                                       *reference, tune.training, tune.cost);
-    });
-    if (!tune.validation.empty()) {
-      s.validation = asUsageError("tune.validation: ", [&] {
-        return std::make_unique<ClosedLoopCostEvaluator>(*s.design, *s.tuned, config.vehicle,
-                                                         *reference, tune.validation, tune.cost);
-      });
-    }
+    prepareTuneSession(s, config, *reference, options);
     s.history_path = out_dir / (several ? "history_" + s.name + ".csv" : "history.csv");
-    s.report.controller = s.name;
-    s.report.space = s.tuned->space();
-    s.report.global_algorithm = options.global_algorithm;
-    s.report.local_algorithm = options.local_algorithm;
-    s.report.aggregate = options.aggregate;
-    s.report.training_scenarios = scenarioNames(tune.training);
-    s.report.validation_scenarios = scenarioNames(tune.validation);
   }
 
   std::error_code ec;
@@ -276,18 +199,7 @@ void runTune(const TuneCliOptions& cli) {
                              (out_dir / "gains.yaml").string() + "; continue with: flemc tune " +
                              cli.config_file + " --resume " + out_dir.string());
     }
-    if (s.validation) {
-      s.report.validation_initial =
-          evaluateCandidate(*s.validation, s.tuned->initial(), options.aggregate, &pool);
-      s.report.validation_tuned = evaluateCandidate(*s.validation, s.report.summary.best_parameters,
-                                                    options.aggregate, &pool);
-      const auto before = s.validation->simulateAll(s.tuned->initial(), &pool);
-      const auto after = s.validation->simulateAll(s.report.summary.best_parameters, &pool);
-      for (std::size_t i = 0; i < before.size(); ++i) {
-        s.report.validation_metrics.push_back(
-            {tune.validation[i].name, before[i].metrics, after[i].metrics});
-      }
-    }
+    validateTuneSession(s, tune, options, &pool);
     s.finished = true;
     printOutcome(s);
     writeCheckpoint(config, out_dir, sessions, TuneRunStatus::kRunning);
