@@ -15,6 +15,8 @@ option(FLEMC_WERROR "Treat compiler warnings as errors" OFF)
 option(FLEMC_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(FLEMC_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FLEMC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(FLEMC_BUILD_PYTHON "Build the Python module `flemc` (python/) when pybind11 and numpy are found"
+       ON)
 
 # Warnings apply to flemc's own targets only (not to the packages it finds).
 add_library(flemc_warnings INTERFACE)
@@ -45,11 +47,16 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+# Sets FLEMC_PYTHON_ENABLED when the Python module can be built (python/).
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/FlemcPython.cmake)
 
 add_subdirectory(lib)
 add_subdirectory(planners)
 add_subdirectory(optim)
 add_subdirectory(apps)
+if(FLEMC_PYTHON_ENABLED)
+  add_subdirectory(python)
+endif()
 
 # Installation: headers, libraries, the flemc program, presets and configs, and the CMake package
 # (find_package(flemc) -> flemc::core, flemc::planners, flemc::optim). tests/consumer uses it.
