@@ -31,3 +31,31 @@ endif()
 add_test(NAME Layout.IncludeDirection
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/layout/include_direction.cmake)
+# The Python module's tests (tests/python, pytest) and example, with Debian's python3: one CTest
+# per test file.
+if(TARGET flemc_python)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest"
+                  RESULT_VARIABLE flemc_pytest_status OUTPUT_QUIET ERROR_QUIET)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import matplotlib"
+                  RESULT_VARIABLE flemc_matplotlib_status OUTPUT_QUIET ERROR_QUIET)
+  set(python_environment PYTHONPATH=${PROJECT_BINARY_DIR}/python PYTHONDONTWRITEBYTECODE=1
+      FLEMC_BINARY=$<TARGET_FILE:flemc> MPLBACKEND=Agg)
+  if(flemc_pytest_status EQUAL 0)
+    file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+    foreach(test_file ${python_tests})
+      get_filename_component(name ${test_file} NAME_WE)
+      add_test(NAME Python.${name}
+               COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file})
+      set_tests_properties(Python.${name} PROPERTIES ENVIRONMENT "${python_environment}")
+    endforeach()
+  else()
+    message(STATUS "flemc: Python tests off: ${Python3_EXECUTABLE} has no pytest "
+                   "(python3-pytest)")
+  endif()
+  if(flemc_matplotlib_status EQUAL 0)
+    add_test(NAME Python.example
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/fl_emc_vs_se3.py
+                     -o ${CMAKE_CURRENT_BINARY_DIR}/python-example)
+    set_tests_properties(Python.example PROPERTIES ENVIRONMENT "${python_environment}")
+  endif()
+endif()

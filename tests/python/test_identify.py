@@ -1,0 +1,51 @@
+"""flemc.identify against `flemc identify` on the demo's simulated flight."""
+
+import pytest
+
+import flemc
+
+
+@pytest.fixture(scope="module")
+def flight_log(tmp_path_factory, demo_config_path, run_cli):
+    out = tmp_path_factory.mktemp("sim")
+    run_cli("simulate", demo_config_path, "-o", out)
+    return out / "windy_mismatch" / "fl_emc" / "log.csv"
+
+
+@pytest.fixture(scope="module")
+def identified(demo_config_path, flight_log):
+    return flemc.identify(flemc.load_config(demo_config_path), log=flight_log)
+
+
+def test_vehicle_equals_the_cli_vehicle(tmp_path, demo_config_path, flight_log, identified,
+                                        run_cli):
+    run_cli("identify", demo_config_path, "--log", flight_log, "-o", tmp_path)
+    assert identified["vehicle_yaml"] == (tmp_path / "vehicle.yaml").read_text()
+
+
+def test_summary(identified, flight_log):
+    assert identified["source"] == str(flight_log)
+    assert identified["fit_samples"] > 0 and identified["validation_samples"] > 0
+    thrust = identified["parameters"]["thrust_c2_mps2"]  # specific force per Omega^2
+    assert thrust["identifiable"] and 0 < thrust["std_dev"] < 0.01 * abs(thrust["value"])
+    for axis in ("x", "y", "z"):
+        fit = identified["validation"]["specific_force"][axis]
+        assert fit["r2"] > identified["validation"]["specific_force_baseline"][axis]["r2"]
+    assert identified["vehicle"].mass_kg == 0.68
+    residuals = identified["residuals"]
+    assert len(residuals) > 1
+    lengths = {len(column) for column in residuals.values()}
+    assert len(lengths) == 1
+    # The identified vehicle is a valid vehicle: section.
+    flemc.load_config_string("vehicle:\n" + "".join(
+        "  " + line + "\n" for line in identified["vehicle_yaml"].splitlines()))
+
+
+def test_errors(demo_config_path, tmp_path):
+    config = flemc.load_config(demo_config_path)
+    with pytest.raises(ValueError, match="no flight log"):
+        flemc.identify(config)
+    bad = tmp_path / "bad.csv"
+    bad.write_text("t,px\n0,1\n1,2\n")
+    with pytest.raises(flemc.LogError, match="py"):
+        flemc.identify(config, log=bad)
