@@ -18,11 +18,18 @@ set_target_properties(flemc_python PROPERTIES OUTPUT_NAME _flemc
                       LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 target_link_libraries(flemc_python PRIVATE flemc_app_setup flemc::optim flemc::planners
   flemc::core flemc_warnings)
-# The package's Python files next to the extension, copied at every build.
+# The package's Python files next to the extension, copied again whenever one changes.
 file(GLOB package_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/flemc/*.py)
-add_custom_command(TARGET flemc_python POST_BUILD
-  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${package_files} ${package_dir}
-  VERBATIM)
+set(copied_package_files)
+foreach(source ${package_files})
+  get_filename_component(name ${source} NAME)
+  add_custom_command(OUTPUT ${package_dir}/${name}
+                     COMMAND ${CMAKE_COMMAND} -E copy ${source} ${package_dir}/${name}
+                     DEPENDS ${source} VERBATIM)
+  list(APPEND copied_package_files ${package_dir}/${name})
+endforeach()
+add_custom_target(flemc_python_files ALL DEPENDS ${copied_package_files})
+add_dependencies(flemc_python flemc_python_files)
 
 # Debian's python3 reads PREFIX/lib/python3.X/dist-packages for PREFIX = /usr/local (the default
 # prefix); for any other prefix, point PYTHONPATH at that folder.

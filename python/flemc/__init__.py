@@ -10,6 +10,15 @@ attitude angles are the XYZ Euler angles R_WB = Rx(roll) Ry(pitch) Rz(yaw). Arra
 float64. See docs/python.md.
 """
 
+try:
+    import numpy as _numpy  # noqa: F401  (the module's arrays are numpy arrays)
+except ImportError as _error:
+    import sys as _sys
+
+    raise ImportError(
+        f"flemc needs numpy, which {_sys.executable} does not have: flemc is built for Debian's "
+        "/usr/bin/python3 with python3-numpy (scripts/dev setup installs it)") from _error
+
 from ._flemc import (
     ConfigError,
     Config,
