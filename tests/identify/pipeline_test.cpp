@@ -7,6 +7,10 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 #include "flemc/config/vehicle.hpp"
 #include "flemc/logs/flight_log_csv.hpp"
@@ -34,7 +38,17 @@ TEST(IdentificationPipeline, CanonicalLogToVehicleFile) {
   prior.thrust_coefficient *= 0.8;
   prior.rotor_drag_per_s.setZero();
   prior.motor_time_constant_up_s = prior.motor_time_constant_down_s = 0.02;
-  const IdentificationSummary s = runIdentification(c, prior, dir);
+  std::vector<std::pair<std::string, std::size_t>> stages;
+  const IdentificationSummary s =
+      runIdentification(c, prior, dir, [&](std::string_view stage, std::size_t index) {
+        stages.emplace_back(stage, index);
+      });
+  // Every stage once, in order.
+  ASSERT_EQ(stages.size(), kIdentificationStages.size());
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    EXPECT_EQ(stages[i].first, kIdentificationStages[i]);
+    EXPECT_EQ(stages[i].second, i);
+  }
   ASSERT_TRUE(s.has_rotational);
   ASSERT_TRUE(s.has_motor_lag);
   writeIdentificationOutputs(s, dir / "out");

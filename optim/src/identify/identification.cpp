@@ -215,9 +215,19 @@ LoadedLog loadIdentificationLog(const IdentifyConfig& c, const std::filesystem::
 }
 
 IdentificationSummary runIdentification(const IdentifyConfig& c, const Vehicle& prior,
-                                        const std::filesystem::path& base_dir) {
+                                        const std::filesystem::path& base_dir,
+                                        const IdentificationProgress& progress) {
   const auto t0 = std::chrono::steady_clock::now();
+  std::size_t next_stage = 0;
+  auto stage = [&](std::string_view name) {
+    if (next_stage >= kIdentificationStages.size() || kIdentificationStages[next_stage] != name) {
+      throw std::logic_error("runIdentification: stage '" + std::string(name) + "' out of order");
+    }
+    if (progress) progress(name, next_stage);
+    ++next_stage;
+  };
   IdentificationSummary s;
+  stage("read log");
   auto resolve = [&](const std::string& p) {
     const std::filesystem::path path(p);
     return path.is_absolute() ? path : base_dir / path;
@@ -252,6 +262,7 @@ IdentificationSummary runIdentification(const IdentifyConfig& c, const Vehicle& 
 
   // Motor lag first: the translational and rotational fits follow the rotor speeds between
   // samples with it.
+  stage("motor lag");
   if (s.log.data.has.rotor_command && s.log.data.rotor_input_kind == RotorInputKind::kRotorSpeed && c.motor_lag) {
     try {
       s.motor_lag = fitMotorLag(split.fit, MotorLagFitOptions{});
@@ -262,12 +273,14 @@ IdentificationSummary runIdentification(const IdentifyConfig& c, const Vehicle& 
     }
   }
 
+  stage("translational fit");
   TranslationalFitOptions to = translationalOptionsFrom(c);
   if (s.has_motor_lag) to.rotor_lag = s.motor_lag;
   s.translational = fitTranslational(split.fit, to);
   for (const auto& w : s.translational.warnings) s.warnings.push_back(w);
   for (const auto& w : s.translational.uncertainty.warnings) s.warnings.push_back(w);
 
+  stage("validation");
   const auto f_val_pred = predictSpecificForce(split.validation, s.translational);
   const auto f_val_meas = measuredSpecificForce(split.validation, s.translational);
   const TranslationalFitResult base = hoverBaseline(split.fit, s.translational.source);
@@ -316,6 +329,7 @@ IdentificationSummary runIdentification(const IdentifyConfig& c, const Vehicle& 
   const std::vector<Vec3> f_all_pred = predictSpecificForce(s.log.data, s.translational);
   const std::vector<Vec3> f_all_meas = measuredSpecificForce(s.log.data, s.translational);
   std::vector<Vec3> dw_pred, dw_meas;
+  stage("rotational fit");
   if (c.rotational && s.log.data.has.body_rate) {
     RotationalFitOptions ro;
     ro.fit_moment_constant = c.fit_drag_torque;
@@ -367,6 +381,7 @@ IdentificationSummary runIdentification(const IdentifyConfig& c, const Vehicle& 
   }
 
   // Disturbance per channel from the fit part's residual.
+  stage("disturbance");
   const char* ax = "xyz";
   std::vector<double> res(s.log.data.size());
   for (int a = 0; a < 3; ++a) {

@@ -4,8 +4,11 @@
 // rotational models, estimate the residual disturbance, validate against the hover baseline,
 // and write vehicle.yaml, identification.yaml and residuals.csv.
 
+#include <array>
 #include <filesystem>
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "flemc/config/identify.hpp"
@@ -57,9 +60,18 @@ struct IdentificationSummary {
   std::vector<std::vector<double>> residual_columns;
 };
 
+/// The pipeline's stages, in order, as runIdentification reports them.
+inline constexpr std::array<std::string_view, 6> kIdentificationStages{
+    "read log", "motor lag", "translational fit", "validation", "rotational fit", "disturbance"};
+
+/// Called as each stage starts, with its name (one of kIdentificationStages) and its index; every
+/// stage is reported, including those the log or the config skips.
+using IdentificationProgress = std::function<void(std::string_view stage, std::size_t index)>;
+
 /// Runs the pipeline. `base_dir` resolves relative log paths (the config file's folder).
 IdentificationSummary runIdentification(const IdentifyConfig& config, const Vehicle& prior,
-                                        const std::filesystem::path& base_dir);
+                                        const std::filesystem::path& base_dir,
+                                        const IdentificationProgress& progress = {});
 
 /// identification.yaml text: parameters, standard deviations, warnings, metrics, Ceres summary.
 std::string identificationYaml(const IdentificationSummary& summary);
