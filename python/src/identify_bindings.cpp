@@ -2,6 +2,7 @@
 // (flemc::runIdentification), with the summary as a dict and vehicle.yaml as text.
 #include <array>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "bindings.hpp"
@@ -51,7 +52,8 @@ py::dict validationDict(const IdentificationSummary& s) {
   return d;
 }
 
-py::dict identify(const PyConfig& c, const std::optional<fs::path>& log) {
+py::dict identify(const PyConfig& c, const std::optional<fs::path>& log,
+                  const py::object& progress) {
   Config config = c.config;
   // Absolute, so that runIdentification does not resolve it against the config's folder.
   if (log) config.identify.log = fs::absolute(*log).string();
@@ -59,8 +61,15 @@ py::dict identify(const PyConfig& c, const std::optional<fs::path>& log) {
     throw std::invalid_argument(
         "identify: no flight log: set identify.log in the config or pass log=PATH");
   }
-  IdentificationSummary s =
-      withoutGil([&] { return runIdentification(config.identify, config.vehicle, c.base_dir); });
+  IdentificationProgress on_stage;
+  if (!progress.is_none()) {
+    on_stage = [&](std::string_view stage, std::size_t index) {
+      py::gil_scoped_acquire gil;
+      progress(std::string(stage), index + 1, kIdentificationStages.size());
+    };
+  }
+  IdentificationSummary s = withoutGil(
+      [&] { return runIdentification(config.identify, config.vehicle, c.base_dir, on_stage); });
   py::dict parameters;
   addParameters(parameters, s.translational.uncertainty);
   if (s.has_rotational) addParameters(parameters, s.rotational.uncertainty);
@@ -93,10 +102,14 @@ py::dict identify(const PyConfig& c, const std::optional<fs::path>& log) {
 
 void bindIdentify(py::module_& m) {
   m.def("identify", &identify, py::arg("config"), py::arg("log") = py::none(),
-        "identify(config, log=None) -> dict\n\n"
+        py::arg("progress") = py::none(),
+        "identify(config, log=None, progress=None) -> dict\n\n"
         "Fits the vehicle (thrust map, drag, inertia, motor lag, biases, wind) to a flight log "
         "with Ceres, as `flemc identify` does. log: a canonical CSV or PX4 .ulg path, "
-        "replacing the config's identify.log. Releases the GIL.\n\n"
+        "replacing the config's identify.log. progress: called as progress(stage, done, total) "
+        "as each stage starts (read log, motor lag, translational fit, validation, rotational "
+        "fit, disturbance; done counts from 1), an exception raised there stops the fit. "
+        "Releases the GIL.\n\n"
         "Returns {source, rows, rows_used, airborne_samples, fit_samples, validation_samples, "
         "parameters: {name: {value, std_dev (None when not identifiable), identifiable, "
         "note}} in SI units, validation: held-out specific-force R^2 and RMSE [m/s^2] per "

@@ -41,6 +41,21 @@ def test_summary(identified, flight_log):
         "  " + line + "\n" for line in identified["vehicle_yaml"].splitlines()))
 
 
+def test_progress_reports_every_stage(demo_config_path, flight_log):
+    calls = []
+    flemc.identify(flemc.load_config(demo_config_path), log=flight_log,
+                   progress=lambda *args: calls.append(args))
+    assert calls == [("read log", 1, 6), ("motor lag", 2, 6), ("translational fit", 3, 6),
+                     ("validation", 4, 6), ("rotational fit", 5, 6), ("disturbance", 6, 6)]
+
+    def fail(stage, *_):
+        if stage == "validation":
+            raise KeyError("stop the fit")
+
+    with pytest.raises(KeyError, match="stop the fit"):
+        flemc.identify(flemc.load_config(demo_config_path), log=flight_log, progress=fail)
+
+
 def test_errors(demo_config_path, tmp_path):
     config = flemc.load_config(demo_config_path)
     with pytest.raises(ValueError, match="no flight log"):

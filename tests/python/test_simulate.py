@@ -1,6 +1,7 @@
 """flemc.simulate against `flemc simulate` on the demo config: the same logs, bit for bit."""
 
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -115,21 +116,25 @@ def test_an_exception_in_progress_stops_the_run(demo_config):
 
 
 def test_the_gil_is_released_while_flying(demo_config):
+    # The main thread counts loop turns while another thread flies; the progress callback marks
+    # the end of the first flight and of the last. Between those marks the C++ loop flies three
+    # flights: held, the GIL would stop this loop for all of that time (a C++ call never hands
+    # it over), so no turn would fall between the marks.
+    marks, turns = [], []
     done = threading.Event()
-    ticks = 0
 
     def fly():
-        flemc.simulate(demo_config)
+        flemc.simulate(demo_config, progress=lambda *_: marks.append(time.perf_counter()))
         done.set()
 
     thread = threading.Thread(target=fly)
     thread.start()
     while not done.is_set():
-        ticks += 1
+        turns.append(time.perf_counter())
     thread.join()
-    # Holding the GIL, the call would let this loop run at most at the 5 ms switch interval
-    # boundaries, a few hundred ticks at most in ~0.5 s; released, it runs ~1e5 per second.
-    assert ticks > 10000
+    assert len(marks) == 4
+    during = sum(1 for t in turns if marks[0] < t < marks[-1])
+    assert during > 100
 
 
 def test_errors(demo_config):
