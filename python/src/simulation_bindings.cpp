@@ -17,11 +17,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// A gains.yaml path, or the YAML text of one (what flemc.tune returns as gains_yaml).
+/// A gains.yaml path, or the YAML text of one (what flemc.tune returns as gains_yaml): a str
+/// holding a line break or a colon is text, any other str or path-like a file.
 ControllerConfig loadGains(const py::object& gains, const fs::path& base_dir) {
   if (py::isinstance<py::str>(gains)) {
     const std::string text = gains.cast<std::string>();
-    if (text.find('\n') != std::string::npos) {
+    if (text.find_first_of("\n:") != std::string::npos) {
       ControllerConfig controller;
       ConfigLoadOptions options;
       options.base_dir = base_dir;
@@ -114,8 +115,9 @@ void bindSimulation(py::module_& m) {
         "Flies every scenario of the config's simulation: section with every listed "
         "controller, as `flemc simulate` does (same reference, controllers and seeds: the same "
         "numbers as its log.csv files).\n\n"
-        "gains: a gains.yaml path, or its YAML text (flemc.tune's gains_yaml), replacing the "
-        "config's controller: section (`--gains`). trajectory: a trajectory.yaml path "
+        "gains: a gains.yaml path, or its YAML text (flemc.tune's gains_yaml; a str with a "
+        "line break or a colon is text), replacing the config's controller: section "
+        "(`--gains`). trajectory: a trajectory.yaml path "
         "(`--trajectory`) or a flemc.Trajectory, replacing the config's reference. progress: "
         "called as progress(scenario, controller, done, total) after each flight.\n\n"
         "Returns {scenario: {controller: log}}; each log is a dict of arrays, one per column "

@@ -98,6 +98,9 @@ def test_other_gains_change_the_flight(demo_config, python_logs):
     softer = flemc.simulate(demo_config, gains="se3:\n  kx: 9.0\n")
     assert not np.array_equal(softer["windy_mismatch"]["se3"]["px"],
                               python_logs["windy_mismatch"]["se3"]["px"])
+    one_line = flemc.simulate(demo_config, gains="se3: {kx: 9.0}")
+    np.testing.assert_array_equal(one_line["windy_mismatch"]["se3"]["px"],
+                                  softer["windy_mismatch"]["se3"]["px"])
 
 
 def test_progress_is_called_after_each_flight(demo_config):
@@ -144,5 +147,7 @@ def test_errors(demo_config):
     assert caught.value.line == 2
     with pytest.raises(ValueError, match="no reference"):
         flemc.simulate(flemc.load_config_string("vehicle: hummingbird\n"))
+    with pytest.raises(flemc.ConfigError, match="missing-gains.yaml"):
+        flemc.simulate(demo_config, gains="missing-gains.yaml")
     with pytest.raises(ValueError, match="trajectory"):
         flemc.simulate(demo_config, trajectory="trajectory.csv")
