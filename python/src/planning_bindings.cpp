@@ -207,7 +207,8 @@ void bindPlanning(py::module_& m) {
           "multiplies tau^p, tau the local time of segment i [s]; positions in m.")
       .def("sample", &sampleTrajectory, py::arg("t"),
            "sample(t) -> dict of ndarray\n\n"
-           "The trajectory at times t [s] (a number or a 1-D array; clamped to [0, duration]) "
+           "The trajectory at times t [s] (a number or a 1-D array; outside [0, duration] the end "
+           "states, with the column t holding t as given) "
            "with the full feed-forward: the columns of trajectory.csv, each an array shaped "
            "like t. t [s]; x, y, z [m]; vx.. [m/s]; ax.. [m/s^2]; jx.. [m/s^3]; sx.. [m/s^4]; "
            "yaw [rad], yaw_rate [rad/s], yaw_acc [rad/s^2] (psi of R_WB = Rx Ry Rz); roll, "

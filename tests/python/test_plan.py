@@ -41,6 +41,13 @@ def test_sample_passes_the_waypoints(demo_config_path, trajectory):
     np.testing.assert_allclose(s["vx"][[0, -1]], 0.0, atol=1e-9)  # at rest at both ends
 
 
+def test_sample_outside_the_duration_gives_the_end_states(trajectory):
+    s = trajectory.sample(np.array([-1.0, 0.0, trajectory.duration, trajectory.duration + 1.0]))
+    np.testing.assert_array_equal(s["t"], [-1.0, 0.0, trajectory.duration, trajectory.duration + 1])
+    for name in ("x", "vy", "az", "yaw", "thrust"):
+        assert s[name][0] == s[name][1] and s[name][2] == s[name][3], name
+
+
 def test_sample_matches_the_coefficients(trajectory):
     c = trajectory.coefficients
     segment, tau = 3, 0.4 * trajectory.durations[3]
