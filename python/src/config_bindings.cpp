@@ -56,7 +56,7 @@ void bindConfig(py::module_& m) {
                              "Collective thrust / mass with the rotors at their maximum speed "
                              "[m/s^2].")
       .def("to_yaml", [](const Vehicle& v) { return vehicleToYaml(v); },
-           "The vehicle as YAML (the schema of vehicle.yaml and of a vehicle: section).")
+           "to_yaml() -> str\n\nThe vehicle as YAML (the schema of vehicle.yaml and of a vehicle: section).")
       .def("__repr__", [](const Vehicle& v) {
         return "<flemc.Vehicle " + v.name + ", " + std::to_string(v.mass_kg) + " kg>";
       });
@@ -71,7 +71,7 @@ void bindConfig(py::module_& m) {
       .def_property_readonly("base_dir", [](const PyConfig& c) { return c.base_dir; },
                              "The folder relative paths in the config resolve against.")
       .def("to_yaml", [](const PyConfig& c) { return configToYaml(c.config); },
-           "The resolved config as YAML, every key documented; it loads back to the same config.")
+           "to_yaml() -> str\n\nThe resolved config as YAML, every key documented; it loads back to the same config.")
       .def("__repr__", [](const PyConfig& c) {
         return "<flemc.Config " + (c.file ? c.file->string() : std::string("(string)")) + ">";
       });

@@ -21,6 +21,10 @@ py::array_t<double> columnView(const double* data, std::size_t count, std::size_
 
 PYBIND11_MODULE(_flemc, m) {
   using namespace flemc::python;
+  // Each docstring starts with its own signature line (with the defaults and return type as
+  // Python users write them); pybind11's generated one would repeat it with C++ type names.
+  py::options options;
+  options.disable_function_signatures();
   m.doc() =
       "flemc: minimum-snap planning, the flat map, closed-loop simulation of FL-EMC and SE(3), "
       "gain tuning and identification of quadrotors. SI units everywhere (m, s, rad, kg, N); "

@@ -23,6 +23,17 @@ def test_every_function_has_a_docstring():
     assert missing == []
 
 
+def test_every_function_starts_with_its_signature():
+    for name, value in public_callables():
+        if inspect.isclass(value) or isinstance(value, property):
+            continue
+        short = name.rsplit(".", 1)[-1]
+        first = (inspect.getdoc(value) or "").splitlines()[0]
+        assert first.startswith(short + "("), (name, first)
+    assert inspect.getdoc(flemc.min_snap).startswith(
+        "min_snap(waypoints, durations, order=4, start=None, end=None) -> ndarray")
+
+
 def test_the_commands_state_their_units():
     for function in (flemc.min_snap, flemc.plan, flemc.simulate, flemc.tune, flemc.identify,
                      flemc.read_log, flemc.FlatMap.evaluate, flemc.Trajectory.sample):
