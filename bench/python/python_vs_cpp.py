@@ -6,7 +6,7 @@
   simulate    load_config + simulate of a config in this process vs the `flemc simulate`
               command (the CLI also writes its logs; both plan the reference first)
 
-    PYTHONPATH=build/python taskset -c 1 python3 bench/python/python_vs_cpp.py [--build build]
+    PYTHONPATH=build/python taskset -c 1 /usr/bin/python3 bench/python/python_vs_cpp.py [--build build]
 
 Times are the median of --repeat runs; run pinned, on an idle machine, and quote the load.
 """
