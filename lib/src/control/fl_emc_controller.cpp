@@ -275,7 +275,6 @@ RotorSpeeds FlEmcController::holdLastCommand() {
     chi_next = std::max(chi_next, 0.0);
     clamped = true;
   }
-  const double u1_ddot_realised = clamped ? (chi_next - chi_) / T : u1_ddot;
   // Rotor speeds are held over the step: command the mean of zeta(t) over it.
   const double zeta_mean =
       clamped ? 0.5 * (zeta_ + zeta_next) : zeta_ + 0.5 * T * chi_ + T * T / 6.0 * u1_ddot;
@@ -284,6 +283,15 @@ RotorSpeeds FlEmcController::holdLastCommand() {
   const Vec3 torque_B = model_.inertiaOperator() * u_B;  // the model's J is the vehicle's
   const MixerResult mix = mixer_.mix(vehicle_.mass_kg * zeta_mean, torque_B);
   if (!mix.rotor_speeds_rad_s.allFinite()) return holdLastCommand();
+  // The mixer may move the thrust (outside the rotors' range, or to make room for roll/pitch
+  // torque): zeta stops where it was realised and chi stops pushing past it, like the clamp.
+  if (mix.thrust_clamped) {
+    const double zeta_realised = mix.thrust_N / vehicle_.mass_kg;
+    chi_next = zeta_realised < zeta_mean ? std::min(chi_next, 0.0) : std::max(chi_next, 0.0);
+    zeta_next = zeta_realised;
+    clamped = true;
+  }
+  const double u1_ddot_realised = clamped ? (chi_next - chi_) / T : u1_ddot;
 
   Vec4 w_realised = w;
   if (mix.saturated() || clamped) {

@@ -133,8 +133,7 @@ struct FlEmcOptions {
   std::optional<double> rotor_time_constant_s;
   /// Which gives way first when the rotors saturate (control/mixer.hpp; yaw always first). Thrust
   /// first by default: measured on the robustness grid (experiments/robustness), attitude first
-  /// holds fewer cells, because the thrust the mixer moves is not what the dynamic extension and
-  /// the vertical predictor assume.
+  /// holds fewer cells (85 % against 90 %).
   MixerPriority mixer_priority = MixerPriority::kThrustFirst;
   /// zeta (collective thrust / mass) is kept in [min_thrust_to_weight g, max_thrust_fraction
   /// zeta_max]: positive (FL domain) and below the rotors' limit with room for torque.
