@@ -8,6 +8,7 @@
 #include <new>
 
 #include "flemc/control/fl_emc_controller.hpp"
+#include "flemc/control/indi_controller.hpp"
 #include "flemc/control/se3_controller.hpp"
 #include "flemc/sim/closed_loop.hpp"
 #include "flemc/sim/hover_reference.hpp"
@@ -126,6 +127,34 @@ TEST(SimAllocation, FlEmcAndSe3UpdatesAllocateNothing) {
   g_counting = false;
   EXPECT_FALSE(result.metrics.diverged);
   EXPECT_EQ(g_allocations.load(), 0);
+}
+
+TEST(SimAllocation, IndiUpdateAllocatesNothing) {
+  // Filters, rotor model, estimator, flat map, mixer: a run with noise, latency, wind, drag and
+  // mismatch, with both rotor models.
+  Vehicle v;
+  v.rotor_drag_per_s = Vec3(0.3, 0.3, 0.1).asDiagonal();
+  Scenario scenario;
+  scenario.duration_s = 1.0;
+  scenario.sensors.position.noise_sigma_m = 0.002;
+  scenario.sensors.position.latency_s = 0.01;
+  scenario.sensors.gyro.noise_sigma_rad_s = 0.005;
+  scenario.sensors.accelerometer.noise_sigma_m_s2 = 0.05;
+  scenario.wind.mean_W_m_s = Vec3(3.0, 0.0, 0.0);
+  scenario.mismatch.mass_scale = 1.1;
+  ClosedLoopSimulator sim(v, scenario);
+  const HoverReference reference(Vec3(0.0, 0.0, 1.0), 0.2, 1.0);
+  for (RotorLagModel lag : {RotorLagModel::kLinear, RotorLagModel::kAsymmetric}) {
+    IndiOptions options;
+    options.rotor_model = lag;
+    IndiController indi(options, v, scenario.controller_rate_hz);
+    g_allocations = 0;
+    g_counting = true;
+    const SimulationResult result = sim.run(indi, reference);
+    g_counting = false;
+    EXPECT_FALSE(result.metrics.diverged) << enumName(lag);
+    EXPECT_EQ(g_allocations.load(), 0) << enumName(lag);
+  }
 }
 
 }  // namespace

@@ -1,0 +1,187 @@
+#include "flemc/control/indi_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "flemc/control/desired_attitude.hpp"
+#include "flemc/model/rotations.hpp"
+#include "flemc/schema/error.hpp"
+#include "flemc/schema/validator.hpp"
+
+namespace flemc {
+namespace {
+
+/// Below this norm a desired thrust vector is degenerate (free fall): the previous direction is
+/// kept [m/s^2].
+constexpr double kMinThrustVectorNorm = 1e-9;
+/// Quaternions shorter than this are not attitudes (a sensor glitch), not normalised.
+constexpr double kMinQuaternionNorm = 1e-6;
+/// The filter's cut-off must stay below this fraction of the controller rate (Nyquist).
+constexpr double kMaxCutoffToRate = 0.5;
+
+double validatedRate(double control_rate_hz) {
+  if (!(control_rate_hz > 0.0) || !std::isfinite(control_rate_hz)) {
+    throw std::invalid_argument("INDI controller: controller rate must be positive, got " +
+                                std::to_string(control_rate_hz) + " Hz");
+  }
+  return control_rate_hz;
+}
+
+const IndiOptions& validated(const IndiOptions& options, double control_rate_hz) {
+  options.validate(validatedRate(control_rate_hz));
+  return options;
+}
+
+}  // namespace
+
+void IndiOptions::validate(const std::string& path) const { validateConfigStruct(*this, path); }
+
+void IndiOptions::validate(double control_rate_hz, const std::string& path) const {
+  validate(path);
+  if (!(filter_cutoff_hz < kMaxCutoffToRate * control_rate_hz)) {
+    throw ConfigError({}, path + ".filter_cutoff",
+                      "must be below half the controller rate (" +
+                          formatConfigNumber(kMaxCutoffToRate * control_rate_hz) + " Hz), got " +
+                          formatConfigNumber(filter_cutoff_hz));
+  }
+}
+
+IndiController::IndiController(const IndiOptions& options, const Vehicle& vehicle,
+                               double control_rate_hz)
+    : options_(validated(options, control_rate_hz)),
+      vehicle_(vehicle),
+      step_s_(1.0 / control_rate_hz),
+      allocation_(vehicle.allocationMatrix()),
+      flat_map_(vehicle.mass_kg, vehicle.inertia_kgm2),
+      mixer_(vehicle),
+      filter_(LowPassCoefficients::design(options.filter_cutoff_hz, kButterworthDamping,
+                                          1.0 / control_rate_hz)),
+      rotors_(vehicle, 1.0 / control_rate_hz, options.rotor_model),
+      estimator_(options.estimator_bandwidth_hz, 1.0 / control_rate_hz) {}
+
+void IndiController::reset(const FlatReference& reference) {
+  const FlatOutputs y = reference.sample(0.0);
+  const FlatMapResult start = flat_map_.evaluate(y);
+  const bool inside = start.status == DomainStatus::kInside;
+  seeded_ = false;
+  stepped_ = false;
+  have_accel_ = false;
+  R_WB_ = inside ? rotationFromEulerXyzTrig(start.trig) : Mat3::Identity();
+  gyro_B_ = inside ? start.x.w_B : Vec3::Zero();
+  const Vec3 w_dot_B =
+      inside ? Vec3(start.u_bar.u_B - flat_map_.model().gyroscopicTerm(start.x.w_B))
+             : Vec3::Zero();
+  const MixerResult hover = mixer_.mix(inside ? start.thrust_N : vehicle_.mass_kg * kGravity,
+                                       inside ? start.torque_B_Nm : Vec3::Zero());
+  last_command_ = hover.rotor_speeds_rad_s;
+  rotors_.reset(last_command_);
+  const Vec4 wrench = allocation_ * last_command_.cwiseAbs2();
+  last_torque_B_ = wrench.tail<3>();
+  accel_B_ = R_WB_.transpose() * (y.a_W - gravityW());
+  // The filters start in the equilibrium of the reference at t = 0.
+  specific_force_W_.reset(y.a_W - gravityW());
+  thrust_vector_W_.reset(wrench[0] / vehicle_.mass_kg * R_WB_.col(2));
+  gyro_B_filter_.reset(gyro_B_, w_dot_B);
+  torque_B_.reset(last_torque_B_);
+  last_b3_d_ = R_WB_.col(2);
+  disturbance_W_.setZero();
+  a_c_W_ = y.a_W;
+  t_c_W_ = y.a_W - gravityW();
+  alpha_c_B_ = w_dot_B;
+  e_R_.setZero();
+  commanded_acc_W_ = y.a_W;
+  telemetry_ = {};
+  estimator_.reset(y.r_W, y.v_W);
+}
+
+RotorSpeeds IndiController::update(const Measurements& m, const FlatReference& reference) {
+  const bool fresh_position = m.has_position && m.p_W.allFinite();
+  if (m.has_attitude && m.q_WB.coeffs().allFinite() && m.q_WB.norm() > kMinQuaternionNorm) {
+    R_WB_ = m.q_WB.normalized().toRotationMatrix();
+  }
+  if (m.has_gyro && m.gyro_B.allFinite()) gyro_B_ = m.gyro_B;
+  if (m.has_accel && m.accel_B.allFinite()) {
+    accel_B_ = m.accel_B;
+    have_accel_ = true;
+  }
+  const FlatOutputs y = reference.sample(m.t_s);
+  if (!(y.r_W.allFinite() && y.v_W.allFinite() && y.a_W.allFinite() && std::isfinite(y.psi))) {
+    telemetry_.outside_domain = true;
+    return last_command_;
+  }
+  if (!seeded_) {
+    estimator_.reset(fresh_position ? m.p_W : y.r_W, y.v_W);
+    seeded_ = true;
+  }
+
+  // The rotors now, and what they produce; the filters see measurements and actuators alike.
+  if (stepped_) rotors_.advance(last_command_);
+  const Vec4 wrench = allocation_ * rotors_.speeds().cwiseAbs2();
+  const Vec3 torque_B = wrench.tail<3>();
+  const Vec3 specific_force_W =
+      have_accel_ ? Vec3(R_WB_ * accel_B_) : Vec3(commanded_acc_W_ - gravityW());
+  specific_force_W_.update(filter_, specific_force_W);
+  thrust_vector_W_.update(filter_, wrench[0] / vehicle_.mass_kg * R_WB_.col(2));
+  gyro_B_filter_.update(filter_, gyro_B_);
+  torque_B_.update(filter_, 0.5 * (torque_B + last_torque_B_));
+  last_torque_B_ = torque_B;
+
+  const Vec3 p_hat_W = estimator_.position();
+  const Vec3 v_hat_W = estimator_.velocity();
+
+  // Flatness feed-forward at the reference: body rate (jerk) and angular acceleration (snap).
+  const FlatMapResult ff = flat_map_.evaluate(y);
+  const bool ff_valid = ff.status == DomainStatus::kInside;
+  const Vec3 w_ref_B = ff_valid ? ff.x.w_B : Vec3::Zero();
+  const Vec3 w_ref_dot_B =
+      ff_valid ? Vec3(ff.u_bar.u_B - flat_map_.model().gyroscopicTerm(ff.x.w_B)) : Vec3::Zero();
+
+  // Outer loop: commanded acceleration, then the incremental thrust vector.
+  a_c_W_ =
+      y.a_W + options_.kx_per_s2 * (y.r_W - p_hat_W) + options_.kv_per_s * (y.v_W - v_hat_W);
+  if (options_.thrust_increment) {
+    disturbance_W_ = specific_force_W_.value() - thrust_vector_W_.value();
+  }
+  t_c_W_ = a_c_W_ - gravityW() - disturbance_W_;
+  const double thrust_N = std::clamp(vehicle_.mass_kg * t_c_W_.dot(R_WB_.col(2)),
+                                     options_.min_thrust_to_weight * vehicle_.mass_kg * kGravity,
+                                     options_.max_thrust_fraction * mixer_.thrustMax_N());
+  const double t_norm = t_c_W_.norm();
+  const Vec3 b3_d = t_norm > kMinThrustVectorNorm ? Vec3(t_c_W_ / t_norm) : last_b3_d_;
+  last_b3_d_ = b3_d;
+  const Mat3 R_d = desiredAttitudeEulerXyz(b3_d, ff_valid ? ff.trig.s_psi : std::sin(y.psi),
+                                           ff_valid ? ff.trig.c_psi : std::cos(y.psi));
+
+  // Inner loop: commanded angular acceleration, then the incremental torque.
+  const Mat3 R_e = R_WB_.transpose() * R_d;
+  Quat q_e(R_e);
+  if (q_e.w() < 0.0) q_e.coeffs() = -q_e.coeffs();
+  e_R_ = 2.0 * q_e.vec();
+  const Vec3 w_d_B = R_e * w_ref_B;
+  alpha_c_B_ = options_.kR_per_s2 * e_R_ + options_.kOmega_per_s * (w_d_B - gyro_B_) +
+               R_e * w_ref_dot_B - gyro_B_.cross(w_d_B);
+  const Mat3& J = vehicle_.inertia_kgm2;
+  const Vec3 torque_c_B =
+      options_.torque_increment
+          ? Vec3(torque_B_.value() + J * (alpha_c_B_ - gyro_B_filter_.derivative()))
+          : Vec3(J * alpha_c_B_ + gyro_B_.cross(J * gyro_B_));
+
+  const MixerResult mix = mixer_.mix(thrust_N, torque_c_B);
+  if (!mix.rotor_speeds_rad_s.allFinite()) {
+    telemetry_.outside_domain = true;
+    return last_command_;
+  }
+  commanded_acc_W_ = mix.thrust_N / vehicle_.mass_kg * R_WB_.col(2) + gravityW();
+  estimator_.predict(have_accel_ ? Vec3(specific_force_W + gravityW()) : commanded_acc_W_,
+                     m.p_W, fresh_position);
+
+  last_command_ = mix.rotor_speeds_rad_s;
+  stepped_ = true;
+  telemetry_.saturated = mix.saturated();
+  telemetry_.outside_domain = false;
+  return last_command_;
+}
+
+}  // namespace flemc
