@@ -52,6 +52,19 @@ void runSimulate(const SimulateOptions& options) {
   const fs::path out_dir(options.out_dir);
   const SimulationConfig& sim = config.simulation;
 
+  // Every controller is built for every scenario before anything runs: an option that only the
+  // scenario's rate rules out (a filter above the Nyquist frequency) stops the command before
+  // the first log is written.
+  for (const Scenario& scenario : sim.scenarios) {
+    for (const ControllerKind kind : sim.controllers) {
+      try {
+        makeController(kind, config, scenario);
+      } catch (const std::invalid_argument& e) {
+        throw CommandError(kExitUsageError, "simulate: scenario " + scenario.name + ": " + e.what());
+      }
+    }
+  }
+
   std::vector<SimulationRecord> records;
   SimulationLog log;
   for (const Scenario& scenario : sim.scenarios) {

@@ -8,6 +8,7 @@
 
 #include "cli.hpp"
 #include "flemc/control/fl_emc_controller.hpp"
+#include "flemc/control/indi_controller.hpp"
 #include "flemc/control/se3_controller.hpp"
 #include "flemc/planners/plan_request.hpp"
 #include "flemc/planners/trajectory_file.hpp"
@@ -86,6 +87,9 @@ std::unique_ptr<Controller> makeController(ControllerKind kind, const Config& co
     case ControllerKind::kSe3:
       return std::make_unique<Se3Controller>(config.controller.se3, config.vehicle,
                                              scenario.controller_rate_hz);
+    case ControllerKind::kIndi:
+      return std::make_unique<IndiController>(config.controller.indi, config.vehicle,
+                                              scenario.controller_rate_hz);
   }
   throw CommandError(kExitRuntimeFailure,
                      "simulate: unknown controller " + std::string(enumName(kind)));

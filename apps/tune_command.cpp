@@ -180,8 +180,9 @@ void runTune(const TuneCliOptions& cli) {
 
   const bool several = sessions.size() > 1;
   for (auto& s : sessions) {
-    const auto& chosen =
-        s.kind == ControllerKind::kFlEmc ? tune.parameters.fl_emc : tune.parameters.se3;
+    const auto& chosen = s.kind == ControllerKind::kFlEmc ? tune.parameters.fl_emc
+                         : s.kind == ControllerKind::kSe3 ? tune.parameters.se3
+                                                          : tune.parameters.indi;
     s.tuned =
         asUsageError("", [&] { return std::make_unique<TunedParameters>(*s.design, chosen); });
     s.training = asUsageError("tune.training: ", [&] {

@@ -109,6 +109,34 @@ TEST_F(Simulate, BadScenarioConfigExitsWithTwoNamingKeyAndLine) {
   EXPECT_EQ(run("simulate '" + (dir_ / "missing.yaml").string() + "'").exit_code, 2);
 }
 
+TEST_F(Simulate, IndiFliesBesideTheOthersAndItsBadGainsExitWithTwo) {
+  std::string text = kConfig;
+  text.replace(text.find("[fl_emc, se3]"), 13, "[fl_emc, se3, indi]");
+  const fs::path config = write("indi.yaml", text);
+  const fs::path out = dir_ / "out";
+  const RunResult r = run("simulate '" + config.string() + "' -o '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out / "noisy" / "indi" / "log.csv"));
+  const YAML::Node metrics = YAML::LoadFile((out / "metrics.yaml").string());
+  EXPECT_FALSE(metrics["scenarios"]["noisy"]["indi"]["diverged"].as<bool>());
+  EXPECT_NE(r.out.find("indi"), std::string::npos) << r.out;
+
+  // A field rule (with the file and line) and the rule that needs the scenario's rate: both
+  // before any output is written.
+  const fs::path bad_gain = write("bad_gain.yaml", text + "controller:\n  indi: {kOmega: -3}\n");
+  const RunResult g = run("simulate '" + bad_gain.string() + "' -o '" + (dir_ / "g").string() + "'");
+  EXPECT_EQ(g.exit_code, 2);
+  EXPECT_NE(g.err.find("bad_gain.yaml:15:"), std::string::npos) << g.err;
+  EXPECT_NE(g.err.find("controller.indi.kOmega"), std::string::npos) << g.err;
+  const fs::path nyquist = write("nyquist.yaml", text + "controller: {indi: {filter_cutoff: 250}}\n");
+  const RunResult n = run("simulate '" + nyquist.string() + "' -o '" + (dir_ / "n").string() + "'");
+  EXPECT_EQ(n.exit_code, 2);
+  EXPECT_NE(n.err.find("controller.indi.filter_cutoff: must be below half the controller rate"),
+            std::string::npos)
+      << n.err;
+  EXPECT_FALSE(fs::exists(dir_ / "n"));
+}
+
 // A short planned reference (fixed allocation: no optimiser in the test) and one scenario
 // with noise, so that the logs depend on every sample of the reference and on the gains.
 const std::string kPlanConfig = R"(vehicle: hummingbird

@@ -33,6 +33,9 @@ ControllerConfig tuned() {
   c.se3.ki_per_s3 = 0.0;
   c.se3.estimator_input = AccelerationSource::kCommanded;
   c.se3.heading = Se3Heading::kProjectedBodyX;
+  c.indi.filter_cutoff_hz = 17.5;
+  c.indi.torque_increment = false;
+  c.indi.rotor_model = RotorLagModel::kAsymmetric;
   return c;
 }
 
@@ -106,6 +109,17 @@ TEST(ControllerConfig, ErrorsNameKeyFileAndLine) {
   const auto gains = folder.write("bad_gains.yaml", "se3: {kv: -1}\n");
   testing::expectConfigError([&] { loadControllerFile(gains, sourceTreeOptions()); }, "se3.kv", 1,
                              "bad_gains.yaml", "> 0");
+  const auto bad_indi = folder.write("indi.yaml",
+                                     "vehicle: hummingbird\n"
+                                     "controller:\n"
+                                     "  indi: {kR: 400, filter_cutoff: 0}\n");
+  testing::expectConfigError([&] { loadConfigFile(bad_indi, sourceTreeOptions()); },
+                             "controller.indi.filter_cutoff", 3, "indi.yaml", "> 0");
+  const auto bad_lag = folder.write("lag.yaml",
+                                    "vehicle: hummingbird\n"
+                                    "controller: {indi: {rotor_model: exact}}\n");
+  testing::expectConfigError([&] { loadConfigFile(bad_lag, sourceTreeOptions()); },
+                             "controller.indi.rotor_model", 2, "lag.yaml", "asymmetric");
 }
 
 }  // namespace

@@ -71,10 +71,12 @@ class TuneCommand : public test::CommandTest {
 struct GainsFile {
   FlEmcOptions fl_emc;
   Se3Options se3;
+  IndiOptions indi;
   template <class V>
   void visit(V& v) {
     v.field("fl_emc", fl_emc, "");
     v.field("se3", se3, "");
+    v.field("indi", indi, "");
   }
 };
 

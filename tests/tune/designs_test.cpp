@@ -8,6 +8,7 @@
 #include "flemc/tune/closed_loop_cost.hpp"
 #include "flemc/tune/controller_designs.hpp"
 #include "flemc/tune/fl_emc_tunable.hpp"
+#include "flemc/tune/indi_tunable.hpp"
 #include "flemc/tune/se3_tunable.hpp"
 #include "tune/test_functions.hpp"
 
@@ -96,10 +97,10 @@ TEST(TuneDesigns, FlEmcPreCheckSeesTheRotorLag) {
   EXPECT_LT(*design.linearSpectralRadius(values, ideal), 1.0);
 }
 
-TEST(TuneDesigns, BothDesignsFlyTheirDefaultsAndPlugIntoTheCost) {
+TEST(TuneDesigns, EveryDesignFliesItsDefaultsAndPlugsIntoTheCost) {
   const Config config = hummingbirdConfig();
   const HoverReference reference(Vec3(0.0, 0.0, 1.0), 0.2, 3.0);
-  for (const auto kind : {ControllerKind::kFlEmc, ControllerKind::kSe3}) {
+  for (const auto kind : {ControllerKind::kFlEmc, ControllerKind::kSe3, ControllerKind::kIndi}) {
     const auto design = makeTunableController(kind, config);
     const TunedParameters tuned(*design, {});
     const ClosedLoopCostEvaluator evaluator(*design, tuned, config.vehicle, reference,
@@ -122,14 +123,33 @@ TEST(TuneDesigns, Se3OffersLeesGains) {
   EXPECT_FALSE(design.linearSpectralRadius(values, hoverScenario()).has_value());
 }
 
-/// The two sections of gains.yaml, read back with the config reader.
+TEST(TuneDesigns, IndiOffersItsGainsAndTheFilter) {
+  const Config config = hummingbirdConfig();
+  const IndiTunable design(IndiOptions{}, config.vehicle);
+  EXPECT_EQ(design.name(), "indi");
+  const TunedParameters defaults(design, {});
+  EXPECT_EQ(defaults.space().names(),
+            (std::vector<std::string>{"kx", "kv", "kR", "kOmega", "filter_cutoff"}));
+  auto values = valuesOf(design);
+  values[indexOf(design, "filter_cutoff")] = 12.5;
+  values[indexOf(design, "estimator_bandwidth")] = 3.0;
+  const IndiOptions o = design.optionsWith(values);
+  EXPECT_EQ(o.filter_cutoff_hz, 12.5);
+  EXPECT_EQ(o.estimator_bandwidth_hz, 3.0);
+  EXPECT_EQ(o.kx_per_s2, IndiOptions{}.kx_per_s2);
+  EXPECT_FALSE(design.linearSpectralRadius(values, hoverScenario()).has_value());
+}
+
+/// The sections of gains.yaml, read back with the config reader.
 struct GainsFile {
   FlEmcOptions fl_emc;
   Se3Options se3;
+  IndiOptions indi;
   template <class V>
   void visit(V& v) {
     v.field("fl_emc", fl_emc, "");
     v.field("se3", se3, "");
+    v.field("indi", indi, "");
   }
 };
 
@@ -141,14 +161,20 @@ TEST(TuneDesigns, GainsYamlReadsBackWithTheTunedValues) {
   fl_values[indexOf(*fl, "vertical.control.bandwidth")] = 0.123456789012345;
   auto se3_values = valuesOf(*se3);
   se3_values[indexOf(*se3, "kx")] = 31.0 / 3.0;
-  const std::string yaml = tunedControllerYaml(
-      config, {{ControllerKind::kFlEmc, fl_values}, {ControllerKind::kSe3, se3_values}});
+  const auto indi = makeTunableController(ControllerKind::kIndi, config);
+  auto indi_values = valuesOf(*indi);
+  indi_values[indexOf(*indi, "kR")] = 1000.0 / 7.0;
+  const std::string yaml = tunedControllerYaml(config, {{ControllerKind::kFlEmc, fl_values},
+                                                        {ControllerKind::kSe3, se3_values},
+                                                        {ControllerKind::kIndi, indi_values}});
   GainsFile back;
   ConfigReader reader;
   reader.readString(yaml, "gains.yaml", back);
   EXPECT_EQ(back.fl_emc.vertical.control.bandwidth_hz, 0.123456789012345);
   EXPECT_EQ(back.se3.kx_per_s2, 31.0 / 3.0);
   EXPECT_EQ(back.se3.kv_per_s, Se3Options{}.kv_per_s);
+  EXPECT_EQ(back.indi.kR_per_s2, 1000.0 / 7.0);
+  EXPECT_EQ(back.indi.filter_cutoff_hz, IndiOptions{}.filter_cutoff_hz);
 }
 
 // The options the tuner does not search come from the config's controller: section.

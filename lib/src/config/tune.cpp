@@ -35,6 +35,7 @@ void TuneParameterSets::check(const CheckContext& c) const {
   const auto name = [](const TuneParameterConfig& p) { return p.name; };
   requireUniqueNames(c, fl_emc, "fl_emc", name, "parameter");
   requireUniqueNames(c, se3, "se3", name, "parameter");
+  requireUniqueNames(c, indi, "indi", name, "parameter");
 }
 
 void TuneConfig::check(const CheckContext& c) const {

@@ -1,5 +1,5 @@
 #pragma once
-// The `controller:` configuration section: the gains and options of both controllers. A gains
+// The `controller:` configuration section: the gains and options of every controller. A gains
 // file (gains.yaml, what `flemc tune` writes) holds the same keys at top level, so a config may
 // name one instead of writing the section out:
 //   controller: out/tune/gains.yaml              # relative to the config's folder
@@ -11,6 +11,7 @@
 #include <string_view>
 
 #include "flemc/control/fl_emc_options.hpp"
+#include "flemc/control/indi_controller.hpp"
 #include "flemc/control/se3_controller.hpp"
 #include "flemc/schema/reader.hpp"
 
@@ -21,6 +22,7 @@ struct ControllerConfig {
 
   FlEmcOptions fl_emc;
   Se3Options se3;
+  IndiOptions indi;
 
   template <class V>
   void visit(V& v) {
@@ -28,6 +30,9 @@ struct ControllerConfig {
             "FL-EMC: eigenvalues per channel group, disturbance model, measurements "
             "(docs/controllers.md)");
     v.field("se3", se3, "geometric SE(3) baseline (Lee, Leok, McClamroch 2010)");
+    v.field("indi", indi,
+            "incremental nonlinear dynamic inversion with flatness feed-forward (Smeur et al. "
+            "2018, Tal and Karaman 2021)");
   }
 
   bool operator==(const ControllerConfig&) const = default;

@@ -1,7 +1,7 @@
 #pragma once
 // The `simulation:` configuration section (what `flemc simulate` runs):
 //   simulation:
-//     controllers: [fl_emc, se3]            # one run per controller and scenario
+//     controllers: [fl_emc, se3, indi]      # one run per controller and scenario
 //     trajectory: out/plan/trajectory.yaml  # the reference: trajectory.yaml from `flemc plan`
 //     hover: {position: [0, 0, 1], yaw: 0, duration: 10}  # or hold a point
 //     figure_eight: {amplitude: [2, 1, 0], period: 5}     # or an analytic figure-eight
@@ -24,12 +24,14 @@
 namespace flemc {
 
 /// The controllers `flemc simulate` can run.
-enum class ControllerKind { kFlEmc, kSe3 };
+enum class ControllerKind { kFlEmc, kSe3, kIndi };
 
 template <>
 struct EnumNames<ControllerKind> {
-  static constexpr std::array<std::pair<ControllerKind, std::string_view>, 2> kNames{
-      {{ControllerKind::kFlEmc, "fl_emc"}, {ControllerKind::kSe3, "se3"}}};
+  static constexpr std::array<std::pair<ControllerKind, std::string_view>, 3> kNames{
+      {{ControllerKind::kFlEmc, "fl_emc"},
+       {ControllerKind::kSe3, "se3"},
+       {ControllerKind::kIndi, "indi"}}};
 };
 
 struct HoverReferenceSpec {
@@ -77,7 +79,7 @@ struct SimulationConfig {
 
   template <class V>
   void visit(V& v) {
-    v.field("controllers", controllers, "controllers to run side by side: fl_emc, se3",
+    v.field("controllers", controllers, "controllers to run side by side: fl_emc, se3, indi",
             NonEmpty{});
     v.field("trajectory", trajectory,
             "reference: trajectory.yaml from `flemc plan`, relative to this "

@@ -5,7 +5,7 @@
 // optim/ (flemc/tune/tuner.hpp), which also names the parameters each controller offers.
 //
 //   tune:
-//     controllers: [fl_emc]            # fl_emc, se3 or both (each tuned on its own)
+//     controllers: [fl_emc]            # any of fl_emc, se3, indi (each tuned on its own)
 //     algorithm: GN_CRS2_LM            # global stage
 //     local_algorithm: LN_BOBYQA       # local polish
 //     max_evaluations: 150
@@ -95,11 +95,13 @@ struct TuneParameterConfig {
 struct TuneParameterSets {
   std::vector<TuneParameterConfig> fl_emc;
   std::vector<TuneParameterConfig> se3;
+  std::vector<TuneParameterConfig> indi;
 
   template <class V>
   void visit(V& v) {
     v.field("fl_emc", fl_emc, "FL-EMC numbers to search; empty = the default set");
     v.field("se3", se3, "SE(3) gains to search; empty = the default set");
+    v.field("indi", indi, "INDI gains to search; empty = the default set");
   }
   /// No name twice in one list.
   void check(const CheckContext& c) const;
@@ -155,7 +157,7 @@ struct TuneConfig {
 
   template <class V>
   void visit(V& v) {
-    v.field("controllers", controllers, "controllers to tune, each on its own: fl_emc, se3 or both",
+    v.field("controllers", controllers, "controllers to tune, each on its own: fl_emc, se3, indi",
             NonEmpty{});
     v.field("algorithm", algorithm, "NLopt global stage (none: local polish only)");
     v.field("local_algorithm", local_algorithm, "NLopt local polish (none: global stage only)");

@@ -1,0 +1,35 @@
+#pragma once
+// The INDI controller as a tunable design, its numbers named by their key under
+// controller.indi:
+//   kx [1/s^2], kv [1/s], kR [1/s^2], kOmega [1/s], filter_cutoff [Hz]   (searched by default)
+//   estimator_bandwidth [Hz]                                            (on request)
+// No linear pre-check: unstable gains show up as diverged runs (graded penalty).
+
+#include <memory>
+
+#include "flemc/control/indi_controller.hpp"
+#include "flemc/model/vehicle.hpp"
+#include "flemc/tune/tunable_controller.hpp"
+
+namespace flemc {
+
+class IndiTunable final : public TunableController {
+ public:
+  /// options: the configured gains (validated here); vehicle: the controller's vehicle.
+  IndiTunable(const IndiOptions& options, const Vehicle& vehicle);
+
+  std::string_view name() const override { return "indi"; }
+  const std::vector<TunableParameter>& parameters() const override { return parameters_; }
+  std::unique_ptr<Controller> make(std::span<const double> values,
+                                   const Scenario& scenario) const override;
+
+  /// The configured options with these values in place.
+  IndiOptions optionsWith(std::span<const double> values) const;
+
+ private:
+  IndiOptions options_;
+  Vehicle vehicle_;
+  std::vector<TunableParameter> parameters_;
+};
+
+}  // namespace flemc
