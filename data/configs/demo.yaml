@@ -39,7 +39,7 @@ plan:
 # The first scenario's FL-EMC log (out/sim/windy_mismatch/fl_emc/log.csv) is what `flemc
 # identify` fits in the demo. `flemc simulate data/configs/demo.yaml -o out/sim`.
 simulation:
-  controllers: [fl_emc, se3]
+  controllers: [fl_emc, se3, indi]
   scenarios:
     - name: windy_mismatch
       mismatch: {mass_scale: 1.15, inertia_scale: 1.15}
@@ -72,7 +72,7 @@ simulation:
 # out/tune` writes gains.yaml (a controller: section `flemc simulate` can use), history.csv and
 # summary.yaml. The reference is the plan: section (scenario duration 0 = the plan's duration).
 tune:
-  controllers: [fl_emc, se3]
+  controllers: [fl_emc, se3, indi]
   algorithm: GN_CRS2_LM
   local_algorithm: LN_BOBYQA
   max_evaluations: 150     # per controller, the initial design included

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# FL-EMC vs SE(3) on a grid of wind x model mismatch, and FL-EMC design variants (disturbance
+# FL-EMC vs INDI vs SE(3) on a grid of wind x model mismatch, and FL-EMC design variants (disturbance
 # order, cancel_known_terms, measurement sets) on three scenarios. Writes every metrics.yaml
 # under OUT_DIR and prints the two tables (also saved as OUT_DIR/tables.txt).
 #   experiments/closed_loop_grid/run.sh [OUT_DIR]      (default out/closed_loop_grid)
@@ -28,7 +28,7 @@ cell() {
 }
 
 "$flemc" simulate "$here/wind_mismatch.yaml" -o "$out/wind_mismatch" > "$out/wind_mismatch.txt"
-# Both controllers tuned on three scenarios spread over the grid (other seeds), then the grid
+# The three controllers tuned on three scenarios spread over the grid (other seeds), then the grid
 # flown again with the tuned gains: tuned against tuned.
 "$flemc" tune "$here/tune.yaml" -o "$out/tune" > "$out/tune.txt"
 "$flemc" simulate "$here/wind_mismatch.yaml" --gains "$out/tune/gains.yaml" \
@@ -44,18 +44,35 @@ done
   for gains in default tuned; do
     m="$out/wind_mismatch/metrics.yaml"
     [ "$gains" = tuned ] && m="$out/wind_mismatch_tuned/metrics.yaml"
-    echo "== FL-EMC / SE(3), $gains gains: RMS position error [mm] after 3 s (figure-eight, 2.5 m/s peak)"
+    echo "== FL-EMC / INDI / SE(3), $gains gains: RMS position error [mm] after 3 s (figure-eight, 2.5 m/s peak)"
     printf '%-12s' "wind \\ mism"
-    for mm in 0 10 20 30; do printf '%-20s' "$mm %"; done
+    for mm in 0 10 20 30; do printf '%-26s' "$mm %"; done
     echo
+    cells=()
     for w in 0 2 4 6 8; do
       printf '%-12s' "$w m/s"
       for mm in 0 10 20 30; do
         s="wind${w}_mismatch${mm}"
-        printf '%-20s' "$(cell "$m" "$s" fl_emc) / $(cell "$m" "$s" se3)"
+        f="$(cell "$m" "$s" fl_emc)" i="$(cell "$m" "$s" indi)" e="$(cell "$m" "$s" se3)"
+        printf '%-26s' "$f / $i / $e"
+        cells+=("$f $i $e")
       done
       echo
     done
+    # Over the 20 cells: INDI against SE(3) (the anchor's targets) and FL-EMC against INDI.
+    printf '%s\n' "${cells[@]}" | awk '
+      function div(x) { return x ~ /^div/ }
+      { n++
+        if (div($2) && !div($3)) indi_div_where_se3_holds++
+        if (!div($2) && (div($3) || $2 < $3)) indi_beats_se3++
+        if (!div($1) && !div($2)) { r[++k] = $1 / $2; if ($1 <= $2) fl_at_or_below++ } }
+      END {
+        for (a = 1; a <= k; a++) for (b = a + 1; b <= k; b++) if (r[b] < r[a]) { t = r[a]; r[a] = r[b]; r[b] = t }
+        median = k % 2 ? r[(k + 1) / 2] : (r[k / 2] + r[k / 2 + 1]) / 2
+        printf "INDI diverges where SE(3) holds: %d of %d cells; INDI below SE(3): %d of %d (%.0f %%)\n",
+               indi_div_where_se3_holds, n, indi_beats_se3, n, 100 * indi_beats_se3 / n
+        printf "FL-EMC / INDI: median ratio %.2f, FL-EMC at or below INDI in %d of %d cells\n",
+               median, fl_at_or_below, k }'
     echo
   done
   echo

@@ -1,4 +1,4 @@
-# Closed-loop grid: the tuned column. FL-EMC and SE(3), each tuned from its defaults by
+# Closed-loop grid: the tuned column. FL-EMC, INDI and SE(3), each tuned from its defaults by
 # GN_CRS2_LM then LN_BOBYQA on three scenarios spread over the grid's range (other seeds than
 # the grid), on the grid's figure-eight. run.sh flies the whole grid again with the gains.yaml
 # this writes:
@@ -7,7 +7,7 @@ vehicle: hummingbird
 simulation:
   figure_eight: {center: [0, 0, 1.5], amplitude: [2.0, 1.0, 0], period: 7, duration: 15}
 tune:
-  controllers: [fl_emc, se3]
+  controllers: [fl_emc, se3, indi]
   algorithm: GN_CRS2_LM
   local_algorithm: LN_BOBYQA
   max_evaluations: 120

@@ -1,11 +1,11 @@
-# Closed-loop grid 1: FL-EMC vs SE(3) over mean wind 0..8 m/s x model mismatch 0..30 %
+# Closed-loop grid 1: FL-EMC vs INDI vs SE(3) over mean wind 0..8 m/s x model mismatch 0..30 %
 # (truth mass and inertia scaled by 1 + mismatch; turbulence 0.15 x the mean wind per
 # horizontal axis, realistic sensor noise) on a moderate figure-eight (2.5 m/s peak, 15 s).
 # Generated grid; experiments/closed_loop_grid/run.sh writes the table.
 #   flemc simulate experiments/closed_loop_grid/wind_mismatch.yaml -o out/closed_loop_grid/wind_mismatch
 vehicle: hummingbird
 simulation:
-  controllers: [fl_emc, se3]
+  controllers: [fl_emc, se3, indi]
   write_logs: false
   figure_eight: {center: [0, 0, 1.5], amplitude: [2.0, 1.0, 0], period: 7, duration: 15}
   scenarios:

@@ -108,7 +108,7 @@ TEST(IndiController, IncrementsReproduceTheCommandedAccelerationsOnTheTruth) {
   env.torque_disturbance_B_Nm = Vec3(0.01, 0.0, 0.0);
   const testing::SineReference eight = testing::gentleFigureEight(6.0);
   // What the filter's lag leaves of a disturbance changing at the rates of this reference
-  // (measured 0.064 rad/s^2 and 0.0017 m/s^2 with the defaults: < 5 % of the disturbance).
+  // (measured 0.069 rad/s^2 and 0.0017 m/s^2 with the defaults: < 5 % of the disturbance).
   constexpr double kAngularTolerance_rad_s2 = 0.1;
   constexpr double kSpecificForceTolerance_m_s2 = 0.02;
   // The filters start at the reference's equilibrium, not the disturbed one: skip their settling.
@@ -201,7 +201,7 @@ TEST(IndiClosedLoop, AGustOnADraggyVehicleIsRejectedBetterThanWithoutTheIncremen
     Vec3 amplitude_W_m_s;
     double max_ratio;  ///< with / without the increment, max position error
   };
-  // Measured with the defaults: 0.19 (2.2 mm against 11.7 mm) and 0.55 (9.9 mm against 18 mm).
+  // Measured with the defaults: 0.19 (2.2 mm against 11.7 mm) and 0.44 (8.0 mm against 18 mm).
   for (const GustCase& c : {GustCase{"updraft", Vec3(0.0, 0.0, 4.0), 0.25},
                             GustCase{"side gust", Vec3(4.0, 0.0, 0.0), 0.7}}) {
     Scenario s = testing::defaultScenario(4.0);
@@ -239,6 +239,13 @@ TEST(IndiOptions, ValidationNamesTheKey) {
   o.filter_cutoff_hz = 250.0;  // the Nyquist frequency of 500 Hz
   EXPECT_EQ(keyOf(o, kRate_hz), "controller.indi.filter_cutoff");
   EXPECT_EQ(keyOf(o, 1000.0), "(accepted)");
+  o = IndiOptions{};
+  o.disturbance_feed_forward_hz = 300.0;
+  EXPECT_EQ(keyOf(o, kRate_hz), "controller.indi.disturbance_feed_forward");
+  o.disturbance_feed_forward_hz = 0.0;  // off
+  EXPECT_EQ(keyOf(o, kRate_hz), "(accepted)");
+  o.disturbance_feed_forward_hz = -1.0;
+  EXPECT_EQ(keyOf(o, kRate_hz), "controller.indi.disturbance_feed_forward");
   EXPECT_THROW(IndiController(IndiOptions{}, Vehicle{}, -1.0), std::invalid_argument);
   o = IndiOptions{};
   o.max_thrust_fraction = 1.5;

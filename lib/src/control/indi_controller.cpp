@@ -40,12 +40,17 @@ void IndiOptions::validate(const std::string& path) const { validateConfigStruct
 
 void IndiOptions::validate(double control_rate_hz, const std::string& path) const {
   validate(path);
-  if (!(filter_cutoff_hz < kMaxCutoffToRate * control_rate_hz)) {
-    throw ConfigError({}, path + ".filter_cutoff",
-                      "must be below half the controller rate (" +
-                          formatConfigNumber(kMaxCutoffToRate * control_rate_hz) + " Hz), got " +
-                          formatConfigNumber(filter_cutoff_hz));
-  }
+  const double nyquist_hz = kMaxCutoffToRate * control_rate_hz;
+  const auto belowNyquist = [&](const char* key, double hz) {
+    if (!(hz < nyquist_hz)) {
+      throw ConfigError({}, path + "." + key,
+                        "must be below half the controller rate (" +
+                            formatConfigNumber(nyquist_hz) + " Hz), got " +
+                            formatConfigNumber(hz));
+    }
+  };
+  belowNyquist("filter_cutoff", filter_cutoff_hz);
+  belowNyquist("disturbance_feed_forward", disturbance_feed_forward_hz);
 }
 
 IndiController::IndiController(const IndiOptions& options, const Vehicle& vehicle,
@@ -58,6 +63,10 @@ IndiController::IndiController(const IndiOptions& options, const Vehicle& vehicl
       mixer_(vehicle),
       filter_(LowPassCoefficients::design(options.filter_cutoff_hz, kButterworthDamping,
                                           1.0 / control_rate_hz)),
+      slow_filter_(options.disturbance_feed_forward_hz > 0.0
+                       ? LowPassCoefficients::design(options.disturbance_feed_forward_hz,
+                                                     kButterworthDamping, 1.0 / control_rate_hz)
+                       : LowPassCoefficients{}),
       rotors_(vehicle, 1.0 / control_rate_hz, options.rotor_model),
       estimator_(options.estimator_bandwidth_hz, 1.0 / control_rate_hz) {}
 
@@ -85,6 +94,7 @@ void IndiController::reset(const FlatReference& reference) {
   thrust_vector_W_.reset(wrench[0] / vehicle_.mass_kg * R_WB_.col(2));
   gyro_B_filter_.reset(gyro_B_, w_dot_B);
   torque_B_.reset(last_torque_B_);
+  slow_disturbance_W_.reset(Vec3::Zero());
   last_b3_d_ = R_WB_.col(2);
   disturbance_W_.setZero();
   a_c_W_ = y.a_W;
@@ -131,8 +141,20 @@ RotorSpeeds IndiController::update(const Measurements& m, const FlatReference& r
   const Vec3 p_hat_W = estimator_.position();
   const Vec3 v_hat_W = estimator_.velocity();
 
-  // Flatness feed-forward at the reference: body rate (jerk) and angular acceleration (snap).
-  const FlatMapResult ff = flat_map_.evaluate(y);
+  // What the model misses, measured: the filtered specific force less the filtered thrust.
+  if (options_.thrust_increment) {
+    disturbance_W_ = specific_force_W_.value() - thrust_vector_W_.value();
+  }
+  // Flatness feed-forward: body rate (jerk) and angular acceleration (snap) of the reference,
+  // flown against the slowly filtered disturbance when that is on (its thrust vector is then
+  // a_ref - g_W - d_s and turns with jerk_ref - d_s').
+  FlatOutputs y_ff = y;
+  if (options_.disturbance_feed_forward_hz > 0.0) {
+    slow_disturbance_W_.update(slow_filter_, disturbance_W_);
+    y_ff.a_W -= slow_disturbance_W_.value();
+    y_ff.jerk_W -= slow_disturbance_W_.derivative();
+  }
+  const FlatMapResult ff = flat_map_.evaluate(y_ff);
   const bool ff_valid = ff.status == DomainStatus::kInside;
   const Vec3 w_ref_B = ff_valid ? ff.x.w_B : Vec3::Zero();
   const Vec3 w_ref_dot_B =
@@ -141,9 +163,6 @@ RotorSpeeds IndiController::update(const Measurements& m, const FlatReference& r
   // Outer loop: commanded acceleration, then the incremental thrust vector.
   a_c_W_ =
       y.a_W + options_.kx_per_s2 * (y.r_W - p_hat_W) + options_.kv_per_s * (y.v_W - v_hat_W);
-  if (options_.thrust_increment) {
-    disturbance_W_ = specific_force_W_.value() - thrust_vector_W_.value();
-  }
   t_c_W_ = a_c_W_ - gravityW() - disturbance_W_;
   const double thrust_N = std::clamp(vehicle_.mass_kg * t_c_W_.dot(R_WB_.col(2)),
                                      options_.min_thrust_to_weight * vehicle_.mass_kg * kGravity,

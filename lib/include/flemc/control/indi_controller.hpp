@@ -16,11 +16,13 @@
 //                tau   = tau_f + J (alpha - w_dot_f)
 //                w_dot_f = d/dt LPF(gyro),  tau_f = LPF(tau(Omega))
 // e_R = 2 sgn(q_w) q_vec of the error quaternion q = R^T R_d (the rotation vector to first
-// order, the shorter way round); w_ref and
-// w_ref_dot are the flat map's body rate and angular acceleration at the reference (its jerk
-// and snap). a_f - t_f - g_W is what the model misses (drag, wind, mass and thrust-coefficient
-// errors), cancelled with the filter's lag; likewise tau_f - J w_dot_f for torques (the
-// gyroscopic term included, so it is not modelled). Omega are the rotor speeds, modelled from the
+// order, the shorter way round); w_ref and w_ref_dot are the flat map's body rate and angular
+// acceleration (from jerk and snap) at the reference flown against the measured disturbance:
+// a_ref - d_s and jerk_ref - d_s', d_s the disturbance through a slower filter (R_d follows
+// t_c, which contains -d, so the reference's own rates would leave the turning of -d to the
+// attitude feedback). a_f - t_f - g_W is what the model misses (drag, wind, mass and
+// thrust-coefficient errors), cancelled with the filter's lag; likewise tau_f - J w_dot_f for
+// torques (the gyroscopic term included, so it is not modelled). Omega are the rotor speeds, modelled from the
 // commands through the rotor lag (rotor_speed_model.hpp); the actuator side of the torque
 // increment is the mean over the last step of the rotors' torque, the interval whose rate change
 // the gyro measured. Either increment can be switched off (for comparisons): the outer loop then
@@ -60,6 +62,9 @@ struct IndiOptions {
   bool thrust_increment = true;   ///< the outer loop's accelerometer increment
   bool torque_increment = true;   ///< the inner loop's angular-acceleration increment
   double estimator_bandwidth_hz = 2.0;  ///< poles of the position/velocity estimator [Hz]
+  /// Cut-off of the slower filter on the measured disturbance whose value and rate enter the
+  /// flatness feed-forward [Hz]; 0 = the reference's own feed-forward.
+  double disturbance_feed_forward_hz = 5.0;
   RotorLagModel rotor_model = RotorLagModel::kLinear;
   double min_thrust_to_weight = 0.2;
   double max_thrust_fraction = 0.9;
@@ -80,6 +85,10 @@ struct IndiOptions {
             "correct the torque by the measured angular acceleration (false: NDI only)");
     v.field("estimator_bandwidth", estimator_bandwidth_hz,
             "bandwidth of the position/velocity estimator's poles [Hz]", Positive{});
+    v.field("disturbance_feed_forward", disturbance_feed_forward_hz,
+            "cut-off of the slower filter on the measured disturbance that the flatness "
+            "feed-forward flies against [Hz]; 0 = off, else below half the controller rate",
+            NonNegative{});
     v.field("rotor_model", rotor_model,
             "rotor lag behind the actuator side of the increments: linear (the mean time "
             "constant) or asymmetric (up and down, as the truth)");
@@ -125,6 +134,7 @@ class IndiController final : public Controller {
   FlatMap flat_map_;
   Mixer mixer_;
   LowPassCoefficients filter_;
+  LowPassCoefficients slow_filter_;
   RotorSpeedModel rotors_;
   VelocityEstimator estimator_;
 
@@ -132,6 +142,7 @@ class IndiController final : public Controller {
   LowPassFilter<3> thrust_vector_W_;   ///< LPF(T(Omega) / m R e3)
   LowPassFilter<3> gyro_B_filter_;     ///< LPF(gyro), its derivative w_dot_f
   LowPassFilter<3> torque_B_;          ///< LPF(tau(Omega))
+  LowPassFilter<3> slow_disturbance_W_;  ///< the disturbance through the slower filter
 
   bool seeded_ = false;
   bool stepped_ = false;  ///< a command has been applied since reset (the rotor model advances)
