@@ -1,10 +1,11 @@
-// Cost of the controllers: one update() of FL-EMC and of SE(3), and the configure-time work a
+// Cost of the controllers: one update() of FL-EMC, SE(3) and INDI, and the configure-time work a
 // tuner pays per candidate (placing every gain, the linear stability pre-check). The 10 s closed
 // loop with each is in bench/simulation.cpp.
 //   flemc_bench_controllers --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
 #include "flemc/control/fl_emc_controller.hpp"
+#include "flemc/control/indi_controller.hpp"
 #include "flemc/control/se3_controller.hpp"
 #include "flemc/sim/hover_reference.hpp"
 #include "flemc/sim/loop_conditions.hpp"
@@ -47,6 +48,12 @@ void BM_Se3Update(benchmark::State& state) {
   benchUpdate(state, controller);
 }
 BENCHMARK(BM_Se3Update);
+
+void BM_IndiUpdate(benchmark::State& state) {
+  IndiController controller(IndiOptions{}, benchVehicle(), kControlRate_hz);
+  benchUpdate(state, controller);
+}
+BENCHMARK(BM_IndiUpdate);
 
 /// What a tuner pays per candidate before simulating: place every gain, then the pre-check.
 void BM_FlEmcDesignAndStabilityCheck(benchmark::State& state) {

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "flemc/control/fl_emc_controller.hpp"
+#include "flemc/control/indi_controller.hpp"
 #include "flemc/control/se3_controller.hpp"
 #include "flemc/sim/closed_loop.hpp"
 #include "flemc/sim/hover_reference.hpp"
@@ -72,6 +73,12 @@ void BM_Se3ClosedLoop(benchmark::State& state) {
   runBenchmark(state, controller, state.range(0) != 0);
 }
 BENCHMARK(BM_Se3ClosedLoop)->Arg(0)->Arg(1)->ArgName("log")->Unit(benchmark::kMillisecond);
+
+void BM_IndiClosedLoop(benchmark::State& state) {
+  IndiController controller(IndiOptions{}, benchVehicle(), benchScenario().controller_rate_hz);
+  runBenchmark(state, controller, state.range(0) != 0);
+}
+BENCHMARK(BM_IndiClosedLoop)->Arg(0)->Arg(1)->ArgName("log")->Unit(benchmark::kMillisecond);
 
 // One raw 64-bit draw: flemc's engine beside the standard library's (the same sequence).
 template <class Engine>

@@ -51,8 +51,8 @@ namespace flemc {
 /// integrators, so k_x, k_v place the position poles (here w = 6 rad/s, damping 1) and k_R, k_W
 /// the attitude poles (w = 20 rad/s, damping 1) on every vehicle. The 20 Hz filter sits above
 /// the attitude loop; the 2 Hz estimator keeps position noise out of the attitude command.
-/// Picked by hand at 500 Hz on the hummingbird with the default sensors, noise, wind and a
-/// heavier truth; they fly every preset (tests/sim/indi_closed_loop_test.cpp).
+/// Picked by hand at 500 Hz on the demo config's two scenarios (hummingbird, default sensors
+/// with noise, wind, a heavier truth); they fly every preset (tests/sim/indi_closed_loop_test.cpp).
 struct IndiOptions {
   double kx_per_s2 = 36.0;        ///< position gain [1/s^2]
   double kv_per_s = 12.0;         ///< velocity gain [1/s]
