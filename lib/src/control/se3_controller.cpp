@@ -5,17 +5,12 @@
 #include <stdexcept>
 #include <string>
 
-#include "flemc/control/pole_placement.hpp"
+#include "flemc/control/desired_attitude.hpp"
 #include "flemc/model/rotations.hpp"
 #include "flemc/schema/validator.hpp"
 
 namespace flemc {
 namespace {
-
-/// The velocity estimator: chain p, v (order 2) + a random-walk acceleration bias, corrected by
-/// position. Its control law is not used; its poles are placed anyway (any stable set).
-constexpr int kEstimatorChainOrder = 2;
-constexpr double kUnusedControlEigenvalue = 0.5;
 
 /// Below this norm a desired thrust direction or heading cross product is degenerate (free
 /// fall, heading along the thrust): the previous direction is kept [m/s^2 and unitless].
@@ -33,19 +28,6 @@ Se3Options validated(const Se3Options& options, double control_rate_hz) {
   return options;
 }
 
-EmcChannelDesign estimatorDesign(double bandwidth_hz, double step_s) {
-  EmbeddedModelSpec spec;
-  spec.chain_order = kEstimatorChainOrder;
-  spec.disturbance_order = DisturbanceOrder::kRandomWalk;
-  spec.measured = MeasuredDerivatives::of(std::array{0});
-  spec.step_s = step_s;
-  const std::array<double, kEstimatorChainOrder> control{kUnusedControlEigenvalue,
-                                                         kUnusedControlEigenvalue};
-  const double lambda = eigenvalueFromBandwidth(bandwidth_hz, step_s);
-  const std::array<double, kEstimatorChainOrder + 1> predictor{lambda, lambda, lambda};
-  return EmcChannelDesign(spec, control, predictor);
-}
-
 Vec3 vee(const Mat3& S) { return Vec3(S(2, 1), S(0, 2), S(1, 0)); }
 
 }  // namespace
@@ -59,7 +41,7 @@ Se3Controller::Se3Controller(const Se3Options& options, const Vehicle& vehicle,
       step_s_(1.0 / control_rate_hz),
       flat_map_(vehicle.mass_kg, vehicle.inertia_kgm2),
       mixer_(vehicle),
-      estimator_design_(estimatorDesign(options.estimator_bandwidth_hz, 1.0 / control_rate_hz)) {}
+      estimator_(options.estimator_bandwidth_hz, 1.0 / control_rate_hz) {}
 
 void Se3Controller::reset(const FlatReference& reference) {
   const FlatOutputs y = reference.sample(0.0);
@@ -83,7 +65,7 @@ void Se3Controller::reset(const FlatReference& reference) {
       start.status == DomainStatus::kInside ? start.torque_B_Nm : Vec3::Zero());
   last_command_ = hover.rotor_speeds_rad_s;
   telemetry_ = {};
-  for (EmcChannel& e : estimators_) e.reset(estimator_design_, EmcVector::Zero(3));
+  estimator_.reset(Vec3::Zero(), Vec3::Zero());
 }
 
 RotorSpeeds Se3Controller::update(const Measurements& m, const FlatReference& reference) {
@@ -102,17 +84,11 @@ RotorSpeeds Se3Controller::update(const Measurements& m, const FlatReference& re
     return last_command_;
   }
   if (!seeded_) {
-    for (int axis = 0; axis < 3; ++axis) {
-      EmcVector x0(3);
-      x0 << (fresh_position ? m.p_W[axis] : y.r_W[axis]), y.v_W[axis], 0.0;
-      estimators_[axis].reset(estimator_design_, x0);
-    }
+    estimator_.reset(fresh_position ? m.p_W : y.r_W, y.v_W);
     seeded_ = true;
   }
-  for (int axis = 0; axis < 3; ++axis) {
-    p_hat_W_[axis] = estimators_[axis].state()(0);
-    v_hat_W_[axis] = estimators_[axis].state()(1);
-  }
+  p_hat_W_ = estimator_.position();
+  v_hat_W_ = estimator_.velocity();
 
   // Flatness feed-forward at the reference (heading, body rate, angular acceleration).
   const FlatMapResult ff = flat_map_.evaluate(y);
@@ -143,25 +119,12 @@ RotorSpeeds Se3Controller::update(const Measurements& m, const FlatReference& re
   last_b3_d_ = b3_d;
   Mat3 R_d;
   if (options_.heading == Se3Heading::kEulerXyz) {
-    // R_d = Rx(phi_d) Ry(theta_d) Rz(psi_ref) with R_d e3 = b3_d: the tilt from b3_d as in the
-    // flat map, the report-XYZ heading of the reference (R e3 does not depend on psi). b3_d =
-    // [s_theta, -s_phi c_theta, c_phi c_theta] gives the tilt's sines and cosines directly.
-    const double c_theta_d = std::sqrt(b3_d.y() * b3_d.y() + b3_d.z() * b3_d.z());
-    if (c_theta_d >= kEulerSingularCos) {
-      EulerXyzTrigT<double> trig;
-      trig.s_theta = b3_d.x();
-      trig.c_theta = c_theta_d;
-      trig.s_phi = -b3_d.y() / c_theta_d;
-      trig.c_phi = b3_d.z() / c_theta_d;
-      // The flat map took sin and cos of this psi already.
-      trig.s_psi = ff.status == DomainStatus::kInside ? ff.trig.s_psi : std::sin(y.psi);
-      trig.c_psi = ff.status == DomainStatus::kInside ? ff.trig.c_psi : std::cos(y.psi);
-      R_d = rotationFromEulerXyzTrig(trig);
-    } else {  // thrust along +-x_W: phi_d from atan2's conventions at (0, 0), as the angles do
-      const double theta_d = std::asin(std::clamp(b3_d.x(), -1.0, 1.0));
-      const double phi_d = std::atan2(-b3_d.y(), b3_d.z());
-      R_d = rotationFromEulerXyz(Vec3(phi_d, theta_d, y.psi));
-    }
+    // R_d = Rx(phi_d) Ry(theta_d) Rz(psi_ref) with R_d e3 = b3_d (the flat map took sin and cos
+    // of this psi already).
+    R_d = desiredAttitudeEulerXyz(b3_d, ff.status == DomainStatus::kInside ? ff.trig.s_psi
+                                                                            : std::sin(y.psi),
+                                  ff.status == DomainStatus::kInside ? ff.trig.c_psi
+                                                                     : std::cos(y.psi));
   } else {
     // The reference's body x axis.
     const Vec3 b1_c = ff.status == DomainStatus::kInside
@@ -195,13 +158,7 @@ RotorSpeeds Se3Controller::update(const Measurements& m, const FlatReference& re
   const bool accelerometer =
       options_.estimator_input == AccelerationSource::kAccelerometer && have_accel_;
   const Vec3 a_in_W = accelerometer ? Vec3(R_WB_ * accel_B_ + gravityW()) : commanded_acc_W_;
-  EmcOutputVector y_out(1);
-  FreshSamples fresh{};
-  fresh[0] = fresh_position;
-  for (int axis = 0; axis < 3; ++axis) {
-    y_out(0) = m.p_W[axis];
-    estimators_[axis].predict(estimator_design_, a_in_W[axis], y_out, fresh);
-  }
+  estimator_.predict(a_in_W, m.p_W, fresh_position);
 
   last_command_ = mix.rotor_speeds_rad_s;
   telemetry_.saturated = mix.saturated();

@@ -16,16 +16,16 @@
 // The heading: R_d keeps the reference's report-XYZ psi about b3_d (Se3Heading::kEulerXyz, the
 // default), or Lee's projection of b1_c, the reference's body x axis; w_d, w_d_dot are the flatness
 // feed-forward: the flat map's body rate and angular acceleration (u_B - J^-1 (w x J w)) at the
-// reference. Velocity comes from a small predictor (emc_channel.hpp: chain p, v driven by the
-// accelerometer-derived or commanded acceleration, plus a random-walk bias, corrected by
+// reference. Velocity comes from a small predictor (velocity_estimator.hpp: chain p, v driven by
+// the accelerometer-derived or commanded acceleration, plus a random-walk bias, corrected by
 // position). update() allocates nothing.
 
 #include <array>
 #include <string_view>
 
 #include "flemc/control/controller.hpp"
-#include "flemc/control/emc_channel.hpp"
 #include "flemc/control/mixer.hpp"
+#include "flemc/control/velocity_estimator.hpp"
 #include "flemc/model/flat_map.hpp"
 #include "flemc/model/vehicle.hpp"
 #include "flemc/schema/fields.hpp"
@@ -131,8 +131,7 @@ class Se3Controller final : public Controller {
   double step_s_;
   FlatMap flat_map_;
   Mixer mixer_;
-  EmcChannelDesign estimator_design_;
-  std::array<EmcChannel, 3> estimators_;
+  VelocityEstimator estimator_;
 
   bool seeded_ = false;
   Mat3 R_WB_ = Mat3::Identity();
