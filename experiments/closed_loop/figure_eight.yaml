@@ -6,7 +6,7 @@
 #   flemc simulate experiments/closed_loop/figure_eight.yaml -o out/closed_loop/figure_eight
 vehicle: hummingbird
 simulation:
-  controllers: [fl_emc, se3]
+  controllers: [fl_emc, se3, indi]
   figure_eight: {center: [0, 0, 1.5], amplitude: [2.5, 1.2, 0], period: 5, duration: 15}
   scenarios:
     - name: windy_seed1

@@ -6,7 +6,7 @@
 #   flemc simulate experiments/closed_loop/hover_wind.yaml -o out/closed_loop/hover_wind
 vehicle: hummingbird
 simulation:
-  controllers: [fl_emc, se3]
+  controllers: [fl_emc, se3, indi]
   hover: {position: [0, 0, 1.5], yaw: 0, duration: 30}
   scenarios:
     - name: heavy_wind

@@ -10,7 +10,7 @@
 # does not model.
 vehicle: hummingbird
 simulation:
-  controllers: [fl_emc, se3]
+  controllers: [fl_emc, se3, indi]
   scenarios:
     - name: nominal
       mismatch: {motor_time_constant_scale: 0, rotor_drag_scale: 0}

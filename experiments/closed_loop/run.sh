@@ -37,10 +37,12 @@ n="$out/nominal/metrics.yaml"
 x=$(rms "$n" nominal fl_emc)
 echo "nominal, FL-EMC < 1 mm:                    $x m  $(verdict "$x" 0.001)"
 echo "nominal with motor lag, FL-EMC (reported):  $(rms "$n" nominal_motor_lag fl_emc) m"
+echo "nominal, INDI / with motor lag (reported):  $(rms "$n" nominal indi) m / $(rms "$n" nominal_motor_lag indi) m"
 h="$out/hover_wind/metrics.yaml"
 for s in heavy_wind heavy_wind_noise light_wind_noise; do
   x=$(rms "$h" "$s" fl_emc)
   echo "hover $s, FL-EMC < 1 cm after 5 s:  $x m  $(verdict "$x" 0.01)"
+  echo "hover $s, INDI (reported):          $(rms "$h" "$s" indi) m"
 done
 for run in figure_eight figure_eight_margin; do
   f="$out/$run/metrics.yaml"
@@ -49,5 +51,7 @@ for run in figure_eight figure_eight_margin; do
     b=$(rms "$f" "$s" se3)
     ratio=$(awk -v a="$a" -v b="$b" 'BEGIN { printf "%.3f", a / b }')
     echo "$run $s, FL-EMC / SE(3) <= 0.5:  $a / $b = $ratio  $(verdict "$ratio" 0.5)"
+    i=$(rms "$f" "$s" indi)
+    echo "$run $s, FL-EMC / INDI (reported):  $a / $i = $(awk -v a="$a" -v b="$i" 'BEGIN { printf "%.3f", a / b }')"
   done
 done
