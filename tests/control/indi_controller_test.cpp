@@ -67,6 +67,8 @@ std::vector<LoopSample> flyByHand(IndiController& controller, const Vehicle& tru
     m.q_WB = x.body.q_WB;
     m.gyro_B = x.body.w_B;
     m.accel_B = model.specificForceB(x.body, now.thrust_N, env.wind_W_m_s);
+    m.has_rotor_speed = true;
+    m.rotor_speed_rad_s = x.rotor_speed_rad_s;
     const RotorSpeeds command = controller.update(m, reference);
     const RotorWrench applied = model.rotorWrench(model.clampRotorCommand(command));
     const RigidBodyDerivative d = model.derivative(x.body, applied, env);
@@ -119,6 +121,23 @@ TEST(IndiController, IncrementsReproduceTheCommandedAccelerationsOnTheTruth) {
   EXPECT_LT(with.angular_rad_s2, kAngularTolerance_rad_s2);
   EXPECT_LT(with.specific_m_s2, kSpecificForceTolerance_m_s2);
 
+  // The controller's vehicle believes in the hummingbird's rotor lag, the truth's rotors are
+  // instantaneous: modelled, the actuator side of the increments is wrong; measured, it is the
+  // truth's again.
+  Vehicle lagging = v;
+  lagging.motor_time_constant_up_s = Vehicle{}.motor_time_constant_up_s;
+  lagging.motor_time_constant_down_s = Vehicle{}.motor_time_constant_down_s;
+  IndiOptions sensed;
+  sensed.measured_rotor_speeds = true;
+  IndiController with_rpm(sensed, lagging, kRate_hz);
+  const InversionErrors rpm = inversionErrors(flyByHand(with_rpm, v, eight, env, 6.0), kSettle_s);
+  EXPECT_LT(rpm.angular_rad_s2, kAngularTolerance_rad_s2);
+  EXPECT_LT(rpm.specific_m_s2, kSpecificForceTolerance_m_s2);
+  IndiController modelled(IndiOptions{}, lagging, kRate_hz);
+  const InversionErrors wrong =
+      inversionErrors(flyByHand(modelled, v, eight, env, 6.0), kSettle_s);
+  EXPECT_GT(wrong.angular_rad_s2, 2.0 * rpm.angular_rad_s2);
+
   IndiOptions plain;
   plain.thrust_increment = plain.torque_increment = false;
   IndiController ndi(plain, v, kRate_hz);
@@ -128,7 +147,9 @@ TEST(IndiController, IncrementsReproduceTheCommandedAccelerationsOnTheTruth) {
   EXPECT_GT(without.specific_m_s2, 0.5);  // the drag along z_B: 0.3 1/s at 2 m/s and more
   std::cout << "with increments: " << with.angular_rad_s2 << " rad/s^2, " << with.specific_m_s2
             << " m/s^2; without: " << without.angular_rad_s2 << ", " << without.specific_m_s2
-            << "\n";
+            << "; measured rotors on a lagging model: " << rpm.angular_rad_s2 << ", "
+            << rpm.specific_m_s2 << "; modelled: " << wrong.angular_rad_s2 << ", "
+            << wrong.specific_m_s2 << "\n";
 }
 
 SimulationResult fly(const IndiOptions& options, const Vehicle& v, const Scenario& scenario,

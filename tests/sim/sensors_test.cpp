@@ -26,6 +26,7 @@ Vehicle testVehicle() {
 SensorOptions only(const std::function<void(SensorOptions&)>& configure) {
   SensorOptions o;
   o.position.enabled = o.attitude.enabled = o.gyro.enabled = o.accelerometer.enabled = false;
+  o.rpm.enabled = false;
   configure(o);
   return o;
 }
@@ -149,6 +150,37 @@ TimingRun runTiming(double rate_hz, double latency_s, int read_every, double exp
     run.max_age_error_s = std::max(run.max_age_error_s, std::abs((t - m.p_W.x()) - expected_age_s));
   }
   return run;
+}
+
+TEST(SimSensors, RotorSpeedSensorIsOffByDefaultAndReadsTheTruthsRotors) {
+  const Vehicle v = testVehicle();
+  const TruthModel model(v);
+  TruthState x = tiltedHoverState(v);
+  x.rotor_speed_rad_s = Vec4(400.0, 410.0, 420.0, 430.0);
+  SensorSuite off(SensorOptions{}, 1);
+  off.sample(0.0, x, model, Vec3::Zero());
+  EXPECT_FALSE(off.read(0.0).has_rotor_speed);
+
+  const double sigma = 2.0;  // [rad/s]
+  SensorSuite on(only([&](SensorOptions& o) {
+                   o.rpm.enabled = true;
+                   o.rpm.rate_hz = kPhysicsRate_hz;
+                   o.rpm.noise_sigma_rad_s = sigma;
+                 }),
+                 1);
+  Moments error;
+  for (int k = 0; k < kSamples; ++k) {
+    const double t = k * kStep_s;
+    on.sample(t, x, model, Vec3::Zero());
+    const Measurements m = on.read(t);
+    ASSERT_TRUE(m.has_rotor_speed);
+    const Vec4 e = m.rotor_speed_rad_s - x.rotor_speed_rad_s;
+    error.add(e.head<3>());
+  }
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(error.mean()[i], 0.0, meanTolerance(sigma, kSamples));
+    EXPECT_NEAR(error.stddev()[i], sigma, stddevTolerance(sigma, kSamples));
+  }
 }
 
 TEST(SimSensors, RatesAreHonoured) {

@@ -128,6 +128,9 @@ RotorSpeeds IndiController::update(const Measurements& m, const FlatReference& r
 
   // The rotors now, and what they produce; the filters see measurements and actuators alike.
   if (stepped_) rotors_.advance(last_command_);
+  if (options_.measured_rotor_speeds && m.has_rotor_speed && m.rotor_speed_rad_s.allFinite()) {
+    rotors_.reset(m.rotor_speed_rad_s);
+  }
   const Vec4 wrench = allocation_ * rotors_.speeds().cwiseAbs2();
   const Vec3 torque_B = wrench.tail<3>();
   const Vec3 specific_force_W =

@@ -35,11 +35,12 @@ void SensorOptions::validate(double physics_rate_hz, double controller_rate_hz) 
 
 void SensorOptions::checkTiming(double physics_rate_hz, double controller_rate_hz,
                                 const CheckContext& c, std::string_view prefix) const {
-  const std::array<TimingView, 4> sensors{{
+  const std::array<TimingView, 5> sensors{{
       {"position", position.enabled, position.rate_hz, position.latency_s},
       {"attitude", attitude.enabled, attitude.rate_hz, attitude.latency_s},
       {"gyro", gyro.enabled, gyro.rate_hz, gyro.latency_s},
       {"accelerometer", accelerometer.enabled, accelerometer.rate_hz, accelerometer.latency_s},
+      {"rpm", rpm.enabled, rpm.rate_hz, rpm.latency_s},
   }};
   for (const TimingView& s : sensors) {
     if (!s.enabled) continue;
@@ -59,7 +60,8 @@ SensorSuite::SensorSuite(const SensorOptions& options, std::uint64_t seed)
       position_clock_(options.position.rate_hz),
       attitude_clock_(options.attitude.rate_hz),
       gyro_clock_(options.gyro.rate_hz),
-      accel_clock_(options.accelerometer.rate_hz) {
+      accel_clock_(options.accelerometer.rate_hz),
+      rpm_clock_(options.rpm.rate_hz) {
   reset(seed);
 }
 
@@ -68,12 +70,15 @@ void SensorSuite::reset(std::uint64_t seed) {
   attitude_rng_.reseed(deriveSeed(seed, RandomStream::kAttitudeSensor));
   gyro_rng_.reseed(deriveSeed(seed, RandomStream::kGyro));
   accel_rng_.reseed(deriveSeed(seed, RandomStream::kAccelerometer));
-  for (SampleClock* clock : {&position_clock_, &attitude_clock_, &gyro_clock_, &accel_clock_})
+  rpm_rng_.reseed(deriveSeed(seed, RandomStream::kRotorSpeedSensor));
+  for (SampleClock* clock :
+       {&position_clock_, &attitude_clock_, &gyro_clock_, &accel_clock_, &rpm_clock_})
     clock->reset();
   position_queue_.clear();
   attitude_queue_.clear();
   gyro_queue_.clear();
   accel_queue_.clear();
+  rpm_queue_.clear();
   last_gyro_B_.setZero();
   last_accel_B_.setZero();
 }
@@ -106,6 +111,15 @@ void SensorSuite::reset(std::uint64_t seed) {
                       f_B + options_.accelerometer.bias_B_m_s2 +
                           whiteNoise(options_.accelerometer.noise_sigma_m_s2, accel_rng_));
   }
+  if (options_.rpm.enabled && rpm_clock_.due(t_s)) {
+    Vec4 noise = Vec4::Zero();
+    if (options_.rpm.noise_sigma_rad_s > 0.0) {
+      for (int i = 0; i < kNumRotors; ++i) {
+        noise[i] = options_.rpm.noise_sigma_rad_s * rpm_rng_.normal();
+      }
+    }
+    rpm_queue_.push(t_s + options_.rpm.latency_s, truth.rotor_speed_rad_s + noise);
+  }
 }
 
 Measurements SensorSuite::read(double t_s) {
@@ -115,6 +129,7 @@ Measurements SensorSuite::read(double t_s) {
   m.has_attitude = attitude_queue_.popAvailable(t_s, &m.q_WB);
   m.has_gyro = gyro_queue_.popAvailable(t_s, &m.gyro_B);
   m.has_accel = accel_queue_.popAvailable(t_s, &m.accel_B);
+  m.has_rotor_speed = rpm_queue_.popAvailable(t_s, &m.rotor_speed_rad_s);
   if (m.has_gyro) last_gyro_B_ = m.gyro_B;
   if (m.has_accel) last_accel_B_ = m.accel_B;
   return m;

@@ -21,6 +21,8 @@ struct Measurements {
   Vec3 gyro_B = Vec3::Zero();     ///< measured body rate [rad/s]
   bool has_accel = false;
   Vec3 accel_B = Vec3::Zero();    ///< measured specific force in B [m/s^2]
+  bool has_rotor_speed = false;
+  Vec4 rotor_speed_rad_s = Vec4::Zero();  ///< measured rotor speeds, rotor order [rad/s]
 };
 
 /// A reference given by its flat outputs as a function of time (a planned trajectory, a hover

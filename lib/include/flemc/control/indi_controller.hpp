@@ -22,11 +22,13 @@
 // t_c, which contains -d, so the reference's own rates would leave the turning of -d to the
 // attitude feedback). a_f - t_f - g_W is what the model misses (drag, wind, mass and
 // thrust-coefficient errors), cancelled with the filter's lag; likewise tau_f - J w_dot_f for
-// torques (the gyroscopic term included, so it is not modelled). Omega are the rotor speeds, modelled from the
-// commands through the rotor lag (rotor_speed_model.hpp); the actuator side of the torque
-// increment is the mean over the last step of the rotors' torque, the interval whose rate change
-// the gyro measured. Either increment can be switched off (for comparisons): the outer loop then
-// uses t_c = a_c - g_W, the inner one tau = J alpha + w x J w (plain NDI).
+// torques (the gyroscopic term included, so it is not modelled). Omega are the rotor speeds,
+// modelled from the commands through the rotor lag (rotor_speed_model.hpp), or, with
+// measured_rotor_speeds, measured (Measurements::has_rotor_speed: the model restarts from each
+// sample and advances between samples); the actuator side of the torque increment is the mean over
+// the last step of the rotors' torque, the interval whose rate change the gyro measured. Either
+// increment can be switched off (for comparisons): the outer loop then uses t_c = a_c - g_W,
+// the inner one tau = J alpha + w x J w (plain NDI).
 // p^, v^ come from velocity_estimator.hpp driven by the accelerometer. update() allocates
 // nothing. Telemetry's disturbance fields stay zero (INDI's estimate is a specific force, see
 // disturbanceEstimate()).
@@ -66,6 +68,10 @@ struct IndiOptions {
   /// flatness feed-forward [Hz]; 0 = the reference's own feed-forward.
   double disturbance_feed_forward_hz = 5.0;
   RotorLagModel rotor_model = RotorLagModel::kLinear;
+  /// Take the rotor speeds from the rotor-speed sensor when its samples arrive. Off by default:
+  /// measured speeds carry the rotors' own nonlinearity (the asymmetric lag's rectification of a
+  /// varying command), which the increments then cannot see (docs/controllers.md).
+  bool measured_rotor_speeds = false;
   double min_thrust_to_weight = 0.2;
   double max_thrust_fraction = 0.9;
 
@@ -92,6 +98,9 @@ struct IndiOptions {
     v.field("rotor_model", rotor_model,
             "rotor lag behind the actuator side of the increments: linear (the mean time "
             "constant) or asymmetric (up and down, as the truth)");
+    v.field("measured_rotor_speeds", measured_rotor_speeds,
+            "take the rotor speeds from the rotor-speed sensor (sensors.rpm) when it delivers; "
+            "false: the model alone");
     v.field("min_thrust_to_weight", min_thrust_to_weight,
             "lowest collective thrust, as a fraction of the weight", InRange{0.0, 1.0});
     v.field("max_thrust_fraction", max_thrust_fraction,

@@ -24,6 +24,7 @@ enum class RandomStream : std::uint64_t {
   kGyro = 3,
   kAccelerometer = 4,
   kTurbulence = 5,
+  kRotorSpeedSensor = 6,
 };
 std::uint64_t deriveSeed(std::uint64_t seed, RandomStream stream);
 

@@ -1,7 +1,8 @@
 #pragma once
 // Simulated sensors, each at its own rate with a latency: position (white noise), attitude
 // (a random body-frame rotation), gyro (noise + constant bias), accelerometer (body-frame
-// specific force + noise + constant bias). Each sensor draws from its own seeded stream.
+// specific force + noise + constant bias), and, off by default, the rotor speeds (`rpm`, in
+// rad/s as the log's columns, + noise). Each sensor draws from its own seeded stream.
 
 #include <cstdint>
 #include <string_view>
@@ -102,6 +103,27 @@ struct AccelerometerOptions {
   }
 };
 
+/// Rotor speed sensing (ESC telemetry): off by default, as most vehicles fly without it.
+struct RotorSpeedSensorOptions {
+  bool enabled = false;
+  double rate_hz = 500.0;
+  double latency_s = 0.0;
+  double noise_sigma_rad_s = 0.0;  ///< white noise per rotor [rad/s]
+
+  template <class V>
+  void visitTiming(V& v) {
+    v.field("enabled", enabled, "false: the sensor never delivers a sample");
+    v.field("rate", rate_hz, "sample rate [Hz], at most the physics rate", Positive{});
+    v.field("latency", latency_s, "delay from sampling to delivery [s]", NonNegative{});
+  }
+  template <class V>
+  void visit(V& v) {
+    visitTiming(v);
+    v.field("noise", noise_sigma_rad_s, "white-noise standard deviation per rotor [rad/s]",
+            NonNegative{});
+  }
+};
+
 /// Largest number of samples a sensor may hold in flight (latency queue).
 inline constexpr int kSensorQueueCapacity = 256;
 
@@ -110,6 +132,7 @@ struct SensorOptions {
   AttitudeSensorOptions attitude;
   GyroOptions gyro;
   AccelerometerOptions accelerometer;
+  RotorSpeedSensorOptions rpm;
 
   template <class V>
   void visit(V& v) {
@@ -117,6 +140,7 @@ struct SensorOptions {
     v.field("attitude", attitude, "attitude quaternion");
     v.field("gyro", gyro, "body angular rate");
     v.field("accelerometer", accelerometer, "body-frame specific force");
+    v.field("rpm", rpm, "rotor speeds [rad/s] (off by default)");
   }
   /// The field rules plus the timing rules of checkTiming; throws ConfigError naming the key
   /// (under "sensors").
@@ -151,12 +175,13 @@ class SensorSuite {
 
  private:
   SensorOptions options_;
-  SampleClock position_clock_, attitude_clock_, gyro_clock_, accel_clock_;
-  RandomSource position_rng_, attitude_rng_, gyro_rng_, accel_rng_;
+  SampleClock position_clock_, attitude_clock_, gyro_clock_, accel_clock_, rpm_clock_;
+  RandomSource position_rng_, attitude_rng_, gyro_rng_, accel_rng_, rpm_rng_;
   DelayQueue<Vec3, kSensorQueueCapacity> position_queue_;
   DelayQueue<Quat, kSensorQueueCapacity> attitude_queue_;
   DelayQueue<Vec3, kSensorQueueCapacity> gyro_queue_;
   DelayQueue<Vec3, kSensorQueueCapacity> accel_queue_;
+  DelayQueue<Vec4, kSensorQueueCapacity> rpm_queue_;
   Vec3 last_gyro_B_ = Vec3::Zero();
   Vec3 last_accel_B_ = Vec3::Zero();
 };
