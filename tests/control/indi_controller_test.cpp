@@ -136,7 +136,7 @@ TEST(IndiController, IncrementsReproduceTheCommandedAccelerationsOnTheTruth) {
   IndiController modelled(IndiOptions{}, lagging, kRate_hz);
   const InversionErrors wrong =
       inversionErrors(flyByHand(modelled, v, eight, env, 6.0), kSettle_s);
-  EXPECT_GT(wrong.angular_rad_s2, 2.0 * rpm.angular_rad_s2);
+  EXPECT_GT(wrong.angular_rad_s2, 2.0 * rpm.angular_rad_s2);  // measured: 0.79 against 0.069
 
   IndiOptions plain;
   plain.thrust_increment = plain.torque_increment = false;
@@ -145,11 +145,6 @@ TEST(IndiController, IncrementsReproduceTheCommandedAccelerationsOnTheTruth) {
   const double torque_as_acceleration = env.torque_disturbance_B_Nm.x() / v.inertia_kgm2(0, 0);
   EXPECT_GT(without.angular_rad_s2, 0.9 * torque_as_acceleration);
   EXPECT_GT(without.specific_m_s2, 0.5);  // the drag along z_B: 0.3 1/s at 2 m/s and more
-  std::cout << "with increments: " << with.angular_rad_s2 << " rad/s^2, " << with.specific_m_s2
-            << " m/s^2; without: " << without.angular_rad_s2 << ", " << without.specific_m_s2
-            << "; measured rotors on a lagging model: " << rpm.angular_rad_s2 << ", "
-            << rpm.specific_m_s2 << "; modelled: " << wrong.angular_rad_s2 << ", "
-            << wrong.specific_m_s2 << "\n";
 }
 
 SimulationResult fly(const IndiOptions& options, const Vehicle& v, const Scenario& scenario,
@@ -161,15 +156,14 @@ SimulationResult fly(const IndiOptions& options, const Vehicle& v, const Scenari
 
 TEST(IndiClosedLoop, TracksAFigureEightBelowAMillimetreWithAnExactModel) {
   // Truth = the controller's model with instantaneous rotors, ideal sensors at the controller
-  // rate: the aggressive figure-eight (3.4 m/s, 5.6 m/s^2) tracked to below 1 mm.
+  // rate: the aggressive figure-eight (3.4 m/s, 5.6 m/s^2) tracked to below 1 mm (measured with
+  // the defaults: 0.12 mm RMS, 0.19 mm at most).
   const Vehicle v = instantRotors();
   Scenario s = testing::idealScenario(8.0);
   s.mismatch.motor_time_constant_scale = 1.0;  // the vehicle's own (zero) lag
   const SimulationResult r = fly(IndiOptions{}, v, s, testing::aggressiveFigureEight(8.0));
   ASSERT_FALSE(r.metrics.diverged);
   EXPECT_LT(r.metrics.max_position_error_m, 1e-3);
-  std::cout << "aggressive eight, exact model: rms " << r.metrics.rms_position_error_m
-            << " m, max " << r.metrics.max_position_error_m << " m\n";
 }
 
 TEST(IndiClosedLoop, HoverHoldsInWindWithAMassError) {
@@ -182,7 +176,6 @@ TEST(IndiClosedLoop, HoverHoldsInWindWithAMassError) {
   const SimulationResult r = fly(IndiOptions{}, v, s, hover);
   ASSERT_FALSE(r.metrics.diverged);
   EXPECT_LT(r.metrics.max_position_error_m, 0.01);
-  std::cout << "windy hover: rms " << r.metrics.rms_position_error_m << " m\n";
 }
 
 TEST(IndiClosedLoop, AStepTorqueIsCancelledWithinTheFiltersSettlingTime) {
@@ -204,8 +197,6 @@ TEST(IndiClosedLoop, AStepTorqueIsCancelledWithinTheFiltersSettlingTime) {
   ndi.torque_increment = false;
   const SimulationResult without = fly(ndi, v, s, hover);
   EXPECT_GT(without.metrics.max_position_error_m, 10.0 * with.metrics.max_position_error_m);
-  std::cout << "step torque: with " << with.metrics.max_position_error_m << " m, without "
-            << without.metrics.max_position_error_m << " m\n";
 }
 
 TEST(IndiClosedLoop, AGustOnADraggyVehicleIsRejectedBetterThanWithoutTheIncrement) {
@@ -235,8 +226,6 @@ TEST(IndiClosedLoop, AGustOnADraggyVehicleIsRejectedBetterThanWithoutTheIncremen
     EXPECT_LT(with.metrics.max_position_error_m,
               c.max_ratio * without.metrics.max_position_error_m)
         << c.what;
-    std::cout << c.what << ": with " << with.metrics.max_position_error_m << " m, without "
-              << without.metrics.max_position_error_m << " m\n";
   }
 }
 

@@ -36,7 +36,7 @@ Scenario windyScenario() {
 
 TEST(IndiSimulation, DefaultsFlyEveryPreset) {
   // A 2 m x 1 m figure-eight in 8 s (peak speed ~1.6 m/s), below a centimetre RMS on every
-  // preset.
+  // preset (measured: 1.6, 1.5 and 2.4 mm for the hummingbird, the iris and the Crazyflie).
   constexpr double kRmsBound_m = 0.01;
   const FigureEightReference eight(Vec3(0.0, 0.0, 1.0), Eigen::Vector2d(2.0, 1.0), 8.0, 0.0,
                                    10.0);
@@ -48,8 +48,6 @@ TEST(IndiSimulation, DefaultsFlyEveryPreset) {
     const SimulationResult r = sim.run(indi, eight);
     ASSERT_FALSE(r.metrics.diverged) << name << ": " << describe(r.cause);
     EXPECT_LT(r.metrics.rms_position_error_m, kRmsBound_m) << name;
-    std::cout << name << ": rms " << r.metrics.rms_position_error_m << " m, max "
-              << r.metrics.max_position_error_m << " m\n";
   }
 }
 
