@@ -8,6 +8,7 @@
 
 #include "cli.hpp"
 #include "flemc/control/fl_emc_controller.hpp"
+#include "flemc/control/indi_controller.hpp"
 #include "flemc/control/se3_controller.hpp"
 #include "flemc/planners/plan_request.hpp"
 #include "flemc/planners/trajectory_file.hpp"
@@ -87,6 +88,9 @@ std::unique_ptr<Controller> makeController(ControllerKind kind, const Config& co
     case ControllerKind::kSe3:
       return std::make_unique<Se3Controller>(config.controller.se3, config.vehicle,
                                              scenario.controller_rate_hz);
+    case ControllerKind::kIndi:
+      return std::make_unique<IndiController>(config.controller.indi, config.vehicle,
+                                              scenario.controller_rate_hz);
   }
   throw CommandError(kExitRuntimeFailure,
                      "simulate: unknown controller " + std::string(enumName(kind)));
@@ -96,6 +100,18 @@ std::vector<SimulationRecord> flySimulationScenarios(const Config& config,
                                                      const FlatReference& reference,
                                                      bool keep_logs,
                                                      const FlightCallback& on_flight) {
+  // Every controller is built for every scenario before anything runs: an option that only the
+  // scenario's rate rules out (a filter above the Nyquist frequency) stops the command before
+  // the first log is written.
+  for (const Scenario& scenario : config.simulation.scenarios) {
+    for (const ControllerKind kind : config.simulation.controllers) {
+      try {
+        makeController(kind, config, scenario);
+      } catch (const std::invalid_argument& e) {
+        throw CommandError(kExitUsageError, "simulate: scenario " + scenario.name + ": " + e.what());
+      }
+    }
+  }
   std::vector<SimulationRecord> records;
   SimulationLog log;
   for (const Scenario& scenario : config.simulation.scenarios) {

@@ -39,7 +39,9 @@ void prepareTuneSession(TuneSession& s, const Config& config, const FlatReferenc
                         const TunerOptions& options) {
   const TuneConfig& tune = config.tune;
   const auto& chosen =
-      s.kind == ControllerKind::kFlEmc ? tune.parameters.fl_emc : tune.parameters.se3;
+      s.kind == ControllerKind::kFlEmc ? tune.parameters.fl_emc
+      : s.kind == ControllerKind::kSe3 ? tune.parameters.se3
+                                        : tune.parameters.indi;
   s.tuned = asUsageError("", [&] { return std::make_unique<TunedParameters>(*s.design, chosen); });
   s.training = asUsageError("tune.training: ", [&] {
     return std::make_unique<ClosedLoopCostEvaluator>(*s.design, *s.tuned, config.vehicle,

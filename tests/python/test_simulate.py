@@ -48,10 +48,14 @@ def cli_dir(tmp_path_factory, demo_config_path, run_cli):
     return out
 
 
+# The demo config's simulation.controllers, in order.
+DEMO_CONTROLLERS = ["fl_emc", "se3", "indi"]
+
+
 def test_logs_equal_the_cli_logs_bit_for_bit(python_logs, cli_dir):
     assert list(python_logs) == ["windy_mismatch", "gusty_heavy"]
     for scenario, controllers in python_logs.items():
-        assert list(controllers) == ["fl_emc", "se3"]
+        assert list(controllers) == DEMO_CONTROLLERS
         for controller, log in controllers.items():
             cli = read_csv_columns(cli_dir / scenario / controller / "log.csv")
             assert list(cli) == LOG_COLUMNS
@@ -106,8 +110,9 @@ def test_other_gains_change_the_flight(demo_config, python_logs):
 def test_progress_is_called_after_each_flight(demo_config):
     calls = []
     flemc.simulate(demo_config, progress=lambda *args: calls.append(args))
-    assert calls == [("windy_mismatch", "fl_emc", 1, 4), ("windy_mismatch", "se3", 2, 4),
-                     ("gusty_heavy", "fl_emc", 3, 4), ("gusty_heavy", "se3", 4, 4)]
+    flights = [(s, c) for s in ["windy_mismatch", "gusty_heavy"] for c in DEMO_CONTROLLERS]
+    total = len(flights)
+    assert calls == [(s, c, k + 1, total) for k, (s, c) in enumerate(flights)]
 
 
 def test_an_exception_in_progress_stops_the_run(demo_config):
@@ -135,7 +140,7 @@ def test_the_gil_is_released_while_flying(demo_config):
     while not done.is_set():
         turns.append(time.perf_counter())
     thread.join()
-    assert len(marks) == 4
+    assert len(marks) == 2 * len(DEMO_CONTROLLERS)
     during = sum(1 for t in turns if marks[0] < t < marks[-1])
     assert during > 100
 

@@ -39,8 +39,12 @@ def test_gains_equal_the_cli_gains(cli_dir, tuned):
         np.testing.assert_array_equal(tuned["controllers"][controller]["history"]["cost"], costs)
 
 
+# The small config's tune.controllers, in order.
+TUNED_CONTROLLERS = ["fl_emc", "se3", "indi"]
+
+
 def test_summary(tuned):
-    assert list(tuned["controllers"]) == ["fl_emc", "se3"]
+    assert list(tuned["controllers"]) == TUNED_CONTROLLERS
     for result in tuned["controllers"].values():
         assert result["evaluations"] == EVALUATIONS
         assert result["tuned_cost"] <= result["initial_cost"]
@@ -77,8 +81,7 @@ def test_progress_and_its_exceptions(small_config_path):
     calls = []
     flemc.tune(config, max_evaluations=3, threads=1, progress=lambda *a: calls.append(a))
     assert [(c[0], c[1], c[2]) for c in calls] == [
-        ("fl_emc", 1, 3), ("fl_emc", 2, 3), ("fl_emc", 3, 3),
-        ("se3", 1, 3), ("se3", 2, 3), ("se3", 3, 3)]
+        (controller, k, 3) for controller in TUNED_CONTROLLERS for k in (1, 2, 3)]
     assert all(c[3] > 0 and c[4] >= 0 for c in calls)
 
     def fail(*_):
