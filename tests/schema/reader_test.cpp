@@ -235,7 +235,7 @@ TEST(ConfigReader, CrossFieldCheckNamesTheKey) {
 TEST(ConfigReader, DocumentLevelErrors) {
   expectError("needed: 1\nx: 0.5\nx: 0.6\n", "x", 3, "duplicate key (first given at line 2)");
   expectError("needed: 1\nx: [0.5\n", "", 3, "YAML syntax error");
-  expectError("needed: 1\n---\nneeded: 2\n", "", 3, "one YAML document");
+  expectError("needed: 1\n---\nneeded: 2\n", "", 2, "one YAML document");  // at the '---'
   expectError("- 1\n- 2\n", "", 1, "expected a mapping");
   expectConfigError([] { read(""); }, "needed", 0, "sample.yaml", "missing required key");
 }

@@ -5,10 +5,13 @@
 #include <charconv>
 #include <cstdlib>
 #include <fstream>
+#include <initializer_list>
+#include <unordered_map>
 #include <limits>
 #include <sstream>
 
 #include "flemc/schema/suggest.hpp"
+#include "flemc/schema/yaml_document.hpp"
 
 #ifndef FLEMC_DEFAULT_DATA_DIR
 #define FLEMC_DEFAULT_DATA_DIR ""
@@ -23,9 +26,27 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::string_view kPlainScalarTag = "?";  // yaml-cpp's tag of an unquoted scalar
+constexpr std::string_view kPlainScalarTag = "?";   // yaml-cpp's tag of an unquoted scalar
+constexpr std::string_view kQuotedScalarTag = "!";  // ... and of a quoted one
+constexpr std::string_view kStandardTagPrefix = "tag:yaml.org,2002:";  // what `!!` stands for
 
 bool isPlain(const YAML::Node& node) { return node.Tag() == kPlainScalarTag; }
+
+/// A scalar readable as the standard type `kind` ("float", "int", "bool"): untagged, or
+/// explicitly tagged with it (`!!float 0.7`).
+bool plainOrTagged(const YAML::Node& node, std::initializer_list<std::string_view> kinds) {
+  if (isPlain(node)) return true;
+  const std::string& tag = node.Tag();
+  if (!tag.starts_with(kStandardTagPrefix)) return false;
+  const std::string_view kind = std::string_view(tag).substr(kStandardTagPrefix.size());
+  return std::find(kinds.begin(), kinds.end(), kind) != kinds.end();
+}
+
+/// The tag as written: `!!float` for the standard ones.
+std::string shownTag(const std::string& tag) {
+  if (tag.starts_with(kStandardTagPrefix)) return "!!" + tag.substr(kStandardTagPrefix.size());
+  return tag;
+}
 
 std::string describe(const YAML::Node& node) {
   switch (node.Type()) {
@@ -35,7 +56,9 @@ std::string describe(const YAML::Node& node) {
                               : "a list of " + std::to_string(node.size()) + " entries";
     case YAML::NodeType::Map: return "a mapping";
     case YAML::NodeType::Scalar:
-      return isPlain(node) ? "'" + node.Scalar() + "'" : "the quoted string \"" + node.Scalar() + "\"";
+      if (isPlain(node)) return "'" + node.Scalar() + "'";
+      if (node.Tag() == kQuotedScalarTag) return "the quoted string \"" + node.Scalar() + "\"";
+      return "'" + node.Scalar() + "' tagged " + shownTag(node.Tag());
     default: return "an undefined node";
   }
 }
@@ -106,48 +129,45 @@ std::string ConfigReader::readText(const fs::path& file, const std::string& show
   std::error_code ec;
   if (!fs::exists(file, ec)) throw ConfigError({shown_name}, "", "no such file");
   if (fs::is_directory(file, ec)) throw ConfigError({shown_name}, "", "is a directory, not a file");
+  if (!fs::is_regular_file(file, ec))
+    throw ConfigError({shown_name}, "", "is not a regular file (a device or a pipe?)");
+  const auto size = fs::file_size(file, ec);
+  if (!ec && size > kMaxConfigFileBytes)
+    throw ConfigError({shown_name}, "",
+                      "the file has " + std::to_string(size) + " bytes, more than the " +
+                          std::to_string(kMaxConfigFileBytes) + " a config file may have");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ConfigError({shown_name}, "", "cannot open the file for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
+  // Read at most one byte past the limit: a file that grows while it is read is refused too.
+  std::string text(kMaxConfigFileBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) throw ConfigError({shown_name}, "", "error while reading the file");
-  return text.str();
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxConfigFileBytes)
+    throw ConfigError({shown_name}, "",
+                      "the file has more than the " + std::to_string(kMaxConfigFileBytes) +
+                          " bytes a config file may have");
+  return text;
 }
 
 YAML::Node ConfigReader::parseDocument(const std::string& text) const {
-  const std::string name = frames_.empty() ? std::string() : frames_.back().name;
-  std::vector<YAML::Node> documents;
-  try {
-    documents = YAML::LoadAll(text);
-  } catch (const YAML::Exception& e) {
-    SourceLocation where{name};
-    if (!e.mark.is_null()) {
-      where.line = e.mark.line + 1;
-      where.column = e.mark.column + 1;
-    }
-    throw ConfigError(where, "", "YAML syntax error: " + e.msg);
-  }
-  if (documents.empty()) return YAML::Node();
-  if (documents.size() > 1) {
-    fail(documents[1], "", "a config file holds one YAML document, found " +
-                               std::to_string(documents.size()) + " (remove the '---' separators)");
-  }
-  return documents.front();
+  return parseSingleYamlDocument(text, frames_.empty() ? std::string() : frames_.back().name);
 }
 
 detail::ConfigMapIndex ConfigReader::indexMapping(const YAML::Node& node,
                                                   const std::string& path) const {
   detail::ConfigMapIndex index;
+  std::unordered_map<std::string, std::size_t> seen;  // key -> its entry (linear in the keys)
   for (auto it = node.begin(); it != node.end(); ++it) {
     const YAML::Node key = it->first;
     if (!key.IsScalar()) fail(key, path, "keys must be plain names, got " + describe(key));
     const std::string name = key.Scalar();
-    for (const auto& e : index) {
-      if (e.key == name) {
-        fail(key, joinKeyPath(path, name),
-             "duplicate key (first given at line " + std::to_string(locate(e.key_node).line) + ")");
-      }
+    if (const auto first = seen.find(name); first != seen.end()) {
+      fail(key, joinKeyPath(path, name),
+           "duplicate key (first given at line " +
+               std::to_string(locate(index[first->second].key_node).line) + ")");
     }
+    seen.emplace(name, index.size());
     index.push_back({name, key, it->second});
   }
   return index;
@@ -179,7 +199,8 @@ void ConfigReader::expectSequence(const YAML::Node& node, const std::string& pat
 }
 
 double ConfigReader::parseNumber(const YAML::Node& node, const std::string& path) const {
-  if (!node.IsScalar() || !isPlain(node)) fail(node, path, "expected a number, got " + describe(node));
+  if (!node.IsScalar() || !plainOrTagged(node, {"float", "int"}))
+    fail(node, path, "expected a number, got " + describe(node));
   std::string text = node.Scalar();
   if (isYamlNonFinite(text)) fail(node, path, "must be finite, got " + text);
   std::string_view digits = text;
@@ -194,7 +215,7 @@ double ConfigReader::parseNumber(const YAML::Node& node, const std::string& path
 }
 
 long long ConfigReader::parseInteger(const YAML::Node& node, const std::string& path) const {
-  if (!node.IsScalar() || !isPlain(node))
+  if (!node.IsScalar() || !plainOrTagged(node, {"int"}))
     fail(node, path, "expected an integer, got " + describe(node));
   const std::string text = node.Scalar();
   std::string_view digits = text;
@@ -208,7 +229,7 @@ long long ConfigReader::parseInteger(const YAML::Node& node, const std::string& 
 }
 
 bool ConfigReader::parseBool(const YAML::Node& node, const std::string& path) const {
-  if (node.IsScalar() && isPlain(node)) {
+  if (node.IsScalar() && plainOrTagged(node, {"bool"})) {
     const std::string& s = node.Scalar();
     if (s == "true" || s == "True" || s == "TRUE") return true;
     if (s == "false" || s == "False" || s == "FALSE") return false;

@@ -33,9 +33,13 @@ std::optional<RuleViolation> asymmetry(const Mat3& m) {
 }
 
 double smallestEigenvalueOfSymmetricPart(const Mat3& m) {
-  const Mat3 sym = 0.5 * (m + m.transpose());
-  Eigen::SelfAdjointEigenSolver<Mat3> solver(sym, Eigen::EigenvaluesOnly);
-  return solver.eigenvalues().minCoeff();
+  const Mat3 sym = 0.5 * m + 0.5 * m.transpose();  // m + m^T would overflow at 1e308
+  // Solved on the matrix scaled to unit largest entry: entries near the overflow limit (1e308)
+  // would otherwise overflow inside the solver and give NaN.
+  const double scale = sym.cwiseAbs().maxCoeff();
+  if (!(scale > 0.0)) return 0.0;
+  Eigen::SelfAdjointEigenSolver<Mat3> solver(sym / scale, Eigen::EigenvaluesOnly);
+  return scale * solver.eigenvalues().minCoeff();
 }
 }  // namespace
 

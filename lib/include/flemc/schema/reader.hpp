@@ -22,6 +22,10 @@ namespace flemc {
 /// one (<prefix>/share/flemc/data).
 std::vector<std::filesystem::path> defaultConfigDataDirs();
 
+/// Longest list a config may hold [entries] (waypoints, scenarios, gusts): far above any
+/// hand-made config, and it bounds what a file can make the reader build.
+inline constexpr std::size_t kMaxConfigListEntries = 10000;
+
 struct ConfigLoadOptions {
   /// Where bare preset names are looked up, in order (<dir>/<preset folder>/<name>.yaml).
   std::vector<std::filesystem::path> data_dirs = defaultConfigDataDirs();
@@ -274,6 +278,9 @@ void ConfigReader::readValue(const YAML::Node& node, const std::string& path, T&
     }
   } else if constexpr (kIsStdVector<T>) {
     expectSequence(node, path, "a list");
+    if (node.size() > kMaxConfigListEntries)
+      fail(node, path, "a list of " + std::to_string(node.size()) + " entries, more than the " +
+                           std::to_string(kMaxConfigListEntries) + " a config list may hold");
     T values;
     values.reserve(node.size());
     std::size_t i = 0;
