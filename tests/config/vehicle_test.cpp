@@ -401,5 +401,39 @@ TEST(VehicleFiles, ValidateVehicleBuiltInCode) {
   expectConfigError([&] { validateVehicle(v); }, "vehicle.rotors", 0, "", "same position");
 }
 
+// Vehicles no rotor can fly: every derived limit must be a finite, physical number, and the
+// inertia must suit the vehicle's size, so that what passes here can be planned and flown.
+TEST(VehicleSection, DerivedLimitsMustBeFiniteAndTheInertiaNotDegenerate) {
+  // rotor_speed_max 1e300: thrust k_f Omega^2 overflows.
+  expectError("vehicle: {preset: iris, rotor_speed_max: 1e300}\n", "vehicle.rotor_speed_max", 1,
+              "not finite");
+  // mass 5e-324 (the smallest double): thrust / mass overflows.
+  expectError("vehicle: {preset: iris, mass: 5e-324}\n", "vehicle.mass", 1, "");
+  // arm_length 1e308: the torque limits overflow (and the inertia is tiny for such a size).
+  expectError("vehicle: {preset: hummingbird, arm_length: 1e308}\n", "vehicle.arm_length", 1,
+              "radius of gyration");
+  // 1e-300: a body that would spin up faster than any step; 1e308: refused for its size, not
+  // for a NaN eigenvalue.
+  expectError("vehicle: {preset: iris, inertia: [1e-300, 1e-300, 1e-300]}\n", "vehicle.inertia",
+              1, "radius of gyration");
+  expectError("vehicle: {preset: iris, inertia: [1e308, 1e308, 1e308]}\n", "vehicle.inertia", 1,
+              "radius of gyration");
+  try {
+    load("vehicle: {preset: iris, inertia: [1e308, 1e308, 1e308]}\n");
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).find("nan"), std::string::npos) << e.what();
+  }
+  // Every preset sits well inside the gyration band (about half its arm).
+  for (const char* name : {"crazyflie", "hummingbird", "iris"}) {
+    const Vehicle v = preset(name);
+    const double arm = v.rotors[0].position_B.norm();
+    for (int i = 0; i < 3; ++i) {
+      const double gyration = std::sqrt(v.inertia_kgm2(i, i) / v.mass_kg);
+      EXPECT_GT(gyration, 0.1 * arm) << name;
+      EXPECT_LT(gyration, 10.0 * arm) << name;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace flemc

@@ -20,6 +20,12 @@ namespace {
 constexpr double kInertiaTriangleRelTolerance = 1e-9;
 // Rotors closer together than this are at one point [m] (far below any real hub spacing).
 constexpr double kCoincidentRotorsM = 1e-9;
+// Radius of gyration sqrt(J_i / m) about each principal axis, as a share of the farthest rotor's
+// distance from the centre of mass [-]. The motors alone (a few % of the mass at the rotors)
+// put real vehicles near 0.5; outside [0.01, 100] the inertia is degenerate for its size (the
+// body would spin up faster than any simulation step resolves, or not at all).
+constexpr double kMinGyrationPerArm = 0.01;
+constexpr double kMaxGyrationPerArm = 100.0;
 // Reciprocal condition number of the row-scaled allocation matrix below which the mixer would
 // need rotor-speed ratios beyond 1e6 to realise a unit torque: treated as singular.
 constexpr double kMinAllocationReciprocalCondition = 1e-6;
@@ -89,6 +95,17 @@ std::optional<double> shortMomentConstant(double k_f, double k_m) {
   return std::nullopt;
 }
 
+/// Principal moments (ascending) of a symmetric matrix, computed on the matrix scaled to unit
+/// largest entry so that entries near the overflow or underflow limits stay exact.
+Vec3 principalMoments(const Mat3& m) {
+  const double scale = m.cwiseAbs().maxCoeff();
+  if (!(scale > 0.0) || !std::isfinite(scale)) return Vec3::Constant(scale > 0.0 ? scale : 0.0);
+  const Mat3 unit = m / scale;
+  return scale * Eigen::SelfAdjointEigenSolver<Mat3>(unit, Eigen::EigenvaluesOnly).eigenvalues();
+}
+
+bool allFinite(const Vec3& v) { return v.allFinite(); }
+
 }  // namespace
 
 void VehicleSpec::check(const CheckContext& c) const {
@@ -113,8 +130,7 @@ void VehicleSpec::check(const CheckContext& c) const {
                 " rad/s) must be greater than rotor_speed_min (" +
                 formatConfigNumber(rotor_speed_min_rad_s) + " rad/s)");
 
-  const Vec3 moments =
-      Eigen::SelfAdjointEigenSolver<Mat3>(inertia_kgm2, Eigen::EigenvaluesOnly).eigenvalues();
+  const Vec3 moments = principalMoments(0.5 * inertia_kgm2 + 0.5 * inertia_kgm2.transpose());
   c.require(moments[0] + moments[1] >= moments[2] * (1.0 - kInertiaTriangleRelTolerance), "inertia",
             "principal moments " + formatConfigNumber(moments[0]) + ", " +
                 formatConfigNumber(moments[1]) + ", " + formatConfigNumber(moments[2]) +
@@ -123,7 +139,8 @@ void VehicleSpec::check(const CheckContext& c) const {
   const Vehicle v = toVehicle();
   const std::string_view geometry_key = rotors ? "rotors" : "layout";
   double spread = 0.0;
-  for (const auto& r : v.rotors) spread = std::max(spread, (r.position_B - v.rotors[0].position_B).norm());
+  for (const auto& r : v.rotors)
+    spread = std::max(spread, (r.position_B - v.rotors[0].position_B).stableNorm());
   c.require(spread > kCoincidentRotorsM, geometry_key, "all rotors are at the same position");
   const double rcond = allocationReciprocalCondition(v.allocationMatrix());
   c.require(rcond > kMinAllocationReciprocalCondition, geometry_key,
@@ -131,7 +148,25 @@ void VehicleSpec::check(const CheckContext& c) const {
             "(allocation matrix singular, reciprocal condition number " +
                 approx(rcond) + "): check the rotor positions and spins");
 
+  double arm = 0.0;
+  for (const auto& r : v.rotors) arm = std::max(arm, r.position_B.stableNorm());  // 1e308: no overflow
+  for (int i = 0; i < 3; ++i) {
+    const double gyration = std::sqrt(moments[i] / mass_kg);
+    c.require(std::isfinite(gyration) && gyration >= kMinGyrationPerArm * arm &&
+                  gyration <= kMaxGyrationPerArm * arm,
+              {"inertia", "mass", "arm_length", geometry_key},
+              "principal moment " + formatConfigNumber(moments[i]) + " kg m^2 with mass " +
+                  formatConfigNumber(mass_kg) + " kg is a radius of gyration of " +
+                  approx(gyration) + " m, outside [" + approx(kMinGyrationPerArm) + ", " +
+                  approx(kMaxGyrationPerArm) + "] x the rotor arm " + approx(arm) +
+                  " m: no vehicle of this size has this inertia");
+  }
+
   const double hover = v.hoverRotorSpeed();
+  c.require(std::isfinite(hover), {"mass", "thrust_coefficient"},
+            "hover rotor speed is " + approx(hover) + " rad/s (mass " + formatConfigNumber(mass_kg) +
+                " kg, thrust_coefficient " + formatConfigNumber(thrust_coefficient) +
+                "): not a physical vehicle");
   c.require(hover < rotor_speed_max_rad_s, {"rotor_speed_max", "mass", "thrust_coefficient"},
             "hovering needs " + approx(hover) + " rad/s per rotor (mass " +
                 formatConfigNumber(mass_kg) + " kg, thrust_coefficient " +
@@ -140,6 +175,21 @@ void VehicleSpec::check(const CheckContext& c) const {
   c.require(hover > rotor_speed_min_rad_s, {"rotor_speed_min", "mass", "thrust_coefficient"},
             "hovering needs " + approx(hover) + " rad/s per rotor, below rotor_speed_min " +
                 formatConfigNumber(rotor_speed_min_rad_s) + ": the vehicle cannot descend");
+  // The limits every command derives from the rotors must be numbers: an infinite thrust or
+  // torque (rotor_speed_max 1e300, mass 5e-324, arm_length 1e308) is no vehicle.
+  const double zeta_min = v.zetaMin();
+  const double zeta_max = v.zetaMax();
+  c.require(std::isfinite(zeta_max) && std::isfinite(zeta_min),
+            {"rotor_speed_max", "mass", "thrust_coefficient"},
+            "the collective thrust per mass ranges over [" + approx(zeta_min) + ", " +
+                approx(zeta_max) + "] m/s^2 (thrust_coefficient x rotor_speed^2 / mass): not "
+                "finite, not a physical vehicle");
+  const Vec3 torque = v.torqueLimits();
+  c.require(allFinite(torque) && (torque.array() > 0.0).all(),
+            {geometry_key, "arm_length", "rotor_speed_max", "drag_torque_coefficient",
+             "moment_constant"},
+            "the torque limits are [" + approx(torque.x()) + ", " + approx(torque.y()) + ", " +
+                approx(torque.z()) + "] N m: each must be finite and positive");
 }
 
 void VehicleSpec::afterOverride(const ConfigKeySet& given) {
