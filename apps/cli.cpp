@@ -3,6 +3,7 @@
 #include <exception>
 #include <iostream>
 
+#include "flemc/logs/input_file.hpp"
 #include "flemc/schema/error.hpp"
 
 namespace flemc::cli {
@@ -16,6 +17,9 @@ int run(CLI::App& app, int argc, char** argv) {
     return app.exit(e) == 0 ? kExitOk : kExitUsageError;
   } catch (const ConfigError& e) {
     std::cerr << "flemc: config error: " << e.what() << "\n";
+    return kExitUsageError;
+  } catch (const InputError& e) {  // a bad log or input file is the user's input, like a config
+    std::cerr << "flemc: input error: " << e.what() << "\n";
     return kExitUsageError;
   } catch (const CommandError& e) {
     std::cerr << "flemc: " << e.what() << "\n";

@@ -28,7 +28,8 @@ class CommandError : public std::runtime_error {
 };
 
 /// Parses the command line and runs the chosen command; maps every exception to an exit code:
-/// CLI11 usage errors and flemc::ConfigError -> 2, CommandError -> its code, anything else -> 1.
+/// CLI11 usage errors, flemc::ConfigError and flemc::InputError (a bad log or input file) -> 2,
+/// CommandError -> its code, anything else -> 1.
 int run(CLI::App& app, int argc, char** argv);
 
 }  // namespace flemc::cli

@@ -15,7 +15,7 @@ CsvTable readFigureCsv(const std::filesystem::path& file, const std::vector<std:
   options.nan_rows = nan_rows;
   try {
     return readCsvTable(file, options);
-  } catch (const CsvError& e) {
+  } catch (const InputError& e) {
     throw FigureError(std::string("figures: ") + e.what());
   }
 }

@@ -8,6 +8,7 @@
 #include <limits>
 #include <optional>
 #include <sstream>
+#include <unordered_map>
 
 #include "flemc/logs/atomic_file.hpp"
 
@@ -102,19 +103,21 @@ bool skippable(std::string_view line) {
 }  // namespace
 
 CsvError::CsvError(std::string file, std::size_t line, std::string column, const std::string& what)
-    : std::runtime_error(locate(file, line, column) + what),
+    : InputError(locate(file, line, column) + what),
       file_(std::move(file)),
       line_(line),
       column_(std::move(column)) {}
 
 void CsvReadOptions::validate() const {
   if (min_rows == 0) throw std::invalid_argument("CsvReadOptions: min_rows must be at least 1");
+  if (max_file_bytes == 0)
+    throw std::invalid_argument("CsvReadOptions: max_file_bytes must be at least 1");
   if (delimiter == '"' || delimiter == '\n' || delimiter == '\r' || delimiter == '#')
     throw std::invalid_argument("CsvReadOptions: the delimiter cannot be a quote, '#' or a line end");
-  for (std::size_t i = 0; i < columns.size(); ++i)
-    for (std::size_t j = i + 1; j < columns.size(); ++j)
-      if (columns[i] == columns[j])
-        throw std::invalid_argument("CsvReadOptions: column '" + columns[i] + "' is listed twice");
+  std::unordered_map<std::string_view, int> listed;
+  for (const std::string& c : columns)
+    if (++listed[c] > 1)
+      throw std::invalid_argument("CsvReadOptions: column '" + c + "' is listed twice");
 }
 
 int CsvTable::index(std::string_view name) const {
@@ -151,11 +154,26 @@ CsvTable parseCsvTable(std::istream& in, const std::string& source, const CsvRea
     break;
   }
   if (header_line == 0) throw CsvError(source, 0, "", "no header row (the file has no data lines)");
-  for (std::size_t i = 0; i < header.size(); ++i)
-    for (std::size_t j = 0; j < i; ++j)
-      if (!header[i].empty() && header[i] == header[j])
-        throw CsvError(source, header_line, columnLabel(header[i], i),
-                       "duplicate column name (also column " + std::to_string(j + 1) + ")");
+  // Column index by name, linear in the header (a header may have 100 000 columns).
+  std::unordered_map<std::string_view, std::size_t> header_index;
+  header_index.reserve(header.size());
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    if (header[i].empty()) continue;  // unnamed columns (pandas' index) may repeat
+    const auto [it, inserted] = header_index.emplace(header[i], i);
+    if (!inserted)
+      throw CsvError(source, header_line, columnLabel(header[i], i),
+                     "duplicate column name (also column " + std::to_string(it->second + 1) + ")");
+  }
+  const auto find_column = [&](const std::string& name) -> std::optional<std::size_t> {
+    if (name.empty()) {
+      auto it = std::find(header.begin(), header.end(), name);
+      if (it == header.end()) return std::nullopt;
+      return static_cast<std::size_t>(it - header.begin());
+    }
+    auto it = header_index.find(name);
+    if (it == header_index.end()) return std::nullopt;
+    return it->second;
+  };
 
   // Which file columns are read.
   std::vector<std::string> wanted = options.columns;
@@ -168,11 +186,10 @@ CsvTable parseCsvTable(std::istream& in, const std::string& source, const CsvRea
   } else {
     std::string missing;
     for (const std::string& name : wanted) {
-      auto it = std::find(header.begin(), header.end(), name);
-      if (it == header.end()) {
-        missing += (missing.empty() ? "'" : ", '") + name + "'";
+      if (const auto c = find_column(name)) {
+        selected.push_back(*c);
       } else {
-        selected.push_back(static_cast<std::size_t>(it - header.begin()));
+        missing += (missing.empty() ? "'" : ", '") + name + "'";
       }
     }
     if (!missing.empty()) {
@@ -185,8 +202,7 @@ CsvTable parseCsvTable(std::istream& in, const std::string& source, const CsvRea
     }
     std::sort(selected.begin(), selected.end());
   }
-  if (!options.time_column.empty() &&
-      std::find(header.begin(), header.end(), options.time_column) == header.end())
+  if (!options.time_column.empty() && !find_column(options.time_column))
     throw CsvError(source, header_line, "", "missing time column '" + options.time_column + "'");
 
   for (std::size_t c : selected) table.names.push_back(header[c]);
@@ -259,6 +275,8 @@ CsvTable parseCsvTable(std::istream& in, const std::string& source, const CsvRea
 }
 
 CsvTable readCsvTable(const std::filesystem::path& path, const CsvReadOptions& options) {
+  if (auto problem = inputFileProblem(path, options.max_file_bytes, "CSV file"))
+    throw CsvError(path.string(), 0, "", *problem);
   std::ifstream in(path);
   if (!in) throw CsvError(path.string(), 0, "", "cannot open the file");
   return parseCsvTable(in, path.string(), options);

@@ -5,12 +5,14 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include "flemc/logs/csv_table.hpp"
 #include "flemc/logs/flight_log.hpp"
 #include "flemc/logs/flight_log_csv.hpp"
+#include "flemc/logs/input_file.hpp"
 #include "flemc/logs/ulog_flight_log.hpp"
 #include "flemc/logs/ulog_reader.hpp"
 
@@ -21,8 +23,9 @@ constexpr double kMicrosecondsToSeconds = 1e-6;
 constexpr std::size_t kMagicBytes = 7;
 
 bool fileStartsWithULogMagic(const std::string& path) {
+  checkInputFile(path, std::numeric_limits<std::size_t>::max(), "flight log");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open the file");
+  if (!in) throw InputError(path + ": cannot open the file");
   std::array<std::uint8_t, kMagicBytes> head{};
   in.read(reinterpret_cast<char*>(head.data()), head.size());
   return in.gcount() == static_cast<std::streamsize>(head.size()) && hasULogMagic(head);
@@ -115,7 +118,9 @@ void summarizeULog(const std::string& path, const LogSummaryOptions& options, Lo
       s.airborne_s = log.airborneSeconds();
       s.airborne_source = std::string(airborneSourceName(log.airborne_source)) + " (on the grid)";
     }
-  } catch (const std::exception& e) {
+  } catch (const std::invalid_argument& e) {
+    // The log lacks usable signals (an odd log is still summarised); any other exception is
+    // a failure of the command, not a finding about the log.
     s.warnings.push_back(std::string("no flight signals: ") + e.what());
   }
   const ULogTopic* land = ulog.findTopic("vehicle_land_detected", 0);

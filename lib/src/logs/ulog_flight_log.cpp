@@ -22,9 +22,6 @@ constexpr double kActuatorFunctionMotor1 = 101.0;
 constexpr int kMaxOutputChannels = 16;  // actuator_outputs.output[16]
 // A logged attitude quaternion further than this from unit norm is corrupt, not rounded [-].
 constexpr double kQuaternionNormTolerance = 1e-2;
-// Largest grid built [samples]: 1e8 is a day at 1 kHz, far beyond any flight log; more means
-// corrupted timestamps and would only exhaust memory.
-constexpr double kMaxGridSamples = 1e8;
 
 // A signal on its topic's own clock, already in flemc frames.
 struct Source {
@@ -278,6 +275,10 @@ void ULogFlightLogOptions::validate() const {
     throw std::invalid_argument("ULog flight log: grid_rate_hz must be >= 0 (0 = automatic)");
   if (!(max_grid_rate_hz > 0.0 && std::isfinite(max_grid_rate_hz)))
     throw std::invalid_argument("ULog flight log: max_grid_rate_hz must be positive");
+  if (!(max_grid_samples >= 2.0))
+    throw std::invalid_argument("ULog flight log: max_grid_samples must be at least 2");
+  if (!(max_grid_samples_per_logged_sample >= 1.0))
+    throw std::invalid_argument("ULog flight log: max_grid_samples_per_logged_sample must be >= 1");
   if (!(gap_factor > 1.0)) throw std::invalid_argument("ULog flight log: gap_factor must exceed 1");
   for (int ch : motor_output_channels)
     if (ch < 0 || ch >= kMaxOutputChannels)
@@ -333,16 +334,27 @@ FlightLog flightLogFromULog(const ULogData& ulog, const ULogFlightLogOptions& op
     throw std::invalid_argument(ulog.source + ": the flight signals share no common time span");
 
   double rate_hz = options.grid_rate_hz;
-  if (rate_hz == 0.0) {
-    for (const auto* s : {&pos, &att, &rate, &accel})
-      if (*s) rate_hz = std::max(rate_hz, 1.0 / medianSpacing(span(**s)));
-    rate_hz = std::min(rate_hz, options.max_grid_rate_hz);
+  std::size_t densest_samples = 0;  // logged samples of the densest kinematic signal
+  for (const auto* s : {&pos, &att, &rate, &accel}) {
+    if (!*s) continue;
+    densest_samples = std::max(densest_samples, (*s)->t_s.size());
+    if (options.grid_rate_hz == 0.0) rate_hz = std::max(rate_hz, 1.0 / medianSpacing(span(**s)));
   }
+  if (options.grid_rate_hz == 0.0) rate_hz = std::min(rate_hz, options.max_grid_rate_hz);
   const double samples = std::floor((t1 - t0) * rate_hz) + 1.0;
-  if (samples > kMaxGridSamples)
-    throw std::invalid_argument(ulog.source + ": the flight signals span " + formatSeconds(t1 - t0) +
-                                ", too long for a grid at " + std::to_string(rate_hz) +
-                                " Hz (corrupted timestamps?)");
+  const double samples_allowed =
+      std::min(options.max_grid_samples, options.max_grid_samples_per_logged_sample *
+                                             static_cast<double>(densest_samples));
+  if (!(samples <= samples_allowed)) {
+    std::ostringstream why;
+    why.precision(3);
+    why << ulog.source << ": the flight signals span " << formatSeconds(t1 - t0)
+        << "; a grid at " << rate_hz << " Hz would hold " << samples << " samples, more than the "
+        << samples_allowed << " allowed (max_grid_samples " << options.max_grid_samples << ", "
+        << options.max_grid_samples_per_logged_sample << " per logged sample of the densest of "
+        << densest_samples << "): corrupted timestamps or a long gap?";
+    throw std::invalid_argument(why.str());
+  }
   const auto n = static_cast<Eigen::Index>(samples);
   log.t_s.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) log.t_s[i] = t0 + static_cast<double>(i) / rate_hz;

@@ -67,7 +67,8 @@ class LayoutBuilder {
  public:
   explicit LayoutBuilder(const std::map<std::string, ULogFormat>& formats) : formats_(formats) {}
 
-  std::optional<ULogLayout> build(const std::string& name, std::string& error) {
+  std::optional<ULogLayout> build(const std::string& name, std::string& error,
+                                  ULogLayoutDetail detail) {
     auto size = sizeOf(name, 0, error);
     if (!size) return std::nullopt;
     ULogLayout layout;
@@ -79,6 +80,10 @@ class LayoutBuilder {
       auto elem = elementSize(last, 0, error);
       if (!elem) return std::nullopt;
       layout.min_size -= *elem * last.count();
+    }
+    if (detail == ULogLayoutDetail::kSizesOnly) {
+      layout.timestamp_offset = timestampOffset(name);
+      return layout;
     }
     if (!appendLeaves(name, 0, std::string(), 0, true, layout, error)) return std::nullopt;
     return layout;
@@ -116,6 +121,21 @@ class LayoutBuilder {
     return sizeOf(f.type_name, depth + 1, error);
   }
 
+  static bool isTimestamp(const ULogField& f) {
+    return f.name == "timestamp" && f.type == ULogBasicType::kUInt64 && !f.is_array;
+  }
+
+  // Offset of the top-level `uint64_t timestamp` of a format whose size is known.
+  std::optional<std::size_t> timestampOffset(const std::string& name) {
+    std::size_t offset = 0;
+    std::string unused;
+    for (const ULogField& f : formats_.at(name).fields) {
+      if (isTimestamp(f)) return offset;
+      offset += *elementSize(f, 0, unused) * f.count();  // sizeOf() has sized every field
+    }
+    return std::nullopt;
+  }
+
   // Appends the leaves of format `name` placed at byte `base`, paths prefixed by `prefix`.
   bool appendLeaves(const std::string& name, std::size_t base, const std::string& prefix,
                     int depth, bool top_level, ULogLayout& out, std::string& error) {
@@ -124,8 +144,10 @@ class LayoutBuilder {
       auto elem = elementSize(f, depth, error);
       if (!elem) return false;
       const std::size_t count = f.count();
-      const bool skip = f.is_padding || f.type == ULogBasicType::kChar;
-      if (top_level && f.name == "timestamp" && f.type == ULogBasicType::kUInt64 && !f.is_array) {
+      // A zero-size element holds no leaf: walking its elements would be work without bound
+      // (char[0] inside an array of 65535 inside another...).
+      const bool skip = f.is_padding || f.type == ULogBasicType::kChar || *elem == 0;
+      if (top_level && isTimestamp(f)) {
         out.timestamp_offset = offset;
       } else if (!skip) {
         for (std::size_t i = 0; i < count; ++i) {
@@ -228,8 +250,9 @@ std::optional<ULogValue> decodeULogValue(const ULogField& key, std::span<const s
 }
 
 std::optional<ULogLayout> buildULogLayout(const std::map<std::string, ULogFormat>& formats,
-                                          const std::string& name, std::string& error) {
-  return LayoutBuilder(formats).build(name, error);
+                                          const std::string& name, std::string& error,
+                                          ULogLayoutDetail detail) {
+  return LayoutBuilder(formats).build(name, error, detail);
 }
 
 std::uint64_t loadULogUnsigned(const std::uint8_t* p, std::size_t bytes) {

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <unordered_map>
@@ -27,8 +28,16 @@ std::uint64_t loadU64(const std::uint8_t* p) { return loadULogUnsigned(p, 8); }
 
 struct Subscription {
   std::size_t topic_index = 0;
-  std::optional<ULogLayout> layout;  // nullopt when the format could not be resolved
+  std::shared_ptr<const ULogLayout> layout;  // null when the format could not be resolved
   bool active = true;
+};
+
+// A format's layout, built once and shared by every subscription to it; a failure is kept
+// with the number of formats known then (formats defined later may resolve it).
+struct CachedLayout {
+  std::shared_ptr<const ULogLayout> layout;
+  std::string error;
+  std::size_t formats_known = 0;
 };
 
 class Parser {
@@ -297,16 +306,26 @@ class Parser {
     }
     Subscription sub;
     sub.topic_index = topic_index;
-    std::string error;
-    sub.layout = buildULogLayout(out_.formats, name, error);
+    const CachedLayout& cached = layoutOf(name);
+    sub.layout = cached.layout;
     ULogTopic& topic = out_.topics[topic_index];
     if (!sub.layout) {
       addIssue(ULogIssue::Kind::kUnknownFormat, offset,
-               "topic '" + name + "' cannot be decoded: " + error);
+               "topic '" + name + "' cannot be decoded: " + cached.error);
     } else if (wanted(name) && !topic.decoded) {
-      topic.column_names = sub.layout->names;
-      topic.columns.assign(sub.layout->names.size(), {});
-      topic.decoded = true;
+      const std::size_t columns = sub.layout->names.size();
+      if (decoded_columns_ + columns > options_.max_decoded_columns) {
+        addIssue(ULogIssue::Kind::kUnknownFormat, offset,
+                 "topic '" + name + "' instance " + std::to_string(multi_id) +
+                     " not decoded: its " + std::to_string(columns) +
+                     " columns would pass the limit of " +
+                     std::to_string(options_.max_decoded_columns) + " decoded columns in all");
+      } else {
+        decoded_columns_ += columns;
+        topic.column_names = sub.layout->names;
+        topic.columns.assign(columns, {});
+        topic.decoded = true;
+      }
     } else if (topic.decoded && topic.column_names != sub.layout->names) {
       addIssue(ULogIssue::Kind::kUnknownFormat, offset,
                "topic '" + name + "' subscribed again with a different layout; not decoded");
@@ -372,6 +391,21 @@ class Parser {
     m.timestamp_us = loadU64(p.data() + at);
     m.text = ulogText(p.subspan(at + 8));
     out_.log_messages.push_back(std::move(m));
+  }
+
+  // The layout of format `name`: full (leaves and names) for a decoded topic, sizes only for a
+  // filtered-out one; built once per format.
+  const CachedLayout& layoutOf(const std::string& name) {
+    auto [it, inserted] = layouts_.try_emplace(name);
+    CachedLayout& cached = it->second;
+    if (!inserted && (cached.layout || cached.formats_known == out_.formats.size())) return cached;
+    cached.formats_known = out_.formats.size();
+    cached.error.clear();
+    const ULogLayoutDetail detail =
+        wanted(name) ? ULogLayoutDetail::kLeaves : ULogLayoutDetail::kSizesOnly;
+    if (auto layout = buildULogLayout(out_.formats, name, cached.error, detail))
+      cached.layout = std::make_shared<const ULogLayout>(std::move(*layout));
+    return cached;
   }
 
   bool wanted(const std::string& name) const {
@@ -443,6 +477,8 @@ class Parser {
   std::unordered_map<std::uint16_t, Subscription> subscriptions_;
   std::map<std::pair<std::string, std::uint8_t>, std::size_t> topic_index_;
   std::map<int, std::size_t> issue_counts_;
+  std::map<std::string, CachedLayout> layouts_;
+  std::size_t decoded_columns_ = 0;
   std::uint64_t last_timestamp_us_ = 0;
   bool in_data_section_ = false;
 };
@@ -507,6 +543,8 @@ double ULogData::totalDropoutSeconds() const {
 void ULogReadOptions::validate() const {
   if (max_issues_per_kind == 0)
     throw std::invalid_argument("ULogReadOptions: max_issues_per_kind must be at least 1");
+  if (max_file_bytes == 0)
+    throw std::invalid_argument("ULogReadOptions: max_file_bytes must be at least 1");
   for (const std::string& t : topics)
     if (t.empty()) throw std::invalid_argument("ULogReadOptions: topics holds an empty name");
 }
@@ -527,12 +565,15 @@ ULogData parseULog(std::span<const std::uint8_t> bytes, std::string source,
 }
 
 ULogData readULog(const std::string& path, const ULogReadOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ULogError(path + ": cannot open the file");
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
-                                  std::istreambuf_iterator<char>());
-  if (in.bad()) throw ULogError(path + ": read error");
-  return parseULog(bytes, path, options);
+  options.validate();
+  std::string bytes;
+  try {
+    bytes = readInputFile(path, options.max_file_bytes, "ULog file");
+  } catch (const InputError& e) {
+    throw ULogError(e.what());  // unreadable: not a ULog at all
+  }
+  return parseULog({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()}, path,
+                   options);
 }
 
 }  // namespace flemc

@@ -21,10 +21,12 @@
 #include <string_view>
 #include <vector>
 
+#include "flemc/logs/input_file.hpp"
+
 namespace flemc {
 
 /// A problem with a CSV file's content, located by file, line and column where known.
-class CsvError : public std::runtime_error {
+class CsvError : public InputError {
  public:
   CsvError(std::string file, std::size_t line, std::string column, const std::string& what);
   const std::string& file() const { return file_; }
@@ -53,6 +55,8 @@ struct CsvReadOptions {
   /// Fewest data rows accepted (after dropping NaN rows) [rows]; 2 lets a rate be computed.
   std::size_t min_rows = 2;
   char delimiter = ',';
+  /// Largest file readCsvTable() reads [bytes] (1 GiB); devices and pipes are refused.
+  std::size_t max_file_bytes = std::size_t{1} << 30;
 
   /// Throws std::invalid_argument naming the broken rule.
   void validate() const;

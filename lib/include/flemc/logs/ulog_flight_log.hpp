@@ -44,6 +44,13 @@ struct ULogFlightLogOptions {
   double grid_rate_hz = 0.0;
   /// Upper bound of the automatic grid rate [Hz] (PX4 logs IMU topics at up to ~1 kHz).
   double max_grid_rate_hz = 1000.0;
+  /// Largest grid built [samples]: 1e7 is 2.8 h at 1 kHz (about 2 GB of signals); a longer
+  /// span is refused with the estimate.
+  double max_grid_samples = 1e7;
+  /// Largest number of grid samples per logged sample of the densest kinematic signal [-]:
+  /// a grid far finer than the data it is made from says the timestamps are corrupted (four
+  /// samples at 1 ms and one 28 h later would ask for 1e8 samples).
+  double max_grid_samples_per_logged_sample = 16.0;
   /// A sample spacing longer than this many median periods is a gap [-]. 5 stays clear of
   /// logger jitter (real logs show spacings up to 2x the median) and catches lost data.
   double gap_factor = 5.0;
@@ -65,7 +72,8 @@ struct ULogFlightLogOptions {
 const std::vector<std::string>& ulogFlightTopics();
 
 /// Extracts, converts and resamples the flight signals. Throws std::invalid_argument naming
-/// the file when the log has neither position nor attitude, or the signals share no time span.
+/// the file when the log has neither position nor attitude, the signals share no time span or
+/// the grid would pass max_grid_samples or max_grid_samples_per_logged_sample.
 /// Reader issues, dropouts, dropped samples and gaps are listed in FlightLog::warnings.
 FlightLog flightLogFromULog(const ULogData& ulog, const ULogFlightLogOptions& options = {});
 

@@ -82,11 +82,19 @@ std::optional<ULogField> parseULogTypedName(std::string_view text);
 /// does not fit a numeric type or the type is nested.
 std::optional<ULogValue> decodeULogValue(const ULogField& key, std::span<const std::uint8_t> bytes);
 
+/// How much of a layout buildULogLayout() makes.
+enum class ULogLayoutDetail {
+  kLeaves,     ///< sizes, timestamp offset, every leaf and its name
+  kSizesOnly,  ///< sizes and timestamp offset only (a topic that is counted, not decoded)
+};
+
 /// Flattens format `name` of `formats`; nullopt (and `error` says why) when a nested format is
 /// missing, the nesting is deeper than 8 levels (a self-referencing format) or the format is
-/// larger than a message can be.
+/// larger than a message can be. The work is bounded by the format's byte size: nested
+/// elements of size 0 hold no leaf and are not walked.
 std::optional<ULogLayout> buildULogLayout(const std::map<std::string, ULogFormat>& formats,
-                                          const std::string& name, std::string& error);
+                                          const std::string& name, std::string& error,
+                                          ULogLayoutDetail detail = ULogLayoutDetail::kLeaves);
 
 /// Little-endian loads: an unsigned integer of `bytes` bytes (<= 8), a scalar as double.
 std::uint64_t loadULogUnsigned(const std::uint8_t* p, std::size_t bytes);

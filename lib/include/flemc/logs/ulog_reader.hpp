@@ -21,6 +21,13 @@
 // The type system (formats, nested types, layouts) lives in ulog_format.hpp.
 // Only a file that is not a ULog at all (unreadable, shorter than the header, wrong magic) or
 // one whose flag bits demand features this reader does not know throws ULogError.
+//
+// Bounded work: what a file can make the reader build is bounded by its size and the stated
+// limits of ULogReadOptions. Each format is flattened once (its layout shared by every
+// subscription to it) and only for decoded topics; a filtered-out topic keeps its size and
+// timestamp offset only. Zero-size nested elements (char[0] inside arrays) are not walked, so
+// the work of a layout is bounded by its byte size. Decoded columns hold at most one double
+// per data byte, and their total number over all topics is capped (max_decoded_columns).
 
 #include <array>
 #include <cstddef>
@@ -32,14 +39,15 @@
 #include <string_view>
 #include <vector>
 
+#include "flemc/logs/input_file.hpp"
 #include "flemc/logs/ulog_format.hpp"
 
 namespace flemc {
 
 /// A file that cannot be read as a ULog at all (the message names the file and the reason).
-class ULogError : public std::runtime_error {
+class ULogError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 /// A parameter value change logged in the data section ('P' after the first subscription).
@@ -155,6 +163,11 @@ struct ULogReadOptions {
   bool resync_on_corruption = true;
   /// Issues of the same kind kept after this many (later ones only counted in the last).
   std::size_t max_issues_per_kind = 20;
+  /// Columns decoded over all topic instances together [-]; a topic that would pass it is
+  /// counted but not decoded (an issue says so). A large PX4 log decodes about 10 000.
+  std::size_t max_decoded_columns = 200000;
+  /// Largest file readULog() reads [bytes] (1 GiB: hours of a full PX4 log).
+  std::size_t max_file_bytes = std::size_t{1} << 30;
 
   void validate() const;
 };
