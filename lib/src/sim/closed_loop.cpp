@@ -51,7 +51,7 @@ struct MetricsAccumulator {
     ++samples;
   }
   void writeTo(SimulationMetrics& m) const {
-    if (samples == 0) return;  // nothing measured (diverged before metrics_start_s): zeros
+    if (samples == 0) return;  // nothing measured (diverged at once): zeros
     const double n = static_cast<double>(samples);
     m.rms_position_error_m = std::sqrt(position_error2_sum / n);
     m.max_position_error_m = max_position_error;
@@ -146,7 +146,8 @@ SimulationResult ClosedLoopSimulator::run(Controller& controller, const FlatRefe
   };
 
   SimulationResult result;
-  MetricsAccumulator metrics;
+  MetricsAccumulator metrics;       // from scenario.metrics_start_s on
+  MetricsAccumulator before_start;  // before it: reported only when the run ends before it
   Vec3 wind_W = wind_.windW();  // the wind over the next physics step
   RotorWrench rotor_wrench = model.rotorWrench(x.rotor_speed_rad_s);  // at the state x
   sensors_.sample(0.0, x, rotor_wrench, model, wind_W);
@@ -173,6 +174,8 @@ SimulationResult ClosedLoopSimulator::run(Controller& controller, const FlatRefe
     const double torque_Nm = rotor_wrench.torque_B_Nm.norm();
     if (t_s + kSensorTimeTolerance_s >= scenario_.metrics_start_s)
       metrics.add(position_error_m, yaw_error_rad, R_WB(2, 2), torque_Nm, saturated);
+    else
+      before_start.add(position_error_m, yaw_error_rad, R_WB(2, 2), torque_Nm, saturated);
     if (log != nullptr) {
       SimulationLogRow row;  // every column is set below (no zeroing first)
       row[kLogT] = t_s;
@@ -233,7 +236,8 @@ SimulationResult ClosedLoopSimulator::run(Controller& controller, const FlatRefe
     }
   }
 
-  metrics.writeTo(result.metrics);
+  // A run that diverged before metrics_start_s is measured up to its divergence (not zeros).
+  (metrics.samples > 0 ? metrics : before_start).writeTo(result.metrics);
   result.metrics.diverged = result.cause != DivergenceCause::kNone;
   result.metrics.diverged_at_s = result.metrics.diverged ? result.simulated_s : 0.0;
   result.metrics.wall_time_s =

@@ -23,7 +23,8 @@
 
 namespace flemc {
 
-/// Summary metrics of one run, over the control instants from scenario.metrics_start_s on.
+/// Summary metrics of one run, over the control instants from scenario.metrics_start_s on (a run
+/// that diverges before metrics_start_s: over the instants up to its divergence).
 struct SimulationMetrics {
   double rms_position_error_m = 0.0;  ///< RMS of |p - r_ref|
   double max_position_error_m = 0.0;
