@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace flemc {
@@ -54,6 +55,12 @@ FlatOutputs PlannedTrajectory::sample(double t_s) const {
 std::vector<double> sampleTimes(double duration_s, double rate_hz) {
   if (!(std::isfinite(rate_hz) && rate_hz > 0.0)) {
     throw std::invalid_argument("sample rate must be finite and positive");
+  }
+  // The sample count must fit the index type; callers bound it far lower (plan.max_samples).
+  constexpr double kMaxSamples = 1e12;
+  if (!(duration_s * rate_hz < kMaxSamples)) {
+    throw std::invalid_argument("sampling " + std::to_string(duration_s) + " s at " +
+                                std::to_string(rate_hz) + " Hz gives too many samples");
   }
   std::vector<double> times;
   const double dt = 1.0 / rate_hz;

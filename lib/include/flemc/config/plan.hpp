@@ -159,6 +159,9 @@ struct PlanOrderConfig {
   }
 };
 
+/// Highest trajectory.csv sample rate [Hz].
+inline constexpr double kMaxPlanSampleRateHz = 10000.0;
+
 struct PlanConfig {
   std::vector<Vec3> waypoints_m;
   std::optional<std::vector<double>> segment_times_s;
@@ -170,6 +173,7 @@ struct PlanConfig {
   PlanLimitsConfig limits;
   PlanOrderConfig order;
   double sample_rate_hz = 100.0;
+  int max_samples = 1000000;  ///< trajectory.csv rows; more is refused with the estimate
 
   template <class V>
   void visit(V& v) {
@@ -186,7 +190,13 @@ struct PlanConfig {
     v.field("limits", limits,
             "kinematic limits; thrust and torque limits come from the vehicle's rotors");
     v.field("order", order, "minimised derivative of position and yaw");
-    v.field("sample_rate_hz", sample_rate_hz, "trajectory.csv sample rate [Hz]", Positive{});
+    v.field("sample_rate_hz", sample_rate_hz,
+            "trajectory.csv sample rate [Hz] (at most 10 kHz, ten times a flight controller's)",
+            Positive{}, InRange{0.0, kMaxPlanSampleRateHz});
+    v.field("max_samples", max_samples,
+            "largest trajectory.csv [rows] (1e6 rows: about 0.6 GB); a plan whose duration x "
+            "sample_rate_hz exceeds it is refused before sampling",
+            AtLeast{2.0});
   }
   /// Cross-field rules: at least two waypoints (when any are given), consecutive waypoints
   /// differ, segment_times has one entry per segment (and is given for method fixed), one yaw
