@@ -19,6 +19,7 @@
 #include "commands.hpp"
 #include "flemc/config/config.hpp"
 #include "flemc/config/vehicle.hpp"
+#include "flemc/logs/output_folder.hpp"
 #include "flemc/sim/scenario.hpp"
 
 namespace flemc::cli {
@@ -180,7 +181,9 @@ void runDemo(const DemoOptions& options) {
                                             ": simulation.scenarios is empty (identify needs a "
                                             "simulated flight)");
   }
-  const fs::path out(options.output_dir);
+  // The stages write into the demo's staging folder, published whole when all have finished.
+  OutputFolder folder(options.output_dir, "demo");
+  const fs::path& out = folder.staging();
   const fs::path plan_dir = out / "plan";
   const fs::path sim_dir = out / "simulate";
   const fs::path tune_dir = out / "tune";
@@ -189,7 +192,8 @@ void runDemo(const DemoOptions& options) {
   const Scenario& flown = config.simulation.scenarios.front();
   const fs::path flown_log = sim_dir / flown.name / "fl_emc" / "log.csv";
   std::cout << "flemc demo: config " << options.config_file << ", outputs under "
-            << out.string() << "\n";
+            << options.output_dir << " (staged in " << out.string()
+            << " until every stage has finished)\n";
 
   const std::string& cfg = options.config_file;
   std::vector<std::string> plot;
@@ -217,7 +221,9 @@ void runDemo(const DemoOptions& options) {
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   rows.push_back({"demo", "wall time [s]", formatNumber(wall_s, 3)});
-  std::cout << "\n== summary (identified from " << flown_log.string() << ")\n";
+  folder.publish();
+  std::cout << "\n== summary (identified from "
+            << (fs::path(options.output_dir) / fs::relative(flown_log, out)).string() << ")\n";
   printSummary(rows);
 }
 

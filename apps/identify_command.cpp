@@ -15,6 +15,7 @@
 #include "flemc/config/config.hpp"
 #include "flemc/identify/identification.hpp"
 #include "flemc/logs/csv_table.hpp"
+#include "flemc/logs/output_folder.hpp"
 
 namespace flemc::cli {
 
@@ -91,21 +92,20 @@ void registerIdentifyCommand(CLI::App& app) {
                              ": no flight log: set identify.log in the config or pass --log FILE");
     }
     const std::filesystem::path base = std::filesystem::path(args->config).parent_path();
+    OutputFolder out(args->out_dir, "identify");  // locked before the work, published at the end
     IdentificationSummary summary;
     try {
       summary = runIdentification(config.identify, config.vehicle, base);
-    } catch (const CsvError& e) {  // bad log content or a column the map names is missing
+    } catch (const InputError& e) {  // bad log content or a column the map names is missing
       throw CommandError(kExitUsageError, std::string("flemc identify: ") + e.what());
     } catch (const std::invalid_argument& e) {
       throw CommandError(kExitUsageError, std::string("flemc identify: ") + e.what());
     } catch (const std::exception& e) {
       throw CommandError(kExitRuntimeFailure, std::string("flemc identify: ") + e.what());
     }
-    writeIdentificationOutputs(summary, args->out_dir);
+    writeIdentificationOutputs(summary, out.staging());
     printSummary(summary, args->out_dir);
-    if (args->plot) {
-      figures::plotOrFail([&] { return figures::writeIdentifyFigures(args->out_dir); });
-    }
+    figures::plotAndPublish(out, args->plot, figures::writeIdentifyFigures);
   });
 }
 

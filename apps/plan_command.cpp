@@ -1,5 +1,7 @@
 // flemc plan CONFIG -o DIR: plan the config's `plan:` section for its vehicle and write
-// trajectory.csv, trajectory.yaml, crazyswarm.csv (degree <= 7) and summary.yaml into DIR.
+// trajectory.csv, trajectory.yaml, crazyswarm.csv (degree <= 7) and summary.yaml into DIR
+// (all or nothing: see flemc/logs/output_folder.hpp).
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -11,6 +13,7 @@
 #include "figures/figures.hpp"
 #include "figures/plot_option.hpp"
 #include "flemc/config/config.hpp"
+#include "flemc/logs/output_folder.hpp"
 #include "flemc/planners/plan_request.hpp"
 #include "flemc/planners/trajectory_export.hpp"
 
@@ -26,6 +29,7 @@ struct PlanOptions {
 
 void runPlan(const PlanOptions& options) {
   const Config config = loadConfigFile(options.config_file);
+  OutputFolder out(options.output_dir, "plan");  // locked before the work, published at the end
   PlanRequest request;
   std::optional<PlanResult> planned;
   try {
@@ -44,13 +48,25 @@ void runPlan(const PlanOptions& options) {
     throw CommandError(kExitRuntimeFailure, "plan: ipopt's trajectory violates the limits: " +
                                                 a.feasibility.violations());
   }
+  // trajectory.csv is bounded before a sample is made: its rows are known from the duration.
+  const double rows = std::floor(a.total_time_s * request.sample_rate_hz) + 2.0;
+  if (!(rows <= config.plan.max_samples)) {
+    throw CommandError(kExitUsageError,
+                       options.config_file + ": plan: trajectory.csv would hold about " +
+                           std::to_string(static_cast<long long>(rows)) + " samples (" +
+                           std::to_string(a.total_time_s) + " s at " +
+                           std::to_string(request.sample_rate_hz) +
+                           " Hz), more than plan.max_samples " +
+                           std::to_string(config.plan.max_samples) +
+                           ": lower plan.sample_rate_hz or raise plan.max_samples");
+  }
   PlanFiles files;
   try {
     files = renderPlanFiles(result, request, config.vehicle);
   } catch (const std::runtime_error& e) {
     throw CommandError(kExitRuntimeFailure, std::string("plan: ") + e.what());
   }
-  writeFilesAtomically(options.output_dir, files);
+  writeFilesAtomically(out.staging(), files);
   std::cout << "planned " << a.durations_s.size() << " segments, " << a.total_time_s << " s ("
             << methodName(request.allocation.method) << ", " << a.solve_time_ms << " ms)";
   for (const auto& f : files.files) std::cout << "\n  " << options.output_dir << "/" << f.first;
@@ -58,9 +74,7 @@ void runPlan(const PlanOptions& options) {
   if (!a.feasibility.feasible) {
     std::cerr << "flemc: warning: the trajectory violates limits: " << a.feasibility.violations() << "\n";
   }
-  if (options.plot) {
-    figures::plotOrFail([&] { return figures::writePlanFigures(options.output_dir); });
-  }
+  figures::plotAndPublish(out, options.plot, figures::writePlanFigures);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "figures/plot_option.hpp"
 #include "flemc/config/config.hpp"
 #include "flemc/logs/atomic_file.hpp"
+#include "flemc/logs/output_folder.hpp"
 #include "flemc/sim/closed_loop.hpp"
 #include "flemc/sim/simulation_log.hpp"
 #include "flemc/sim/simulation_report.hpp"
@@ -49,8 +50,9 @@ void runSimulate(const SimulateOptions& options) {
   const Config config = loadWithOverrides(options);
   const fs::path config_dir = fs::absolute(options.config_file).parent_path();
   const std::unique_ptr<FlatReference> reference = makeSimulationReference(config, config_dir);
-  const fs::path out_dir(options.out_dir);
   const SimulationConfig& sim = config.simulation;
+  OutputFolder out(options.out_dir, "simulate");  // locked before the work, published at the end
+  const fs::path& out_dir = out.staging();
 
   std::vector<SimulationRecord> records;
   SimulationLog log;
@@ -72,11 +74,21 @@ void runSimulate(const SimulateOptions& options) {
   }
   writeFileAtomically(out_dir / "metrics.yaml", simulationMetricsYaml(records));
   std::cout << simulationMetricsTable(records);
-  std::cout << "wrote " << (out_dir / "metrics.yaml").string();
+  std::cout << "wrote " << (fs::path(options.out_dir) / "metrics.yaml").string();
   if (sim.write_logs) std::cout << " and " << records.size() << " flight logs";
   std::cout << "\n";
-  if (options.plot) {
-    figures::plotOrFail([&] { return figures::writeSimulationFigures(out_dir, &config.vehicle); });
+  figures::plotAndPublish(out, options.plot, [&](const fs::path& dir) {
+    return figures::writeSimulationFigures(dir, &config.vehicle);
+  });
+  // A truth that became NaN is a failure of the run, not a result (the metrics and logs up to
+  // that moment are published for inspection).
+  for (const SimulationRecord& r : records) {
+    if (r.result.cause == DivergenceCause::kNonFiniteState)
+      throw CommandError(kExitRuntimeFailure,
+                         "simulate: scenario " + r.scenario + ", " + r.controller +
+                             ": the truth state became NaN or infinite at " +
+                             std::to_string(r.result.simulated_s) +
+                             " s (a vehicle the simulator cannot integrate at its step)");
   }
 }
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "flemc/config/vehicle.hpp"
+#include "flemc/logs/output_folder.hpp"
 
 #include "support/command_test_fixture.hpp"
 
@@ -66,12 +67,15 @@ TEST_F(IdentifyCommand, WritesVehicleIdentificationAndResiduals) {
   EXPECT_FALSE(id["translational"]["parameters"]["thrust_c1_mps2"]["identifiable"].as<bool>(true));
   const std::string residuals = slurp(out / "residuals.csv");
   EXPECT_EQ(residuals.rfind("t,fit,validation,f_meas_x", 0), 0u);
-  // No temporary files left behind.
+  // No temporary files left behind (the marker says the folder is a flemc result).
   for (const auto& entry : fs::directory_iterator(out)) {
     EXPECT_TRUE(entry.path().filename() == "vehicle.yaml" || entry.path().filename() == "identification.yaml" ||
-                entry.path().filename() == "residuals.csv")
+                entry.path().filename() == "residuals.csv" || entry.path().filename() == kOutputMarkerFile)
         << entry.path();
   }
+  // Nor staging folders or the lock beside it.
+  for (const auto& entry : fs::directory_iterator(out.parent_path()))
+    EXPECT_FALSE(entry.path().filename().string().starts_with(".out.")) << entry.path();
 }
 
 TEST_F(IdentifyCommand, MissingColumnNamesFileAndColumn) {

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "flemc/logs/output_folder.hpp"
 #include "support/command_test_fixture.hpp"
 
 namespace flemc {
@@ -75,8 +76,14 @@ TEST_F(PlanCommand, DemoWritesEveryFileWithTheDocumentedColumns) {
   const std::string cs = slurp(out / "crazyswarm.csv");
   EXPECT_EQ(cs.substr(0, cs.find('\n')).substr(0, 20), "Duration,x^0,x^1,x^2");
   EXPECT_NE(slurp(out / "trajectory.yaml").find("vehicle: hummingbird"), std::string::npos);
-  // No temporary files remain.
-  for (const auto& e : fs::directory_iterator(out)) EXPECT_NE(e.path().filename().string()[0], '.');
+  // No temporary files remain (the marker says the folder is a flemc result), nor staging
+  // folders or the lock beside it.
+  for (const auto& e : fs::directory_iterator(out)) {
+    if (e.path().filename() == kOutputMarkerFile) continue;
+    EXPECT_NE(e.path().filename().string()[0], '.');
+  }
+  for (const auto& e : fs::directory_iterator(out.parent_path()))
+    EXPECT_FALSE(e.path().filename().string().starts_with(".plan.")) << e.path();
 }
 
 TEST_F(PlanCommand, BadInputIsRejectedWithAClearMessageAndNoOutput) {
