@@ -1,8 +1,9 @@
 // flemc tune CONFIG -o DIR | --resume DIR: tunes the controllers of the config's tune: section
 // against the simulated closed loop. Writes DIR/gains.yaml (the controller: section with the
 // tuned values), DIR/history.csv (history_<controller>.csv when several are tuned) and
-// DIR/summary.yaml; all rewritten atomically at checkpoints, so an interrupted run leaves its
-// history and best gains so far. --resume replays the stored history (the optimiser retraces
+// DIR/summary.yaml and DIR/config.yaml (the resolved config); each checkpoint publishes all of
+// them at once (flemc/logs/output_folder.hpp), so an interrupted or killed run leaves a
+// complete result of its history and best gains so far. --resume replays the stored history (the optimiser retraces
 // the same trajectory without simulating) and continues.
 #include <unistd.h>
 
@@ -22,6 +23,8 @@
 #include "figures/plot_option.hpp"
 #include "flemc/config/config.hpp"
 #include "flemc/logs/atomic_file.hpp"
+#include "flemc/logs/output_folder.hpp"
+#include "flemc/schema/config_diff.hpp"
 #include "flemc/tune/closed_loop_cost.hpp"
 #include "flemc/tune/controller_designs.hpp"
 #include "flemc/tune/history.hpp"
@@ -117,6 +120,40 @@ void writeCheckpoint(const Config& config, const fs::path& out_dir,
   writeFileAtomically(out_dir / "summary.yaml", formatTuneSummaryYaml(reports, status));
 }
 
+/// The resolved config of the run, stored beside its results for --resume.
+constexpr const char* kResolvedConfigFile = "config.yaml";
+
+/// Keys that do not change what a run computes: the wall-clock limit (raising it is how a run
+/// stopped by it continues), threads (bit-identical results), progress and checkpoint rates,
+/// and the sections tune does not read.
+const std::vector<std::string>& keysResumeMayChange() {
+  static const std::vector<std::string> keys{"tune.max_wall_time", "tune.threads",
+                                             "tune.progress_period", "tune.checkpoint_every",
+                                             "identify"};
+  return keys;
+}
+
+/// --resume continues only the run that the stored config describes.
+void refuseChangedConfig(const fs::path& stored_dir, const std::string& shown_dir,
+                         const std::string& resolved_config) {
+  const fs::path stored_file = stored_dir / kResolvedConfigFile;
+  if (!fs::exists(stored_file)) {
+    throw CommandError(kExitUsageError, "tune: --resume " + shown_dir + ": no " +
+                                            kResolvedConfigFile +
+                                            " (not a folder written by flemc tune -o)");
+  }
+  const auto difference =
+      firstConfigDifference(readWholeFile(stored_file), resolved_config, keysResumeMayChange());
+  if (difference) {
+    throw CommandError(kExitUsageError,
+                       "tune: --resume " + shown_dir + ": the config differs from the stored "
+                       "run at " + difference->key + " (stored " + difference->stored +
+                           ", now " + difference->current +
+                           "); a resumed run must compute what the stored one did: start a new "
+                           "run with -o, or restore the key");
+  }
+}
+
 void listParameters(const std::vector<Session>& sessions) {
   for (const auto& s : sessions) {
     std::cout << s.name << ":\n";
@@ -194,7 +231,6 @@ void runTune(const TuneCliOptions& cli) {
                                                          *reference, tune.validation, tune.cost);
       });
     }
-    s.history_path = out_dir / (several ? "history_" + s.name + ".csv" : "history.csv");
     s.report.controller = s.name;
     s.report.space = s.tuned->space();
     s.report.global_algorithm = options.global_algorithm;
@@ -204,20 +240,23 @@ void runTune(const TuneCliOptions& cli) {
     s.report.validation_scenarios = scenarioNames(tune.validation);
   }
 
-  std::error_code ec;
   if (resuming && !fs::is_directory(out_dir)) {
     throw CommandError(kExitUsageError,
                        "tune: --resume " + out_dir.string() + ": no such folder (start with -o)");
   }
-  fs::create_directories(out_dir, ec);
-  if (ec) {
-    throw CommandError(kExitRuntimeFailure,
-                       "tune: cannot create " + out_dir.string() + ": " + ec.message());
-  }
+  // Every checkpoint publishes a complete result (config, history, gains, summary) at once.
+  // A resumed run starts from a copy of the stored one, read under the lock.
+  OutputFolder out(out_dir, "tune",
+                   resuming ? OutputFolder::Start::kFromTarget : OutputFolder::Start::kEmpty);
+  const std::string resolved_config = configToYaml(config);
+  if (resuming) refuseChangedConfig(out.staging(), cli.resume_dir, resolved_config);
   std::string previous_summary;
-  if (resuming && fs::exists(out_dir / "summary.yaml")) {
-    previous_summary = readWholeFile(out_dir / "summary.yaml");
+  if (resuming && fs::exists(out.staging() / "summary.yaml")) {
+    previous_summary = readWholeFile(out.staging() / "summary.yaml");
   }
+  writeFileAtomically(out.staging() / kResolvedConfigFile, resolved_config);
+  for (auto& s : sessions)
+    s.history_path = out.staging() / (several ? "history_" + s.name + ".csv" : "history.csv");
 
   const int threads = cli.threads >= 0 ? cli.threads : tune.threads;
   ThreadPool pool(static_cast<std::size_t>(threads));
@@ -252,7 +291,9 @@ void runTune(const TuneCliOptions& cli) {
     TuneRecorder recorder(s.history_path, s.tuned->space(), scenarioNames(tune.training),
                           recorder_options, [&](const std::vector<EvaluationRecord>& records) {
                             s.report.summary = summarizeRecords(records, last_elapsed_s);
-                            writeCheckpoint(config, out_dir, sessions, TuneRunStatus::kRunning);
+                            writeCheckpoint(config, out.staging(), sessions,
+                                            TuneRunStatus::kRunning);
+                            out.checkpoint();
                           });
     TuneHooks hooks;
     hooks.stop_requested = &ScopedInterruptHandler::flag();
@@ -269,12 +310,27 @@ void runTune(const TuneCliOptions& cli) {
     recorder.flush();  // the whole history (its hook writes a provisional summary)
     s.report.summary = std::move(summary);
     if (s.report.summary.stop_reason == TuneStopReason::kInterrupted) {
-      writeCheckpoint(config, out_dir, sessions, TuneRunStatus::kInterrupted);
+      writeCheckpoint(config, out.staging(), sessions, TuneRunStatus::kInterrupted);
+      out.publish();
       throw CommandError(kExitRuntimeFailure,
                          "tune: interrupted after " + std::to_string(s.report.summary.evaluations) +
                              " evaluations of " + s.name + "; the best gains so far are in " +
                              (out_dir / "gains.yaml").string() + "; continue with: flemc tune " +
                              cli.config_file + " --resume " + out_dir.string());
+    }
+    if (s.report.summary.stop_reason == TuneStopReason::kWallTimeBudget) {
+      // The best gains after a machine-speed-dependent number of evaluations are not the
+      // outcome of the budget: published for inspection, but the run has failed.
+      writeCheckpoint(config, out.staging(), sessions, TuneRunStatus::kStoppedByWallTime);
+      out.publish();
+      throw CommandError(
+          kExitRuntimeFailure,
+          "tune: " + s.name + " stopped by tune.max_wall_time (" + shortNumber(tune.max_wall_time_s) +
+              " s) after " + std::to_string(s.report.summary.evaluations) + " of " +
+              std::to_string(tune.max_evaluations) + " evaluations; the gains in " +
+              (out_dir / "gains.yaml").string() +
+              " are the best so far, not the outcome of the budget. Raise tune.max_wall_time "
+              "and continue with: flemc tune " + cli.config_file + " --resume " + out_dir.string());
     }
     if (s.validation) {
       s.report.validation_initial =
@@ -290,12 +346,13 @@ void runTune(const TuneCliOptions& cli) {
     }
     s.finished = true;
     printOutcome(s);
-    writeCheckpoint(config, out_dir, sessions, TuneRunStatus::kRunning);
+    writeCheckpoint(config, out.staging(), sessions, TuneRunStatus::kRunning);
+    out.checkpoint();
   }
-  writeCheckpoint(config, out_dir, sessions, TuneRunStatus::kFinished);
+  writeCheckpoint(config, out.staging(), sessions, TuneRunStatus::kFinished);
   std::cout << "wrote " << (out_dir / "gains.yaml").string() << ", "
             << (out_dir / "summary.yaml").string() << " and the history\n";
-  if (cli.plot) figures::plotOrFail([&] { return figures::writeTuneFigures(out_dir); });
+  figures::plotAndPublish(out, cli.plot, figures::writeTuneFigures);
 }
 
 }  // namespace

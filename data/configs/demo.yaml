@@ -76,8 +76,9 @@ tune:
   algorithm: GN_CRS2_LM
   local_algorithm: LN_BOBYQA
   max_evaluations: 150     # per controller, the initial design included
-  max_wall_time: 20        # s per controller: a safety limit (the evaluation budget is the
-                           # reproducible stop)
+  max_wall_time: 900       # s per controller: a safety limit far above any machine's need
+                           # (1.5 s here, ~2 min in a sanitizer build): the evaluation budget
+                           # is the reproducible stop; reaching this limit fails the run
   seed: 1
   aggregate: mean
   cost: {position: 10, yaw: 1, effort: 0, saturation: 1}

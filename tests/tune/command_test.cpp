@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -129,9 +130,9 @@ TEST_F(TuneCommand, ResumeFromAPartialHistoryEndsLikeAnUninterruptedRun) {
   const fs::path config = write("c.yaml", tuneConfig("[fl_emc]", 30));
   const fs::path full = dir_ / "full";
   ASSERT_EQ(tune(config, "-o '" + full.string() + "'").exit_code, 0);
-  // What an interrupted run leaves: the first 17 evaluations (its last checkpoint).
+  // What an interrupted run leaves: its files with the first 17 evaluations in the history.
   const fs::path part = dir_ / "part";
-  fs::create_directories(part);
+  fs::copy(full, part, fs::copy_options::recursive);
   const std::string history = readWholeFile(full / "history.csv");
   std::size_t cut = 0;
   for (int line = 0; line < 1 + 17; ++line) cut = history.find('\n', cut) + 1;
@@ -145,7 +146,81 @@ TEST_F(TuneCommand, ResumeFromAPartialHistoryEndsLikeAnUninterruptedRun) {
   const fs::path other = write("other.yaml", tuneConfig("[fl_emc]", 30, "  seed: 5\n"));
   const RunResult refused = tune(other, "--resume '" + full.string() + "'");
   EXPECT_EQ(refused.exit_code, 2) << refused.err;
-  EXPECT_NE(refused.err.find("config"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("differs from the stored run at tune.seed"), std::string::npos)
+      << refused.err;
+}
+
+// Any change of what the run computes is refused, naming the key; the wall-clock limit, the
+// threads and the progress and checkpoint rates may change.
+TEST_F(TuneCommand, ResumeRefusesAChangedConfigNamingTheFirstKeyThatDiffers) {
+  const fs::path config = write("c.yaml", tuneConfig("[fl_emc]", 12));
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(tune(config, "-o '" + out.string() + "'").exit_code, 0);
+  const fs::path weights = write(
+      "weights.yaml", tuneConfig("[fl_emc]", 12, "  cost: {position: 20, yaw: 1, effort: 0}\n"));
+  RunResult r = tune(weights, "--resume '" + out.string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("at tune.cost.position (stored 10.0, now 20.0)"), std::string::npos) << r.err;
+  const fs::path vehicle = write(
+      "vehicle.yaml",
+      std::regex_replace(tuneConfig("[fl_emc]", 12), std::regex("vehicle: hummingbird"),
+                         "vehicle: {preset: hummingbird, mass: 0.7}"));
+  r = tune(vehicle, "--resume '" + out.string() + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("at vehicle.mass"), std::string::npos) << r.err;
+  const std::string before = readWholeFile(out / "history.csv");
+  const fs::path budget = write(
+      "budget.yaml", tuneConfig("[fl_emc]", 12, "  max_wall_time: 900\n  progress_period: 3\n"));
+  r = tune(budget, "--threads 1 --resume '" + out.string() + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(readWholeFile(out / "history.csv"), before);
+}
+
+// A wall-clock stop depends on the machine's speed: the gains are published for inspection,
+// but the run fails and says so.
+TEST_F(TuneCommand, AWallTimeStopIsReportedAsAFailureNotAsTunedGains) {
+  const fs::path config = write("c.yaml", tuneConfig("[fl_emc]", 100000, "  max_wall_time: 0.3\n"));
+  const fs::path out = dir_ / "out";
+  const RunResult r = tune(config, "-o '" + out.string() + "'");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("stopped by tune.max_wall_time"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not the outcome of the budget"), std::string::npos) << r.err;
+  const YAML::Node summary = YAML::LoadFile((out / "summary.yaml").string());
+  EXPECT_EQ(summary["status"].as<std::string>(), "stopped_by_wall_time");
+  EXPECT_LT(summary["controllers"]["fl_emc"]["evaluations"].as<int>(), 100000);
+}
+
+TEST_F(TuneCommand, ASecondTuneIntoTheSameFolderIsRefusedWhileTheFirstRuns) {
+  const fs::path config = write("c.yaml", tuneConfig("[fl_emc]", 100000));
+  const fs::path out = dir_ / "out";
+  const std::string binary = FLEMC_BINARY;
+  std::vector<std::string> args{binary, "tune", config.string(), "-o", out.string()};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, binary.c_str(), &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  constexpr auto kPoll = std::chrono::milliseconds(20);
+  constexpr int kMaxPolls = 1500;  // 30 s: only reached if the command hangs
+  for (int i = 0; i < kMaxPolls && !fs::exists(out / "history.csv"); ++i)
+    std::this_thread::sleep_for(kPoll);
+  const RunResult second = tune(config, "-o '" + out.string() + "'");
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  EXPECT_EQ(second.exit_code, 1) << second.err;
+  EXPECT_NE(second.err.find("in use by another flemc process (process id " + std::to_string(pid)),
+            std::string::npos)
+      << second.err;
+  // The first run's result is its own: one config, one history.
+  const YAML::Node summary = YAML::LoadFile((out / "summary.yaml").string());
+  const std::string history = readWholeFile(out / "history.csv");
+  EXPECT_EQ(std::count(history.begin(), history.end(), '\n'),
+            summary["controllers"]["fl_emc"]["evaluations"].as<int>() + 1);
 }
 
 TEST_F(TuneCommand, SigintLeavesHistoryAndBestGainsAndSaysHowToResume) {

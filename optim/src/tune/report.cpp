@@ -17,6 +17,8 @@ std::string_view toString(TuneRunStatus status) {
       return "finished";
     case TuneRunStatus::kInterrupted:
       return "interrupted";
+    case TuneRunStatus::kStoppedByWallTime:
+      return "stopped_by_wall_time";
   }
   return "?";
 }

@@ -38,7 +38,9 @@ struct ControllerTuneReport {
 };
 
 /// Run states written into summary.yaml.
-enum class TuneRunStatus { kRunning, kFinished, kInterrupted };
+/// kStoppedByWallTime: max_wall_time ended a controller's search before its evaluation budget;
+/// its gains are the best so far, which depends on the machine's speed.
+enum class TuneRunStatus { kRunning, kFinished, kInterrupted, kStoppedByWallTime };
 std::string_view toString(TuneRunStatus status);
 
 /// The whole summary.yaml text.
