@@ -1,5 +1,6 @@
 // flemc config --defaults | --check FILE
 #include <iomanip>
+#include <stdexcept>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -8,7 +9,9 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "flemc/config/config.hpp"
+#include "flemc/planners/plan_request.hpp"
 #include "flemc/schema/writer.hpp"
+#include "simulation_setup.hpp"
 
 namespace flemc::cli {
 
@@ -46,12 +49,37 @@ std::string vehicleSummary(const Vehicle& v) {
   return out.str();
 }
 
+/// The up-front rules of the commands beyond the reader's: `flemc plan`'s request (waypoints,
+/// limits against the vehicle, allocation options) and the controllers `flemc simulate` builds
+/// for each scenario. A config that passes them fails later only for what running it shows.
+void checkCommandRules(const Config& config, const std::string& file) {
+  if (!config.plan.waypoints_m.empty()) {
+    try {
+      (void)planRequestFromConfig(config.plan, config.vehicle);
+    } catch (const std::invalid_argument& e) {
+      throw CommandError(kExitUsageError, file + ": " + e.what());
+    }
+  }
+  for (const Scenario& scenario : config.simulation.scenarios) {
+    for (const ControllerKind kind : config.simulation.controllers) {
+      try {
+        (void)makeController(kind, config, scenario);
+      } catch (const std::invalid_argument& e) {
+        throw CommandError(kExitUsageError, file + ": simulation: scenario " + scenario.name +
+                                                ", " + std::string(enumName(kind)) + ": " +
+                                                e.what());
+      }
+    }
+  }
+}
+
 void runConfig(const ConfigOptions& options) {
   if (options.defaults) {
     std::cout << defaultConfigYaml();
     return;
   }
   const Config config = loadConfigFile(options.check_file);
+  checkCommandRules(config, options.check_file);
   std::cout << configToYaml(config, options.check_file +
                                         ": OK\nresolved configuration (presets expanded):")
             << "\n"
