@@ -1,5 +1,7 @@
 // flemc config --defaults | --check FILE
+#include <cmath>
 #include <iomanip>
+#include <optional>
 #include <stdexcept>
 #include <iostream>
 #include <memory>
@@ -10,6 +12,7 @@
 #include "commands.hpp"
 #include "flemc/config/config.hpp"
 #include "flemc/planners/plan_request.hpp"
+#include "flemc/schema/rules.hpp"
 #include "flemc/schema/writer.hpp"
 #include "simulation_setup.hpp"
 
@@ -60,7 +63,21 @@ void checkCommandRules(const Config& config, const std::string& file) {
       throw CommandError(kExitUsageError, file + ": " + e.what());
     }
   }
-  for (const Scenario& scenario : config.simulation.scenarios) {
+  const SimulationConfig& sim = config.simulation;
+  for (const Scenario& scenario : sim.scenarios) {
+    // simulate's bound on a run, where the duration is known without planning.
+    std::optional<double> duration_s;
+    if (scenario.duration_s > 0.0) duration_s = scenario.duration_s;
+    else if (sim.hover) duration_s = sim.hover->duration_s;
+    else if (sim.figure_eight) duration_s = sim.figure_eight->duration_s;
+    if (duration_s) {
+      const double steps = std::round(*duration_s * scenario.controller_rate_hz);
+      if (steps > sim.max_log_rows)
+        throw CommandError(kExitUsageError,
+                           file + ": simulation: scenario " + scenario.name + " would run " +
+                               formatConfigNumber(steps) + " control steps, more than "
+                               "simulation.max_log_rows " + std::to_string(sim.max_log_rows));
+    }
     for (const ControllerKind kind : config.simulation.controllers) {
       try {
         (void)makeController(kind, config, scenario);

@@ -54,6 +54,17 @@ void runSimulate(const SimulateOptions& options) {
   OutputFolder out(options.out_dir, "simulate");  // locked before the work, published at the end
   const fs::path& out_dir = out.staging();
 
+  // Every run is bounded before the first starts: its control steps are known from the duration.
+  for (const Scenario& scenario : sim.scenarios) {
+    const std::size_t rows = ClosedLoopSimulator(config.vehicle, scenario).logRowCount(*reference);
+    if (rows > static_cast<std::size_t>(sim.max_log_rows))
+      throw CommandError(kExitUsageError,
+                         options.config_file + ": simulate: scenario " + scenario.name + " would run " +
+                             std::to_string(rows) + " control steps (its log.csv rows), more than "
+                             "simulation.max_log_rows " + std::to_string(sim.max_log_rows) +
+                             ": shorten the duration or raise simulation.max_log_rows");
+  }
+
   std::vector<SimulationRecord> records;
   SimulationLog log;
   for (const Scenario& scenario : sim.scenarios) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -91,16 +92,26 @@ ClosedLoopSimulator::ClosedLoopSimulator(const Vehicle& nominal_vehicle, const S
       sensors_(scenario.sensors, scenario.seed),
       steps_per_control_(scenario.physicsStepsPerControl()) {}
 
-int ClosedLoopSimulator::controlStepCount(const FlatReference& reference) const {
+double ClosedLoopSimulator::controlSteps(const FlatReference& reference) const {
   const double duration_s =
       scenario_.duration_s > 0.0 ? scenario_.duration_s : reference.duration_s();
   if (!(std::isfinite(duration_s) && duration_s >= 0.0))
     throw std::invalid_argument("simulation duration must be finite and >= 0");
-  return static_cast<int>(std::lround(duration_s * scenario_.controller_rate_hz));
+  return std::round(duration_s * scenario_.controller_rate_hz);
+}
+
+int ClosedLoopSimulator::controlStepCount(const FlatReference& reference) const {
+  const double steps = controlSteps(reference);
+  if (steps > static_cast<double>(std::numeric_limits<int>::max()))
+    throw std::invalid_argument("simulation of " + std::to_string(steps) +
+                                " control steps: more than a run can hold");
+  return static_cast<int>(steps);
 }
 
 std::size_t ClosedLoopSimulator::logRowCount(const FlatReference& reference) const {
-  return static_cast<std::size_t>(controlStepCount(reference));
+  // Saturated (not wrapped) for durations no run could reach, so callers can refuse them.
+  constexpr double kLargest = 1e18;
+  return static_cast<std::size_t>(std::min(controlSteps(reference), kLargest));
 }
 
 TruthState ClosedLoopSimulator::initialState(const FlatReference& reference) const {

@@ -73,6 +73,8 @@ struct SimulationConfig {
   std::optional<HoverReferenceSpec> hover;
   std::optional<FigureEightSpec> figure_eight;
   bool write_logs = true;
+  /// Control steps of one run (rows of its log.csv); more is refused with the estimate.
+  int max_log_rows = 1000000;
   std::vector<Scenario> scenarios{Scenario{}};
 
   template <class V>
@@ -86,6 +88,10 @@ struct SimulationConfig {
     v.field("hover", hover, "reference: hold a point instead of following a trajectory");
     v.field("figure_eight", figure_eight, "reference: an analytic figure-eight");
     v.field("write_logs", write_logs, "write <out>/<scenario>/<controller>/log.csv");
+    v.field("max_log_rows", max_log_rows,
+            "most control steps of one run, the rows of its log.csv (1e6 rows: 33 min at "
+            "500 Hz, about 0.6 GB of CSV); a longer run is refused before it starts",
+            AtLeast{1.0});
     v.field("scenarios", scenarios, "named scenarios, each run with every controller",
             NonEmpty{});
   }

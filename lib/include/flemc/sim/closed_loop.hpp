@@ -68,7 +68,8 @@ class ClosedLoopSimulator {
   SimulationResult run(Controller& controller, const FlatReference& reference,
                        SimulationLog* log = nullptr);
 
-  /// Rows a log needs for this scenario and reference (reserve this many before run()).
+  /// Rows a log needs for this scenario and reference (reserve this many before run()); the
+  /// control steps of the run.
   std::size_t logRowCount(const FlatReference& reference) const;
   /// The initial truth state of a run on this reference (reference at t = 0 + initial error,
   /// rotors at the speeds that produce the reference's thrust and torque on the truth).
@@ -78,7 +79,8 @@ class ClosedLoopSimulator {
   const Scenario& scenario() const { return scenario_; }
 
  private:
-  int controlStepCount(const FlatReference& reference) const;
+  double controlSteps(const FlatReference& reference) const;  // rounded, unbounded
+  int controlStepCount(const FlatReference& reference) const;  // throws beyond int
 
   Scenario scenario_;
   TruthStepper stepper_;
