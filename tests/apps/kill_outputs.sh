@@ -66,25 +66,31 @@ normalized() { grep -v -E 'time|wall' "$1" || true; }
 
 files_of() { (cd "$1" && find . -type f ! -name .flemc-output | sort); }
 
-# Which reference (A or B) a folder's files all come from; "mixed" or "partial" otherwise.
+# Which reference (A or B) a folder's files all come from; "mixed" or "partial" otherwise. A
+# file both runs write alike (a scenario without randomness) fits either.
 classify() {  # $1 command, $2 folder
-  local dir="$2" label="" f
+  local dir="$2" candidates="A B" f ref
   [ -f "$dir/.flemc-output" ] || { echo "partial (no marker)"; return; }
   if [ "$1" = tune ]; then classify_tune "$dir"; return; fi
-  for f in $(files_of "$dir"); do
-    local this=none
+  local files; files=$(files_of "$dir")
+  [ -n "$files" ] || { echo "partial (empty)"; return; }
+  for f in $files; do
+    local fits=""
     for ref in A B; do
       if [ -f "$work/ref_$1_$ref/$f" ] && cmp -s <(normalized "$dir/$f") <(normalized "$work/ref_$1_$ref/$f"); then
-        this=$ref; break
+        fits="$fits $ref"
       fi
     done
-    [ "$this" = none ] && { echo "partial ($f matches no complete run)"; return; }
-    [ -z "$label" ] && label=$this
-    [ "$label" = "$this" ] || { echo "mixed ($f from $this, others from $label)"; return; }
+    [ -n "$fits" ] || { echo "partial ($f matches no complete run)"; return; }
+    local kept=""
+    for ref in $candidates; do [[ " $fits " == *" $ref "* ]] && kept="$kept $ref"; done
+    [ -n "$kept" ] || { echo "mixed ($f from$fits, earlier files from $candidates)"; return; }
+    candidates="${kept# }"
   done
-  [ -n "$label" ] || { echo "partial (empty)"; return; }
-  cmp -s <(files_of "$dir") <(files_of "$work/ref_$1_$label") || { echo "partial (files missing)"; return; }
-  echo "$label"
+  for ref in $candidates; do
+    if cmp -s <(files_of "$dir") <(files_of "$work/ref_$1_$ref"); then echo "$ref"; return; fi
+  done
+  echo "partial (files missing)"
 }
 
 # A tune checkpoint is whole when its history is a prefix of its config's full history (the
