@@ -1,11 +1,11 @@
 // flemc config --defaults | --check FILE
 #include <cmath>
 #include <iomanip>
-#include <optional>
-#include <stdexcept>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "cli.hpp"
@@ -14,6 +14,8 @@
 #include "flemc/planners/plan_request.hpp"
 #include "flemc/schema/rules.hpp"
 #include "flemc/schema/writer.hpp"
+#include "flemc/tune/controller_designs.hpp"
+#include "flemc/tune/tunable_controller.hpp"
 #include "simulation_setup.hpp"
 
 namespace flemc::cli {
@@ -90,6 +92,23 @@ void checkCommandRules(const Config& config, const std::string& file) {
   }
 }
 
+/// `flemc tune`'s up-front rules, for a config that names training scenarios (one meant to be
+/// tuned): every tuned controller can be tuned and its parameters exist within their bounds.
+void checkTuneRules(const Config& config, const std::string& file) {
+  if (config.tune.training.empty()) return;
+  for (const ControllerKind kind : config.tune.controllers) {
+    const auto& chosen =
+        kind == ControllerKind::kFlEmc ? config.tune.parameters.fl_emc : config.tune.parameters.se3;
+    try {
+      const std::unique_ptr<TunableController> design = makeTunableController(kind, config);
+      (void)TunedParameters(*design, chosen);
+    } catch (const std::invalid_argument& e) {
+      throw CommandError(kExitUsageError, file + ": tune: " + std::string(enumName(kind)) + ": " +
+                                              e.what());
+    }
+  }
+}
+
 void runConfig(const ConfigOptions& options) {
   if (options.defaults) {
     std::cout << defaultConfigYaml();
@@ -97,6 +116,7 @@ void runConfig(const ConfigOptions& options) {
   }
   const Config config = loadConfigFile(options.check_file);
   checkCommandRules(config, options.check_file);
+  checkTuneRules(config, options.check_file);
   std::cout << configToYaml(config, options.check_file +
                                         ": OK\nresolved configuration (presets expanded):")
             << "\n"

@@ -131,5 +131,19 @@ TEST_F(Cli, BadConfigExitsWithTwoAndNamesKeyFileAndLine) {
       << t.err;
 }
 
+// The check applies the commands' up-front rules too: a tune parameter the controller does not
+// offer stops the check as it would stop tune.
+TEST_F(Cli, CheckAppliesTheRulesOfEveryCommand) {
+  const fs::path tune = write("tune.yaml",
+                              "vehicle: hummingbird\ntune:\n  controllers: [fl_emc]\n  parameters:\n"
+                              "    fl_emc: [{name: no.such.gain, lower: 1, upper: 2}]\n"
+                              "  training: [{name: a}]\n");
+  const RunResult t = run("config --check '" + tune.string() + "'");
+  EXPECT_EQ(t.exit_code, 2) << t.err;
+  EXPECT_NE(t.err.find("tune: fl_emc: tune.parameters.fl_emc: unknown parameter 'no.such.gain'"),
+            std::string::npos)
+      << t.err;
+}
+
 }  // namespace
 }  // namespace flemc
