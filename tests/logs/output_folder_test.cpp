@@ -153,10 +153,12 @@ TEST(OutputFolder, ResumingStartsFromACopyOfTheTarget) {
   OutputFolder out(target, "test", OutputFolder::Start::kFromTarget);
   EXPECT_EQ(read(out.staging() / "b.txt"), "old b.txt");
   writeFileAtomically(out.staging() / "a.txt", "resumed");
-  EXPECT_EQ(read(target / "a.txt"), "old a.txt");  // hard links are replaced, not written into
+  EXPECT_EQ(read(target / "a.txt"), "old a.txt");
+  std::ofstream(out.staging() / "b.txt", std::ios::trunc) << "rewritten in place";
+  EXPECT_EQ(read(target / "b.txt"), "old b.txt");  // copies, not hard links
   out.publish();
   EXPECT_EQ(read(target / "a.txt"), "resumed");
-  EXPECT_EQ(read(target / "b.txt"), "old b.txt");
+  EXPECT_EQ(read(target / "b.txt"), "rewritten in place");
 }
 
 }  // namespace

@@ -42,18 +42,16 @@ bool emptyFolder(const fs::path& dir) {
   return fs::directory_iterator(dir, ec) == fs::directory_iterator();
 }
 
-/// Fills `to` with the files of `from` (hard links where possible: no data is copied, and
-/// replacing a file in `to` through a rename leaves `from` untouched).
-void linkTree(const fs::path& from, const fs::path& to) {
+/// Fills `to` with copies of the files of `from`. Copies, not hard links: a writer that
+/// rewrites a file in place (truncating it) must not change the published result.
+void copyTree(const fs::path& from, const fs::path& to) {
   for (const auto& entry : fs::recursive_directory_iterator(from)) {
     const fs::path dest = to / fs::relative(entry.path(), from);
     if (entry.is_directory()) {
       fs::create_directories(dest);
-      continue;
+    } else {
+      fs::copy_file(entry.path(), dest, fs::copy_options::overwrite_existing);
     }
-    std::error_code ec;
-    fs::create_hard_link(entry.path(), dest, ec);
-    if (ec) fs::copy_file(entry.path(), dest, fs::copy_options::overwrite_existing);
   }
 }
 
@@ -156,7 +154,7 @@ void OutputFolder::openStaging(Start start) {
   fs::remove_all(staging_);
   fs::create_directory(staging_);
   open_ = true;
-  if (start == Start::kFromTarget && fs::is_directory(target_)) linkTree(target_, staging_);
+  if (start == Start::kFromTarget && fs::is_directory(target_)) copyTree(target_, staging_);
 }
 
 void OutputFolder::exchangeIntoPlace() {
