@@ -15,6 +15,15 @@ option(FLEMC_WERROR "Treat compiler warnings as errors" OFF)
 option(FLEMC_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(FLEMC_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FLEMC_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# The libFuzzer programs need clang; with clang they are built unless turned off (every object
+# then carries libFuzzer's coverage instrumentation). The g++ build never has them.
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  set(flemc_fuzzers_default ON)
+else()
+  set(flemc_fuzzers_default OFF)
+endif()
+option(FLEMC_BUILD_FUZZERS "Build the libFuzzer programs of tests/fuzz (needs clang)"
+       ${flemc_fuzzers_default})
 
 # Warnings apply to flemc's own targets only (not to the packages it finds).
 add_library(flemc_warnings INTERFACE)
@@ -32,6 +41,14 @@ if(FLEMC_SANITIZE)
   # allocated by one and freed by the other is then a heap error. glibc's and ASan's malloc both
   # return 16-byte aligned blocks, so every object can use plain malloc like Ceres does.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
+
+if(FLEMC_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FLEMC_BUILD_FUZZERS needs clang: -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage feedback for libFuzzer in every object; the fuzz programs link the fuzzer itself.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 include(GNUInstallDirs)
@@ -71,6 +88,9 @@ if(FLEMC_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(FLEMC_BUILD_TESTS OR FLEMC_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 if(FLEMC_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -1,0 +1,1 @@
+vehicle: {preset: iris, mass: !!float 1.6}

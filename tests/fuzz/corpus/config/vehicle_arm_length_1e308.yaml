@@ -1,0 +1,1 @@
+vehicle: {preset: hummingbird, arm_length: 1e308}

@@ -1,0 +1,1 @@
+vehicle: {preset: iris, inertia: [1e308, 1e308, 1e308]}

@@ -1,0 +1,1 @@
+vehicle: {preset: iris, mass: 5e-324}

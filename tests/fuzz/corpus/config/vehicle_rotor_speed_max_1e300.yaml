@@ -1,0 +1,1 @@
+vehicle: {preset: iris, rotor_speed_max: 1e300}
