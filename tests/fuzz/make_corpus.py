@@ -101,6 +101,7 @@ def head(path, lines):
 write("csv", "seed_crazyflie_head.csv", head("data/logs/crazyflie-motor_E8_log00.csv", 30))
 write("csv", "seed_iris_head.csv", head("data/logs/gazebo-iris-quadrotor_model.csv", 30))
 write("csv", "seed_quotes.csv", 't,"a ""q""",b\n# comment\n0,1,2\n\n1,"3",nan\n2,,true\n')
+write("csv", "finding_name_with_trailing_blank.csv", 't,"a ",b\n# comment\n0,1,2\n\n1,"3",nan\n2,,true\n')  # a name the formatter wrote unquoted
 write("csv", "wide_header.csv", ",".join(f"c{i}" for i in range(5000)) + "\n" + ",".join("1" * 5000) + "\n")
 # The column-map target's first byte picks the map (0: crazyflie, 1: iris); the rest is the CSV.
 write("column_map", "seed_crazyflie.bin", b"\x00" + head("data/logs/crazyflie-motor_E8_log00.csv", 60).encode())

@@ -30,6 +30,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::span<const std::uint8_t> bytes(data, size);
   for (const bool flight_topics_only : {false, true}) {
     flemc::ULogReadOptions options;
+    // The column cap is what bounds a layout bomb; a tenth of the default exercises it as well
+    // and keeps the executions per second of mutated bombs high.
+    options.max_decoded_columns = 20000;
     if (flight_topics_only) options.topics = flemc::ulogFlightTopics();
     flemc::ULogData log;
     try {

@@ -298,6 +298,14 @@ std::string formatCsvTable(const std::vector<std::string>& names,
     if (names[c].find_first_of(",\"\n") != std::string::npos)
       throw std::invalid_argument("formatCsvTable: column name '" + names[c] +
                                   "' holds a comma, quote or line end");
+    // What the reader would change: surrounding blanks are trimmed, a header line that
+    // starts with '#' (or is blank) is a comment.
+    if (trim(names[c]) != names[c])
+      throw std::invalid_argument("formatCsvTable: column name '" + names[c] +
+                                  "' starts or ends with a blank");
+    if (c == 0 && (names[c].starts_with('#') || (names.size() == 1 && names[c].empty())))
+      throw std::invalid_argument("formatCsvTable: the first column name '" + names[c] +
+                                  "' would make the header a comment or blank line");
     out += (c ? "," : "") + names[c];
   }
   out += '\n';

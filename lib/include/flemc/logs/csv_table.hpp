@@ -88,7 +88,8 @@ CsvTable readCsvTable(const std::filesystem::path& path, const CsvReadOptions& o
 
 /// CSV text for a table: the header, then one row per sample, numbers in the shortest form
 /// that reads back to the same double. Throws std::invalid_argument when the columns do not
-/// all have the same length or do not match the names.
+/// all have the same length or do not match the names, or a name would not read back as
+/// itself (a comma, quote or line end; surrounding blanks; a first name starting with '#').
 std::string formatCsvTable(const std::vector<std::string>& names,
                            const std::vector<std::vector<double>>& columns);
 
