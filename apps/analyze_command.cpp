@@ -15,6 +15,7 @@
 #include "figures/plot_option.hpp"
 #include "flemc/config/config.hpp"
 #include "flemc/logs/atomic_file.hpp"
+#include "flemc/logs/output_folder.hpp"
 #include "flemc/sim/robustness_analysis.hpp"
 #include "flemc/sim/robustness_report.hpp"
 
@@ -64,19 +65,19 @@ void runAnalyze(const AnalyzeOptions& options) {
   } catch (const std::invalid_argument& e) {
     throw CommandError(kExitUsageError, std::string("analyze: ") + e.what());
   }
+  OutputFolder out(options.out_dir, "analyze");  // the whole result appears at once, or none
+  const fs::path& staging = out.staging();
+  writeFileAtomically(staging / "analysis.yaml", robustnessYaml(report));
+  writeFileAtomically(staging / "margins.csv", marginsCsv(report.margins));
+  writeFileAtomically(staging / "stability_map.csv", stabilityMapCsv(map, config.analyze.map));
   const fs::path out_dir(options.out_dir);
-  writeFileAtomically(out_dir / "analysis.yaml", robustnessYaml(report));
-  writeFileAtomically(out_dir / "margins.csv", marginsCsv(report.margins));
-  writeFileAtomically(out_dir / "stability_map.csv", stabilityMapCsv(map, config.analyze.map));
   std::cout << "FL-EMC on " << config.vehicle.name << " at " << scenario.controller_rate_hz
             << " Hz, scenario " << scenario.name << " (rotor lag in the design: "
             << report.rotor_time_constant_s * 1e3 << " ms)\n"
             << robustnessTable(report) << marginsLine(report.margins, &report.uncertainty)
             << "\nwrote " << (out_dir / "analysis.yaml").string()
             << ", margins.csv, stability_map.csv\n";
-  if (options.plot) {
-    figures::plotOrFail([&] { return figures::writeAnalyzeFigures(out_dir); });
-  }
+  figures::plotAndPublish(out, options.plot, figures::writeAnalyzeFigures);
 }
 
 }  // namespace

@@ -1,16 +1,24 @@
 // flemc config --defaults | --check FILE
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "cli.hpp"
 #include "commands.hpp"
 #include "flemc/config/config.hpp"
+#include "flemc/planners/plan_request.hpp"
+#include "flemc/schema/rules.hpp"
 #include "flemc/schema/writer.hpp"
 #include "flemc/sim/robustness_analysis.hpp"
 #include "flemc/sim/robustness_report.hpp"
+#include "flemc/tune/controller_designs.hpp"
+#include "flemc/tune/tunable_controller.hpp"
+#include "simulation_setup.hpp"
 
 namespace flemc::cli {
 
@@ -64,12 +72,70 @@ std::string marginsSummary(const Config& config) {
   }
 }
 
+/// The up-front rules of the commands beyond the reader's: `flemc plan`'s request (waypoints,
+/// limits against the vehicle, allocation options) and the controllers `flemc simulate` builds
+/// for each scenario. A config that passes them fails later only for what running it shows.
+void checkCommandRules(const Config& config, const std::string& file) {
+  if (!config.plan.waypoints_m.empty()) {
+    try {
+      (void)planRequestFromConfig(config.plan, config.vehicle);
+    } catch (const std::invalid_argument& e) {
+      throw CommandError(kExitUsageError, file + ": " + e.what());
+    }
+  }
+  const SimulationConfig& sim = config.simulation;
+  for (const Scenario& scenario : sim.scenarios) {
+    // simulate's bound on a run, where the duration is known without planning.
+    std::optional<double> duration_s;
+    if (scenario.duration_s > 0.0) duration_s = scenario.duration_s;
+    else if (sim.hover) duration_s = sim.hover->duration_s;
+    else if (sim.figure_eight) duration_s = sim.figure_eight->duration_s;
+    if (duration_s) {
+      const double steps = std::round(*duration_s * scenario.controller_rate_hz);
+      if (steps > sim.max_log_rows)
+        throw CommandError(kExitUsageError,
+                           file + ": simulation: scenario " + scenario.name + " would run " +
+                               formatConfigNumber(steps) + " control steps, more than "
+                               "simulation.max_log_rows " + std::to_string(sim.max_log_rows));
+    }
+    for (const ControllerKind kind : config.simulation.controllers) {
+      try {
+        (void)makeController(kind, config, scenario);
+      } catch (const std::invalid_argument& e) {
+        throw CommandError(kExitUsageError, file + ": simulation: scenario " + scenario.name +
+                                                ", " + std::string(enumName(kind)) + ": " +
+                                                e.what());
+      }
+    }
+  }
+}
+
+/// `flemc tune`'s up-front rules, for a config that names training scenarios (one meant to be
+/// tuned): every tuned controller can be tuned and its parameters exist within their bounds.
+void checkTuneRules(const Config& config, const std::string& file) {
+  if (config.tune.training.empty()) return;
+  for (const ControllerKind kind : config.tune.controllers) {
+    const auto& chosen = kind == ControllerKind::kFlEmc ? config.tune.parameters.fl_emc
+                         : kind == ControllerKind::kSe3 ? config.tune.parameters.se3
+                                                        : config.tune.parameters.indi;
+    try {
+      const std::unique_ptr<TunableController> design = makeTunableController(kind, config);
+      (void)TunedParameters(*design, chosen);
+    } catch (const std::invalid_argument& e) {
+      throw CommandError(kExitUsageError, file + ": tune: " + std::string(enumName(kind)) + ": " +
+                                              e.what());
+    }
+  }
+}
+
 void runConfig(const ConfigOptions& options) {
   if (options.defaults) {
     std::cout << defaultConfigYaml();
     return;
   }
   const Config config = loadConfigFile(options.check_file);
+  checkCommandRules(config, options.check_file);
+  checkTuneRules(config, options.check_file);
   std::cout << configToYaml(config, options.check_file +
                                         ": OK\nresolved configuration (presets expanded):")
             << "\n"

@@ -15,6 +15,8 @@
 #include "figures/plot_option.hpp"
 #include "flemc/config/config.hpp"
 #include "flemc/logs/atomic_file.hpp"
+#include "flemc/logs/output_folder.hpp"
+#include "flemc/sim/closed_loop.hpp"
 #include "flemc/sim/simulation_log.hpp"
 #include "flemc/sim/simulation_report.hpp"
 #include "simulation_setup.hpp"
@@ -49,8 +51,20 @@ void runSimulate(const SimulateOptions& options) {
   const Config config = loadWithOverrides(options);
   const fs::path config_dir = fs::absolute(options.config_file).parent_path();
   const std::unique_ptr<FlatReference> reference = makeSimulationReference(config, config_dir);
-  const fs::path out_dir(options.out_dir);
   const SimulationConfig& sim = config.simulation;
+  OutputFolder out(options.out_dir, "simulate");  // locked before the work, published at the end
+  const fs::path& out_dir = out.staging();
+
+  // Every run is bounded before the first starts: its control steps are known from the duration.
+  for (const Scenario& scenario : sim.scenarios) {
+    const std::size_t rows = ClosedLoopSimulator(config.vehicle, scenario).logRowCount(*reference);
+    if (rows > static_cast<std::size_t>(sim.max_log_rows))
+      throw CommandError(kExitUsageError,
+                         options.config_file + ": simulate: scenario " + scenario.name + " would run " +
+                             std::to_string(rows) + " control steps (its log.csv rows), more than "
+                             "simulation.max_log_rows " + std::to_string(sim.max_log_rows) +
+                             ": shorten the duration or raise simulation.max_log_rows");
+  }
 
   const std::vector<SimulationRecord> records = flySimulationScenarios(
       config, *reference, sim.write_logs, [&](const SimulationRecord& record, SimulationLog* log) {
@@ -59,11 +73,21 @@ void runSimulate(const SimulateOptions& options) {
   writeFileAtomically(out_dir / "metrics.yaml", simulationMetricsYaml(records));
   writeFileAtomically(out_dir / "metrics.csv", simulationMetricsCsv(records));
   std::cout << simulationMetricsTable(records);
-  std::cout << "wrote " << (out_dir / "metrics.yaml").string() << ", metrics.csv";
+  std::cout << "wrote " << (fs::path(options.out_dir) / "metrics.yaml").string() << ", metrics.csv";
   if (sim.write_logs) std::cout << " and " << records.size() << " flight logs";
   std::cout << "\n";
-  if (options.plot) {
-    figures::plotOrFail([&] { return figures::writeSimulationFigures(out_dir, &config.vehicle); });
+  figures::plotAndPublish(out, options.plot, [&](const fs::path& dir) {
+    return figures::writeSimulationFigures(dir, &config.vehicle);
+  });
+  // A truth that became NaN is a failure of the run, not a result (the metrics and logs up to
+  // that moment are published for inspection).
+  for (const SimulationRecord& r : records) {
+    if (r.result.cause == DivergenceCause::kNonFiniteState)
+      throw CommandError(kExitRuntimeFailure,
+                         "simulate: scenario " + r.scenario + ", " + r.controller +
+                             ": the truth state became NaN or infinite at " +
+                             std::to_string(r.result.simulated_s) +
+                             " s (a vehicle the simulator cannot integrate at its step)");
   }
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -51,7 +52,7 @@ struct MetricsAccumulator {
     ++samples;
   }
   void writeTo(SimulationMetrics& m) const {
-    if (samples == 0) return;  // nothing measured (diverged before metrics_start_s): zeros
+    if (samples == 0) return;  // nothing measured (diverged at once): zeros
     const double n = static_cast<double>(samples);
     m.rms_position_error_m = std::sqrt(position_error2_sum / n);
     m.max_position_error_m = max_position_error;
@@ -91,16 +92,26 @@ ClosedLoopSimulator::ClosedLoopSimulator(const Vehicle& nominal_vehicle, const S
       sensors_(scenario.sensors, scenario.seed),
       steps_per_control_(scenario.physicsStepsPerControl()) {}
 
-int ClosedLoopSimulator::controlStepCount(const FlatReference& reference) const {
+double ClosedLoopSimulator::controlSteps(const FlatReference& reference) const {
   const double duration_s =
       scenario_.duration_s > 0.0 ? scenario_.duration_s : reference.duration_s();
   if (!(std::isfinite(duration_s) && duration_s >= 0.0))
     throw std::invalid_argument("simulation duration must be finite and >= 0");
-  return static_cast<int>(std::lround(duration_s * scenario_.controller_rate_hz));
+  return std::round(duration_s * scenario_.controller_rate_hz);
+}
+
+int ClosedLoopSimulator::controlStepCount(const FlatReference& reference) const {
+  const double steps = controlSteps(reference);
+  if (steps > static_cast<double>(std::numeric_limits<int>::max()))
+    throw std::invalid_argument("simulation of " + std::to_string(steps) +
+                                " control steps: more than a run can hold");
+  return static_cast<int>(steps);
 }
 
 std::size_t ClosedLoopSimulator::logRowCount(const FlatReference& reference) const {
-  return static_cast<std::size_t>(controlStepCount(reference));
+  // Saturated (not wrapped) for durations no run could reach, so callers can refuse them.
+  constexpr double kLargest = 1e18;
+  return static_cast<std::size_t>(std::min(controlSteps(reference), kLargest));
 }
 
 TruthState ClosedLoopSimulator::initialState(const FlatReference& reference) const {
@@ -146,7 +157,8 @@ SimulationResult ClosedLoopSimulator::run(Controller& controller, const FlatRefe
   };
 
   SimulationResult result;
-  MetricsAccumulator metrics;
+  MetricsAccumulator metrics;       // from scenario.metrics_start_s on
+  MetricsAccumulator before_start;  // before it: reported only when the run ends before it
   Vec3 wind_W = wind_.windW();  // the wind over the next physics step
   RotorWrench rotor_wrench = model.rotorWrench(x.rotor_speed_rad_s);  // at the state x
   sensors_.sample(0.0, x, rotor_wrench, model, wind_W);
@@ -173,6 +185,8 @@ SimulationResult ClosedLoopSimulator::run(Controller& controller, const FlatRefe
     const double torque_Nm = rotor_wrench.torque_B_Nm.norm();
     if (t_s + kSensorTimeTolerance_s >= scenario_.metrics_start_s)
       metrics.add(position_error_m, yaw_error_rad, R_WB(2, 2), torque_Nm, saturated);
+    else
+      before_start.add(position_error_m, yaw_error_rad, R_WB(2, 2), torque_Nm, saturated);
     if (log != nullptr) {
       SimulationLogRow row;  // every column is set below (no zeroing first)
       row[kLogT] = t_s;
@@ -233,7 +247,8 @@ SimulationResult ClosedLoopSimulator::run(Controller& controller, const FlatRefe
     }
   }
 
-  metrics.writeTo(result.metrics);
+  // A run that diverged before metrics_start_s is measured up to its divergence (not zeros).
+  (metrics.samples > 0 ? metrics : before_start).writeTo(result.metrics);
   result.metrics.diverged = result.cause != DivergenceCause::kNone;
   result.metrics.diverged_at_s = result.metrics.diverged ? result.simulated_s : 0.0;
   result.metrics.wall_time_s =

@@ -23,7 +23,8 @@
 
 namespace flemc {
 
-/// Summary metrics of one run, over the control instants from scenario.metrics_start_s on.
+/// Summary metrics of one run, over the control instants from scenario.metrics_start_s on (a run
+/// that diverges before metrics_start_s: over the instants up to its divergence).
 struct SimulationMetrics {
   double rms_position_error_m = 0.0;  ///< RMS of |p - r_ref|
   double max_position_error_m = 0.0;
@@ -67,7 +68,8 @@ class ClosedLoopSimulator {
   SimulationResult run(Controller& controller, const FlatReference& reference,
                        SimulationLog* log = nullptr);
 
-  /// Rows a log needs for this scenario and reference (reserve this many before run()).
+  /// Rows a log needs for this scenario and reference (reserve this many before run()); the
+  /// control steps of the run.
   std::size_t logRowCount(const FlatReference& reference) const;
   /// The initial truth state of a run on this reference (reference at t = 0 + initial error,
   /// rotors at the speeds that produce the reference's thrust and torque on the truth).
@@ -77,7 +79,8 @@ class ClosedLoopSimulator {
   const Scenario& scenario() const { return scenario_; }
 
  private:
-  int controlStepCount(const FlatReference& reference) const;
+  double controlSteps(const FlatReference& reference) const;  // rounded, unbounded
+  int controlStepCount(const FlatReference& reference) const;  // throws beyond int
 
   Scenario scenario_;
   TruthStepper stepper_;
