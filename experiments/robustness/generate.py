@@ -2,7 +2,7 @@
 """Writes the robustness grid's configs to OUT_DIR: plan_<preset>.yaml (the planned reference)
 and <preset>_<reference>.yaml (the simulate configs, one per preset and reference).
 
-Every config holds the whole uncertainty grid as scenarios, each run with FL-EMC and SE(3) at
+Every config holds the whole uncertainty grid as scenarios, each run with FL-EMC, SE(3) and INDI at
 their default gains: truth mass and inertia x0.70 .. x1.30, rotor lag x0.5 / x1 / x2, mean wind
 0 / 5 / 10 m/s with turbulence, and a latency the controller is not told about (0 or 10 ms on the
 position and attitude samples, as from a motion-capture link). JSON is valid YAML, so the
@@ -76,7 +76,7 @@ def scenarios():
 
 
 def config(preset, reference, plan_dir):
-    simulation = {"controllers": ["fl_emc", "se3"], "write_logs": False,
+    simulation = {"controllers": ["fl_emc", "se3", "indi"], "write_logs": False,
                   "scenarios": list(scenarios())}
     if reference == "hover":
         simulation["hover"] = HOVER

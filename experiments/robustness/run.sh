@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The robustness grid: every preset x truth mass and inertia x rotor lag x wind x unstated
-# latency, on a planned path, a fast figure-eight and a hover, FL-EMC and SE(3) at their default
+# latency, on a planned path, a fast figure-eight and a hover, FL-EMC, SE(3) and INDI at their default
 # gains (generate.py says what each axis holds). Measured, not tuned to.
 #   experiments/robustness/run.sh [OUT_DIR [GAINS_FILE]]   (default out/robustness)
 # GAINS_FILE (a gains.yaml, or any file with a controller section's keys) replaces the default

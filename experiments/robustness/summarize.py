@@ -52,33 +52,38 @@ def read_metrics(path):
     return runs
 
 
+CONTROLLER_LABELS = {"fl_emc": "FL-EMC", "se3": "SE(3)", "indi": "INDI"}
+
+
 def cells(out_dir):
     for preset in generate.PRESETS:
         for reference in generate.REFERENCES:
             path = os.path.join(out_dir, "%s_%s" % (preset, reference), "metrics.csv")
             runs = read_metrics(path)
+            flown = sorted({controller for (_, controller) in runs},
+                           key=list(CONTROLLER_LABELS).index)
             for s in generate.scenarios():
                 name = s["name"]
-                fl, se3 = runs[(name, "fl_emc")], runs[(name, "se3")]
-                yield {
+                cell = {
                     "preset": preset, "reference": reference, "scenario": name,
                     "mass_inertia_scale": s["mismatch"]["mass_scale"],
                     "lag_scale": s["mismatch"]["motor_time_constant_scale"],
                     "wind_m_s": s.get("wind", {}).get("mean", [0.0])[0],
                     "unstated_latency_s": s["sensors"]["position"]["latency"],
-                    "fl_emc_rms_m": float(fl["rms_position_error_m"]),
-                    "se3_rms_m": float(se3["rms_position_error_m"]),
-                    "fl_emc_diverged": fl["diverged"] == "true",
-                    "se3_diverged": se3["diverged"] == "true",
-                    "fl_emc_saturation": float(fl["saturation_fraction"]),
-                    "se3_saturation": float(se3["saturation_fraction"]),
                 }
+                for controller in flown:
+                    run = runs[(name, controller)]
+                    cell[controller + "_rms_m"] = float(run["rms_position_error_m"])
+                    cell[controller + "_diverged"] = run["diverged"] == "true"
+                    cell[controller + "_saturation"] = float(run["saturation_fraction"])
+                yield cell
 
 
-def ratio(cell):
-    if cell["fl_emc_diverged"] or cell["se3_diverged"]:
+def ratio(cell, a="fl_emc", b="se3"):
+    """a's RMS over b's where both hold, else None."""
+    if cell[a + "_diverged"] or cell[b + "_diverged"]:
         return None
-    return cell["fl_emc_rms_m"] / cell["se3_rms_m"] if cell["se3_rms_m"] > 0 else None
+    return cell[a + "_rms_m"] / cell[b + "_rms_m"] if cell[b + "_rms_m"] > 0 else None
 
 
 def percentile(values, q):
@@ -90,16 +95,15 @@ def percentile(values, q):
     return values[lo] + (values[hi] - values[lo]) * (k - lo)
 
 
-def stats(group):
+def stats(group, a, b):
     n = len(group)
-    fl_holds = sum(not c["fl_emc_diverged"] for c in group)
-    se3_holds = sum(not c["se3_diverged"] for c in group)
-    only_fl_diverges = sum(c["fl_emc_diverged"] and not c["se3_diverged"] for c in group)
-    ratios = [r for r in map(ratio, group) if r is not None]
+    ratios = [r for r in (ratio(c, a, b) for c in group) if r is not None]
     return {
-        "cells": n, "fl_holds": fl_holds, "se3_holds": se3_holds,
-        "only_fl_diverges": only_fl_diverges,
-        "only_se3_diverges": sum(c["se3_diverged"] and not c["fl_emc_diverged"] for c in group),
+        "cells": n,
+        "a_holds": sum(not c[a + "_diverged"] for c in group),
+        "b_holds": sum(not c[b + "_diverged"] for c in group),
+        "only_a_diverges": sum(c[a + "_diverged"] and not c[b + "_diverged"] for c in group),
+        "only_b_diverges": sum(c[b + "_diverged"] and not c[a + "_diverged"] for c in group),
         "both_hold": len(ratios),
         "ratio_le_target": sum(r <= RATIO_TARGET for r in ratios),
         "ratio_le_1": sum(r <= 1.0 for r in ratios),
@@ -112,23 +116,26 @@ def pct(k, n):
     return "%d/%d (%.0f %%)" % (k, n, 100.0 * k / n) if n else "0/0"
 
 
-def summary_rows(all_cells):
+def summary_rows(all_cells, a="fl_emc", b="se3", per_reference=True):
     groups = [("all", all_cells)]
     for preset in generate.PRESETS:
         groups.append((preset, [c for c in all_cells if c["preset"] == preset]))
+        if not per_reference:
+            continue
         for reference in generate.REFERENCES:
             groups.append(("%s %s" % (preset, reference),
                            [c for c in all_cells
                             if c["preset"] == preset and c["reference"] == reference]))
-    lines = ["| cells | n | FL-EMC holds | SE(3) holds | only FL-EMC diverges | "
-             "only SE(3) diverges | ratio <= %.1f | ratio <= 1 | median ratio | p90 ratio | "
-             "max ratio |" % RATIO_TARGET,
+    la, lb = CONTROLLER_LABELS[a], CONTROLLER_LABELS[b]
+    lines = ["| cells | n | %s holds | %s holds | only %s diverges | only %s diverges | "
+             "ratio <= %.1f | ratio <= 1 | median ratio | p90 ratio | max ratio |"
+             % (la, lb, la, lb, RATIO_TARGET),
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for label, group in groups:
-        s = stats(group)
+        s = stats(group, a, b)
         lines.append("| %s | %d | %s | %s | %d | %d | %s | %s | %.3g | %.3g | %.3g |" % (
-            label, s["cells"], pct(s["fl_holds"], s["cells"]), pct(s["se3_holds"], s["cells"]),
-            s["only_fl_diverges"], s["only_se3_diverges"],
+            label, s["cells"], pct(s["a_holds"], s["cells"]), pct(s["b_holds"], s["cells"]),
+            s["only_a_diverges"], s["only_b_diverges"],
             pct(s["ratio_le_target"], s["both_hold"]), pct(s["ratio_le_1"], s["both_hold"]),
             s["ratio_median"], s["ratio_p90"], s["ratio_max"]))
     return lines
@@ -212,14 +219,19 @@ def main():
     all_cells = list(cells(out_dir))
     keys = list(all_cells[0].keys())
     with open(os.path.join(out_dir, "cells.csv.tmp"), "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=keys + ["ratio"])
+        writer = csv.DictWriter(f, fieldnames=keys + ["ratio_fl_emc_se3"])
         writer.writeheader()
         for c in all_cells:
             r = ratio(c)
-            writer.writerow({**c, "ratio": "" if r is None else "%.6g" % r})
+            writer.writerow({**c, "ratio_fl_emc_se3": "" if r is None else "%.6g" % r})
     os.replace(os.path.join(out_dir, "cells.csv.tmp"), os.path.join(out_dir, "cells.csv"))
-    lines = ["## Shares (ratio = FL-EMC RMS / SE(3) RMS where both hold)", ""]
+    lines = ["## FL-EMC vs SE(3) (ratio = FL-EMC RMS / SE(3) RMS where both hold)", ""]
     lines += summary_rows(all_cells)
+    if "indi_diverged" in all_cells[0]:
+        lines += ["", "## INDI vs SE(3)", ""]
+        lines += summary_rows(all_cells, "indi", "se3", per_reference=False)
+        lines += ["", "## FL-EMC vs INDI", ""]
+        lines += summary_rows(all_cells, "fl_emc", "indi", per_reference=False)
     lines += ["", "## Cells that break the targets (FL-EMC diverging alone first)", ""]
     lines += worst_cells(all_cells)
     text = "\n".join(lines) + "\n"
