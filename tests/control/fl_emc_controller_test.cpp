@@ -268,6 +268,38 @@ TEST(FlEmcStabilityCheck, ConditionsFromAScenario) {
   EXPECT_FALSE(checkFlEmcStability(FlEmcDesign(jerk, 500.0, vehicleRotorTimeConstant(v)), c).stable());
 }
 
+TEST(FlEmcOptions, UnsetControlBandwidthsAreDerivedFromTheRotorLag) {
+  // min(0.8 Hz, 1 / (2 pi tau) / 4): the crazyflie's 72 ms gives 0.5526 Hz, the hummingbird's
+  // 18.75 ms the 0.8 Hz cap, instantaneous rotors the cap.
+  EXPECT_NEAR(derivedControlBandwidth(0.072), 1.0 / (2.0 * std::numbers::pi * 0.072) / 4.0, 1e-15);
+  EXPECT_DOUBLE_EQ(derivedControlBandwidth(0.01875), kMaxDerivedControlBandwidth_hz);
+  EXPECT_DOUBLE_EQ(derivedControlBandwidth(0.0), kMaxDerivedControlBandwidth_hz);
+  const double T = 0.002;
+  const FlEmcDesign slow_rotors(FlEmcOptions{}, 1.0 / T, 0.072);
+  ASSERT_TRUE(slow_rotors.options().horizontal.control.bandwidth_hz.has_value());
+  EXPECT_DOUBLE_EQ(*slow_rotors.options().vertical.control.bandwidth_hz,
+                   derivedControlBandwidth(0.072));
+  EXPECT_DOUBLE_EQ(slow_rotors.group(ChannelGroup::kHorizontal).controlEigenvalues()[0],
+                   eigenvalueFromBandwidth(derivedControlBandwidth(0.072), T));
+  // An explicit bandwidth is kept; the yaw default is explicit.
+  FlEmcOptions explicit_gains;
+  explicit_gains.horizontal.control.bandwidth_hz = 1.1;
+  const FlEmcDesign kept(explicit_gains, 1.0 / T, 0.072);
+  EXPECT_DOUBLE_EQ(*kept.options().horizontal.control.bandwidth_hz, 1.1);
+  EXPECT_DOUBLE_EQ(*kept.options().yaw.control.bandwidth_hz, 2.0);
+  // Predictor bandwidths are not derived: unset is refused, naming the key.
+  FlEmcOptions no_predictor;
+  no_predictor.vertical.predictor.bandwidth_hz.reset();
+  try {
+    (void)FlEmcDesign(no_predictor, 1.0 / T, 0.072);
+    ADD_FAILURE() << "an unset predictor bandwidth was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("controller.fl_emc.vertical.predictor.bandwidth"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(FlEmcOptions, BandwidthsSpreadAndExplicitEigenvaluesMapToThePlacedOnes) {
   const double T = 0.002;
   PoleSet poles{2.0, 1.5, {}};
@@ -287,7 +319,7 @@ TEST(FlEmcOptions, BandwidthsSpreadAndExplicitEigenvaluesMapToThePlacedOnes) {
   EXPECT_DOUBLE_EQ(yaw[2], 0.7);
   const auto vertical = design.group(ChannelGroup::kVertical).predictorEigenvalues();
   EXPECT_DOUBLE_EQ(vertical[0],
-                   eigenvalueFromBandwidth(options.vertical.predictor.bandwidth_hz, T));
+                   eigenvalueFromBandwidth(*options.vertical.predictor.bandwidth_hz, T));
 }
 
 void expectOptionsError(const FlEmcOptions& options, const std::string& key,

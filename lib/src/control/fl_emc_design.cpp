@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace flemc {
 namespace {
@@ -71,16 +73,6 @@ EmcChannelDesign makeGroup(const ChannelGroupOptions& group, int chain_order,
                           std::span(predictor.data(), num_states));
 }
 
-double rotorTimeConstantOf(const FlEmcOptions& options, double vehicle_rotor_time_constant_s) {
-  const double tau = options.rotor_time_constant_s.value_or(vehicle_rotor_time_constant_s);
-  if (!(tau >= 0.0) || !std::isfinite(tau)) {
-    throw std::invalid_argument(
-        "controller.fl_emc.rotor_time_constant: the rotor lag must be non-negative, got " +
-        std::to_string(tau) + " s");
-  }
-  return tau;
-}
-
 int steps(double latency_s, double step_s) {
   return static_cast<int>(std::lround(latency_s / step_s));
 }
@@ -122,11 +114,46 @@ double vehicleRotorTimeConstant(const Vehicle& vehicle) {
   return 0.5 * (vehicle.motor_time_constant_up_s + vehicle.motor_time_constant_down_s);
 }
 
+double derivedControlBandwidth(double rotor_time_constant_s) {
+  if (!(rotor_time_constant_s > 0.0)) return kMaxDerivedControlBandwidth_hz;
+  const double lag_bandwidth_hz = 1.0 / (2.0 * std::numbers::pi * rotor_time_constant_s);
+  return std::min(kMaxDerivedControlBandwidth_hz, lag_bandwidth_hz / kLagToControlBandwidthRatio);
+}
+
+double designRotorTimeConstant(const FlEmcOptions& options, double vehicle_rotor_time_constant_s) {
+  const double tau = options.rotor_time_constant_s.value_or(vehicle_rotor_time_constant_s);
+  if (!(tau >= 0.0) || !std::isfinite(tau)) {
+    throw std::invalid_argument(
+        "controller.fl_emc.rotor_time_constant: the rotor lag must be non-negative, got " +
+        std::to_string(tau) + " s");
+  }
+  return tau;
+}
+
+FlEmcOptions resolvedFlEmcOptions(const FlEmcOptions& options,
+                                  double vehicle_rotor_time_constant_s) {
+  FlEmcOptions o = options;
+  const double control_hz =
+      derivedControlBandwidth(designRotorTimeConstant(options, vehicle_rotor_time_constant_s));
+  const std::pair<const char*, ChannelGroupOptions*> groups[] = {
+      {"horizontal", &o.horizontal}, {"vertical", &o.vertical}, {"yaw", &o.yaw}};
+  for (const auto& [name, group] : groups) {
+    if (!group->control.bandwidth_hz) group->control.bandwidth_hz = control_hz;
+    if (!group->predictor.bandwidth_hz && group->predictor.complementary_eigenvalues.empty()) {
+      throw std::invalid_argument(std::string("controller.fl_emc.") + name +
+                                  ".predictor.bandwidth: must be set (only control bandwidths "
+                                  "are derived from the vehicle)");
+    }
+  }
+  return o;
+}
+
 FlEmcDesign::FlEmcDesign(const FlEmcOptions& options, double control_rate_hz,
                          double vehicle_rotor_time_constant_s)
-    : options_(validated(options, control_rate_hz)),
+    : options_(validated(resolvedFlEmcOptions(options, vehicle_rotor_time_constant_s),
+                         control_rate_hz)),
       step_s_(1.0 / control_rate_hz),
-      rotor_time_constant_s_(rotorTimeConstantOf(options_, vehicle_rotor_time_constant_s)),
+      rotor_time_constant_s_(designRotorTimeConstant(options_, vehicle_rotor_time_constant_s)),
       delays_(latencyDelays(options_.measurement_latency, step_s_)),
       groups_{makeGroup(options_.horizontal, kMaxChainOrder,
                         measuredDerivatives(options_.position_measurements),

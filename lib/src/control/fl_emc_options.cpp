@@ -33,7 +33,8 @@ std::array<double, kMaxEmcStates> PoleSet::eigenvalues(int count, double step_s)
     if (!complementary_eigenvalues.empty()) {
       lambda[k] = 1.0 - complementary_eigenvalues[k];
     } else {
-      const double f_k = bandwidth_hz * std::pow(spread, k - 0.5 * (count - 1));
+      assert(bandwidth_hz.has_value());
+      const double f_k = *bandwidth_hz * std::pow(spread, k - 0.5 * (count - 1));
       lambda[k] = eigenvalueFromBandwidth(f_k, step_s);
     }
   }

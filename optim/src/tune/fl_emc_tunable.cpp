@@ -54,7 +54,8 @@ const PoleSet& loopOf(const FlEmcOptions& o, std::size_t group, std::size_t loop
 }  // namespace
 
 FlEmcTunable::FlEmcTunable(const FlEmcOptions& options, const Vehicle& vehicle)
-    : options_(options), vehicle_(vehicle) {
+    : options_(resolvedFlEmcOptions(options, vehicleRotorTimeConstant(vehicle))),
+      vehicle_(vehicle) {
   options_.validate();
   for (std::size_t g = 0; g < kGroups.size(); ++g) {
     for (std::size_t l = 0; l < kLoops.size(); ++l) {
@@ -63,7 +64,7 @@ FlEmcTunable::FlEmcTunable(const FlEmcOptions& options, const Vehicle& vehicle)
       parameters_.push_back({key + ".bandwidth",
                              std::string("bandwidth of the ") + kGroups[g].name + " " +
                                  kLoops[l].name + " poles [Hz]",
-                             poles.bandwidth_hz, kLoops[l].min_hz, kLoops[l].max_hz,
+                             *poles.bandwidth_hz, kLoops[l].min_hz, kLoops[l].max_hz,
                              ParameterScale::kLog, true});
       parameters_.push_back({key + ".spread",
                              std::string("ratio of neighbouring ") + kGroups[g].name + " " +

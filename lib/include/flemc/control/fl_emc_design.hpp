@@ -39,9 +39,29 @@ OutputDelays outputDelaySteps(double position_latency_s, double attitude_latency
 /// up and down motor time constants [s].
 double vehicleRotorTimeConstant(const Vehicle& vehicle);
 
+/// Derived control bandwidth [Hz] for a rotor lag tau [s]: min(kMaxDerivedControlBandwidth_hz,
+/// f_lag / kLagToControlBandwidthRatio) with f_lag = 1 / (2 pi tau) (tau = 0: the maximum). A
+/// slower rotor gets a slower position loop; measured on the robustness grid, the crazyflie's
+/// 72 ms lag needs about 0.55 Hz to never diverge where SE(3) holds, and the 19 ms of the
+/// hummingbird and the iris hold every cell at 0.8 Hz (experiments/robustness).
+inline constexpr double kMaxDerivedControlBandwidth_hz = 0.8;
+inline constexpr double kLagToControlBandwidthRatio = 4.0;
+double derivedControlBandwidth(double rotor_time_constant_s);
+
+/// The rotor lag of the design: options.rotor_time_constant_s, else the vehicle's (>= 0, else
+/// std::invalid_argument naming the key).
+double designRotorTimeConstant(const FlEmcOptions& options, double vehicle_rotor_time_constant_s);
+
+/// The options with every unset bandwidth filled in: control loops with
+/// derivedControlBandwidth(the design's rotor lag). An unset predictor bandwidth is refused
+/// (std::invalid_argument naming the key).
+FlEmcOptions resolvedFlEmcOptions(const FlEmcOptions& options,
+                                  double vehicle_rotor_time_constant_s);
+
 class FlEmcDesign {
  public:
-  /// Validates the options (ConfigError naming the key), control_rate_hz > 0 and the latencies
+  /// Resolves the options (resolvedFlEmcOptions: options() holds the bandwidths used), validates
+  /// them (ConfigError naming the key), control_rate_hz > 0 and the latencies
   /// within kMaxCompensatedDelay steps (std::invalid_argument naming the key), then places K and
   /// L for every group, with the latencies' delays in the channel specs and, when the rotor lag
   /// (options.rotor_time_constant_s, else vehicle_rotor_time_constant_s) is positive, a lag

@@ -54,13 +54,17 @@ MeasuredDerivatives measuredDerivatives(YawMeasurementSet set);
 ///   f_k = bandwidth * spread^(k - (count - 1) / 2)       (geometric, centred on `bandwidth`)
 /// and the eigenvalue lambda_k = exp(-2 pi f_k T), i.e. gamma_k = 1 - lambda_k ~ 2 pi f_k T.
 struct PoleSet {
-  double bandwidth_hz = 1.0;
+  /// Unset: derived for the vehicle (a control loop only: fl_emc_design.hpp,
+  /// derivedControlBandwidth).
+  std::optional<double> bandwidth_hz = 1.0;
   double spread = 1.0;
   std::vector<double> complementary_eigenvalues;
 
   template <class V>
   void visit(V& v) {
-    v.field("bandwidth", bandwidth_hz, "pole bandwidth f [Hz]: lambda = exp(-2 pi f T)",
+    v.field("bandwidth", bandwidth_hz,
+            "pole bandwidth f [Hz]: lambda = exp(-2 pi f T); unset (control loops only): derived "
+            "from the rotor lag, min(0.8 Hz, 1 / (2 pi tau) / 4)",
             Positive{});
     v.field("spread", spread,
             "ratio of neighbouring poles' bandwidths, geometric about bandwidth; 1 = equal",
@@ -70,7 +74,8 @@ struct PoleSet {
             Above{0.0}, Below{2.0});
   }
 
-  /// lambda_0..lambda_{count-1} for control step step_s (count <= kMaxEmcStates).
+  /// lambda_0..lambda_{count-1} for control step step_s (count <= kMaxEmcStates); the bandwidth
+  /// must be set (resolvedFlEmcOptions), or explicit eigenvalues given.
   std::array<double, kMaxEmcStates> eigenvalues(int count, double step_s) const;
 
   bool operator==(const PoleSet&) const = default;
@@ -114,13 +119,14 @@ struct MeasurementLatency {
 };
 
 /// Defaults: the rotor lag is in the embedded models (the vehicle's, see rotor_time_constant_s),
-/// so the bandwidths need not sit far below it; they are chosen on the robustness grid
-/// (experiments/robustness: three presets, truth mass and inertia x0.7..x1.3, rotor lag x0.5..x2,
-/// wind up to 10 m/s, 10 ms of unstated latency): control 0.8 Hz, predictor 5 Hz for x/y/z (1.2 Hz
-/// control tracks closer but holds fewer cells), 2 and 6 Hz for yaw.
+/// and the x/y/z control bandwidths are derived from it (unset: derivedControlBandwidth, 0.8 Hz
+/// for rotors faster than 50 ms, slower for slower rotors); predictor 5 Hz for x/y/z, 2 and
+/// 6 Hz for yaw. Chosen on the robustness grid (experiments/robustness: three presets, truth
+/// mass and inertia x0.7..x1.3, rotor lag x0.5..x2, wind up to 10 m/s, 10 ms of unstated
+/// latency).
 struct FlEmcOptions {
-  ChannelGroupOptions horizontal{PoleSet{0.8, 1.0, {}}, PoleSet{5.0, 1.0, {}}};
-  ChannelGroupOptions vertical{PoleSet{0.8, 1.0, {}}, PoleSet{5.0, 1.0, {}}};
+  ChannelGroupOptions horizontal{PoleSet{std::nullopt, 1.0, {}}, PoleSet{5.0, 1.0, {}}};
+  ChannelGroupOptions vertical{PoleSet{std::nullopt, 1.0, {}}, PoleSet{5.0, 1.0, {}}};
   ChannelGroupOptions yaw{PoleSet{2.0, 1.0, {}}, PoleSet{6.0, 1.0, {}}};
   int disturbance_order = 1;  ///< 1: random walk, 2: random drift
   bool cancel_known_terms = true;
