@@ -44,8 +44,8 @@ std::vector<Figure> analyzeFigures(const fs::path& dir) {
   const std::string file = gnuplotString(table.file_name);
   f.script =
       "set title " +
-      gnuplotText("Worst per-step spectral radius of the FL-EMC loops (black line: radius 1, "
-                  "the stability boundary)") +
+      gnuplotText("Worst per-step spectral radius of the FL-EMC loops (blue: stable, red: "
+                  "unstable; the colour turns at radius 1)") +
       "\nset xlabel " + gnuplotText(x_name) + "\nset ylabel " + gnuplotText(y_name) +
       "\nset datafile separator ','\n"
       "set palette defined (0.98 '#08306b', 0.999 '#c6dbef', 1.0 '#fcbba1', 1.02 '#67000d')\n"
