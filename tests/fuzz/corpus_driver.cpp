@@ -54,7 +54,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "corpus driver: no inputs\n");
     return 2;
   }
-#if !defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer reserves terabytes of address space: an address-space cap would stop it.
+  (void)max_memory_mb;
+#else
   if (max_memory_mb > 0) {
     const rlim_t bytes = static_cast<rlim_t>(max_memory_mb) << 20;
     const rlimit cap{bytes, bytes};
