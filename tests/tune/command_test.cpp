@@ -11,7 +11,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -163,10 +162,12 @@ TEST_F(TuneCommand, ResumeRefusesAChangedConfigNamingTheFirstKeyThatDiffers) {
   RunResult r = tune(weights, "--resume '" + out.string() + "'");
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("at tune.cost.position (stored 10.0, now 20.0)"), std::string::npos) << r.err;
-  const fs::path vehicle = write(
-      "vehicle.yaml",
-      std::regex_replace(tuneConfig("[fl_emc]", 12), std::regex("vehicle: hummingbird"),
-                         "vehicle: {preset: hummingbird, mass: 0.7}"));
+  std::string heavier = tuneConfig("[fl_emc]", 12);
+  const std::string preset_line = "vehicle: hummingbird";
+  ASSERT_NE(heavier.find(preset_line), std::string::npos);
+  heavier.replace(heavier.find(preset_line), preset_line.size(),
+                  "vehicle: {preset: hummingbird, mass: 0.7}");
+  const fs::path vehicle = write("vehicle.yaml", heavier);
   r = tune(vehicle, "--resume '" + out.string() + "'");
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("at vehicle.mass"), std::string::npos) << r.err;
