@@ -47,7 +47,8 @@ EmcMatrix randomMatrix(int n, std::mt19937& rng) {
 TEST(PlaceStateFeedback, RandomSystemsGetTheRequestedEigenvalues) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const std::array wanted{0.9, -0.4, 0.55, 0.1, -0.8, 0.3};
+  const std::array wanted{0.9, -0.4, 0.55, 0.1, -0.8, 0.3, 0.7};
+  static_assert(wanted.size() == kMaxEmcStates, "one wanted eigenvalue per possible state");
   for (int n = 1; n <= kMaxEmcStates; ++n) {
     const EmcMatrix A = randomMatrix(n, rng);
     EmcVector B(n);
@@ -61,7 +62,8 @@ TEST(PlaceStateFeedback, RandomSystemsGetTheRequestedEigenvalues) {
 TEST(PlaceOutputInjection, RandomSystemsGetTheRequestedEigenvalues) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const std::array wanted{0.2, 0.7, -0.6, 0.45, 0.95, -0.1};
+  const std::array wanted{0.2, 0.7, -0.6, 0.45, 0.95, -0.1, 0.35};
+  static_assert(wanted.size() == kMaxEmcStates, "one wanted eigenvalue per possible state");
   for (int n = 1; n <= kMaxEmcStates; ++n) {
     const EmcMatrix A = randomMatrix(n, rng);
     EmcRow C(n);
