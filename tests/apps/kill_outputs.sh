@@ -61,8 +61,14 @@ run() {  # $1 command, $2 A|B, $3 output folder: flemc's exit code
   "$flemc" "$1" "$work/configs/$1_$2.yaml" -o "$3" >/dev/null 2>&1
 }
 
-# Lines that carry a measured time differ between two runs of one config.
-normalized() { grep -v -E 'time|wall' "$1" || true; }
+# A file without what differs between identical runs: lines naming a time (YAML), and the last
+# column of metrics.csv (wall_time_s).
+normalized() {
+  case "$1" in
+    *metrics.csv) sed -E 's/,[^,]*$//' "$1" ;;
+    *) grep -v -E 'time|wall' "$1" || true ;;
+  esac
+}
 
 files_of() { (cd "$1" && find . -type f ! -name .flemc-output | sort); }
 

@@ -57,7 +57,6 @@ IndiController::IndiController(const IndiOptions& options, const Vehicle& vehicl
                                double control_rate_hz)
     : options_(validated(options, control_rate_hz)),
       vehicle_(vehicle),
-      step_s_(1.0 / control_rate_hz),
       allocation_(vehicle.allocationMatrix()),
       flat_map_(vehicle.mass_kg, vehicle.inertia_kgm2),
       mixer_(vehicle, MixerPriority::kThrustFirst),

@@ -142,7 +142,6 @@ class IndiController final : public Controller {
  private:
   IndiOptions options_;
   Vehicle vehicle_;
-  double step_s_;
   Mat4 allocation_;
   FlatMap flat_map_;
   Mixer mixer_;
