@@ -8,7 +8,11 @@ their default gains: truth mass and inertia x0.70 .. x1.30, rotor lag x0.5 / x1 
 position and attitude samples, as from a motion-capture link). JSON is valid YAML, so the
 configs are written with the standard library only.
 
-    generate.py OUT_DIR PLAN_TRAJECTORY_DIR
+With --held-out it writes a second grid whose every axis value, seed, figure-eight and planned path
+differ from the first (mass and inertia x0.78 .. x1.22, lag x0.75 / x1.5, wind 3 / 8 m/s, latency
+5 / 15 ms): the check that a default chosen while looking at the first grid holds beside it.
+
+    generate.py [--held-out] OUT_DIR PLAN_TRAJECTORY_DIR
 PLAN_TRAJECTORY_DIR/<preset>/trajectory.yaml: where run.sh writes `flemc plan OUT_DIR/plan_<preset>.yaml`.
 """
 import json
@@ -30,6 +34,21 @@ HOVER = {"position": [0.0, 0.0, 1.5], "yaw": 0.0, "duration": 15.0}
 FIGURE_EIGHT = {"center": [0.0, 0.0, 1.5], "amplitude": [2.5, 1.2, 0.0], "period": 5.0,
                 "duration": 15.0}
 REFERENCES = ["plan", "figure_eight", "hover"]
+# The held-out grid: no value shared with the one above.
+HELD_OUT = {
+    "mass_inertia_scales": [0.78, 0.92, 1.08, 1.22],
+    "lag_scales": [0.75, 1.5],
+    "wind_speeds_m_s": [3.0, 8.0],
+    "unstated_latencies_s": [0.005, 0.015],
+    "first_seed": 1001,
+    "hover": {"position": [1.0, -0.5, 2.0], "yaw": 0.7, "duration": 15.0},
+    # 4.0 m/s peak speed, faster turns in y (period 4 s).
+    "figure_eight": {"center": [0.5, 0.0, 2.0], "amplitude": [2.0, 0.9, 0.0], "period": 4.0,
+                     "duration": 15.0},
+    "waypoints": [[0.0, 0.0, 1.5], [3.0, -1.0, 2.0], [5.0, 1.0, 1.5], [2.0, 3.0, 2.5],
+                  [-1.0, 2.0, 1.5], [0.0, 0.0, 1.5]],
+    "yaw": {"mode": "waypoints", "values": [0.0, -0.5, 0.5, 1.5, 2.5, 3.0]},
+}
 # The planned reference: the demo's waypoints and limits (data/configs/demo.yaml), per preset.
 PLAN = {
     "waypoints": [[0.0, 0.0, 1.0], [2.0, 1.0, 1.5], [4.0, 0.0, 1.2], [4.0, 3.0, 2.0],
@@ -47,12 +66,20 @@ def scenario_name(mass, lag, wind, latency):
                                                round(latency * 1000))
 
 
-def scenarios():
-    seed = 0
-    for mass in MASS_INERTIA_SCALES:
-        for lag in LAG_SCALES:
-            for wind in WIND_SPEEDS_M_S:
-                for latency in UNSTATED_LATENCIES_S:
+def axes(held_out):
+    if held_out:
+        return (HELD_OUT["mass_inertia_scales"], HELD_OUT["lag_scales"],
+                HELD_OUT["wind_speeds_m_s"], HELD_OUT["unstated_latencies_s"],
+                HELD_OUT["first_seed"] - 1)
+    return MASS_INERTIA_SCALES, LAG_SCALES, WIND_SPEEDS_M_S, UNSTATED_LATENCIES_S, 0
+
+
+def scenarios(held_out):
+    masses, lags, winds, latencies, seed = axes(held_out)
+    for mass in masses:
+        for lag in lags:
+            for wind in winds:
+                for latency in latencies:
                     seed += 1
                     sensors = {key: {"noise": sigma} for key, sigma in NOISE.items()}
                     sensors["position"]["latency"] = latency
@@ -75,13 +102,19 @@ def scenarios():
                     yield entry
 
 
-def config(preset, reference, plan_dir):
+def plan(held_out):
+    if not held_out:
+        return PLAN
+    return dict(PLAN, waypoints=HELD_OUT["waypoints"], yaw=HELD_OUT["yaw"])
+
+
+def config(preset, reference, plan_dir, held_out):
     simulation = {"controllers": ["fl_emc", "se3", "indi"], "write_logs": False,
-                  "scenarios": list(scenarios())}
+                  "scenarios": list(scenarios(held_out))}
     if reference == "hover":
-        simulation["hover"] = HOVER
+        simulation["hover"] = HELD_OUT["hover"] if held_out else HOVER
     elif reference == "figure_eight":
-        simulation["figure_eight"] = FIGURE_EIGHT
+        simulation["figure_eight"] = HELD_OUT["figure_eight"] if held_out else FIGURE_EIGHT
     else:
         simulation["trajectory"] = os.path.abspath(
             os.path.join(plan_dir, preset, "trajectory.yaml"))
@@ -97,15 +130,19 @@ def write(path, document):
 
 
 def main():
-    if len(sys.argv) != 3:
+    args = sys.argv[1:]
+    held_out = bool(args) and args[0] == "--held-out"
+    if held_out:
+        args = args[1:]
+    if len(args) != 2:
         sys.exit(__doc__)
-    out_dir, plan_dir = sys.argv[1], sys.argv[2]
+    out_dir, plan_dir = args
     os.makedirs(out_dir, exist_ok=True)
     for preset in PRESETS:
-        write(os.path.join(out_dir, "plan_%s.yaml" % preset), {"vehicle": preset, "plan": PLAN})
+        write(os.path.join(out_dir, "plan_%s.yaml" % preset), {"vehicle": preset, "plan": plan(held_out)})
         for reference in REFERENCES:
             write(os.path.join(out_dir, "%s_%s.yaml" % (preset, reference)),
-                  config(preset, reference, plan_dir))
+                  config(preset, reference, plan_dir, held_out))
 
 
 if __name__ == "__main__":

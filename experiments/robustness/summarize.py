@@ -3,7 +3,7 @@
 with both controllers' RMS position error and divergence, the share of cells each controller
 holds, the FL-EMC / SE(3) ratio distribution, and per preset a heat map (gnuplot, PNG).
 
-    summarize.py OUT_DIR        (reads OUT_DIR/<preset>_<reference>/metrics.csv)
+    summarize.py [--held-out] OUT_DIR   (reads OUT_DIR/<preset>_<reference>/metrics.csv)
 Writes OUT_DIR/cells.csv, OUT_DIR/summary.md and OUT_DIR/heatmap_<preset>.png (with gnuplot).
 """
 import csv
@@ -55,14 +55,14 @@ def read_metrics(path):
 CONTROLLER_LABELS = {"fl_emc": "FL-EMC", "se3": "SE(3)", "indi": "INDI"}
 
 
-def cells(out_dir):
+def cells(out_dir, held_out):
     for preset in generate.PRESETS:
         for reference in generate.REFERENCES:
             path = os.path.join(out_dir, "%s_%s" % (preset, reference), "metrics.csv")
             runs = read_metrics(path)
             flown = sorted({controller for (_, controller) in runs},
                            key=list(CONTROLLER_LABELS).index)
-            for s in generate.scenarios():
+            for s in generate.scenarios(held_out):
                 name = s["name"]
                 cell = {
                     "preset": preset, "reference": reference, "scenario": name,
@@ -165,12 +165,12 @@ CODE_BOTH_DIVERGED = 5.0
 LOG2_CLIP = 3.0  # ratios beyond 8x / below 1/8 share the end colour
 
 
-def heatmap(out_dir, preset, preset_cells):
+def heatmap(out_dir, preset, preset_cells, held_out):
     """Rows: mass/inertia x lag; columns: reference x wind x latency. Colour: log2 ratio."""
     data_path = os.path.join(out_dir, "heatmap_%s.dat" % preset)
-    rows = [(m, l) for m in generate.MASS_INERTIA_SCALES for l in generate.LAG_SCALES]
-    cols = [(r, w, t) for r in generate.REFERENCES for w in generate.WIND_SPEEDS_M_S
-            for t in generate.UNSTATED_LATENCIES_S]
+    masses, lags, winds, latencies, _ = generate.axes(held_out)
+    rows = [(m, l) for m in masses for l in lags]
+    cols = [(r, w, t) for r in generate.REFERENCES for w in winds for t in latencies]
     index = {(c["mass_inertia_scale"], c["lag_scale"], c["reference"], c["wind_m_s"],
               c["unstated_latency_s"]): c for c in preset_cells}
     with open(data_path + ".tmp", "w") as f:
@@ -213,10 +213,14 @@ plot "{data_path}" using 1:2:3 with image
 
 
 def main():
-    if len(sys.argv) != 2:
+    args = sys.argv[1:]
+    held_out = bool(args) and args[0] == "--held-out"
+    if held_out:
+        args = args[1:]
+    if len(args) != 1:
         sys.exit(__doc__)
-    out_dir = sys.argv[1]
-    all_cells = list(cells(out_dir))
+    out_dir = args[0]
+    all_cells = list(cells(out_dir, held_out))
     keys = list(all_cells[0].keys())
     with open(os.path.join(out_dir, "cells.csv.tmp"), "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=keys + ["ratio_fl_emc_se3"])
@@ -239,7 +243,7 @@ def main():
         f.write(text)
     os.replace(os.path.join(out_dir, "summary.md.tmp"), os.path.join(out_dir, "summary.md"))
     for preset in generate.PRESETS:
-        heatmap(out_dir, preset, [c for c in all_cells if c["preset"] == preset])
+        heatmap(out_dir, preset, [c for c in all_cells if c["preset"] == preset], held_out)
     print(text)
 
 

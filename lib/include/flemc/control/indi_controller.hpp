@@ -50,20 +50,21 @@ namespace flemc {
 
 /// The `controller.indi` config section. Gains are per unit mass and inertia (accelerations):
 /// with both increments the loops see (after the filter's and the rotors' lag) double
-/// integrators, so k_x, k_v place the position poles (here w = 6 rad/s, damping 1) and k_R, k_W
-/// the attitude poles (w = 20 rad/s, damping 1.5) on every vehicle. The 20 Hz filter sits above
-/// the attitude loop; the 2 Hz estimator keeps position noise out of the attitude command.
-/// Picked by hand at 500 Hz on the demo config's two scenarios (hummingbird, default sensors
-/// with noise, wind, a heavier truth), then k_W raised from 40 (damping 1) to 60: with 40 a
-/// vehicle with little torque authority (the iris) that saturates its rotors at the start
-/// (full wind or a mass error at t = 0) stays saturated and diverges, in 121 cells of the
-/// robustness grid where SE(3) holds (experiments/robustness); they fly every preset
-/// (tests/sim/indi_closed_loop_test.cpp).
+/// integrators, so k_x, k_v place the position poles (w = 4 rad/s, damping 1) and k_R, k_W the
+/// attitude poles (w = 20 rad/s, damping 2). The 20 Hz filter sits above the attitude loop; the
+/// 2 Hz estimator keeps position noise out of the attitude command. First picked by hand at
+/// 500 Hz on the demo config's two scenarios (position w = 6 rad/s, attitude damping 1), then
+/// moved for the vehicles with little torque authority (the iris: pitch 60 rad/s^2 at hover):
+/// a start that saturates the rotors (full wind, a mass error, an unstated latency at t = 0)
+/// made the faster position loop ask for more tilt than the rotors could give, and the lower
+/// rate damping never left saturation. With these values INDI diverges in no cell where SE(3)
+/// holds, on the robustness grid and on its held-out second grid (experiments/robustness);
+/// they fly every preset (tests/sim/indi_closed_loop_test.cpp).
 struct IndiOptions {
-  double kx_per_s2 = 36.0;        ///< position gain [1/s^2]
-  double kv_per_s = 12.0;         ///< velocity gain [1/s]
+  double kx_per_s2 = 16.0;        ///< position gain [1/s^2]
+  double kv_per_s = 8.0;          ///< velocity gain [1/s]
   double kR_per_s2 = 400.0;       ///< attitude gain [1/s^2]
-  double kOmega_per_s = 60.0;     ///< body-rate gain [1/s]
+  double kOmega_per_s = 80.0;     ///< body-rate gain [1/s]
   double filter_cutoff_hz = 20.0; ///< cut-off of the second-order Butterworth filter [Hz]
   bool thrust_increment = true;   ///< the outer loop's accelerometer increment
   bool torque_increment = true;   ///< the inner loop's angular-acceleration increment
