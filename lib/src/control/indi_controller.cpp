@@ -16,8 +16,6 @@ namespace {
 /// Below this norm a desired thrust vector is degenerate (free fall): the previous direction is
 /// kept [m/s^2].
 constexpr double kMinThrustVectorNorm = 1e-9;
-/// Quaternions shorter than this are not attitudes (a sensor glitch), not normalised.
-constexpr double kMinQuaternionNorm = 1e-6;
 /// The filter's cut-off must stay below this fraction of the controller rate (Nyquist).
 constexpr double kMaxCutoffToRate = 0.5;
 
@@ -75,9 +73,7 @@ void IndiController::reset(const FlatReference& reference) {
   const bool inside = start.status == DomainStatus::kInside;
   seeded_ = false;
   stepped_ = false;
-  have_accel_ = false;
-  R_WB_ = inside ? rotationFromEulerXyzTrig(start.trig) : Mat3::Identity();
-  gyro_B_ = inside ? start.x.w_B : Vec3::Zero();
+  held_.reset(y, start);
   const Vec3 w_dot_B =
       inside ? Vec3(start.u_bar.u_B - flat_map_.model().gyroscopicTerm(start.x.w_B))
              : Vec3::Zero();
@@ -87,14 +83,13 @@ void IndiController::reset(const FlatReference& reference) {
   rotors_.reset(last_command_);
   const Vec4 wrench = allocation_ * last_command_.cwiseAbs2();
   last_torque_B_ = wrench.tail<3>();
-  accel_B_ = R_WB_.transpose() * (y.a_W - gravityW());
   // The filters start in the equilibrium of the reference at t = 0.
   specific_force_W_.reset(y.a_W - gravityW());
-  thrust_vector_W_.reset(wrench[0] / vehicle_.mass_kg * R_WB_.col(2));
-  gyro_B_filter_.reset(gyro_B_, w_dot_B);
+  thrust_vector_W_.reset(wrench[0] / vehicle_.mass_kg * held_.R_WB.col(2));
+  gyro_B_filter_.reset(held_.gyro_B, w_dot_B);
   torque_B_.reset(last_torque_B_);
   slow_disturbance_W_.reset(Vec3::Zero());
-  last_b3_d_ = R_WB_.col(2);
+  last_b3_d_ = held_.R_WB.col(2);
   disturbance_W_.setZero();
   a_c_W_ = y.a_W;
   t_c_W_ = y.a_W - gravityW();
@@ -106,17 +101,9 @@ void IndiController::reset(const FlatReference& reference) {
 }
 
 RotorSpeeds IndiController::update(const Measurements& m, const FlatReference& reference) {
-  const bool fresh_position = m.has_position && m.p_W.allFinite();
-  if (m.has_attitude && m.q_WB.coeffs().allFinite() && m.q_WB.norm() > kMinQuaternionNorm) {
-    R_WB_ = m.q_WB.normalized().toRotationMatrix();
-  }
-  if (m.has_gyro && m.gyro_B.allFinite()) gyro_B_ = m.gyro_B;
-  if (m.has_accel && m.accel_B.allFinite()) {
-    accel_B_ = m.accel_B;
-    have_accel_ = true;
-  }
+  const bool fresh_position = held_.hold(m);
   const FlatOutputs y = reference.sample(m.t_s);
-  if (!(y.r_W.allFinite() && y.v_W.allFinite() && y.a_W.allFinite() && std::isfinite(y.psi))) {
+  if (!finiteReferenceSample(y)) {
     telemetry_.outside_domain = true;
     return last_command_;
   }
@@ -133,10 +120,10 @@ RotorSpeeds IndiController::update(const Measurements& m, const FlatReference& r
   const Vec4 wrench = allocation_ * rotors_.speeds().cwiseAbs2();
   const Vec3 torque_B = wrench.tail<3>();
   const Vec3 specific_force_W =
-      have_accel_ ? Vec3(R_WB_ * accel_B_) : Vec3(commanded_acc_W_ - gravityW());
+      held_.have_accel ? Vec3(held_.R_WB * held_.accel_B) : Vec3(commanded_acc_W_ - gravityW());
   specific_force_W_.update(filter_, specific_force_W);
-  thrust_vector_W_.update(filter_, wrench[0] / vehicle_.mass_kg * R_WB_.col(2));
-  gyro_B_filter_.update(filter_, gyro_B_);
+  thrust_vector_W_.update(filter_, wrench[0] / vehicle_.mass_kg * held_.R_WB.col(2));
+  gyro_B_filter_.update(filter_, held_.gyro_B);
   torque_B_.update(filter_, 0.5 * (torque_B + last_torque_B_));
   last_torque_B_ = torque_B;
 
@@ -166,7 +153,7 @@ RotorSpeeds IndiController::update(const Measurements& m, const FlatReference& r
   a_c_W_ =
       y.a_W + options_.kx_per_s2 * (y.r_W - p_hat_W) + options_.kv_per_s * (y.v_W - v_hat_W);
   t_c_W_ = a_c_W_ - gravityW() - disturbance_W_;
-  const double thrust_N = std::clamp(vehicle_.mass_kg * t_c_W_.dot(R_WB_.col(2)),
+  const double thrust_N = std::clamp(vehicle_.mass_kg * t_c_W_.dot(held_.R_WB.col(2)),
                                      options_.min_thrust_to_weight * vehicle_.mass_kg * kGravity,
                                      options_.max_thrust_fraction * mixer_.thrustMax_N());
   const double t_norm = t_c_W_.norm();
@@ -176,26 +163,26 @@ RotorSpeeds IndiController::update(const Measurements& m, const FlatReference& r
                                            ff_valid ? ff.trig.c_psi : std::cos(y.psi));
 
   // Inner loop: commanded angular acceleration, then the incremental torque.
-  const Mat3 R_e = R_WB_.transpose() * R_d;
+  const Mat3 R_e = held_.R_WB.transpose() * R_d;
   Quat q_e(R_e);
   if (q_e.w() < 0.0) q_e.coeffs() = -q_e.coeffs();
   e_R_ = 2.0 * q_e.vec();
   const Vec3 w_d_B = R_e * w_ref_B;
-  alpha_c_B_ = options_.kR_per_s2 * e_R_ + options_.kOmega_per_s * (w_d_B - gyro_B_) +
-               R_e * w_ref_dot_B - gyro_B_.cross(w_d_B);
+  alpha_c_B_ = options_.kR_per_s2 * e_R_ + options_.kOmega_per_s * (w_d_B - held_.gyro_B) +
+               R_e * w_ref_dot_B - held_.gyro_B.cross(w_d_B);
   const Mat3& J = vehicle_.inertia_kgm2;
   const Vec3 torque_c_B =
       options_.torque_increment
           ? Vec3(torque_B_.value() + J * (alpha_c_B_ - gyro_B_filter_.derivative()))
-          : Vec3(J * alpha_c_B_ + gyro_B_.cross(J * gyro_B_));
+          : Vec3(J * alpha_c_B_ + held_.gyro_B.cross(J * held_.gyro_B));
 
   const MixerResult mix = mixer_.mix(thrust_N, torque_c_B);
   if (!mix.rotor_speeds_rad_s.allFinite()) {
     telemetry_.outside_domain = true;
     return last_command_;
   }
-  commanded_acc_W_ = mix.thrust_N / vehicle_.mass_kg * R_WB_.col(2) + gravityW();
-  estimator_.predict(have_accel_ ? Vec3(specific_force_W + gravityW()) : commanded_acc_W_,
+  commanded_acc_W_ = mix.thrust_N / vehicle_.mass_kg * held_.R_WB.col(2) + gravityW();
+  estimator_.predict(held_.have_accel ? Vec3(specific_force_W + gravityW()) : commanded_acc_W_,
                      m.p_W, fresh_position);
 
   last_command_ = mix.rotor_speeds_rad_s;

@@ -16,8 +16,6 @@ namespace {
 /// fall, heading along the thrust): the previous direction is kept [m/s^2 and unitless].
 constexpr double kMinDirectionNorm = 1e-9;
 
-/// Quaternions shorter than this are not attitudes (a sensor glitch), not normalised.
-constexpr double kMinQuaternionNorm = 1e-6;
 
 Se3Options validated(const Se3Options& options, double control_rate_hz) {
   if (!(control_rate_hz > 0.0) || !std::isfinite(control_rate_hz)) {
@@ -47,18 +45,11 @@ void Se3Controller::reset(const FlatReference& reference) {
   const FlatOutputs y = reference.sample(0.0);
   const FlatMapResult start = flat_map_.evaluate(y);
   seeded_ = false;
-  have_accel_ = false;
   integral_W_.setZero();
-  gyro_B_.setZero();
-  R_WB_.setIdentity();
-  if (start.status == DomainStatus::kInside) {
-    R_WB_ = rotationFromEulerXyz(start.x.euler_xyz);
-    gyro_B_ = start.x.w_B;
-  }
-  accel_B_ = R_WB_.transpose() * (y.a_W - gravityW());
+  held_.reset(y, start);
   commanded_acc_W_ = y.a_W;
-  last_b3_d_ = R_WB_.col(2);
-  last_b2_d_ = R_WB_.col(1);
+  last_b3_d_ = held_.R_WB.col(2);
+  last_b2_d_ = held_.R_WB.col(1);
   e_R_.setZero();
   const MixerResult hover = mixer_.mix(
       start.status == DomainStatus::kInside ? start.thrust_N : vehicle_.mass_kg * kGravity,
@@ -69,17 +60,9 @@ void Se3Controller::reset(const FlatReference& reference) {
 }
 
 RotorSpeeds Se3Controller::update(const Measurements& m, const FlatReference& reference) {
-  const bool fresh_position = m.has_position && m.p_W.allFinite();
-  if (m.has_attitude && m.q_WB.coeffs().allFinite() && m.q_WB.norm() > kMinQuaternionNorm) {
-    R_WB_ = m.q_WB.normalized().toRotationMatrix();
-  }
-  if (m.has_gyro && m.gyro_B.allFinite()) gyro_B_ = m.gyro_B;
-  if (m.has_accel && m.accel_B.allFinite()) {
-    accel_B_ = m.accel_B;
-    have_accel_ = true;
-  }
+  const bool fresh_position = held_.hold(m);
   const FlatOutputs y = reference.sample(m.t_s);
-  if (!(y.r_W.allFinite() && y.v_W.allFinite() && y.a_W.allFinite() && std::isfinite(y.psi))) {
+  if (!finiteReferenceSample(y)) {
     telemetry_.outside_domain = true;
     return last_command_;
   }
@@ -111,7 +94,7 @@ RotorSpeeds Se3Controller::update(const Measurements& m, const FlatReference& re
   }
   const Vec3 A_W =
       -options_.kx_per_s2 * e_x - options_.kv_per_s * e_v - integral_acc + y.a_W - gravityW();
-  const double thrust_N = std::clamp(vehicle_.mass_kg * A_W.dot(R_WB_.col(2)),
+  const double thrust_N = std::clamp(vehicle_.mass_kg * A_W.dot(held_.R_WB.col(2)),
                                      options_.min_thrust_to_weight * vehicle_.mass_kg * kGravity,
                                      options_.max_thrust_fraction * mixer_.thrustMax_N());
   const double A_norm = A_W.norm();
@@ -139,25 +122,25 @@ RotorSpeeds Se3Controller::update(const Measurements& m, const FlatReference& re
   }
 
   // Rotational law.
-  const Mat3 R_t_R_d = R_WB_.transpose() * R_d;
+  const Mat3 R_t_R_d = held_.R_WB.transpose() * R_d;
   e_R_ = 0.5 * vee(R_t_R_d.transpose() - R_t_R_d);
   const Vec3 w_d_in_B = R_t_R_d * w_d_B;
-  const Vec3 e_w = gyro_B_ - w_d_in_B;
+  const Vec3 e_w = held_.gyro_B - w_d_in_B;
   const Mat3& J = vehicle_.inertia_kgm2;
   const Vec3 torque_B = J * (-options_.kR_per_s2 * e_R_ - options_.kOmega_per_s * e_w) +
-                        gyro_B_.cross(J * gyro_B_) -
-                        J * (gyro_B_.cross(w_d_in_B) - R_t_R_d * w_d_dot_B);
+                        held_.gyro_B.cross(J * held_.gyro_B) -
+                        J * (held_.gyro_B.cross(w_d_in_B) - R_t_R_d * w_d_dot_B);
 
   const MixerResult mix = mixer_.mix(thrust_N, torque_B);
   if (!mix.rotor_speeds_rad_s.allFinite()) {
     telemetry_.outside_domain = true;
     return last_command_;
   }
-  commanded_acc_W_ = mix.thrust_N / vehicle_.mass_kg * R_WB_.col(2) + gravityW();
+  commanded_acc_W_ = mix.thrust_N / vehicle_.mass_kg * held_.R_WB.col(2) + gravityW();
 
   const bool accelerometer =
-      options_.estimator_input == AccelerationSource::kAccelerometer && have_accel_;
-  const Vec3 a_in_W = accelerometer ? Vec3(R_WB_ * accel_B_ + gravityW()) : commanded_acc_W_;
+      options_.estimator_input == AccelerationSource::kAccelerometer && held_.have_accel;
+  const Vec3 a_in_W = accelerometer ? Vec3(held_.R_WB * held_.accel_B + gravityW()) : commanded_acc_W_;
   estimator_.predict(a_in_W, m.p_W, fresh_position);
 
   last_command_ = mix.rotor_speeds_rad_s;

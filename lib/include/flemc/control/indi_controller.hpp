@@ -37,6 +37,7 @@
 #include <string_view>
 
 #include "flemc/control/controller.hpp"
+#include "flemc/control/held_measurements.hpp"
 #include "flemc/control/low_pass_filter.hpp"
 #include "flemc/control/mixer.hpp"
 #include "flemc/control/rotor_speed_model.hpp"
@@ -159,10 +160,7 @@ class IndiController final : public Controller {
 
   bool seeded_ = false;
   bool stepped_ = false;  ///< a command has been applied since reset (the rotor model advances)
-  Mat3 R_WB_ = Mat3::Identity();
-  Vec3 gyro_B_ = Vec3::Zero();
-  Vec3 accel_B_ = Vec3::Zero();
-  bool have_accel_ = false;
+  HeldMeasurements held_;  ///< the latest valid attitude, gyro and accelerometer samples
   Vec3 last_torque_B_ = Vec3::Zero();  ///< tau(Omega) at the previous step
   Vec3 last_b3_d_ = Vec3::UnitZ();
   Vec3 disturbance_W_ = Vec3::Zero();

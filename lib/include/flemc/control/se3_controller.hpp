@@ -24,6 +24,7 @@
 #include <string_view>
 
 #include "flemc/control/controller.hpp"
+#include "flemc/control/held_measurements.hpp"
 #include "flemc/control/mixer.hpp"
 #include "flemc/control/velocity_estimator.hpp"
 #include "flemc/model/flat_map.hpp"
@@ -134,10 +135,7 @@ class Se3Controller final : public Controller {
   VelocityEstimator estimator_;
 
   bool seeded_ = false;
-  Mat3 R_WB_ = Mat3::Identity();
-  Vec3 gyro_B_ = Vec3::Zero();
-  Vec3 accel_B_ = Vec3::Zero();
-  bool have_accel_ = false;
+  HeldMeasurements held_;  ///< the latest valid attitude, gyro and accelerometer samples
   Vec3 integral_W_ = Vec3::Zero();       ///< e_i [m s]
   Vec3 commanded_acc_W_ = Vec3::Zero();  ///< f / m R e3 + g_W of the last command
   Vec3 last_b3_d_ = Vec3::UnitZ();
