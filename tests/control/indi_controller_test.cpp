@@ -110,7 +110,7 @@ TEST(IndiController, IncrementsReproduceTheCommandedAccelerationsOnTheTruth) {
   env.torque_disturbance_B_Nm = Vec3(0.01, 0.0, 0.0);
   const testing::SineReference eight = testing::gentleFigureEight(6.0);
   // What the filter's lag leaves of a disturbance changing at the rates of this reference
-  // (measured 0.069 rad/s^2 and 0.0017 m/s^2 with the defaults: < 5 % of the disturbance).
+  // (measured 0.0096 rad/s^2 and 0.0017 m/s^2 with the defaults: < 5 % of the disturbance).
   constexpr double kAngularTolerance_rad_s2 = 0.1;
   constexpr double kSpecificForceTolerance_m_s2 = 0.02;
   // The filters start at the reference's equilibrium, not the disturbed one: skip their settling.
@@ -136,7 +136,7 @@ TEST(IndiController, IncrementsReproduceTheCommandedAccelerationsOnTheTruth) {
   IndiController modelled(IndiOptions{}, lagging, kRate_hz);
   const InversionErrors wrong =
       inversionErrors(flyByHand(modelled, v, eight, env, 6.0), kSettle_s);
-  EXPECT_GT(wrong.angular_rad_s2, 2.0 * rpm.angular_rad_s2);  // measured: 0.79 against 0.069
+  EXPECT_GT(wrong.angular_rad_s2, 2.0 * rpm.angular_rad_s2);  // measured: 0.055 against 0.0096
 
   IndiOptions plain;
   plain.thrust_increment = plain.torque_increment = false;
@@ -157,7 +157,7 @@ SimulationResult fly(const IndiOptions& options, const Vehicle& v, const Scenari
 TEST(IndiClosedLoop, TracksAFigureEightBelowAMillimetreWithAnExactModel) {
   // Truth = the controller's model with instantaneous rotors, ideal sensors at the controller
   // rate: the aggressive figure-eight (3.4 m/s, 5.6 m/s^2) tracked to below 1 mm (measured with
-  // the defaults: 0.12 mm RMS, 0.19 mm at most).
+  // the defaults: 0.18 mm RMS, 0.30 mm at most).
   const Vehicle v = instantRotors();
   Scenario s = testing::idealScenario(8.0);
   s.mismatch.motor_time_constant_scale = 1.0;  // the vehicle's own (zero) lag

@@ -36,7 +36,7 @@ Scenario windyScenario() {
 
 TEST(IndiSimulation, DefaultsFlyEveryPreset) {
   // A 2 m x 1 m figure-eight in 8 s (peak speed ~1.6 m/s), below a centimetre RMS on every
-  // preset (measured: 1.6, 1.5 and 2.4 mm for the hummingbird, the iris and the Crazyflie).
+  // preset (measured: 2.7, 2.3 and 2.0 mm for the hummingbird, the iris and the Crazyflie).
   constexpr double kRmsBound_m = 0.01;
   const FigureEightReference eight(Vec3(0.0, 0.0, 1.0), Eigen::Vector2d(2.0, 1.0), 8.0, 0.0,
                                    10.0);
