@@ -1,0 +1,89 @@
+#pragma once
+// The uncertainty distribution of a Monte Carlo campaign: what varies from one simulated flight
+// to the next (the truth's mismatch, sensor noise and unstated latency, wind, the initial error),
+// each quantity a ScalarDistribution (fixed at its nominal value unless the config says
+// otherwise). A run's draw depends only on (campaign seed, run index, quantity): every quantity
+// draws from its own random stream, so widening one range never changes what the others draw,
+// and any run can be drawn again alone.
+//
+//   uncertainty:
+//     mass_scale: {distribution: uniform, lower: 0.8, upper: 1.2}   # truth / model
+//     wind_speed: {distribution: uniform, lower: 0, upper: 8}       # [m/s], direction uniform
+//     unstated_latency: {distribution: uniform, lower: 0, upper: 0.01}  # [s]
+
+#include <array>
+#include <cstdint>
+#include <string_view>
+
+#include "flemc/schema/rules.hpp"
+#include "flemc/sim/distribution.hpp"
+#include "flemc/sim/scenario.hpp"
+
+namespace flemc {
+
+/// The drawn quantities of one run, in the order of ScenarioDistribution::kParameterNames
+/// (the columns of a campaign's runs.csv).
+inline constexpr int kNumDrawnParameters = 14;
+using DrawnParameters = std::array<double, kNumDrawnParameters>;
+
+struct ScenarioDistribution {
+  ScalarDistribution mass_scale = ScalarDistribution::fixed(1.0);
+  ScalarDistribution inertia_scale = ScalarDistribution::fixed(1.0);
+  ScalarDistribution thrust_coefficient_scale = ScalarDistribution::fixed(1.0);
+  ScalarDistribution drag_torque_coefficient_scale = ScalarDistribution::fixed(1.0);
+  ScalarDistribution rotor_lag_scale = ScalarDistribution::fixed(1.0);
+  ScalarDistribution rotor_drag_scale = ScalarDistribution::fixed(1.0);
+  ScalarDistribution com_offset_m = ScalarDistribution::fixed(0.0);
+  ScalarDistribution unstated_latency_s = ScalarDistribution::fixed(0.0);
+  ScalarDistribution sensor_noise_scale = ScalarDistribution::fixed(1.0);
+  ScalarDistribution wind_speed_m_s = ScalarDistribution::fixed(0.0);
+  ScalarDistribution turbulence_intensity = ScalarDistribution::fixed(0.0);
+  ScalarDistribution initial_position_error_m = ScalarDistribution::fixed(0.0);
+
+  /// Column names of DrawnParameters: the quantities above plus the directions drawn with
+  /// the centre-of-mass offset, the wind and the initial error.
+  static constexpr std::array<std::string_view, kNumDrawnParameters> kParameterNames{
+      "mass_scale",           "inertia_scale",         "thrust_coefficient_scale",
+      "drag_torque_coefficient_scale", "rotor_lag_scale", "rotor_drag_scale",
+      "com_offset_m",         "com_direction_rad",     "unstated_latency_s",
+      "sensor_noise_scale",   "wind_speed_m_s",        "wind_direction_rad",
+      "turbulence_intensity", "initial_position_error_m"};
+
+  template <class V>
+  void visit(V& v) {
+    v.field("mass_scale", mass_scale, "truth mass / the controller's mass");
+    v.field("inertia_scale", inertia_scale, "truth inertia / the controller's inertia");
+    v.field("thrust_coefficient_scale", thrust_coefficient_scale, "truth k_f / nominal k_f");
+    v.field("drag_torque_coefficient_scale", drag_torque_coefficient_scale,
+            "truth k_m / nominal k_m");
+    v.field("rotor_lag_scale", rotor_lag_scale, "truth rotor lag / the vehicle's");
+    v.field("rotor_drag_scale", rotor_drag_scale, "truth rotor drag / the vehicle's");
+    v.field("com_offset", com_offset_m,
+            "horizontal centre-of-mass offset [m], in a uniformly drawn direction in B");
+    v.field("unstated_latency", unstated_latency_s,
+            "latency added to the position and attitude samples, not told to the controller [s]");
+    v.field("sensor_noise_scale", sensor_noise_scale,
+            "factor on every sensor noise sigma of the campaign's scenario");
+    v.field("wind_speed", wind_speed_m_s,
+            "mean horizontal wind speed [m/s], in a uniformly drawn direction");
+    v.field("turbulence_intensity", turbulence_intensity,
+            "turbulence sigma as a fraction of the mean wind speed (horizontal; half of it "
+            "vertical), on top of the scenario's own turbulence");
+    v.field("initial_position_error", initial_position_error_m,
+            "initial position offset [m], in a uniformly drawn direction");
+  }
+  /// Scales positive, latencies, speeds, offsets and intensities non-negative (over each
+  /// distribution's whole range).
+  void check(const CheckContext& c) const;
+
+  /// Draws run `run` of a campaign seeded `campaign_seed`: `base` with the drawn quantities
+  /// applied, named "run_<run>", its own simulation seed. `drawn` (if given) receives them.
+  Scenario draw(const Scenario& base, std::uint64_t campaign_seed, std::uint64_t run,
+                DrawnParameters* drawn = nullptr) const;
+  bool operator==(const ScenarioDistribution&) const = default;
+};
+
+/// The simulation seed of campaign run `run` (also the seed that reproduces it).
+std::uint64_t campaignRunSeed(std::uint64_t campaign_seed, std::uint64_t run);
+
+}  // namespace flemc

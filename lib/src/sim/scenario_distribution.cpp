@@ -1,0 +1,129 @@
+#include "flemc/sim/scenario_distribution.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "flemc/sim/random.hpp"
+
+namespace flemc {
+namespace {
+
+/// Streams of a run's draws (deriveSeed of the run seed), one per quantity, far from the
+/// simulation's own streams (RandomStream).
+constexpr std::uint64_t kFirstDrawStream = 1000;
+/// The initial error's direction (a unit vector, not a column of runs.csv).
+constexpr std::uint64_t kInitialErrorDirectionStream = kFirstDrawStream + kNumDrawnParameters;
+/// Vertical turbulence as a fraction of the horizontal one (the usual low-altitude ratio).
+constexpr double kVerticalTurbulenceFraction = 0.5;
+
+enum Parameter : int {
+  kMass, kInertia, kThrust, kDragTorque, kLag, kRotorDrag, kComOffset, kComDirection,
+  kLatency, kNoise, kWindSpeed, kWindDirection, kTurbulence, kInitialError
+};
+
+RandomSource streamOf(std::uint64_t run_seed, Parameter p) {
+  return RandomSource(deriveSeed(run_seed, kFirstDrawStream + static_cast<std::uint64_t>(p)));
+}
+
+/// A unit vector uniform on the sphere (uniform z and azimuth: Archimedes' hat-box theorem).
+Vec3 unitVector(RandomSource& r) {
+  const double z = 2.0 * r.uniform() - 1.0;
+  const double phi = 2.0 * std::numbers::pi * r.uniform();
+  const double s = std::sqrt(1.0 - z * z);
+  return {s * std::cos(phi), s * std::sin(phi), z};
+}
+
+}  // namespace
+
+std::uint64_t campaignRunSeed(std::uint64_t campaign_seed, std::uint64_t run) {
+  return deriveSeed(campaign_seed, run);
+}
+
+void ScenarioDistribution::check(const CheckContext& c) const {
+  const auto positive = [&](const char* key, const ScalarDistribution& d) {
+    c.require(d.minimum() > 0.0, key,
+              "a scale must stay positive, its smallest value is " +
+                  formatConfigNumber(d.minimum()));
+  };
+  const auto nonNegative = [&](const char* key, const ScalarDistribution& d) {
+    c.require(d.minimum() >= 0.0, key,
+              "must stay non-negative, its smallest value is " + formatConfigNumber(d.minimum()));
+  };
+  positive("mass_scale", mass_scale);
+  positive("inertia_scale", inertia_scale);
+  positive("thrust_coefficient_scale", thrust_coefficient_scale);
+  nonNegative("drag_torque_coefficient_scale", drag_torque_coefficient_scale);
+  nonNegative("rotor_lag_scale", rotor_lag_scale);
+  nonNegative("rotor_drag_scale", rotor_drag_scale);
+  nonNegative("com_offset", com_offset_m);
+  nonNegative("unstated_latency", unstated_latency_s);
+  nonNegative("sensor_noise_scale", sensor_noise_scale);
+  nonNegative("wind_speed", wind_speed_m_s);
+  nonNegative("turbulence_intensity", turbulence_intensity);
+  nonNegative("initial_position_error", initial_position_error_m);
+}
+
+Scenario ScenarioDistribution::draw(const Scenario& base, std::uint64_t campaign_seed,
+                                    std::uint64_t run, DrawnParameters* drawn) const {
+  const std::uint64_t run_seed = campaignRunSeed(campaign_seed, run);
+  DrawnParameters p{};
+  const auto one = [&](Parameter k, const ScalarDistribution& d) {
+    RandomSource r = streamOf(run_seed, k);
+    p[k] = d.draw(r);
+  };
+  one(kMass, mass_scale);
+  one(kInertia, inertia_scale);
+  one(kThrust, thrust_coefficient_scale);
+  one(kDragTorque, drag_torque_coefficient_scale);
+  one(kLag, rotor_lag_scale);
+  one(kRotorDrag, rotor_drag_scale);
+  one(kComOffset, com_offset_m);
+  one(kLatency, unstated_latency_s);
+  one(kNoise, sensor_noise_scale);
+  one(kWindSpeed, wind_speed_m_s);
+  one(kTurbulence, turbulence_intensity);
+  one(kInitialError, initial_position_error_m);
+  // A direction is drawn only where its magnitude can be non-zero (else it would show as a
+  // quantity that varied, with nothing to vary).
+  if (com_offset_m.maximum() > 0.0) {
+    RandomSource com_direction = streamOf(run_seed, kComDirection);
+    p[kComDirection] = 2.0 * std::numbers::pi * com_direction.uniform();
+  }
+  if (wind_speed_m_s.maximum() > 0.0) {
+    RandomSource wind_direction = streamOf(run_seed, kWindDirection);
+    p[kWindDirection] = 2.0 * std::numbers::pi * wind_direction.uniform();
+  }
+
+  Scenario s = base;
+  s.name = "run_" + std::to_string(run);
+  s.seed = run_seed;
+  ModelMismatch& m = s.mismatch;
+  m.mass_scale *= p[kMass];
+  m.inertia_scale *= p[kInertia];
+  m.thrust_coefficient_scale *= p[kThrust];
+  m.drag_torque_coefficient_scale *= p[kDragTorque];
+  m.motor_time_constant_scale *= p[kLag];
+  m.rotor_drag_scale *= p[kRotorDrag];
+  m.com_offset_B_m += p[kComOffset] *
+                      Vec3(std::cos(p[kComDirection]), std::sin(p[kComDirection]), 0.0);
+  s.sensors.position.latency_s += p[kLatency];
+  s.sensors.attitude.latency_s += p[kLatency];
+  s.sensors.position.noise_sigma_m *= p[kNoise];
+  s.sensors.attitude.noise_sigma_rad *= p[kNoise];
+  s.sensors.gyro.noise_sigma_rad_s *= p[kNoise];
+  s.sensors.accelerometer.noise_sigma_m_s2 *= p[kNoise];
+  s.sensors.rpm.noise_sigma_rad_s *= p[kNoise];
+  const Vec3 wind_direction_W(std::cos(p[kWindDirection]), std::sin(p[kWindDirection]), 0.0);
+  s.wind.mean_W_m_s += p[kWindSpeed] * wind_direction_W;
+  const double sigma = p[kTurbulence] * p[kWindSpeed];
+  s.wind.turbulence.intensity_m_s += Vec3(sigma, sigma, kVerticalTurbulenceFraction * sigma);
+  if (p[kInitialError] > 0.0) {
+    RandomSource direction(deriveSeed(run_seed, kInitialErrorDirectionStream));
+    s.initial_error.position_W_m += p[kInitialError] * unitVector(direction);
+  }
+  if (drawn) *drawn = p;
+  return s;
+}
+
+}  // namespace flemc
