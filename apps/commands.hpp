@@ -18,6 +18,7 @@ void registerDemoCommand(CLI::App& app);
 void registerConfigCommand(CLI::App& app);
 void registerLogCommand(CLI::App& app);
 void registerAnalyzeCommand(CLI::App& app);
+void registerCampaignCommand(CLI::App& app);
 
 /// The flemc program: every sub-command registered.
 std::unique_ptr<CLI::App> makeFlemcApp();

@@ -16,6 +16,7 @@ std::unique_ptr<CLI::App> makeFlemcApp() {
   registerPlanCommand(*app);
   registerSimulateCommand(*app);
   registerAnalyzeCommand(*app);
+  registerCampaignCommand(*app);
   registerTuneCommand(*app);
   registerIdentifyCommand(*app);
   registerDemoCommand(*app);

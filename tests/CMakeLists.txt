@@ -22,6 +22,7 @@ endforeach()
 flemc_add_test_suite(planners flemc::planners NLopt::nlopt PkgConfig::IPOPT)
 flemc_add_test_suite(tune flemc::optim NLopt::nlopt)
 flemc_add_test_suite(identify flemc::optim Ceres::ceres)
+flemc_add_test_suite(campaign flemc::optim)
 flemc_add_test_suite(apps flemc::core flemc_figures)
 # The CLI tests run the flemc executable.
 if(TARGET flemc_apps_tests)

@@ -51,4 +51,10 @@ std::vector<std::filesystem::path> writeIdentifyFigures(const std::filesystem::p
 /// radius over the map's two uncertainty axes).
 std::vector<Figure> analyzeFigures(const std::filesystem::path& dir);
 std::vector<std::filesystem::path> writeAnalyzeFigures(const std::filesystem::path& dir);
+
+/// `flemc campaign`: campaign_rms_histogram.png (each controller's RMS over the runs that held)
+/// and campaign_sensitivity.png (the RMS against every drawn quantity that varied), from
+/// dir/runs.csv.
+std::vector<Figure> campaignFigures(const std::filesystem::path& dir);
+std::vector<std::filesystem::path> writeCampaignFigures(const std::filesystem::path& dir);
 }  // namespace flemc::figures

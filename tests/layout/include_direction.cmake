@@ -5,7 +5,8 @@ cmake_minimum_required(VERSION 3.20)
 #
 #   lib:      model <- schema <- control <- sim <- config, and logs (beside schema, below sim)
 #   planners: every lib folder
-#   optim:    tune and identify, each on every lib folder and planners, not on each other
+#   optim:    tune and identify, each on every lib folder and planners, not on each other;
+#             campaign on those and tune (its thread pool)
 set(allowed_model "")
 set(allowed_schema model)
 set(allowed_logs model)
@@ -16,19 +17,21 @@ set(lib_folders model schema logs control sim config)
 set(allowed_planners ${lib_folders})
 set(allowed_tune ${lib_folders} planners)
 set(allowed_identify ${lib_folders} planners)
+# A campaign flies its runs on the tuner's thread pool.
+set(allowed_campaign ${lib_folders} planners tune)
 
 # folder -> the directories holding its headers and sources
 set(dirs_planners planners/include/flemc/planners planners/src)
 foreach(folder ${lib_folders})
   set(dirs_${folder} lib/include/flemc/${folder} lib/src/${folder})
 endforeach()
-foreach(folder tune identify)
+foreach(folder tune identify campaign)
   set(dirs_${folder} optim/include/flemc/${folder} optim/src/${folder})
 endforeach()
 
 set(violations "")
 set(checked 0)
-foreach(folder ${lib_folders} planners tune identify)
+foreach(folder ${lib_folders} planners tune identify campaign)
   set(files "")
   foreach(dir ${dirs_${folder}})
     if(NOT IS_DIRECTORY "${SOURCE_DIR}/${dir}")

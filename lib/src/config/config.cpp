@@ -1,5 +1,7 @@
 #include "flemc/config/config.hpp"
 
+#include <string>
+
 #include "flemc/schema/validator.hpp"
 #include "flemc/schema/writer.hpp"
 
@@ -32,5 +34,13 @@ std::string defaultConfigYaml() {
 }
 
 void validateConfig(const Config& config) { validateConfigStruct(config); }
+
+void Config::check(const CheckContext& c) const {
+  if (campaign.scenario.empty()) return;
+  bool found = false;
+  for (const Scenario& s : simulation.scenarios) found = found || s.name == campaign.scenario;
+  c.require(found, "campaign.scenario",
+            "names no scenario of simulation.scenarios (\"" + campaign.scenario + "\")");
+}
 
 }  // namespace flemc

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "flemc/config/analyze.hpp"
+#include "flemc/config/campaign.hpp"
 #include "flemc/config/controller.hpp"
 #include "flemc/config/identify.hpp"
 #include "flemc/config/plan.hpp"
@@ -29,6 +30,7 @@ struct Config {
   TuneConfig tune;
   IdentifyConfig identify;
   AnalyzeConfig analyze;
+  CampaignConfig campaign;
 
   template <class V>
   void visit(V& v) {
@@ -46,7 +48,11 @@ struct Config {
     v.field("identify", identify, "identification from a flight log (flemc identify)");
     v.field("analyze", analyze,
             "robustness analysis (flemc analyze): the uncertainty set and the stability map");
+    v.field("campaign", campaign,
+            "Monte Carlo campaign (flemc campaign): runs, seed, the uncertainty distribution");
   }
+  /// Rules across sections: campaign.scenario names a simulation scenario.
+  void check(const CheckContext& c) const;
 };
 
 /// Reads and validates a config file; throws ConfigError naming key, file and line.

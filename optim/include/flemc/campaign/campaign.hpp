@@ -1,0 +1,111 @@
+#pragma once
+// A Monte Carlo campaign: every controller flown on `runs` draws of the uncertainty
+// distribution (config/campaign.hpp), the runs spread over threads, each run's result in its
+// own slot, so the result is bit-identical for any thread count; then the summary per
+// controller: failure share with its 95 % Wilson interval, RMS quantiles over the runs that
+// held, the worst runs with the seeds that reproduce them, and which drawn quantity drives the
+// error (Spearman rank correlation, a diverged run ranking above every held one).
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "flemc/config/campaign.hpp"
+#include "flemc/config/simulation.hpp"
+#include "flemc/control/controller.hpp"
+#include "flemc/model/vehicle.hpp"
+#include "flemc/sim/closed_loop.hpp"
+#include "flemc/sim/scenario_distribution.hpp"
+
+namespace flemc {
+
+/// What a campaign keeps of one flight (the wall time is left out: runs.csv is reproducible).
+struct CampaignFlight {
+  double rms_position_error_m = 0.0;
+  double max_position_error_m = 0.0;
+  double rms_yaw_error_rad = 0.0;
+  double max_tilt_rad = 0.0;
+  double saturation_fraction = 0.0;
+  bool diverged = false;
+  double diverged_at_s = 0.0;
+  DivergenceCause cause = DivergenceCause::kNone;
+};
+
+inline constexpr int kMaxCampaignControllers = 3;
+
+/// One run: its index, the seed that reproduces it, what was drawn, and each controller's
+/// flight (in the order of CampaignResult::controllers).
+struct CampaignRun {
+  std::uint64_t run = 0;
+  std::uint64_t seed = 0;
+  DrawnParameters drawn{};
+  std::array<CampaignFlight, kMaxCampaignControllers> flights{};
+};
+
+/// Builds the controller of `kind` for a run (the nominal vehicle, the run's scenario).
+using CampaignControllerFactory =
+    std::function<std::unique_ptr<Controller>(ControllerKind kind, const Scenario& scenario)>;
+
+/// Called from the calling thread after each batch of runs: (runs done, runs in all).
+using CampaignProgress = std::function<void(std::size_t done, std::size_t total)>;
+
+struct CampaignResult {
+  std::vector<ControllerKind> controllers;
+  std::vector<CampaignRun> runs;  ///< in run order
+};
+
+/// Flies the campaign. Exceptions of a run (a drawn scenario the simulator refuses) are
+/// rethrown as std::invalid_argument naming the run.
+CampaignResult runCampaign(const CampaignConfig& campaign, const Scenario& base,
+                           const std::vector<ControllerKind>& controllers,
+                           const Vehicle& vehicle, const FlatReference& reference,
+                           const CampaignControllerFactory& make_controller,
+                           const CampaignProgress& progress = {});
+
+/// Flies run `run` of the campaign alone (what `flemc campaign --run K` reproduces): the same
+/// draw and seed as inside the campaign; `log` (per controller) receives the flight logs.
+CampaignRun flyCampaignRun(const CampaignConfig& campaign, const Scenario& base,
+                           const std::vector<ControllerKind>& controllers,
+                           const Vehicle& vehicle, const FlatReference& reference,
+                           const CampaignControllerFactory& make_controller, std::uint64_t run,
+                           std::vector<SimulationLog>* logs = nullptr);
+
+/// The summary of one controller's flights.
+struct CampaignControllerSummary {
+  ControllerKind controller = ControllerKind::kFlEmc;
+  long long runs = 0;
+  long long diverged = 0;
+  double failure_share = 0.0;
+  double failure_share_lower = 0.0;  ///< 95 % Wilson interval
+  double failure_share_upper = 1.0;
+  /// Over the runs that held (all zero when none held).
+  double rms_mean_m = 0.0;
+  double rms_p50_m = 0.0, rms_p90_m = 0.0, rms_p99_m = 0.0, rms_p999_m = 0.0;
+  double rms_max_m = 0.0;
+  /// Worst runs first: diverged ones (earliest divergence first), then by RMS.
+  std::vector<std::uint64_t> worst_runs;
+  /// Spearman correlation of each drawn quantity with the RMS (diverged runs rank highest);
+  /// 0 for a quantity that did not vary.
+  std::array<double, kNumDrawnParameters> sensitivity{};
+};
+
+std::vector<CampaignControllerSummary> summarizeCampaign(const CampaignResult& result,
+                                                         int worst_cases);
+
+/// runs.csv: one row per run (run, the drawn quantities, then per controller
+/// <c>_rms_position_m, <c>_max_position_m, <c>_rms_yaw_rad, <c>_max_tilt_rad,
+/// <c>_saturation, <c>_diverged (0/1), <c>_diverged_at_s); pandas, MATLAB and gnuplot read it.
+/// The run index reproduces a run (flyCampaignRun); its 64-bit seed is in summary.yaml's worst
+/// runs (a double column could not hold it exactly).
+std::string campaignRunsCsv(const CampaignResult& result);
+/// summary.yaml: per controller the summary, with the seeds of the worst runs.
+std::string campaignSummaryYaml(const CampaignResult& result,
+                                const std::vector<CampaignControllerSummary>& summaries,
+                                const CampaignConfig& campaign);
+/// The summary as a table for the terminal.
+std::string campaignSummaryTable(const std::vector<CampaignControllerSummary>& summaries);
+
+}  // namespace flemc
