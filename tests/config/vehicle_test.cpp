@@ -253,6 +253,13 @@ TEST(VehicleSection, PresetCycleIsAnError) {
       "vehicle.preset", 1, "b.yaml", "preset cycle");
 }
 
+TEST(VehicleSection, AConfigNamedLikeAPresetLoadsThePreset) {
+  // "vehicle: iris" inside iris.yaml is the iris preset, not the config itself.
+  TempFolder dir;
+  const Config c = loadConfigFile(dir.write("iris.yaml", "vehicle: iris\n"), sourceTreeOptions());
+  EXPECT_EQ(c.vehicle.name, "iris");
+}
+
 TEST(VehicleSection, ErrorInsideAPresetNamesThePresetFile) {
   TempFolder dir;
   dir.write("broken.yaml", "preset: iris\n\nmass: -3\n");

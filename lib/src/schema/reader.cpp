@@ -310,8 +310,16 @@ fs::path ConfigReader::resolvePreset(const std::string& name, std::string_view f
     for (const auto& dir : options_.data_dirs) add(dir / folder / given);
   }
   std::error_code ec;
+  // A bare name that is the name of the file naming it ("vehicle: iris" in iris.yaml) means
+  // the data folder's preset, not the file itself (a longer cycle is still one).
+  const auto namesItself = [&](const fs::path& c) {
+    if (!bare || frames_.empty() || frames_.back().canonical.empty()) return false;
+    std::error_code canonical_ec;
+    const fs::path canonical = fs::weakly_canonical(c, canonical_ec);
+    return !canonical_ec && canonical == frames_.back().canonical;
+  };
   for (const auto& c : candidates)
-    if (fs::is_regular_file(c, ec)) return c;
+    if (fs::is_regular_file(c, ec) && !namesItself(c)) return c;
 
   // Not found: say where we looked and what exists.
   std::vector<std::string> available;
