@@ -13,7 +13,7 @@ TunerOptions tunerOptions(const TuneConfig& t) {
   o.local_initial_step = t.local_initial_step;
   o.local_xtol = t.local_xtol;
   o.seed = static_cast<unsigned long>(t.seed);
-  o.aggregate = t.aggregate;
+  o.aggregate = t.aggregation();
   return o;
 }
 

@@ -54,7 +54,7 @@ void BM_CostEvaluation(benchmark::State& state) {
   ThreadPool pool(static_cast<std::size_t>(state.range(1)));
   for (auto _ : state) {
     const CandidateCost c =
-        evaluateCandidate(evaluator, tuned.initial(), CostAggregate::kMean, &pool);
+        evaluateCandidate(evaluator, tuned.initial(), CostAggregation{}, &pool);
     benchmark::DoNotOptimize(c.cost);
   }
   state.counters["threads"] = static_cast<double>(pool.threadCount());

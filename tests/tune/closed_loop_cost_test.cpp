@@ -164,9 +164,9 @@ TEST(TuneClosedLoopCost, DeterministicAndBitIdenticalOnThePool) {
   ThreadPool serial(1);
   ThreadPool parallel(3);
   const ParameterValues x{3.0, 0.8};
-  const auto a = evaluateCandidate(evaluator, x, CostAggregate::kMean, &serial);
-  const auto b = evaluateCandidate(evaluator, x, CostAggregate::kMean, &parallel);
-  const auto c = evaluateCandidate(evaluator, x, CostAggregate::kMean, &parallel);
+  const auto a = evaluateCandidate(evaluator, x, CostAggregation{}, &serial);
+  const auto b = evaluateCandidate(evaluator, x, CostAggregation{}, &parallel);
+  const auto c = evaluateCandidate(evaluator, x, CostAggregation{}, &parallel);
   EXPECT_EQ(a.scenario_costs, b.scenario_costs);
   EXPECT_EQ(b.scenario_costs, c.scenario_costs);
   EXPECT_EQ(a.cost, b.cost);
@@ -182,7 +182,7 @@ TEST(TuneClosedLoopCost, PreCheckRejectsWithoutSimulating) {
   const TunedParameters tuned(design, {});
   const HoverReference reference(Vec3(0.0, 0.0, 1.0), 0.0, 3.0);
   const ClosedLoopCostEvaluator evaluator(design, tuned, vehicle, reference, hoverScenarios(), {});
-  const auto rejected = evaluateCandidate(evaluator, {15.0, 0.8}, CostAggregate::kMean, nullptr);
+  const auto rejected = evaluateCandidate(evaluator, {15.0, 0.8}, CostAggregation{}, nullptr);
   EXPECT_TRUE(rejected.rejected);
   EXPECT_EQ(design.made(), 0u);
   EXPECT_DOUBLE_EQ(rejected.cost, unstableDesignCost(15.0 / PdDesign::kUnstableBandwidth, {}));
@@ -209,9 +209,9 @@ TEST(TuneClosedLoopCost, TuningAPoorDesignHalvesTheCostAndHoldsOnHeldOutScenario
   const auto s = runTuner(training, tuned.space(), tuned.initial(), options, &pool);
   EXPECT_LE(s.best_cost.cost, 0.5 * s.initial_cost.cost);
   const double before =
-      evaluateCandidate(validation, tuned.initial(), CostAggregate::kMean, &pool).cost;
+      evaluateCandidate(validation, tuned.initial(), CostAggregation{}, &pool).cost;
   const double after =
-      evaluateCandidate(validation, s.best_parameters, CostAggregate::kMean, &pool).cost;
+      evaluateCandidate(validation, s.best_parameters, CostAggregation{}, &pool).cost;
   EXPECT_LE(after, 0.6 * before);
 }
 

@@ -53,7 +53,9 @@ TEST(TuneThreadPool, ParallelCandidateCostIsBitIdenticalToSerial) {
   for (int k = 0; k < 50; ++k) {
     const double t = 0.013 * k;
     const ParameterValues p{std::exp(t), std::exp(-t) * 0.7, 1.0 + t};
-    for (const auto aggregate : {CostAggregate::kMean, CostAggregate::kMax}) {
+    for (const auto kind : {CostAggregate::kMean, CostAggregate::kMax, CostAggregate::kCvar,
+                            CostAggregate::kQuantile}) {
+      const CostAggregation aggregate{kind};
       const auto a = evaluateCandidate(evaluator, p, aggregate, &serial);
       const auto b = evaluateCandidate(evaluator, p, aggregate, &parallel);
       const auto c = evaluateCandidate(evaluator, p, aggregate, nullptr);
@@ -67,9 +69,16 @@ TEST(TuneThreadPool, ParallelCandidateCostIsBitIdenticalToSerial) {
 }
 
 TEST(TuneCostEvaluator, AggregatesAndRejects) {
-  EXPECT_DOUBLE_EQ(aggregateCosts({1.0, 2.0, 6.0}, CostAggregate::kMean), 3.0);
-  EXPECT_DOUBLE_EQ(aggregateCosts({1.0, 7.0, 6.0}, CostAggregate::kMax), 7.0);
-  EXPECT_THROW(aggregateCosts({}, CostAggregate::kMean), std::invalid_argument);
+  EXPECT_DOUBLE_EQ(aggregateCosts({1.0, 2.0, 6.0}, {CostAggregate::kMean}), 3.0);
+  EXPECT_DOUBLE_EQ(aggregateCosts({1.0, 7.0, 6.0}, {CostAggregate::kMax}), 7.0);
+  // CVaR of 10 costs 1..10 at share 0.2: the mean of the worst two, 9.5; at 0.25: ceil(2.5) = 3
+  // worst, 9; at 1: the mean. The 0.9 quantile of 1..10 (numpy): 9.1.
+  const std::vector<double> ten{3.0, 1.0, 4.0, 10.0, 5.0, 9.0, 2.0, 6.0, 8.0, 7.0};
+  EXPECT_DOUBLE_EQ(aggregateCosts(ten, {CostAggregate::kCvar, 0.2}), 9.5);
+  EXPECT_DOUBLE_EQ(aggregateCosts(ten, {CostAggregate::kCvar, 0.25}), 9.0);
+  EXPECT_DOUBLE_EQ(aggregateCosts(ten, {CostAggregate::kCvar, 1.0}), 5.5);
+  EXPECT_DOUBLE_EQ(aggregateCosts(ten, {CostAggregate::kQuantile, 0.2, 0.9}), 9.1);
+  EXPECT_THROW(aggregateCosts({}, {CostAggregate::kMean}), std::invalid_argument);
   EXPECT_EQ(parseCostAggregate("max"), CostAggregate::kMax);
   EXPECT_THROW(parseCostAggregate("median"), std::invalid_argument);
 
@@ -81,11 +90,11 @@ TEST(TuneCostEvaluator, AggregatesAndRejects) {
     }
   };
   const Rejecting evaluator(test::TestFunction::kQuadratic, {0.0}, 3);
-  const auto rejected = evaluateCandidate(evaluator, {20.0}, CostAggregate::kMean, nullptr);
+  const auto rejected = evaluateCandidate(evaluator, {20.0}, CostAggregation{}, nullptr);
   EXPECT_TRUE(rejected.rejected);
   EXPECT_EQ(rejected.scenario_costs, (std::vector<double>{1e3, 1e3, 1e3}));
   EXPECT_EQ(evaluator.calls(), 0u);  // nothing simulated
-  const auto kept = evaluateCandidate(evaluator, {2.0}, CostAggregate::kMean, nullptr);
+  const auto kept = evaluateCandidate(evaluator, {2.0}, CostAggregation{}, nullptr);
   EXPECT_FALSE(kept.rejected);
   EXPECT_EQ(evaluator.calls(), 3u);
 }
@@ -99,7 +108,7 @@ TEST(TuneCostEvaluator, NonFiniteScenarioCostIsAContractViolation) {
   };
   const Broken evaluator(test::TestFunction::kQuadratic, {0.0}, 3);
   try {
-    evaluateCandidate(evaluator, {1.0}, CostAggregate::kMean, nullptr);
+    evaluateCandidate(evaluator, {1.0}, CostAggregation{}, nullptr);
     FAIL();
   } catch (const std::logic_error& e) {
     EXPECT_NE(std::string(e.what()).find("'s1'"), std::string::npos) << e.what();

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 
+#include "flemc/sim/run_statistics.hpp"
 #include "flemc/tune/thread_pool.hpp"
 
 namespace flemc {
@@ -16,10 +18,28 @@ CostAggregate parseCostAggregate(std::string_view word) {
 
 std::string_view toString(CostAggregate aggregate) { return enumName(aggregate); }
 
-double aggregateCosts(const std::vector<double>& scenario_costs, CostAggregate aggregate) {
+double aggregateCosts(const std::vector<double>& scenario_costs, const CostAggregation& aggregate) {
   if (scenario_costs.empty()) throw std::invalid_argument("no scenario costs to aggregate");
-  if (aggregate == CostAggregate::kMax) {
-    return *std::max_element(scenario_costs.begin(), scenario_costs.end());
+  switch (aggregate.kind) {
+    case CostAggregate::kMax:
+      return *std::max_element(scenario_costs.begin(), scenario_costs.end());
+    case CostAggregate::kCvar: {
+      std::vector<double> sorted = scenario_costs;
+      std::sort(sorted.begin(), sorted.end(), std::greater<>());
+      const auto worst = static_cast<std::size_t>(std::clamp(
+          std::ceil(aggregate.cvar_share * static_cast<double>(sorted.size())), 1.0,
+          static_cast<double>(sorted.size())));
+      double sum = 0.0;
+      for (std::size_t i = 0; i < worst; ++i) sum += sorted[i];
+      return sum / static_cast<double>(worst);
+    }
+    case CostAggregate::kQuantile: {
+      std::vector<double> sorted = scenario_costs;
+      std::sort(sorted.begin(), sorted.end());
+      return sortedQuantile(sorted, aggregate.quantile_level);
+    }
+    case CostAggregate::kMean:
+      break;
   }
   double sum = 0.0;
   for (const double c : scenario_costs) sum += c;
@@ -27,7 +47,7 @@ double aggregateCosts(const std::vector<double>& scenario_costs, CostAggregate a
 }
 
 CandidateCost evaluateCandidate(const CostEvaluator& evaluator, const ParameterValues& candidate,
-                                CostAggregate aggregate, ThreadPool* pool) {
+                                const CostAggregation& aggregate, ThreadPool* pool) {
   const std::size_t n = evaluator.scenarioCount();
   if (n == 0) throw std::invalid_argument("the cost evaluator has no scenarios");
   CandidateCost out;

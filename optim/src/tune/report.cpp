@@ -104,7 +104,10 @@ std::string formatTuneSummaryYaml(const std::vector<ControllerTuneReport>& repor
     out << YAML::Key << "evaluations" << YAML::Value << s.evaluations;
     out << YAML::Key << "replayed_evaluations" << YAML::Value << s.replayed_evaluations;
     emitNumber(out, "wall_time_s", s.wall_time_s);
-    out << YAML::Key << "aggregate" << YAML::Value << std::string(toString(r.aggregate));
+    out << YAML::Key << "aggregate" << YAML::Value << std::string(toString(r.aggregate.kind));
+    if (r.aggregate.kind == CostAggregate::kCvar) emitNumber(out, "cvar_share", r.aggregate.cvar_share);
+    if (r.aggregate.kind == CostAggregate::kQuantile)
+      emitNumber(out, "quantile_level", r.aggregate.quantile_level);
     emitStage(out, "global", toString(r.global_algorithm), s.global);
     emitStage(out, "local", toString(r.local_algorithm), s.local);
 

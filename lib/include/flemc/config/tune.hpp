@@ -37,8 +37,17 @@ enum class GlobalAlgorithm { kNone, kCrs2Lm, kIsres, kDirectL, kEsch };
 enum class LocalAlgorithm { kNone, kBobyqa, kSbplx };
 /// How a searched number maps to the optimiser's unit interval.
 enum class ParameterScale { kLinear, kLog };
-/// How scenario costs combine into one cost.
-enum class CostAggregate { kMean, kMax };
+/// How scenario costs combine into one cost: their mean, their maximum, the mean of the worst
+/// share (CVaR), or a quantile.
+enum class CostAggregate { kMean, kMax, kCvar, kQuantile };
+
+/// An aggregate with the level CVaR and quantile need.
+struct CostAggregation {
+  CostAggregate kind = CostAggregate::kMean;
+  double cvar_share = 0.2;      ///< cvar: the worst share of the scenarios averaged, in (0, 1]
+  double quantile_level = 0.9;  ///< quantile: its level, in [0, 1]
+  bool operator==(const CostAggregation&) const = default;
+};
 
 template <>
 struct EnumNames<GlobalAlgorithm> {
@@ -63,8 +72,11 @@ struct EnumNames<ParameterScale> {
 };
 template <>
 struct EnumNames<CostAggregate> {
-  static constexpr std::array<std::pair<CostAggregate, std::string_view>, 2> kNames{
-      {{CostAggregate::kMean, "mean"}, {CostAggregate::kMax, "max"}}};
+  static constexpr std::array<std::pair<CostAggregate, std::string_view>, 4> kNames{
+      {{CostAggregate::kMean, "mean"},
+       {CostAggregate::kMax, "max"},
+       {CostAggregate::kCvar, "cvar"},
+       {CostAggregate::kQuantile, "quantile"}}};
 };
 
 /// One searched number: a name the controller offers, bounds, and the scale of the search.
@@ -148,6 +160,8 @@ struct TuneConfig {
   std::uint64_t seed = 1;           ///< NLopt's random seed
   int threads = 0;                  ///< scenario threads; 0 = one per core
   CostAggregate aggregate = CostAggregate::kMean;
+  double cvar_share = 0.2;
+  double quantile_level = 0.9;
   TuneCostConfig cost;
   TuneParameterSets parameters;
   std::vector<Scenario> training;
@@ -179,7 +193,13 @@ struct TuneConfig {
     v.field("seed", seed, "seed of NLopt's random generator (same seed, same gains)");
     v.field("threads", threads, "threads running the scenarios of a candidate; 0 = all cores",
             NonNegative{});
-    v.field("aggregate", aggregate, "how scenario costs combine");
+    v.field("aggregate", aggregate,
+            "how scenario costs combine: mean, max, cvar (mean of the worst cvar_share of them) "
+            "or quantile (at quantile_level)");
+    v.field("cvar_share", cvar_share, "the worst share of the scenarios cvar averages",
+            Above{0.0}, InRange{0.0, 1.0});
+    v.field("quantile_level", quantile_level, "the level of the quantile aggregate",
+            InRange{0.0, 1.0});
     v.field("cost", cost, "weights of the scenario cost");
     v.field("parameters", parameters, "the searched numbers and their bounds");
     v.field("training", training, "scenarios the cost is computed on");
@@ -192,6 +212,7 @@ struct TuneConfig {
   }
   /// No controller twice; scenario names unique within training and within validation.
   void check(const CheckContext& c) const;
+  CostAggregation aggregation() const { return {aggregate, cvar_share, quantile_level}; }
 };
 
 }  // namespace flemc

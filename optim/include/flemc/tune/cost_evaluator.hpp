@@ -32,7 +32,7 @@ class CostEvaluator {
   virtual double scenarioCost(const ParameterValues& candidate, std::size_t scenario) const = 0;
 };
 
-/// "mean" or "max"; throws std::invalid_argument otherwise.
+/// "mean", "max", "cvar" or "quantile"; throws std::invalid_argument otherwise.
 CostAggregate parseCostAggregate(std::string_view word);
 std::string_view toString(CostAggregate aggregate);
 
@@ -42,13 +42,14 @@ struct CandidateCost {
   bool rejected = false;               ///< rejected by the pre-check (no scenario simulated)
 };
 
-/// Aggregates in index order (the same floating-point sum whatever produced the values).
-double aggregateCosts(const std::vector<double>& scenario_costs, CostAggregate aggregate);
+/// Aggregates in index order (the same floating-point sum whatever produced the values). CVaR
+/// averages the ceil(share n) largest costs; the quantile interpolates as numpy's default.
+double aggregateCosts(const std::vector<double>& scenario_costs, const CostAggregation& aggregate);
 
 /// Scores one candidate: the pre-check, then every scenario on the pool (or serially when pool
 /// is null), then the aggregate. Throws std::logic_error naming the scenario if the evaluator
 /// breaks its contract (a non-finite cost), and rethrows what a scenario throws.
 CandidateCost evaluateCandidate(const CostEvaluator& evaluator, const ParameterValues& candidate,
-                                CostAggregate aggregate, ThreadPool* pool);
+                                const CostAggregation& aggregate, ThreadPool* pool);
 
 }  // namespace flemc

@@ -27,7 +27,7 @@ struct ControllerTuneReport {
   ParameterSpace space;
   GlobalAlgorithm global_algorithm = GlobalAlgorithm::kCrs2Lm;
   LocalAlgorithm local_algorithm = LocalAlgorithm::kBobyqa;
-  CostAggregate aggregate = CostAggregate::kMean;
+  CostAggregation aggregate;
   TuneSummary summary;
   std::vector<std::string> training_scenarios;
   std::vector<std::string> validation_scenarios;

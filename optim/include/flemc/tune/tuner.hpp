@@ -55,7 +55,7 @@ struct TunerOptions {
   double local_xtol = 1e-4;
   /// Seed of NLopt's random generator (set before each stage).
   unsigned long seed = 1;
-  CostAggregate aggregate = CostAggregate::kMean;
+  CostAggregation aggregate;
   /// Throws std::invalid_argument naming the broken rule.
   void validate() const;
 };
