@@ -129,6 +129,22 @@ void printOutcome(const TuneSession& s) {
               << shortNumber(r.validation_tuned->cost / r.validation_initial->cost) << " x)";
   }
   std::cout << "; " << sum.evaluations << " evaluations";
+  if (!r.validation_metrics.empty()) {
+    for (const ValidationSetSummary& v :
+         summarizeValidationSets(r.validation_metrics, r.aggregate.cvar_share)) {
+      if (v.set == "written") continue;
+      std::cout << "\n  " << v.set << " draws (" << v.scenarios << "): mean RMS "
+                << shortNumber(1e3 * v.initial_mean_rms_m) << " -> "
+                << shortNumber(1e3 * v.tuned_mean_rms_m) << " mm, worst "
+                << shortNumber(1e3 * v.initial_worst_rms_m) << " -> "
+                << shortNumber(1e3 * v.tuned_worst_rms_m) << " mm, diverged "
+                << v.initial_diverged << " -> " << v.tuned_diverged << " ("
+                << v.tuned_diverged_where_initial_held << " where the initial held), tuned / "
+                << "initial RMS mean " << shortNumber(v.mean_rms_ratio) << " worst "
+                << shortNumber(v.worst_rms_ratio);
+    }
+    std::cout << "\n ";
+  }
   if (sum.replayed_evaluations > 0) std::cout << " (" << sum.replayed_evaluations << " replayed)";
   std::cout << ", " << shortNumber(sum.wall_time_s) << " s, " << toString(sum.stop_reason);
   if (sum.global.ran) std::cout << ", global " << sum.global.nlopt_result_name;
@@ -185,8 +201,9 @@ void runTune(const TuneCliOptions& cli) {
   const int threads = cli.threads >= 0 ? cli.threads : tune.threads;
   ThreadPool pool(static_cast<std::size_t>(threads));
   const bool terminal = ::isatty(STDOUT_FILENO) == 1;
-  std::cout << "flemc tune: " << sessions.size() << " controller(s), " << tune.training.size()
-            << " training and " << tune.validation.size() << " validation scenario(s), "
+  std::cout << "flemc tune: " << sessions.size() << " controller(s), "
+            << sessions.front().report.training_scenarios.size() << " training and "
+            << sessions.front().report.validation_scenarios.size() << " validation scenario(s), "
             << pool.threadCount() << " thread(s), budget " << tune.max_evaluations
             << " evaluations / " << shortNumber(tune.max_wall_time_s) << " s per controller\n";
 
@@ -196,7 +213,7 @@ void runTune(const TuneCliOptions& cli) {
     if (resuming && fs::exists(s.history_path)) {
       resume.records = asUsageError("--resume: ", [&] {
         return parseHistoryCsv(readWholeFile(s.history_path), s.tuned->space(),
-                               scenarioNames(tune.training), s.history_path.string());
+                               s.report.training_scenarios, s.history_path.string());
       });
       if (!previous_summary.empty()) {
         resume.previous_wall_time_s = asUsageError(
@@ -212,7 +229,7 @@ void runTune(const TuneCliOptions& cli) {
     double last_elapsed_s = resume.previous_wall_time_s;
     RecorderOptions recorder_options;
     recorder_options.flush_every_evaluations = static_cast<std::size_t>(tune.checkpoint_every);
-    TuneRecorder recorder(s.history_path, s.tuned->space(), scenarioNames(tune.training),
+    TuneRecorder recorder(s.history_path, s.tuned->space(), s.report.training_scenarios,
                           recorder_options, [&](const std::vector<EvaluationRecord>& records) {
                             s.report.summary = summarizeRecords(records, last_elapsed_s);
                             writeCheckpoint(config, out.staging(), sessions,
@@ -256,7 +273,7 @@ void runTune(const TuneCliOptions& cli) {
               " are the best so far, not the outcome of the budget. Raise tune.max_wall_time "
               "and continue with: flemc tune " + cli.config_file + " --resume " + out_dir.string());
     }
-    validateTuneSession(s, tune, options, &pool);
+    validateTuneSession(s, options, &pool);
     s.finished = true;
     printOutcome(s);
     writeCheckpoint(config, out.staging(), sessions, TuneRunStatus::kRunning);

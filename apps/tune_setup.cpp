@@ -43,14 +43,16 @@ void prepareTuneSession(TuneSession& s, const Config& config, const FlatReferenc
       : s.kind == ControllerKind::kSe3 ? tune.parameters.se3
                                         : tune.parameters.indi;
   s.tuned = asUsageError("", [&] { return std::make_unique<TunedParameters>(*s.design, chosen); });
+  const std::vector<Scenario> training = trainingScenarios(tune);
+  const std::vector<Scenario> validation = validationScenarios(tune);
   s.training = asUsageError("tune.training: ", [&] {
     return std::make_unique<ClosedLoopCostEvaluator>(*s.design, *s.tuned, config.vehicle,
-                                                     reference, tune.training, tune.cost);
+                                                     reference, training, tune.cost);
   });
-  if (!tune.validation.empty()) {
+  if (!validation.empty()) {
     s.validation = asUsageError("tune.validation: ", [&] {
       return std::make_unique<ClosedLoopCostEvaluator>(*s.design, *s.tuned, config.vehicle,
-                                                       reference, tune.validation, tune.cost);
+                                                       reference, validation, tune.cost);
     });
   }
   s.report.controller = s.name;
@@ -58,11 +60,11 @@ void prepareTuneSession(TuneSession& s, const Config& config, const FlatReferenc
   s.report.global_algorithm = options.global_algorithm;
   s.report.local_algorithm = options.local_algorithm;
   s.report.aggregate = options.aggregate;
-  s.report.training_scenarios = scenarioNames(tune.training);
-  s.report.validation_scenarios = scenarioNames(tune.validation);
+  s.report.training_scenarios = scenarioNames(training);
+  s.report.validation_scenarios = scenarioNames(validation);
 }
 
-void validateTuneSession(TuneSession& s, const TuneConfig& tune, const TunerOptions& options,
+void validateTuneSession(TuneSession& s, const TunerOptions& options,
                          ThreadPool* pool) {
   if (!s.validation) return;
   s.report.validation_initial =
@@ -73,7 +75,7 @@ void validateTuneSession(TuneSession& s, const TuneConfig& tune, const TunerOpti
   const auto after = s.validation->simulateAll(s.report.summary.best_parameters, pool);
   for (std::size_t i = 0; i < before.size(); ++i) {
     s.report.validation_metrics.push_back(
-        {tune.validation[i].name, before[i].metrics, after[i].metrics});
+        {s.report.validation_scenarios[i], before[i].metrics, after[i].metrics});
   }
 }
 

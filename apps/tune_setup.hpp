@@ -59,7 +59,7 @@ void prepareTuneSession(TuneSession& session, const Config& config, const FlatRe
 
 /// After the run: the initial and tuned designs' cost and metrics on the validation scenarios
 /// (nothing without them).
-void validateTuneSession(TuneSession& session, const TuneConfig& tune, const TunerOptions& options,
+void validateTuneSession(TuneSession& session, const TunerOptions& options,
                          ThreadPool* pool);
 
 /// The tuned designs and reports of the sessions that have evaluated anything.

@@ -93,7 +93,7 @@ py::dict tune(const PyConfig& c, std::optional<int> max_evaluations, std::option
     withoutGil([&] {
       s.report.summary =
           runTuner(*s.training, s.tuned->space(), s.tuned->initial(), options, &pool, hooks);
-      cli::validateTuneSession(s, tune, options, &pool);
+      cli::validateTuneSession(s, options, &pool);
     });
     s.finished = true;
   }

@@ -1,5 +1,9 @@
 #include "flemc/config/tune.hpp"
 
+#include <string>
+
+#include "flemc/sim/random.hpp"
+
 namespace flemc {
 
 void TuneParameterConfig::check(const CheckContext& c) const {
@@ -48,6 +52,57 @@ void TuneConfig::check(const CheckContext& c) const {
   const auto name = [](const Scenario& s) { return s.name; };
   requireUniqueNames(c, training, "training", name, "scenario");
   requireUniqueNames(c, validation, "validation", name, "scenario");
+  if (draws == 0) return;
+  c.require(!training.empty(), "training", "robust tuning (draws > 0) needs a training scenario to draw on");
+  for (std::size_t i = 0; i < validation.size(); ++i) {
+    for (std::string_view prefix : {kHeldOutDrawPrefix, kShiftedDrawPrefix})
+      c.require(validation[i].name.rfind(prefix, 0) != 0, elementKeyPath("validation", i) + ".name",
+                "names starting with '" + std::string(prefix) +
+                    "' are the robust validation draws'; rename the scenario");
+  }
+}
+
+namespace {
+
+/// Seeds of the three sets of draws, apart from each other.
+enum class DrawSet : std::uint64_t { kTraining = 0, kHeldOut = 1, kShifted = 2 };
+
+std::vector<Scenario> drawSet(const ScenarioDistribution& distribution,
+                              const std::vector<Scenario>& bases, std::uint64_t seed, DrawSet set,
+                              int count, std::string_view prefix) {
+  std::vector<Scenario> out;
+  const std::uint64_t set_seed = deriveSeed(seed, static_cast<std::uint64_t>(set));
+  for (int k = 0; k < count; ++k) {
+    Scenario s = distribution.draw(bases[static_cast<std::size_t>(k) % bases.size()], set_seed,
+                                   static_cast<std::uint64_t>(k));
+    s.name = std::string(prefix) + std::to_string(k);
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Scenario> trainingScenarios(const TuneConfig& tune) {
+  if (tune.draws == 0 || tune.training.empty()) return tune.training;
+  return drawSet(tune.uncertainty, tune.training, tune.draw_seed, DrawSet::kTraining, tune.draws,
+                 kTrainingDrawPrefix);
+}
+
+std::vector<Scenario> validationScenarios(const TuneConfig& tune) {
+  std::vector<Scenario> out = tune.validation;
+  if (tune.draws == 0 || tune.training.empty()) return out;
+  const std::vector<Scenario>& bases = tune.validation.empty() ? tune.training : tune.validation;
+  const int count = tune.validationDraws();
+  for (Scenario& s : drawSet(tune.uncertainty, bases, tune.draw_seed, DrawSet::kHeldOut, count,
+                             kHeldOutDrawPrefix))
+    out.push_back(std::move(s));
+  if (tune.shift_widening > 1.0) {
+    for (Scenario& s : drawSet(tune.uncertainty.widened(tune.shift_widening), bases,
+                               tune.draw_seed, DrawSet::kShifted, count, kShiftedDrawPrefix))
+      out.push_back(std::move(s));
+  }
+  return out;
 }
 
 }  // namespace flemc

@@ -62,6 +62,22 @@ void ScalarDistribution::check(const CheckContext& c) const {
   }
 }
 
+ScalarDistribution ScalarDistribution::widened(double factor, double floor) const {
+  if (kind == DistributionKind::kFixed) return *this;
+  ScalarDistribution w = *this;
+  if (kind == DistributionKind::kLogNormal) {
+    const double mu = std::log(mean);
+    w.lower = std::max(floor, std::exp(mu - factor * (mu - std::log(lower))));
+    w.upper = std::exp(mu + factor * (std::log(upper) - mu));
+  } else {
+    const double centre = kind == DistributionKind::kNormal ? mean : 0.5 * (lower + upper);
+    w.lower = std::max(floor, centre - factor * (centre - lower));
+    w.upper = centre + factor * (upper - centre);
+  }
+  w.sigma = sigma * factor;
+  return w;
+}
+
 double ScalarDistribution::draw(RandomSource& random) const {
   switch (kind) {
     case DistributionKind::kFixed:

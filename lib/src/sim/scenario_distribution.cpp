@@ -64,6 +64,27 @@ void ScenarioDistribution::check(const CheckContext& c) const {
   nonNegative("initial_position_error", initial_position_error_m);
 }
 
+ScenarioDistribution ScenarioDistribution::widened(double factor) const {
+  ScenarioDistribution w = *this;
+  const auto scale = [&](ScalarDistribution& d) {
+    d = d.widened(factor, d.minimum() / factor);
+  };
+  const auto nonNegative = [&](ScalarDistribution& d) { d = d.widened(factor, 0.0); };
+  scale(w.mass_scale);
+  scale(w.inertia_scale);
+  scale(w.thrust_coefficient_scale);
+  nonNegative(w.drag_torque_coefficient_scale);
+  nonNegative(w.rotor_lag_scale);
+  nonNegative(w.rotor_drag_scale);
+  nonNegative(w.com_offset_m);
+  nonNegative(w.unstated_latency_s);
+  nonNegative(w.sensor_noise_scale);
+  nonNegative(w.wind_speed_m_s);
+  nonNegative(w.turbulence_intensity);
+  nonNegative(w.initial_position_error_m);
+  return w;
+}
+
 Scenario ScenarioDistribution::draw(const Scenario& base, std::uint64_t campaign_seed,
                                     std::uint64_t run, DrawnParameters* drawn) const {
   const std::uint64_t run_seed = campaignRunSeed(campaign_seed, run);

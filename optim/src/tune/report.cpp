@@ -2,8 +2,12 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cmath>
+#include <functional>
 #include <stdexcept>
 
+#include "flemc/config/tune.hpp"
 #include "flemc/schema/rules.hpp"
 #include "flemc/tune/text_io.hpp"
 
@@ -89,7 +93,99 @@ void emitMetrics(YAML::Emitter& out, const std::vector<ScenarioComparison>& rows
 
 double ratio(double tuned, double initial) { return initial > 0.0 ? tuned / initial : 0.0; }
 
+void emitValidationSets(YAML::Emitter& out, const std::vector<ValidationSetSummary>& sets) {
+  out << YAML::Key << "validation_sets" << YAML::Value << YAML::BeginMap;
+  for (const auto& v : sets) {
+    out << YAML::Key << v.set << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "scenarios" << YAML::Value << v.scenarios;
+    const auto pair = [&](std::string_view key, double initial, double tuned) {
+      out << YAML::Key << std::string(key) << YAML::Value << YAML::Flow << YAML::BeginMap;
+      emitNumber(out, "initial", initial);
+      emitNumber(out, "tuned", tuned);
+      out << YAML::EndMap;
+    };
+    out << YAML::Key << "diverged" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    out << YAML::Key << "initial" << YAML::Value << v.initial_diverged;
+    out << YAML::Key << "tuned" << YAML::Value << v.tuned_diverged;
+    out << YAML::Key << "tuned_where_initial_held" << YAML::Value
+        << v.tuned_diverged_where_initial_held;
+    out << YAML::EndMap;
+    pair("mean_rms_position_m", v.initial_mean_rms_m, v.tuned_mean_rms_m);
+    pair("cvar_rms_position_m", v.initial_cvar_rms_m, v.tuned_cvar_rms_m);
+    pair("worst_rms_position_m", v.initial_worst_rms_m, v.tuned_worst_rms_m);
+    emitNumber(out, "mean_rms_ratio", v.mean_rms_ratio);
+    emitNumber(out, "worst_rms_ratio", v.worst_rms_ratio);
+    out << YAML::EndMap;
+  }
+  out << YAML::EndMap;
+}
+
+/// Mean of the worst ceil(share n) values (n >= 1).
+double worstShareMean(std::vector<double> values, double share) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end(), std::greater<>());
+  const auto n = static_cast<std::size_t>(
+      std::clamp(std::ceil(share * static_cast<double>(values.size())), 1.0,
+                 static_cast<double>(values.size())));
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) sum += values[i];
+  return sum / static_cast<double>(n);
+}
+
+std::string_view setOf(const std::string& name) {
+  if (name.rfind(kHeldOutDrawPrefix, 0) == 0) return "heldout";
+  if (name.rfind(kShiftedDrawPrefix, 0) == 0) return "shifted";
+  return "written";
+}
+
 }  // namespace
+
+std::vector<ValidationSetSummary> summarizeValidationSets(
+    const std::vector<ScenarioComparison>& rows, double cvar_share) {
+  std::vector<ValidationSetSummary> out;
+  for (std::string_view set : {"written", "heldout", "shifted"}) {
+    ValidationSetSummary v;
+    v.set = std::string(set);
+    std::vector<double> initial_rms, tuned_rms;
+    double ratio_sum = 0.0;
+    int both = 0;
+    for (const auto& r : rows) {
+      if (setOf(r.scenario) != set) continue;
+      ++v.scenarios;
+      if (r.initial.diverged) ++v.initial_diverged;
+      else initial_rms.push_back(r.initial.rms_position_error_m);
+      if (r.tuned.diverged) {
+        ++v.tuned_diverged;
+        if (!r.initial.diverged) ++v.tuned_diverged_where_initial_held;
+      } else {
+        tuned_rms.push_back(r.tuned.rms_position_error_m);
+      }
+      if (!r.initial.diverged && !r.tuned.diverged && r.initial.rms_position_error_m > 0.0) {
+        const double q = r.tuned.rms_position_error_m / r.initial.rms_position_error_m;
+        ratio_sum += q;
+        v.worst_rms_ratio = std::max(v.worst_rms_ratio, q);
+        ++both;
+      }
+    }
+    if (v.scenarios == 0) continue;
+    const auto mean = [](const std::vector<double>& x) {
+      double s = 0.0;
+      for (double e : x) s += e;
+      return x.empty() ? 0.0 : s / static_cast<double>(x.size());
+    };
+    v.initial_mean_rms_m = mean(initial_rms);
+    v.tuned_mean_rms_m = mean(tuned_rms);
+    v.initial_cvar_rms_m = worstShareMean(initial_rms, cvar_share);
+    v.tuned_cvar_rms_m = worstShareMean(tuned_rms, cvar_share);
+    v.initial_worst_rms_m =
+        initial_rms.empty() ? 0.0 : *std::max_element(initial_rms.begin(), initial_rms.end());
+    v.tuned_worst_rms_m =
+        tuned_rms.empty() ? 0.0 : *std::max_element(tuned_rms.begin(), tuned_rms.end());
+    v.mean_rms_ratio = both > 0 ? ratio_sum / both : 0.0;
+    out.push_back(std::move(v));
+  }
+  return out;
+}
 
 std::string formatTuneSummaryYaml(const std::vector<ControllerTuneReport>& reports,
                                   TuneRunStatus status) {
@@ -135,7 +231,10 @@ std::string formatTuneSummaryYaml(const std::vector<ControllerTuneReport>& repor
       emitScenarioCosts(out, "validation", r.validation_scenarios, *r.validation_initial,
                         *r.validation_tuned);
     }
-    if (!r.validation_metrics.empty()) emitMetrics(out, r.validation_metrics);
+    if (!r.validation_metrics.empty()) {
+      emitValidationSets(out, summarizeValidationSets(r.validation_metrics, r.aggregate.cvar_share));
+      emitMetrics(out, r.validation_metrics);
+    }
     out << YAML::EndMap;
   }
   out << YAML::EndMap;

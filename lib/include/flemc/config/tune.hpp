@@ -15,6 +15,10 @@
 //         - {name: horizontal_control_bandwidth, lower: 0.3, upper: 6}
 //     training: [{name: hover_wind, wind: {mean: [2, 0, 0]}, seed: 11}]
 //     validation: [{name: hover_wind_v, wind: {mean: [0, 2.5, 0]}, seed: 21}]
+//     # Robust tuning: train on 64 draws of a distribution (on top of the training scenarios, in
+//     # turn), validate on 64 independent draws and on 64 of the distribution widened x1.5.
+//     uncertainty: {mass_scale: {distribution: uniform, lower: 0.8, upper: 1.2}}
+//     draws: 64
 
 #include <array>
 #include <cstdint>
@@ -28,8 +32,12 @@
 #include "flemc/schema/fields.hpp"
 #include "flemc/schema/rules.hpp"
 #include "flemc/sim/scenario.hpp"
+#include "flemc/sim/scenario_distribution.hpp"
 
 namespace flemc {
+
+/// Most draws per robust training or validation set (each is a scenario flown per candidate).
+inline constexpr double kMaxTuneDraws = 100000;
 
 /// NLopt global algorithms the tuner offers (or none: local polish only).
 enum class GlobalAlgorithm { kNone, kCrs2Lm, kIsres, kDirectL, kEsch };
@@ -166,6 +174,11 @@ struct TuneConfig {
   TuneParameterSets parameters;
   std::vector<Scenario> training;
   std::vector<Scenario> validation;
+  ScenarioDistribution uncertainty;
+  int draws = 0;                ///< training draws of `uncertainty`; 0: the training scenarios
+  int validation_draws = 0;     ///< per validation set; 0: as many as `draws`
+  std::uint64_t draw_seed = 1;  ///< the draws' campaign seed (training, held out, shifted)
+  double shift_widening = 1.5;  ///< the shifted validation set widens every range by this
   double progress_period_s = 10.0;  ///< between two progress lines when not on a terminal [s]
   int checkpoint_every = 10;        ///< history.csv and gains.yaml are rewritten this often
 
@@ -205,6 +218,22 @@ struct TuneConfig {
     v.field("training", training, "scenarios the cost is computed on");
     v.field("validation", validation,
             "held-out scenarios (other seeds, winds): reported, never optimised on");
+    v.field("uncertainty", uncertainty,
+            "robust tuning: the distribution the draws come from (keys of campaign.uncertainty)");
+    v.field("draws", draws,
+            "robust tuning: train on this many draws of uncertainty (on top of the training "
+            "scenarios in turn; the same draws for every candidate); 0 = the training scenarios "
+            "as written",
+            InRange{0.0, kMaxTuneDraws});
+    v.field("validation_draws", validation_draws,
+            "draws per robust validation set (independent, and widened by shift_widening); 0 = "
+            "as many as draws",
+            InRange{0.0, kMaxTuneDraws});
+    v.field("draw_seed", draw_seed, "seed of the draws (training, held out and shifted apart)");
+    v.field("shift_widening", shift_widening,
+            "the shifted validation set: every range of uncertainty widened about its centre by "
+            "this factor (1 = no shifted set)",
+            AtLeast{1.0});
     v.field("progress_period", progress_period_s,
             "seconds between progress lines when stdout is not a terminal", Positive{});
     v.field("checkpoint_every", checkpoint_every,
@@ -213,6 +242,22 @@ struct TuneConfig {
   /// No controller twice; scenario names unique within training and within validation.
   void check(const CheckContext& c) const;
   CostAggregation aggregation() const { return {aggregate, cvar_share, quantile_level}; }
+  /// Draws per robust validation set (0 without robust tuning).
+  int validationDraws() const { return draws == 0 ? 0 : (validation_draws > 0 ? validation_draws : draws); }
 };
+
+/// Names of the drawn scenarios of robust tuning: <prefix><k>.
+inline constexpr std::string_view kTrainingDrawPrefix = "draw_";
+inline constexpr std::string_view kHeldOutDrawPrefix = "heldout_";
+inline constexpr std::string_view kShiftedDrawPrefix = "shifted_";
+
+/// The scenarios the cost is trained on: `training` as written, or with draws > 0 the draws
+/// draw_0 .. of `uncertainty`, draw k on top of training[k mod n].
+std::vector<Scenario> trainingScenarios(const TuneConfig& tune);
+/// The validation scenarios: `validation` as written, then with draws > 0 the held-out draws
+/// heldout_0 .. (an independent stream of the same distribution) and, with shift_widening > 1,
+/// shifted_0 .. (the distribution widened), each on top of the validation scenarios in turn
+/// (the training ones when there are none).
+std::vector<Scenario> validationScenarios(const TuneConfig& tune);
 
 }  // namespace flemc

@@ -59,6 +59,9 @@ struct ScalarDistribution {
   void check(const CheckContext& c) const;
   /// One draw from `random`.
   double draw(RandomSource& random) const;
+  /// The same law over a range `factor` (>= 1) times as wide about its centre (normal and
+  /// log-normal: sigma widened too, log-normal in ln), its lower bound kept at or above `floor`.
+  ScalarDistribution widened(double factor, double floor) const;
   /// Smallest and largest value a draw can take.
   double minimum() const { return kind == DistributionKind::kFixed ? value : lower; }
   double maximum() const { return kind == DistributionKind::kFixed ? value : upper; }

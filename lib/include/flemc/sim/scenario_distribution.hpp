@@ -76,6 +76,9 @@ struct ScenarioDistribution {
   /// distribution's whole range).
   void check(const CheckContext& c) const;
 
+  /// Every range widened about its centre by `factor` (>= 1): scales keep a positive lower
+  /// bound (at most `factor` times smaller), the other quantities a non-negative one.
+  ScenarioDistribution widened(double factor) const;
   /// Draws run `run` of a campaign seeded `campaign_seed`: `base` with the drawn quantities
   /// applied, named "run_<run>", its own simulation seed. `drawn` (if given) receives them.
   Scenario draw(const Scenario& base, std::uint64_t campaign_seed, std::uint64_t run,

@@ -22,6 +22,27 @@ struct ScenarioComparison {
   SimulationMetrics tuned;
 };
 
+/// One validation set, initial against tuned: the written validation scenarios ("written") or
+/// robust tuning's held-out and shifted draws ("heldout", "shifted"). RMS statistics are over
+/// the scenarios each design held; the ratios over those both held.
+struct ValidationSetSummary {
+  std::string set;
+  int scenarios = 0;
+  int initial_diverged = 0;
+  int tuned_diverged = 0;
+  int tuned_diverged_where_initial_held = 0;
+  double initial_mean_rms_m = 0.0, tuned_mean_rms_m = 0.0;
+  double initial_cvar_rms_m = 0.0, tuned_cvar_rms_m = 0.0;  ///< mean of the worst share
+  double initial_worst_rms_m = 0.0, tuned_worst_rms_m = 0.0;
+  double mean_rms_ratio = 0.0;   ///< mean over scenarios of tuned / initial RMS
+  double worst_rms_ratio = 0.0;  ///< largest tuned / initial RMS
+};
+
+/// The sets of `rows`, by the scenarios' name prefixes (config/tune.hpp), in the order written,
+/// heldout, shifted (a set without scenarios is left out). `cvar_share` as the aggregate's.
+std::vector<ValidationSetSummary> summarizeValidationSets(
+    const std::vector<ScenarioComparison>& rows, double cvar_share);
+
 struct ControllerTuneReport {
   std::string controller;  ///< "fl_emc" or "se3"
   ParameterSpace space;
