@@ -129,27 +129,26 @@ void printOutcome(const TuneSession& s) {
               << shortNumber(r.validation_tuned->cost / r.validation_initial->cost) << " x)";
   }
   std::cout << "; " << sum.evaluations << " evaluations";
-  if (!r.validation_metrics.empty()) {
-    for (const ValidationSetSummary& v :
-         summarizeValidationSets(r.validation_metrics, r.aggregate.cvar_share)) {
-      if (v.set == "written") continue;
-      std::cout << "\n  " << v.set << " draws (" << v.scenarios << "): mean RMS "
-                << shortNumber(1e3 * v.initial_mean_rms_m) << " -> "
-                << shortNumber(1e3 * v.tuned_mean_rms_m) << " mm, worst "
-                << shortNumber(1e3 * v.initial_worst_rms_m) << " -> "
-                << shortNumber(1e3 * v.tuned_worst_rms_m) << " mm, diverged "
-                << v.initial_diverged << " -> " << v.tuned_diverged << " ("
-                << v.tuned_diverged_where_initial_held << " where the initial held), tuned / "
-                << "initial RMS mean " << shortNumber(v.mean_rms_ratio) << " worst "
-                << shortNumber(v.worst_rms_ratio);
-    }
-    std::cout << "\n ";
-  }
+
   if (sum.replayed_evaluations > 0) std::cout << " (" << sum.replayed_evaluations << " replayed)";
   std::cout << ", " << shortNumber(sum.wall_time_s) << " s, " << toString(sum.stop_reason);
   if (sum.global.ran) std::cout << ", global " << sum.global.nlopt_result_name;
   if (sum.local.ran) std::cout << ", local " << sum.local.nlopt_result_name;
   std::cout << "\n";
+  if (r.validation_metrics.empty()) return;
+  for (const ValidationSetSummary& v :
+       summarizeValidationSets(r.validation_metrics, r.aggregate.cvar_share)) {
+    if (v.set == "written") continue;
+    std::cout << "  " << v.set << " draws (" << v.scenarios << "): mean RMS "
+              << shortNumber(1e3 * v.initial_mean_rms_m) << " -> "
+              << shortNumber(1e3 * v.tuned_mean_rms_m) << " mm, worst "
+              << shortNumber(1e3 * v.initial_worst_rms_m) << " -> "
+              << shortNumber(1e3 * v.tuned_worst_rms_m) << " mm, diverged " << v.initial_diverged
+              << " -> " << v.tuned_diverged << " (" << v.tuned_diverged_where_initial_held
+              << " where the initial held); tuned / initial RMS mean "
+              << shortNumber(v.mean_rms_ratio) << ", worst " << shortNumber(v.worst_rms_ratio)
+              << "\n";
+  }
 }
 
 void runTune(const TuneCliOptions& cli) {

@@ -27,7 +27,8 @@ const std::string kDemo = std::string(FLEMC_SOURCE_DIR) + "/data/configs/demo.ya
 TEST_F(Cli, HelpListsEverySubCommand) {
   const RunResult r = run("--help");
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  for (const std::string sub : {"plan", "simulate", "tune", "identify", "demo", "config", "log"}) {
+  for (const std::string sub :
+       {"plan", "simulate", "analyze", "campaign", "tune", "identify", "demo", "config", "log"}) {
     EXPECT_NE(r.out.find("\n  " + sub + " "), std::string::npos) << sub << " missing in:\n" << r.out;
   }
 }

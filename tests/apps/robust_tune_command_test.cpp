@@ -1,0 +1,53 @@
+// flemc tune with robust tuning: trained on draws, validated on held-out and shifted draws,
+// every set summarised in the output and in summary.yaml.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "support/command_test_fixture.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using flemc::test::RunResult;
+using flemc::test::slurp;
+
+class RobustTune : public flemc::test::CommandTest {};
+
+// A tiny budget and short hovers: this checks the plumbing; experiments/robust_tuning measures.
+const std::string kConfig = R"(vehicle: hummingbird
+simulation:
+  hover: {position: [0, 0, 1], duration: 2}
+tune:
+  controllers: [se3]
+  max_evaluations: 4
+  aggregate: cvar
+  cvar_share: 0.5
+  training: [{name: base}]
+  uncertainty:
+    mass_scale: {distribution: uniform, lower: 0.9, upper: 1.1}
+    wind_speed: {distribution: uniform, lower: 0, upper: 3}
+  draws: 3
+  validation_draws: 2
+)";
+
+TEST_F(RobustTune, ReportsTheHeldOutAndShiftedDraws) {
+  const fs::path config = write("t.yaml", kConfig);
+  const fs::path out = dir_ / "out";
+  const RunResult r = run("tune '" + config.string() + "' -o '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("3 training and 4 validation scenario(s)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("heldout draws (2): mean RMS"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("shifted draws (2): mean RMS"), std::string::npos) << r.out;
+  const std::string summary = slurp(out / "summary.yaml");
+  EXPECT_NE(summary.find("aggregate: cvar"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("cvar_share: 0.5"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("validation_sets:"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("heldout:"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("worst_rms_ratio"), std::string::npos) << summary;
+  const std::string history = slurp(out / "history.csv");
+  EXPECT_NE(history.find("draw_2"), std::string::npos) << history.substr(0, 300);
+}
+
+}  // namespace
