@@ -1,0 +1,43 @@
+# Robust tuning on the hummingbird: FL-EMC, SE(3) and INDI each tuned (300 evaluations) on 64 draws of what a user
+# of a roughly known vehicle meets (the same 64 for every candidate), scored by the CVaR of the
+# scenario costs (the mean of the worst 20 %), and validated on 128 independent draws and on 128
+# draws of the distribution widened x1.5. experiments/robust_tuning/run.sh runs it (and the other
+# presets' configs, which differ only in the vehicle line).
+vehicle: hummingbird
+simulation:
+  controllers: [fl_emc, se3, indi]
+  figure_eight: {center: [0, 0, 1.5], amplitude: [2.0, 1.0, 0], period: 6, duration: 10}
+tune:
+  controllers: [fl_emc, se3, indi]
+  algorithm: GN_CRS2_LM
+  local_algorithm: LN_BOBYQA
+  max_evaluations: 300
+  max_wall_time: 1800          # s per controller: far above what the budget takes, so the
+                               # evaluation budget ends every run and the gains never depend on
+                               # the machine's speed
+  aggregate: cvar
+  cvar_share: 0.2
+  training:
+    - name: noisy
+      metrics_start: 2
+      sensors:
+        position: {noise: 0.002}
+        attitude: {noise: 0.002}
+        gyro: {noise: 0.005}
+        accelerometer: {noise: 0.05}
+      wind:
+        turbulence: {length_scale: 10}
+  uncertainty:
+    mass_scale: {distribution: uniform, lower: 0.8, upper: 1.2}
+    inertia_scale: {distribution: uniform, lower: 0.8, upper: 1.2}
+    thrust_coefficient_scale: {distribution: normal, mean: 1.0, sigma: 0.05, lower: 0.9, upper: 1.1}
+    rotor_lag_scale: {distribution: log_normal, mean: 1.0, sigma: 0.25, lower: 0.6, upper: 1.6}
+    unstated_latency: {distribution: uniform, lower: 0.0, upper: 0.005}
+    sensor_noise_scale: {distribution: log_normal, mean: 1.0, sigma: 0.3, lower: 0.5, upper: 2.0}
+    wind_speed: {distribution: uniform, lower: 0.0, upper: 6.0}
+    turbulence_intensity: {distribution: fixed, value: 0.1}
+    initial_position_error: {distribution: uniform, lower: 0.0, upper: 0.05}
+  draws: 64
+  validation_draws: 128
+  draw_seed: 7
+  shift_widening: 1.5
