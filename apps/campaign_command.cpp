@@ -167,11 +167,7 @@ void registerCampaignCommand(CLI::App& app) {
                   "Output folder: runs.csv, summary.yaml, config.yaml")
       ->capture_default_str();
   figures::addPlotFlag(*sub, options->plot);
-  sub->add_option("--gains", options->gains_file,
-                  "Controller gains: a gains.yaml from `flemc tune` (replaces the config's "
-                  "controller: section)")
-      ->check(CLI::ExistingFile)
-      ->type_name("FILE");
+  addGainsOption(*sub, options->gains_file);
   sub->add_option("--run", options->run,
                   "Fly run K alone (the same draw and seed as in the campaign) and write its "
                   "flight logs: DIR/<controller>/log.csv and DIR/runs.csv")

@@ -8,6 +8,15 @@
 
 namespace flemc::cli {
 
+CLI::Option* addGainsOption(CLI::App& command, std::string& gains_file) {
+  return command
+      .add_option("--gains", gains_file,
+                  "Controller gains: a gains.yaml from `flemc tune` (replaces the config's "
+                  "controller: section)")
+      ->check(CLI::ExistingFile)
+      ->type_name("FILE");
+}
+
 int run(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);

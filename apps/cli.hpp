@@ -27,6 +27,10 @@ class CommandError : public std::runtime_error {
   ExitCode code_;
 };
 
+/// The --gains FILE option of the commands that fly controllers (simulate, campaign): a
+/// gains.yaml from `flemc tune` in place of the config's controller: section.
+CLI::Option* addGainsOption(CLI::App& command, std::string& gains_file);
+
 /// Parses the command line and runs the chosen command; maps every exception to an exit code:
 /// CLI11 usage errors, flemc::ConfigError and flemc::InputError (a bad log or input file) -> 2,
 /// CommandError -> its code, anything else -> 1.

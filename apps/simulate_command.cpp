@@ -109,11 +109,7 @@ void registerSimulateCommand(CLI::App& app) {
                   "simulation.trajectory, hover, figure_eight or plan: reference)")
       ->check(CLI::ExistingFile)
       ->type_name("FILE");
-  sub->add_option("--gains", options->gains_file,
-                  "Controller gains: a gains.yaml from `flemc tune` (replaces the config's "
-                  "controller: section)")
-      ->check(CLI::ExistingFile)
-      ->type_name("FILE");
+  addGainsOption(*sub, options->gains_file);
   sub->callback([options] { runSimulate(*options); });
 }
 

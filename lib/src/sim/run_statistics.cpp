@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numeric>
 
 namespace flemc {
@@ -12,6 +13,17 @@ double sortedQuantile(std::span<const double> sorted, double q) {
   const auto below = static_cast<std::size_t>(std::floor(h));
   const std::size_t above = std::min(below + 1, sorted.size() - 1);
   return sorted[below] + (h - static_cast<double>(below)) * (sorted[above] - sorted[below]);
+}
+
+double worstShareMean(std::vector<double> values, double share) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end(), std::greater<>());
+  const auto n = static_cast<std::size_t>(std::clamp(
+      std::ceil(share * static_cast<double>(values.size())), 1.0,
+      static_cast<double>(values.size())));
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) sum += values[i];
+  return sum / static_cast<double>(n);
 }
 
 ShareInterval wilsonInterval(long long failures, long long n, double z) {

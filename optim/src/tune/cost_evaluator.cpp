@@ -23,16 +23,8 @@ double aggregateCosts(const std::vector<double>& scenario_costs, const CostAggre
   switch (aggregate.kind) {
     case CostAggregate::kMax:
       return *std::max_element(scenario_costs.begin(), scenario_costs.end());
-    case CostAggregate::kCvar: {
-      std::vector<double> sorted = scenario_costs;
-      std::sort(sorted.begin(), sorted.end(), std::greater<>());
-      const auto worst = static_cast<std::size_t>(std::clamp(
-          std::ceil(aggregate.cvar_share * static_cast<double>(sorted.size())), 1.0,
-          static_cast<double>(sorted.size())));
-      double sum = 0.0;
-      for (std::size_t i = 0; i < worst; ++i) sum += sorted[i];
-      return sum / static_cast<double>(worst);
-    }
+    case CostAggregate::kCvar:
+      return worstShareMean(scenario_costs, aggregate.cvar_share);
     case CostAggregate::kQuantile: {
       std::vector<double> sorted = scenario_costs;
       std::sort(sorted.begin(), sorted.end());

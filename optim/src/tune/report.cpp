@@ -9,6 +9,7 @@
 
 #include "flemc/config/tune.hpp"
 #include "flemc/schema/rules.hpp"
+#include "flemc/sim/run_statistics.hpp"
 #include "flemc/tune/text_io.hpp"
 
 namespace flemc {
@@ -118,18 +119,6 @@ void emitValidationSets(YAML::Emitter& out, const std::vector<ValidationSetSumma
     out << YAML::EndMap;
   }
   out << YAML::EndMap;
-}
-
-/// Mean of the worst ceil(share n) values (n >= 1).
-double worstShareMean(std::vector<double> values, double share) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end(), std::greater<>());
-  const auto n = static_cast<std::size_t>(
-      std::clamp(std::ceil(share * static_cast<double>(values.size())), 1.0,
-                 static_cast<double>(values.size())));
-  double sum = 0.0;
-  for (std::size_t i = 0; i < n; ++i) sum += values[i];
-  return sum / static_cast<double>(n);
 }
 
 std::string_view setOf(const std::string& name) {

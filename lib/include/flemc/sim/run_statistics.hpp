@@ -11,6 +11,10 @@ namespace flemc {
 /// between order statistics as numpy's and pandas' default ("type 7" of Hyndman and Fan).
 double sortedQuantile(std::span<const double> sorted, double q);
 
+/// The mean of the ceil(share n) largest of `values` (share in (0, 1]; at least one value):
+/// the conditional value at risk of a sample. 0 for no values.
+double worstShareMean(std::vector<double> values, double share);
+
 /// Wilson score interval of a binomial share (failures of n runs) at the normal quantile z
 /// (1.96: 95 %); n = 0 gives [0, 1].
 struct ShareInterval {
