@@ -3,6 +3,8 @@
 // (one row per run), DIR/summary.yaml (failure shares, RMS quantiles, the worst runs with their
 // seeds, which drawn quantity drives the error) and DIR/config.yaml (the resolved config that
 // reproduces it); --plot adds the figures. --run K flies run K alone with its flight logs.
+// Checkpoints publish the runs so far every campaign.checkpoint_every runs; SIGINT or SIGTERM
+// stops after the current batch and publishes them; --resume DIR continues (or extends) it.
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -22,6 +24,9 @@
 #include "flemc/config/config.hpp"
 #include "flemc/logs/atomic_file.hpp"
 #include "flemc/logs/output_folder.hpp"
+#include "flemc/schema/config_diff.hpp"
+#include "flemc/tune/interrupt.hpp"
+#include "flemc/tune/text_io.hpp"
 #include "flemc/sim/simulation_log.hpp"
 #include "simulation_setup.hpp"
 
@@ -36,10 +41,62 @@ struct CampaignOptions {
   bool plot = false;
   std::string gains_file;
   std::int64_t run = -1;  ///< >= 0: fly this run alone
+  std::string resume_dir;  ///< continue the campaign stored there
 };
 
 /// Least wall time between two progress lines [s].
 constexpr double kProgressPeriod_s = 2.0;
+
+/// The resolved config of the campaign, stored beside its results for --resume.
+constexpr const char* kResolvedConfigFile = "config.yaml";
+
+/// Keys that do not change what a run computes: more or fewer runs (run K depends only on the
+/// seed and K), threads (bit-identical results), the summary's length, the checkpoint rate and
+/// the sections a campaign does not read.
+const std::vector<std::string>& keysResumeMayChange() {
+  static const std::vector<std::string> keys{"campaign.runs", "campaign.threads",
+                                             "campaign.worst_cases", "campaign.checkpoint_every",
+                                             "tune", "identify", "analyze"};
+  return keys;
+}
+
+/// The runs an earlier flight of this campaign stored in `dir`, after checking that it flew the
+/// same campaign (--resume continues only that one).
+std::vector<CampaignRun> storedRuns(const fs::path& dir, const std::string& shown_dir,
+                                    const std::string& resolved_config, const Config& config) {
+  const fs::path stored_config = dir / kResolvedConfigFile;
+  if (!fs::exists(stored_config) || !fs::exists(dir / "runs.csv"))
+    throw CommandError(kExitUsageError, "campaign: --resume " + shown_dir + ": no " +
+                                            kResolvedConfigFile + " and runs.csv (not a folder "
+                                            "written by flemc campaign -o)");
+  const auto difference = firstConfigDifference(readWholeFile(stored_config), resolved_config,
+                                                keysResumeMayChange());
+  if (difference)
+    throw CommandError(kExitUsageError,
+                       "campaign: --resume " + shown_dir + ": the config differs from the stored "
+                       "campaign at " + difference->key + " (stored " + difference->stored +
+                           ", now " + difference->current +
+                           "); a resumed campaign must fly what the stored one did: start a new "
+                           "one with -o, or restore the key");
+  try {
+    return parseCampaignRunsCsv(readWholeFile(dir / "runs.csv"),
+                                campaignControllers(config.campaign, config.simulation),
+                                config.campaign.seed, (fs::path(shown_dir) / "runs.csv").string());
+  } catch (const std::invalid_argument& e) {
+    throw CommandError(kExitUsageError, std::string("campaign: --resume: ") + e.what());
+  }
+}
+
+/// runs.csv and summary.yaml of the runs so far; returns the summaries.
+std::vector<CampaignControllerSummary> writeCampaignFiles(const fs::path& dir,
+                                                          const CampaignResult& result,
+                                                          const CampaignConfig& campaign) {
+  std::vector<CampaignControllerSummary> summaries =
+      summarizeCampaign(result, campaign.worst_cases);
+  writeFileAtomically(dir / "runs.csv", campaignRunsCsv(result));
+  writeFileAtomically(dir / "summary.yaml", campaignSummaryYaml(result, summaries, campaign));
+  return summaries;
+}
 
 /// Every run's scenario is the base one with draws on top: the draws' extremes (the longest
 /// latency) must still make a scenario the simulator accepts, checked before the first run.
@@ -115,37 +172,66 @@ void runCampaignCommand(const CampaignOptions& options) {
     return;
   }
 
-  OutputFolder out(options.out_dir, "campaign");  // locked before the work, published at the end
+  const bool resuming = !options.resume_dir.empty();
+  const std::string out_dir = resuming ? options.resume_dir : options.out_dir;
+  if (resuming && !fs::is_directory(out_dir))
+    throw CommandError(kExitUsageError, "campaign: --resume " + out_dir +
+                                            ": no such folder (start with -o)");
+  // Every checkpoint publishes a complete result (config, runs so far, summary) at once.
+  OutputFolder out(out_dir, "campaign",
+                   resuming ? OutputFolder::Start::kFromTarget : OutputFolder::Start::kEmpty);
+  const std::string resolved_config = configToYaml(
+      config, "The resolved config of this campaign: `flemc campaign config.yaml` flies it again.");
+  std::vector<CampaignRun> done;
+  if (resuming) done = storedRuns(out.staging(), out_dir, resolved_config, config);
+  writeFileAtomically(out.staging() / kResolvedConfigFile, resolved_config);
+
   const auto start = std::chrono::steady_clock::now();
   double last_print_s = -kProgressPeriod_s;
-  const CampaignProgress progress = [&](std::size_t done, std::size_t total) {
+  std::size_t last_checkpoint = done.size();
+  ScopedInterruptHandler interrupt;
+  CampaignHooks hooks;
+  hooks.progress = [&](std::size_t runs_done, std::size_t total) {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (elapsed - last_print_s < kProgressPeriod_s && done < total) return;
+    if (elapsed - last_print_s < kProgressPeriod_s && runs_done < total) return;
     last_print_s = elapsed;
-    const double left = elapsed / static_cast<double>(done) * static_cast<double>(total - done);
+    const double flown = static_cast<double>(runs_done - std::min(runs_done, last_checkpoint));
+    const double left =
+        flown > 0.0 ? elapsed / flown * static_cast<double>(total - runs_done) : 0.0;
     char line[128];
     std::snprintf(line, sizeof line, "campaign: %zu/%zu runs  elapsed %.1f s  left ~%.0f s\n",
-                  done, total, elapsed, left);
+                  runs_done, total, elapsed, left);
     std::cerr << line;
+  };
+  hooks.stop_requested = [] { return ScopedInterruptHandler::flag().load(); };
+  const std::size_t resumed_from = done.size();
+  hooks.after_batch = [&](const CampaignResult& so_far) {
+    if (so_far.runs.size() - last_checkpoint < static_cast<std::size_t>(campaign.checkpoint_every))
+      return;
+    last_checkpoint = so_far.runs.size();
+    writeCampaignFiles(out.staging(), so_far, campaign);
+    out.checkpoint();
   };
   CampaignResult result;
   try {
-    result = runCampaign(campaign, base, controllers, config.vehicle, *reference, factory,
-                         progress);
+    result = runCampaign(campaign, base, controllers, config.vehicle, *reference, factory, hooks,
+                         std::move(done));
   } catch (const std::invalid_argument& e) {
     throw CommandError(kExitUsageError, e.what());
   }
-  const std::vector<CampaignControllerSummary> summaries =
-      summarizeCampaign(result, campaign.worst_cases);
-  writeFileAtomically(out.staging() / "runs.csv", campaignRunsCsv(result));
-  writeFileAtomically(out.staging() / "summary.yaml",
-                      campaignSummaryYaml(result, summaries, campaign));
-  writeFileAtomically(out.staging() / "config.yaml",
-                      configToYaml(config, "The resolved config of this campaign: `flemc "
-                                           "campaign config.yaml` flies it again."));
+  const std::vector<CampaignControllerSummary> summaries = writeCampaignFiles(out.staging(), result, campaign);
+  if (!result.complete) {
+    out.publish();
+    throw CommandError(kExitRuntimeFailure,
+                       "campaign: interrupted after " + std::to_string(result.runs.size()) +
+                           " of " + std::to_string(campaign.runs) + " runs (" +
+                           std::to_string(result.runs.size() - resumed_from) +
+                           " this session); continue with: flemc campaign " +
+                           options.config_file + " --resume " + out_dir);
+  }
   std::cout << campaignSummaryTable(summaries);
-  std::cout << "wrote " << (fs::path(options.out_dir) / "runs.csv").string()
+  std::cout << "wrote " << (fs::path(out_dir) / "runs.csv").string()
             << ", summary.yaml, config.yaml\n";
   figures::plotAndPublish(out, options.plot, figures::writeCampaignFigures);
 }
@@ -173,7 +259,15 @@ void registerCampaignCommand(CLI::App& app) {
                   "flight logs: DIR/<controller>/log.csv and DIR/runs.csv")
       ->check(CLI::NonNegativeNumber)
       ->type_name("K");
-  sub->callback([options] { runCampaignCommand(*options); });
+  sub->add_option("--resume", options->resume_dir,
+                  "Continue the interrupted (or shorter: campaign.runs may grow) campaign stored "
+                  "in DIR; the rest of the config must be the stored one")
+      ->type_name("DIR");
+  sub->callback([options] {
+    if (!options->resume_dir.empty() && options->run >= 0)
+      throw CommandError(kExitUsageError, "campaign: --run and --resume exclude each other");
+    runCampaignCommand(*options);
+  });
 }
 
 }  // namespace flemc::cli

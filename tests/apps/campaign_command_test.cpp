@@ -76,6 +76,32 @@ TEST_F(Campaign, WritesRunsSummaryAndConfigAndReproducesARun) {
   EXPECT_TRUE(fs::exists(one / "se3" / "log.csv"));
 }
 
+TEST_F(Campaign, ResumeExtendsToTheSameRunsAsOneFlight) {
+  // Run K depends only on (seed, K): 6 runs resumed to 10 equal 10 runs flown at once.
+  const fs::path six = write("six.yaml", kConfig);
+  std::string ten_text = kConfig;
+  ten_text.replace(ten_text.find("runs: 6"), 7, "runs: 10");
+  const fs::path ten = write("ten.yaml", ten_text);
+  const fs::path resumed = dir_ / "resumed", whole = dir_ / "whole";
+  ASSERT_EQ(run("campaign '" + six.string() + "' -o '" + resumed.string() + "'").exit_code, 0);
+  EXPECT_NE(slurp(resumed / "summary.yaml").find("status: finished"), std::string::npos);
+  const RunResult r = run("campaign '" + ten.string() + "' --resume '" + resumed.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(run("campaign '" + ten.string() + "' -o '" + whole.string() + "'").exit_code, 0);
+  EXPECT_EQ(slurp(resumed / "runs.csv"), slurp(whole / "runs.csv"));
+  EXPECT_EQ(slurp(resumed / "summary.yaml"), slurp(whole / "summary.yaml"));
+
+  // Anything else changed is refused, naming the key.
+  std::string other = ten_text;
+  other.replace(other.find("lower: 0.8, upper: 1.2"), 22, "lower: 0.7, upper: 1.2");
+  const fs::path changed = write("changed.yaml", other);
+  const RunResult refused =
+      run("campaign '" + changed.string() + "' --resume '" + resumed.string() + "'");
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("campaign.uncertainty.mass_scale.lower"), std::string::npos)
+      << refused.err;
+}
+
 TEST_F(Campaign, BadInputExitsWithTwoNamingTheKey) {
   const auto expectRefused = [&](const std::string& text, const std::string& args,
                                  const std::string& fragment) {

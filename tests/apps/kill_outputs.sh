@@ -5,14 +5,14 @@
 # so a folder's files tell which run wrote them.
 #   tests/apps/kill_outputs.sh FLEMC [KILLS_PER_COMMAND] [COMMAND...]
 # FLEMC: the flemc program; KILLS_PER_COMMAND (default 20); commands: plan simulate identify
-# tune (default all). The signal is SIGKILL, SIGTERM or SIGINT at random, at a random moment
+# tune campaign (default all). The signal is SIGKILL, SIGTERM or SIGINT at random, at a random moment
 # within 1.2 x the command's own run time. Exits 1 on the first folder that is not whole.
 set -euo pipefail
 flemc="$(realpath "$1")"
 kills="${2:-20}"
 shift $(( $# >= 2 ? 2 : 1 ))
 commands=("$@")
-[ ${#commands[@]} -eq 0 ] && commands=(plan simulate identify tune)
+[ ${#commands[@]} -eq 0 ] && commands=(plan simulate identify tune campaign)
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
@@ -46,6 +46,21 @@ tune:
     - {name: wind, initial_error: {position: [0.2, -0.1, 0.1]}, wind: {mean: [2, 0, 0]}, seed: 11}
 YAML
 }
+campaign_config() {  # $1: seed
+  cat <<YAML
+vehicle: hummingbird
+simulation:
+  controllers: [fl_emc, se3]
+  hover: {position: [0, 0, 1], duration: 2}
+campaign:
+  runs: 512
+  seed: $1
+  checkpoint_every: 64
+  uncertainty:
+    mass_scale: {distribution: uniform, lower: 0.8, upper: 1.2}
+    wind_speed: {distribution: uniform, lower: 0, upper: 4}
+YAML
+}
 mkdir -p "$work/configs"
 plan_config 3 >"$work/configs/plan_A.yaml"
 plan_config 5 >"$work/configs/plan_B.yaml"
@@ -56,6 +71,8 @@ cp "$repo/data/configs/identify-crazyflie.yaml" "$work/configs/identify_B.yaml"
 sed -i "s|log: \.\./logs/|log: $repo/data/logs/|" "$work/configs/identify_A.yaml" "$work/configs/identify_B.yaml"
 tune_config 1 >"$work/configs/tune_A.yaml"
 tune_config 2 >"$work/configs/tune_B.yaml"
+campaign_config 1 >"$work/configs/campaign_A.yaml"
+campaign_config 2 >"$work/configs/campaign_B.yaml"
 
 run() {  # $1 command, $2 A|B, $3 output folder: flemc's exit code
   "$flemc" "$1" "$work/configs/$1_$2.yaml" -o "$3" >/dev/null 2>&1
@@ -78,6 +95,7 @@ classify() {  # $1 command, $2 folder
   local dir="$2" candidates="A B" f ref
   [ -f "$dir/.flemc-output" ] || { echo "partial (no marker)"; return; }
   if [ "$1" = tune ]; then classify_tune "$dir"; return; fi
+  if [ "$1" = campaign ]; then classify_campaign "$dir"; return; fi
   local files; files=$(files_of "$dir")
   [ -n "$files" ] || { echo "partial (empty)"; return; }
   for f in $files; do
@@ -115,6 +133,26 @@ classify_tune() {
   rows=$(( $(wc -l <"$dir/history.csv") - 1 ))
   evaluations=$(grep -m1 -E '^ +evaluations:' "$dir/summary.yaml" | awk '{print $2}')
   [ "$rows" = "$evaluations" ] || { echo "mixed (history has $rows rows, summary $evaluations)"; return; }
+  echo "$label"
+}
+
+# A campaign checkpoint is whole when its runs.csv is a prefix of its config's full runs.csv
+# (run K depends only on the seed and K), its summary counts exactly those rows and every file
+# is present.
+classify_campaign() {
+  local dir="$1" label=""
+  for ref in A B; do cmp -s "$dir/config.yaml" "$work/ref_campaign_$ref/config.yaml" && label=$ref; done
+  [ -n "$label" ] || { echo "partial (config.yaml of no run)"; return; }
+  for f in runs.csv summary.yaml; do
+    [ -f "$dir/$f" ] || { echo "partial ($f missing)"; return; }
+  done
+  local size; size=$(stat -c %s "$dir/runs.csv")
+  cmp -s "$dir/runs.csv" <(head -c "$size" "$work/ref_campaign_$label/runs.csv") ||
+    { echo "mixed (runs.csv is not $label's)"; return; }
+  local rows runs
+  rows=$(( $(wc -l <"$dir/runs.csv") - 1 ))
+  runs=$(grep -m1 -E '^runs:' "$dir/summary.yaml" | awk '{print $2}')
+  [ "$rows" = "$runs" ] || { echo "mixed (runs.csv has $rows rows, summary $runs)"; return; }
   echo "$label"
 }
 

@@ -98,9 +98,31 @@ TEST(Campaign, RunsCsvReadsBackWithOneRowPerRun) {
   const CampaignResult r = fly(8, 1);
   std::istringstream in(campaignRunsCsv(r));
   const CsvTable t = parseCsvTable(in, "runs.csv");
-  EXPECT_EQ(t.names.size(), 1u + kNumDrawnParameters + 7u);
+  EXPECT_EQ(t.names.size(), 1u + kNumDrawnParameters + 8u);
   EXPECT_EQ(t.column("run").size(), 8u);
   EXPECT_EQ(t.column("se3_rms_position_m")[5], r.runs[5].flights[0].rms_position_error_m);
+}
+
+TEST(Campaign, RunsCsvRoundTripsToTheSameRuns) {
+  // What --resume continues from: every number read back exactly (shortest round-trip form).
+  const CampaignResult r = fly(10, 2);
+  const std::vector<CampaignRun> back =
+      parseCampaignRunsCsv(campaignRunsCsv(r), r.controllers, 3, "runs.csv");
+  ASSERT_EQ(back.size(), r.runs.size());
+  bool some_diverged = false;
+  for (std::size_t k = 0; k < back.size(); ++k) {
+    EXPECT_EQ(back[k].seed, r.runs[k].seed);
+    EXPECT_EQ(back[k].drawn, r.runs[k].drawn);
+    const CampaignFlight &a = back[k].flights[0], &b = r.runs[k].flights[0];
+    EXPECT_EQ(a.rms_position_error_m, b.rms_position_error_m);
+    EXPECT_EQ(a.diverged_at_s, b.diverged_at_s);
+    EXPECT_EQ(a.cause, b.cause);
+    some_diverged = some_diverged || b.diverged;
+  }
+  EXPECT_TRUE(some_diverged);
+  EXPECT_EQ(campaignRunsCsv({r.controllers, back, true}), campaignRunsCsv(r));
+  EXPECT_THROW(parseCampaignRunsCsv(campaignRunsCsv(r), {ControllerKind::kFlEmc}, 3, "runs.csv"),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -19,6 +19,12 @@ namespace {
 /// Runs per batch between progress reports (a few seconds of work on two cores).
 constexpr std::size_t kRunsPerBatch = 64;
 
+/// Per controller columns of runs.csv, after <controller>_.
+constexpr const char* kFlightColumns[] = {"rms_position_m", "max_position_m", "rms_yaw_rad",
+                                          "max_tilt_rad",   "saturation",     "diverged",
+                                          "diverged_at_s",  "cause"};
+constexpr int kLastCause = static_cast<int>(DivergenceCause::kNonFiniteCommand);
+
 CampaignFlight flightOf(const SimulationResult& r) {
   CampaignFlight f;
   f.rms_position_error_m = r.metrics.rms_position_error_m;
@@ -67,20 +73,26 @@ CampaignResult runCampaign(const CampaignConfig& campaign, const Scenario& base,
                            const std::vector<ControllerKind>& controllers,
                            const Vehicle& vehicle, const FlatReference& reference,
                            const CampaignControllerFactory& make_controller,
-                           const CampaignProgress& progress) {
+                           const CampaignHooks& hooks, std::vector<CampaignRun> done) {
   CampaignResult result;
   result.controllers = controllers;
   const auto total = static_cast<std::size_t>(campaign.runs);
-  result.runs.resize(total);
+  result.runs = std::move(done);
+  if (result.runs.size() > total) result.runs.resize(total);
   ThreadPool pool(static_cast<std::size_t>(campaign.threads));
-  for (std::size_t first = 0; first < total; first += kRunsPerBatch) {
+  while (result.runs.size() < total) {
+    if (hooks.stop_requested && hooks.stop_requested()) return result;
+    const std::size_t first = result.runs.size();
     const std::size_t count = std::min(kRunsPerBatch, total - first);
+    result.runs.resize(first + count);
     pool.parallelFor(count, [&](std::size_t i) {
       result.runs[first + i] = flyCampaignRun(campaign, base, controllers, vehicle, reference,
                                               make_controller, first + i);
     });
-    if (progress) progress(first + count, total);
+    if (hooks.progress) hooks.progress(first + count, total);
+    if (hooks.after_batch && first + count < total) hooks.after_batch(result);
   }
+  result.complete = true;
   return result;
 }
 
@@ -148,11 +160,8 @@ std::vector<CampaignControllerSummary> summarizeCampaign(const CampaignResult& r
 std::string campaignRunsCsv(const CampaignResult& result) {
   std::vector<std::string> names{"run"};
   for (std::string_view p : ScenarioDistribution::kParameterNames) names.emplace_back(p);
-  const char* flight_columns[] = {"rms_position_m", "max_position_m", "rms_yaw_rad",
-                                  "max_tilt_rad",   "saturation",     "diverged",
-                                  "diverged_at_s"};
   for (ControllerKind kind : result.controllers)
-    for (const char* column : flight_columns) names.push_back(controllerName(kind) + "_" + column);
+    for (const char* column : kFlightColumns) names.push_back(controllerName(kind) + "_" + column);
   const std::size_t n = result.runs.size();
   std::vector<std::vector<double>> columns(names.size(), std::vector<double>(n));
   for (std::size_t k = 0; k < n; ++k) {
@@ -169,9 +178,62 @@ std::string campaignRunsCsv(const CampaignResult& result) {
       columns[col++][k] = f.saturation_fraction;
       columns[col++][k] = f.diverged ? 1.0 : 0.0;
       columns[col++][k] = f.diverged_at_s;
+      columns[col++][k] = static_cast<double>(static_cast<int>(f.cause));
     }
   }
   return formatCsvTable(names, columns);
+}
+
+std::vector<CampaignRun> parseCampaignRunsCsv(const std::string& text,
+                                              const std::vector<ControllerKind>& controllers,
+                                              std::uint64_t campaign_seed,
+                                              const std::string& source) {
+  CampaignResult empty{controllers, {}, false};
+  std::istringstream expected_in(campaignRunsCsv(empty));
+  std::string expected_header;
+  std::getline(expected_in, expected_header);
+  std::istringstream in(text);
+  std::string header;
+  std::getline(in, header);
+  if (header != expected_header)
+    throw std::invalid_argument(source + ": not the runs.csv of this campaign's controllers "
+                                "(header differs)");
+  std::vector<CampaignRun> runs;
+  if (in.peek() == std::char_traits<char>::eof()) return runs;
+  std::istringstream whole(text);
+  CsvReadOptions options;
+  options.min_rows = 1;
+  const CsvTable table = parseCsvTable(whole, source, options);
+  const std::size_t n = table.column("run").size();
+  runs.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    CampaignRun& r = runs[k];
+    if (table.column("run")[k] != static_cast<double>(k))
+      throw std::invalid_argument(source + ": row " + std::to_string(k + 2) +
+                                  " is not run " + std::to_string(k));
+    r.run = k;
+    r.seed = campaignRunSeed(campaign_seed, k);
+    for (int p = 0; p < kNumDrawnParameters; ++p)
+      r.drawn[p] = table.column(std::string(ScenarioDistribution::kParameterNames[p]))[k];
+    for (std::size_t c = 0; c < controllers.size(); ++c) {
+      const std::string prefix = controllerName(controllers[c]) + "_";
+      const auto at = [&](const char* column) { return table.column(prefix + column)[k]; };
+      CampaignFlight& f = r.flights[c];
+      f.rms_position_error_m = at("rms_position_m");
+      f.max_position_error_m = at("max_position_m");
+      f.rms_yaw_error_rad = at("rms_yaw_rad");
+      f.max_tilt_rad = at("max_tilt_rad");
+      f.saturation_fraction = at("saturation");
+      f.diverged = at("diverged") != 0.0;
+      f.diverged_at_s = at("diverged_at_s");
+      const double cause = at("cause");
+      if (!(cause >= 0.0 && cause <= kLastCause && cause == std::floor(cause)))
+        throw std::invalid_argument(source + ": row " + std::to_string(k + 2) + ": " + prefix +
+                                    "cause is not a divergence cause code");
+      f.cause = static_cast<DivergenceCause>(static_cast<int>(cause));
+    }
+  }
+  return runs;
 }
 
 std::string campaignSummaryYaml(const CampaignResult& result,
@@ -183,7 +245,10 @@ std::string campaignSummaryYaml(const CampaignResult& result,
        "# with its 95 % Wilson interval; the worst runs (diverged first) with the seed and the\n"
        "# command that reproduces each; sensitivity: Spearman rank correlation of each drawn\n"
        "# quantity with the error (diverged runs rank highest).\n";
+  y << "status: " << (result.complete ? "finished" : "partial") << "  # partial: interrupted, "
+       "or a checkpoint of a running campaign (flemc campaign CONFIG --resume DIR continues)\n";
   y << "runs: " << result.runs.size() << "\n";
+  y << "runs_planned: " << campaign.runs << "\n";
   y << "reproduce: \"flemc campaign config.yaml --run K -o DIR\"  # K: a run below\n";
   y << "seed: " << campaign.seed << "\n";
   y << "controllers:\n";

@@ -36,6 +36,7 @@ struct CampaignConfig {
   ScenarioDistribution uncertainty;
   int worst_cases = 10;
   int threads = 0;
+  int checkpoint_every = 5000;
 
   template <class V>
   void visit(V& v) {
@@ -52,6 +53,10 @@ struct CampaignConfig {
     v.field("worst_cases", worst_cases, "worst runs per controller listed in summary.yaml",
             InRange{0.0, 1000.0});
     v.field("threads", threads, "threads flying the runs; 0 = all cores", InRange{0.0, 1024.0});
+    v.field("checkpoint_every", checkpoint_every,
+            "runs between two published checkpoints (runs.csv and summary.yaml so far; "
+            "--resume continues from the last)",
+            InRange{1.0, kMaxCampaignRuns});
   }
   /// No controller twice.
   void check(const CheckContext& c) const;

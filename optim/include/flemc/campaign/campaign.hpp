@@ -54,16 +54,27 @@ using CampaignProgress = std::function<void(std::size_t done, std::size_t total)
 
 struct CampaignResult {
   std::vector<ControllerKind> controllers;
-  std::vector<CampaignRun> runs;  ///< in run order
+  std::vector<CampaignRun> runs;  ///< runs 0 .. runs.size() - 1, in run order
+  bool complete = false;          ///< every run of the campaign is in `runs`
 };
 
-/// Flies the campaign. Exceptions of a run (a drawn scenario the simulator refuses) are
-/// rethrown as std::invalid_argument naming the run.
+struct CampaignHooks {
+  CampaignProgress progress;  ///< after each batch of runs
+  /// Polled between batches: true stops the campaign there (result.complete stays false).
+  std::function<bool()> stop_requested;
+  /// After each batch, with the runs so far (to publish a checkpoint).
+  std::function<void(const CampaignResult&)> after_batch;
+};
+
+/// Flies the campaign from run `done.size()` on (`done`: runs 0 .. of an earlier, interrupted
+/// or shorter, flight of the same campaign; their draws depend only on (seed, run), so the
+/// result equals one uninterrupted flight). Exceptions of a run (a drawn scenario the simulator
+/// refuses) are rethrown as std::invalid_argument naming the run.
 CampaignResult runCampaign(const CampaignConfig& campaign, const Scenario& base,
                            const std::vector<ControllerKind>& controllers,
                            const Vehicle& vehicle, const FlatReference& reference,
                            const CampaignControllerFactory& make_controller,
-                           const CampaignProgress& progress = {});
+                           const CampaignHooks& hooks = {}, std::vector<CampaignRun> done = {});
 
 /// Flies run `run` of the campaign alone (what `flemc campaign --run K` reproduces): the same
 /// draw and seed as inside the campaign; `log` (per controller) receives the flight logs.
@@ -97,11 +108,21 @@ std::vector<CampaignControllerSummary> summarizeCampaign(const CampaignResult& r
 
 /// runs.csv: one row per run (run, the drawn quantities, then per controller
 /// <c>_rms_position_m, <c>_max_position_m, <c>_rms_yaw_rad, <c>_max_tilt_rad,
-/// <c>_saturation, <c>_diverged (0/1), <c>_diverged_at_s); pandas, MATLAB and gnuplot read it.
+/// <c>_saturation, <c>_diverged (0/1), <c>_diverged_at_s, <c>_cause (0 none, 1 NaN state,
+/// 2 left the FL domain, 3 position error bound, 4 NaN command)); pandas, MATLAB and gnuplot
+/// read it.
 /// The run index reproduces a run (flyCampaignRun); its 64-bit seed is in summary.yaml's worst
 /// runs (a double column could not hold it exactly).
 std::string campaignRunsCsv(const CampaignResult& result);
-/// summary.yaml: per controller the summary, with the seeds of the worst runs.
+/// The runs of a runs.csv written for `controllers` by campaign `campaign_seed` (what --resume
+/// continues from). Throws std::invalid_argument naming `source` when the header is not the
+/// one these controllers write or a row is not the next run.
+std::vector<CampaignRun> parseCampaignRunsCsv(const std::string& text,
+                                              const std::vector<ControllerKind>& controllers,
+                                              std::uint64_t campaign_seed,
+                                              const std::string& source);
+/// summary.yaml: the status (finished or partial), per controller the summary, with the seeds
+/// of the worst runs.
 std::string campaignSummaryYaml(const CampaignResult& result,
                                 const std::vector<CampaignControllerSummary>& summaries,
                                 const CampaignConfig& campaign);
