@@ -25,6 +25,7 @@ struct PlanOptions {
   std::string config_file;
   std::string output_dir;
   bool plot = false;
+  bool allow_infeasible = false;  ///< write a trajectory that breaks a limit (exit 0, a warning)
 };
 
 void runPlan(const PlanOptions& options) {
@@ -43,11 +44,6 @@ void runPlan(const PlanOptions& options) {
   if (a.status == AllocationStatus::kSolverFailure) {
     throw CommandError(kExitRuntimeFailure, "plan: time allocation failed: " + a.message);
   }
-  // Hard limits are a promise of ipopt: a violation there is a failure; the other methods report.
-  if (!a.feasibility.feasible && request.allocation.method == AllocationMethod::kIpopt) {
-    throw CommandError(kExitRuntimeFailure, "plan: ipopt's trajectory violates the limits: " +
-                                                a.feasibility.violations());
-  }
   // trajectory.csv is bounded before a sample is made: its rows are known from the duration.
   const double rows = std::floor(a.total_time_s * request.sample_rate_hz) + 2.0;
   if (!(rows <= config.plan.max_samples)) {
@@ -59,6 +55,17 @@ void runPlan(const PlanOptions& options) {
                            " Hz), more than plan.max_samples " +
                            std::to_string(config.plan.max_samples) +
                            ": lower plan.sample_rate_hz or raise plan.max_samples");
+  }
+  // A trajectory that breaks a limit is a failure whatever made it, unless the user asked for
+  // a quick unchecked guess.
+  if (!a.feasibility.feasible && !options.allow_infeasible) {
+    throw CommandError(kExitRuntimeFailure,
+                       "plan: the " + std::string(methodName(request.allocation.method)) +
+                           " trajectory violates the limits: " + a.feasibility.violations() +
+                           (request.allocation.method == AllocationMethod::kIpopt
+                                ? std::string()
+                                : std::string("; time_allocation.method: ipopt enforces them, "
+                                              "or --allow-infeasible writes it anyway")));
   }
   PlanFiles files;
   try {
@@ -89,6 +96,9 @@ void registerPlanCommand(CLI::App& app) {
       ->required()
       ->type_name("DIR");
   figures::addPlotFlag(*sub, options->plot);
+  sub->add_flag("--allow-infeasible", options->allow_infeasible,
+                "Write a trajectory that breaks a limit (a quick unchecked guess, e.g. from the "
+                "heuristic allocation) with a warning instead of failing with exit 1");
   sub->callback([options] { runPlan(*options); });
 }
 

@@ -45,6 +45,33 @@ std::vector<double> heuristicDurations(TrajectoryBuilder& builder, const Dynamic
   return T;
 }
 
+/// Rounds of the heuristic's final stretch, and the margin each round adds to the worst ratio.
+constexpr int kFeasibleStretchRounds = 20;
+constexpr double kFeasibleStretchMargin = 1e-3;
+/// Stretch when a sample left the FL domain (no ratio to a limit exists there).
+constexpr double kOutsideDomainStretch = 1.5;
+
+/// Stretches all durations uniformly until the dense check passes: every limit eases as time
+/// stretches by k (speed and body rates as 1/k, accelerations, tilt and torques as 1/k^2 near
+/// rest boundaries), so k = the worst value / limit ratio (plus a margin) is always enough for
+/// one round's violations. Gives up (the caller reports the violation) after a few rounds, e.g.
+/// when fixed boundary derivatives do not scale with time.
+void stretchUntilFeasible(TrajectoryBuilder& builder, const Vehicle& vehicle,
+                          const DynamicLimits& limits, int check_samples, std::vector<double>& T) {
+  for (int round = 0; round < kFeasibleStretchRounds; ++round) {
+    if (builder.solve(T) != MinDerivativeStatus::kSuccess) return;
+    const FeasibilityReport report =
+        checkFeasibility(builder.trajectory(), vehicle, limits, check_samples);
+    if (report.feasible) return;
+    double k = report.inside_domain ? 1.0 : kOutsideDomainStretch;
+    for (const LimitCheck& c : report.checks) {
+      if (!c.satisfied) k = std::max(k, 1.0 - c.margin);
+    }
+    k *= 1.0 + kFeasibleStretchMargin;
+    for (double& t : T) t *= k;
+  }
+}
+
 }  // namespace
 
 const char* methodName(AllocationMethod method) {
@@ -153,7 +180,11 @@ AllocationSummary allocateTimes(TrajectoryBuilder& builder, const Vehicle& vehic
       break;
     case AllocationMethod::kHeuristic:
       summary.durations_s = heuristicDurations(builder, limits);
-      summary.message = "trapezoidal estimate, uniformly scaled to the velocity/acceleration limits";
+      stretchUntilFeasible(builder, vehicle, limits,
+                           options.samples_per_segment * options.check_factor,
+                           summary.durations_s);
+      summary.message = "trapezoidal estimate, uniformly scaled to the velocity/acceleration "
+                        "limits, then stretched until every limit holds on the dense check";
       break;
     case AllocationMethod::kNlopt:
       summary = allocateNlopt(builder, vehicle, limits, options, heuristicDurations(builder, limits));

@@ -103,5 +103,20 @@ TEST_F(PlanCommand, BadInputIsRejectedWithAClearMessageAndNoOutput) {
   expectRejected(kWaypoints + "  no_such_key: 1\n", "no_such_key", 2);
 }
 
+TEST_F(PlanCommand, ATrajectoryBreakingALimitFailsUnlessAllowed) {
+  // Fixed durations too short for 3 m/s: exit 1 naming the limit, no output; with
+  // --allow-infeasible the files are written and a warning says what is broken.
+  const std::string tight = kWaypoints + "  segment_times: [1.4, 1.4, 1.4]\n"
+                                         "  time_allocation: {method: fixed}\n";
+  expectRejected(tight, "violates the limits: max_speed", 1);
+  const fs::path out = dir_ / "allowed";
+  const RunResult r =
+      run("plan '" + config(tight).string() + "' -o '" + out.string() + "' --allow-infeasible");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: the trajectory violates limits: max_speed"), std::string::npos)
+      << r.err;
+  EXPECT_TRUE(fs::exists(out / "trajectory.csv"));
+}
+
 }  // namespace
 }  // namespace flemc

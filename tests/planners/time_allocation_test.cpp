@@ -53,6 +53,28 @@ TEST(TimeAllocation, HeuristicMeetsVelocityAndAccelerationAndTouchesOne) {
   EXPECT_LT(std::min(v.margin, a.margin), kActiveMargin);
 }
 
+TEST(TimeAllocation, HeuristicIsFeasibleOnTheDenseCheckForEveryYawMode) {
+  // The velocity/acceleration scaling alone left tilt, yaw-rate and between-sample overshoots of
+  // up to 0.1 % (e.g. 3.0016 > 3 m/s on a four-waypoint path); the final stretch removes them.
+  for (YawMode yaw : {YawMode::kWaypoints, YawMode::kFollowVelocity, YawMode::kConstant}) {
+    const AllocationSummary s = run(AllocationMethod::kHeuristic, yaw);
+    EXPECT_TRUE(s.feasibility.feasible) << s.feasibility.violations();
+    EXPECT_EQ(s.status, AllocationStatus::kSuccess) << s.message;
+  }
+  PlanProblem square;
+  square.waypoints_W.resize(3, 4);
+  square.waypoints_W << 0.0, 3.0, 3.0, 0.0, 0.0, 0.0, 2.0, 2.0, 1.0, 1.5, 1.0, 1.0;
+  TrajectoryBuilder builder(square);
+  AllocationOptions o;
+  o.method = AllocationMethod::kHeuristic;
+  const AllocationSummary s = allocateTimes(builder, hummingbird(), limits(), o);
+  EXPECT_TRUE(s.feasibility.feasible) << s.feasibility.violations();
+  // Feasible, not slow: the stretch keeps one limit active.
+  double closest = 1.0;
+  for (const LimitCheck& c : s.feasibility.checks) closest = std::min(closest, c.margin);
+  EXPECT_LT(closest, kActiveMargin);
+}
+
 TEST(TimeAllocation, IpoptMeetsEveryLimitOnTheDenseGridAndBeatsTheHeuristic) {
   for (YawMode yaw : {YawMode::kConstant, YawMode::kWaypoints, YawMode::kFollowVelocity}) {
     const AllocationSummary s = run(AllocationMethod::kIpopt, yaw);

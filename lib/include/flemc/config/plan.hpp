@@ -117,7 +117,8 @@ struct PlanTimeAllocationConfig {
   void visit(V& v) {
     v.field("method", method,
             "fixed: segment_times; heuristic: trapezoidal estimate scaled to the velocity and "
-            "acceleration limits; nlopt: J + rho sum T, limits as penalties; ipopt: hard limits");
+            "acceleration limits, then stretched until every limit holds; nlopt: J + rho sum T, "
+            "limits as penalties; ipopt: hard limits");
     v.field("objective", objective, "ipopt's objective: time = sum T, cost_and_time = J + rho sum T");
     v.field("rho", rho, "weight of the total time in J + rho sum T", NonNegative{});
     v.field("max_iterations", max_iterations, "optimiser iterations (ipopt) / evaluations (nlopt)",
