@@ -44,8 +44,8 @@ struct ScalarDistribution {
 
   template <class V>
   void visit(V& v) {
-    v.field("distribution", kind, "fixed | uniform | normal | log_normal (normal and log-normal "
-            "truncated to [lower, upper])");
+    v.field("distribution", kind,
+            "the law; normal and log_normal are truncated to [lower, upper]");
     v.field("value", value, "the value of a fixed distribution");
     v.field("lower", lower, "smallest value drawn (uniform, normal, log_normal)");
     v.field("upper", upper, "largest value drawn (>= lower)");
