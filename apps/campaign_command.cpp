@@ -28,6 +28,7 @@
 #include "flemc/tune/interrupt.hpp"
 #include "flemc/tune/text_io.hpp"
 #include "flemc/sim/simulation_log.hpp"
+#include "flemc/sim/simulation_report.hpp"
 #include "simulation_setup.hpp"
 
 namespace flemc::cli {
@@ -124,6 +125,20 @@ void runCampaignCommand(const CampaignOptions& options) {
   const Scenario& base = campaignBaseScenario(campaign, config.simulation);
   const std::vector<ControllerKind>& controllers = campaignControllers(campaign, config.simulation);
   checkDrawnExtremes(config, base);
+  // Every run is bounded before the first starts: its control steps follow from the duration.
+  std::size_t steps = 0;
+  try {
+    steps = ClosedLoopSimulator(config.vehicle, base).logRowCount(*reference);
+  } catch (const std::invalid_argument& e) {
+    throw CommandError(kExitUsageError, "campaign: scenario " + base.name + ": " + e.what());
+  }
+  if (steps > static_cast<std::size_t>(config.simulation.max_log_rows))
+    throw CommandError(kExitUsageError,
+                       options.config_file + ": campaign: scenario " + base.name + " would run " +
+                           std::to_string(steps) + " control steps per run, more than "
+                           "simulation.max_log_rows " +
+                           std::to_string(config.simulation.max_log_rows) +
+                           ": shorten the duration or raise simulation.max_log_rows");
   for (ControllerKind kind : controllers) {
     try {
       makeController(kind, config, base);
@@ -142,30 +157,29 @@ void runCampaignCommand(const CampaignOptions& options) {
                                               std::to_string(campaign.runs - 1));
     OutputFolder out(options.out_dir, "campaign");
     std::vector<SimulationLog> logs;
+    std::vector<SimulationResult> results;
     CampaignRun run;
     try {
       run = flyCampaignRun(campaign, base, controllers, config.vehicle, *reference, factory,
-                           static_cast<std::uint64_t>(options.run), &logs);
+                           static_cast<std::uint64_t>(options.run), &logs, &results);
     } catch (const std::invalid_argument& e) {
       throw CommandError(kExitUsageError, e.what());
     }
-    CampaignResult one{controllers, {run}};
-    for (std::size_t c = 0; c < controllers.size(); ++c)
-      writeSimulationLogCsv(logs[c], out.staging() / std::string(enumName(controllers[c])) /
-                                         "log.csv");
-    writeFileAtomically(out.staging() / "runs.csv", campaignRunsCsv(one));
-    std::cout << "campaign run " << options.run << " (seed " << run.seed << "):\n";
+    // The layout of `flemc simulate` (and its figures), plus the run's row of runs.csv.
+    const std::string scenario = "run_" + std::to_string(options.run);
+    std::vector<SimulationRecord> records;
     for (std::size_t c = 0; c < controllers.size(); ++c) {
-      const CampaignFlight& f = run.flights[c];
-      std::cout << "  " << enumName(controllers[c]) << ": rms " << 1e3 * f.rms_position_error_m
-                << " mm, max " << 1e3 * f.max_position_error_m << " mm"
-                << (f.diverged ? ", diverged at " + std::to_string(f.diverged_at_s) + " s (" +
-                                     describe(f.cause) + ")"
-                               : std::string())
-                << "\n";
+      const std::string name(enumName(controllers[c]));
+      writeSimulationLogCsv(logs[c], out.staging() / scenario / name / "log.csv");
+      records.push_back({scenario, name, results[c]});
     }
-    std::cout << "wrote " << (fs::path(options.out_dir) / "runs.csv").string()
-              << " and <controller>/log.csv\n";
+    writeFileAtomically(out.staging() / "metrics.yaml", simulationMetricsYaml(records));
+    writeFileAtomically(out.staging() / "metrics.csv", simulationMetricsCsv(records));
+    writeFileAtomically(out.staging() / "runs.csv", campaignRunsCsv({controllers, {run}, false}));
+    std::cout << "campaign run " << options.run << " (seed " << run.seed << ")\n"
+              << simulationMetricsTable(records) << "wrote "
+              << (fs::path(options.out_dir) / "runs.csv").string() << ", metrics.yaml, "
+              << "metrics.csv and " << scenario << "/<controller>/log.csv\n";
     figures::plotAndPublish(out, options.plot, [&](const fs::path& dir) {
       return figures::writeSimulationFigures(dir, &config.vehicle);
     });

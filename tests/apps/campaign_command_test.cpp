@@ -61,10 +61,11 @@ TEST_F(Campaign, WritesRunsSummaryAndConfigAndReproducesARun) {
             0);
   EXPECT_EQ(slurp(again / "runs.csv"), slurp(out / "runs.csv"));
 
-  // Run 4 alone: the same draw and the same errors as its row, with its flight logs.
+  // Run 4 alone: the same draw and the same errors as its row, with its flight logs in the
+  // layout of flemc simulate (and its figures).
   const fs::path one = dir_ / "one";
   const RunResult alone =
-      run("campaign '" + config.string() + "' --run 4 -o '" + one.string() + "'");
+      run("campaign '" + config.string() + "' --run 4 -o '" + one.string() + "' --plot");
   ASSERT_EQ(alone.exit_code, 0) << alone.err;
   const flemc::CsvTable row = readCsv(one / "runs.csv");
   for (const char* column : {"mass_scale", "wind_speed_m_s", "fl_emc_rms_position_m",
@@ -72,8 +73,10 @@ TEST_F(Campaign, WritesRunsSummaryAndConfigAndReproducesARun) {
     ASSERT_EQ(row.column(column).size(), 1u);
     EXPECT_EQ(row.column(column)[0], runs.column(column)[4]) << column;
   }
-  EXPECT_TRUE(fs::exists(one / "fl_emc" / "log.csv"));
-  EXPECT_TRUE(fs::exists(one / "se3" / "log.csv"));
+  EXPECT_TRUE(fs::exists(one / "run_4" / "fl_emc" / "log.csv"));
+  EXPECT_TRUE(fs::exists(one / "run_4" / "se3" / "log.csv"));
+  EXPECT_NE(slurp(one / "metrics.yaml").find("run_4"), std::string::npos);
+  EXPECT_TRUE(fs::exists(one / "position_error.png"));
 }
 
 TEST_F(Campaign, ResumeExtendsToTheSameRunsAsOneFlight) {

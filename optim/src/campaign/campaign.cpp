@@ -46,7 +46,8 @@ CampaignRun flyCampaignRun(const CampaignConfig& campaign, const Scenario& base,
                            const std::vector<ControllerKind>& controllers,
                            const Vehicle& vehicle, const FlatReference& reference,
                            const CampaignControllerFactory& make_controller, std::uint64_t run,
-                           std::vector<SimulationLog>* logs) {
+                           std::vector<SimulationLog>* logs,
+                           std::vector<SimulationResult>* results) {
   if (controllers.size() > static_cast<std::size_t>(kMaxCampaignControllers))
     throw std::invalid_argument("campaign: at most three controllers");
   CampaignRun out;
@@ -56,11 +57,14 @@ CampaignRun flyCampaignRun(const CampaignConfig& campaign, const Scenario& base,
   try {
     ClosedLoopSimulator simulator(vehicle, scenario);
     if (logs) logs->assign(controllers.size(), SimulationLog{});
+    if (results) results->assign(controllers.size(), SimulationResult{});
     for (std::size_t c = 0; c < controllers.size(); ++c) {
       const std::unique_ptr<Controller> controller = make_controller(controllers[c], scenario);
       SimulationLog* log = logs ? &(*logs)[c] : nullptr;
       if (log) log->reserve(simulator.logRowCount(reference));
-      out.flights[c] = flightOf(simulator.run(*controller, reference, log));
+      const SimulationResult r = simulator.run(*controller, reference, log);
+      out.flights[c] = flightOf(r);
+      if (results) (*results)[c] = r;
     }
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("campaign run " + std::to_string(run) + " (seed " +

@@ -77,12 +77,14 @@ CampaignResult runCampaign(const CampaignConfig& campaign, const Scenario& base,
                            const CampaignHooks& hooks = {}, std::vector<CampaignRun> done = {});
 
 /// Flies run `run` of the campaign alone (what `flemc campaign --run K` reproduces): the same
-/// draw and seed as inside the campaign; `log` (per controller) receives the flight logs.
+/// draw and seed as inside the campaign; `logs` and `results` (per controller, if given)
+/// receive the flight logs and the whole simulation results.
 CampaignRun flyCampaignRun(const CampaignConfig& campaign, const Scenario& base,
                            const std::vector<ControllerKind>& controllers,
                            const Vehicle& vehicle, const FlatReference& reference,
                            const CampaignControllerFactory& make_controller, std::uint64_t run,
-                           std::vector<SimulationLog>* logs = nullptr);
+                           std::vector<SimulationLog>* logs = nullptr,
+                           std::vector<SimulationResult>* results = nullptr);
 
 /// The summary of one controller's flights.
 struct CampaignControllerSummary {
