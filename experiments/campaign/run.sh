@@ -17,7 +17,7 @@ for preset in crazyflie hummingbird iris; do
     > "$out/configs/$preset.yaml"
   start=$(date +%s.%N)
   "$flemc" campaign "$out/configs/$preset.yaml" -o "$out/$preset" --plot > "$out/$preset.txt"
-  wall=$(echo "$(date +%s.%N) - $start" | bc)
+  wall=$(awk -v a="$(date +%s.%N)" -v b="$start" 'BEGIN{print a - b}')
   { echo "== $preset ($(printf '%.1f' "$wall") s wall)"; grep -v '^wrote\|^figures\|png$' "$out/$preset.txt"; echo; } \
     >> "$out/tables.txt.tmp"
 done

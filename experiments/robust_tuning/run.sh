@@ -16,7 +16,7 @@ for preset in crazyflie hummingbird iris; do
   sed "s/^vehicle: hummingbird$/vehicle: $preset/" "$here/hummingbird.yaml" > "$out/configs/$preset.yaml"
   start=$(date +%s.%N)
   "$flemc" tune "$out/configs/$preset.yaml" -o "$out/$preset" | grep -v '^tune .*eval ' > "$out/$preset.txt"
-  wall=$(echo "$(date +%s.%N) - $start" | bc)
+  wall=$(awk -v a="$(date +%s.%N)" -v b="$start" 'BEGIN{print a - b}')
   { echo "== $preset ($(printf '%.0f' "$wall") s wall)"; grep -v '^wrote\|^flemc tune' "$out/$preset.txt"; echo; } \
     >> "$out/tables.txt.tmp"
 done
