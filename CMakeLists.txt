@@ -62,6 +62,15 @@ find_package(NLopt REQUIRED)
 find_package(Ceres 2.1 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# MPI (Open MPI from Debian: libopenmpi-dev, openmpi-bin) lets `mpirun -n R flemc tune|campaign`
+# split the scenarios over R processes; on by default when found, and everything works without.
+find_package(MPI COMPONENTS CXX QUIET)
+option(FLEMC_WITH_MPI "Distribute tune and campaign over MPI ranks (needs an MPI library)"
+       ${MPI_CXX_FOUND})
+if(FLEMC_WITH_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "FLEMC_WITH_MPI=ON but no MPI was found (apt-get install libopenmpi-dev)")
+endif()
+message(STATUS "flemc: MPI ${FLEMC_WITH_MPI}")
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 # Sets FLEMC_PYTHON_ENABLED when the Python module can be built (python/).

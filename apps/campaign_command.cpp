@@ -5,6 +5,8 @@
 // reproduces it); --plot adds the figures. --run K flies run K alone with its flight logs.
 // Checkpoints publish the runs so far every campaign.checkpoint_every runs; SIGINT or SIGTERM
 // stops after the current batch and publishes them; --resume DIR continues (or extends) it.
+// Under mpirun every rank runs this alike (flemc/tune/process_group.hpp): the batches are split
+// over the ranks; rank 0 alone reads the stored runs, writes files, prints and decides to stop.
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -26,6 +28,7 @@
 #include "flemc/logs/output_folder.hpp"
 #include "flemc/schema/config_diff.hpp"
 #include "flemc/tune/interrupt.hpp"
+#include "flemc/tune/process_group.hpp"
 #include "flemc/tune/text_io.hpp"
 #include "flemc/sim/simulation_log.hpp"
 #include "flemc/sim/simulation_report.hpp"
@@ -150,7 +153,11 @@ void runCampaignCommand(const CampaignOptions& options) {
     return makeController(kind, config, scenario);
   };
 
+  ProcessGroup& ranks = ProcessGroup::world();
   if (options.run >= 0) {
+    if (ranks.distributed())
+      throw CommandError(kExitUsageError, "campaign: --run K flies one run: start it without "
+                                          "mpirun");
     if (options.run >= campaign.runs)
       throw CommandError(kExitUsageError, "campaign: --run " + std::to_string(options.run) +
                                               ": the campaign has runs 0.." +
@@ -188,21 +195,26 @@ void runCampaignCommand(const CampaignOptions& options) {
 
   const bool resuming = !options.resume_dir.empty();
   const std::string out_dir = resuming ? options.resume_dir : options.out_dir;
-  if (resuming && !fs::is_directory(out_dir))
+  const bool root = ranks.isRoot();
+  if (resuming && root && !fs::is_directory(out_dir))
     throw CommandError(kExitUsageError, "campaign: --resume " + out_dir +
                                             ": no such folder (start with -o)");
   // Every checkpoint publishes a complete result (config, runs so far, summary) at once.
-  OutputFolder out(out_dir, "campaign",
-                   resuming ? OutputFolder::Start::kFromTarget : OutputFolder::Start::kEmpty);
+  // Only rank 0 holds the folder (and the runs: runCampaign gathers them there).
+  std::optional<OutputFolder> out;
+  if (root)
+    out.emplace(out_dir, "campaign",
+                resuming ? OutputFolder::Start::kFromTarget : OutputFolder::Start::kEmpty);
   const std::string resolved_config = configToYaml(
       config, "The resolved config of this campaign: `flemc campaign config.yaml` flies it again.");
   std::vector<CampaignRun> done;
-  if (resuming) done = storedRuns(out.staging(), out_dir, resolved_config, config);
-  writeFileAtomically(out.staging() / kResolvedConfigFile, resolved_config);
+  if (resuming && root) done = storedRuns(out->staging(), out_dir, resolved_config, config);
+  if (root) writeFileAtomically(out->staging() / kResolvedConfigFile, resolved_config);
 
   const auto start = std::chrono::steady_clock::now();
   double last_print_s = -kProgressPeriod_s;
   std::size_t last_checkpoint = done.size();
+  // Every rank catches SIGINT and SIGTERM (mpirun forwards them); rank 0's flag stops them all.
   ScopedInterruptHandler interrupt;
   CampaignHooks hooks;
   hooks.progress = [&](std::size_t runs_done, std::size_t total) {
@@ -224,19 +236,25 @@ void runCampaignCommand(const CampaignOptions& options) {
     if (so_far.runs.size() - last_checkpoint < static_cast<std::size_t>(campaign.checkpoint_every))
       return;
     last_checkpoint = so_far.runs.size();
-    writeCampaignFiles(out.staging(), so_far, campaign);
-    out.checkpoint();
+    writeCampaignFiles(out->staging(), so_far, campaign);
+    out->checkpoint();
   };
+  if (!root) hooks = {};
   CampaignResult result;
   try {
     result = runCampaign(campaign, base, controllers, config.vehicle, *reference, factory, hooks,
-                         std::move(done));
+                         std::move(done), &ranks);
   } catch (const std::invalid_argument& e) {
     throw CommandError(kExitUsageError, e.what());
   }
-  const std::vector<CampaignControllerSummary> summaries = writeCampaignFiles(out.staging(), result, campaign);
+  if (!root) {
+    // Interrupted like rank 0 (its decision), so the job ends with one code.
+    if (!result.complete) throw CommandError(kExitRuntimeFailure, "campaign: interrupted");
+    return;
+  }
+  const std::vector<CampaignControllerSummary> summaries = writeCampaignFiles(out->staging(), result, campaign);
   if (!result.complete) {
-    out.publish();
+    out->publish();
     throw CommandError(kExitRuntimeFailure,
                        "campaign: interrupted after " + std::to_string(result.runs.size()) +
                            " of " + std::to_string(campaign.runs) + " runs (" +
@@ -247,7 +265,7 @@ void runCampaignCommand(const CampaignOptions& options) {
   std::cout << campaignSummaryTable(summaries);
   std::cout << "wrote " << (fs::path(out_dir) / "runs.csv").string()
             << ", summary.yaml, config.yaml\n";
-  figures::plotAndPublish(out, options.plot, figures::writeCampaignFigures);
+  figures::plotAndPublish(*out, options.plot, figures::writeCampaignFigures);
 }
 
 }  // namespace
@@ -257,7 +275,9 @@ void registerCampaignCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "campaign",
       "Monte Carlo campaign: fly the controllers over campaign.runs draws of the "
-      "campaign.uncertainty distribution (failure shares, error quantiles, worst runs)");
+      "campaign.uncertainty distribution (failure shares, error quantiles, worst runs). "
+      "`mpirun -n R flemc campaign ...` splits the runs over R processes (threads inside each) "
+      "with the same files for any R; rank 0 writes them");
   sub->add_option("CONFIG", options->config_file,
                   "Config file with a campaign: section (and the simulation: reference and "
                   "scenario it starts from)")

@@ -5,6 +5,7 @@
 
 #include "flemc/logs/input_file.hpp"
 #include "flemc/schema/error.hpp"
+#include "flemc/tune/process_group.hpp"
 
 namespace flemc::cli {
 
@@ -17,7 +18,13 @@ CLI::Option* addGainsOption(CLI::App& command, std::string& gains_file) {
       ->type_name("FILE");
 }
 
-int run(CLI::App& app, int argc, char** argv) {
+int run(CLI::App& app, int argc, char** argv, std::string* error) {
+  const auto fail = [&](int code, const std::string& message) {
+    if (error != nullptr) *error = message;
+    // Under MPI the ranks usually fail alike (the same config): rank 0 speaks for them.
+    if (ProcessGroup::world().isRoot()) std::cerr << "flemc: " << message << "\n";
+    return code;
+  };
   try {
     app.parse(argc, argv);
     return kExitOk;
@@ -25,17 +32,13 @@ int run(CLI::App& app, int argc, char** argv) {
     // --help and --version arrive here too, with exit code 0.
     return app.exit(e) == 0 ? kExitOk : kExitUsageError;
   } catch (const ConfigError& e) {
-    std::cerr << "flemc: config error: " << e.what() << "\n";
-    return kExitUsageError;
+    return fail(kExitUsageError, std::string("config error: ") + e.what());
   } catch (const InputError& e) {  // a bad log or input file is the user's input, like a config
-    std::cerr << "flemc: input error: " << e.what() << "\n";
-    return kExitUsageError;
+    return fail(kExitUsageError, std::string("input error: ") + e.what());
   } catch (const CommandError& e) {
-    std::cerr << "flemc: " << e.what() << "\n";
-    return e.code();
+    return fail(e.code(), e.what());
   } catch (const std::exception& e) {
-    std::cerr << "flemc: error: " << e.what() << "\n";
-    return kExitRuntimeFailure;
+    return fail(kExitRuntimeFailure, std::string("error: ") + e.what());
   }
 }
 

@@ -33,7 +33,9 @@ CLI::Option* addGainsOption(CLI::App& command, std::string& gains_file);
 
 /// Parses the command line and runs the chosen command; maps every exception to an exit code:
 /// CLI11 usage errors, flemc::ConfigError and flemc::InputError (a bad log or input file) -> 2,
-/// CommandError -> its code, anything else -> 1.
-int run(CLI::App& app, int argc, char** argv);
+/// CommandError -> its code, anything else -> 1. The message goes to stderr, except on the
+/// ranks other than 0 of an MPI job (rank 0 prints it): there it is kept in `error`, for
+/// ProcessGroupSession::finish to print if rank 0 did not fail.
+int run(CLI::App& app, int argc, char** argv, std::string* error = nullptr);
 
 }  // namespace flemc::cli

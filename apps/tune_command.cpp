@@ -4,7 +4,9 @@
 // DIR/summary.yaml and DIR/config.yaml (the resolved config); each checkpoint publishes all of
 // them at once (flemc/logs/output_folder.hpp), so an interrupted or killed run leaves a
 // complete result of its history and best gains so far. --resume replays the stored history (the optimiser retraces
-// the same trajectory without simulating) and continues.
+// the same trajectory without simulating) and continues. Under mpirun every rank runs this
+// alike (lockstep, flemc/tune/process_group.hpp): rank 0 alone reads the stored run (and
+// broadcasts it), writes files, prints, and decides when to stop.
 #include <unistd.h>
 
 #include <filesystem>
@@ -29,6 +31,7 @@
 #include "flemc/tune/controller_designs.hpp"
 #include "flemc/tune/history.hpp"
 #include "flemc/tune/interrupt.hpp"
+#include "flemc/tune/process_group.hpp"
 #include "flemc/tune/progress.hpp"
 #include "flemc/tune/recorder.hpp"
 #include "flemc/tune/report.hpp"
@@ -151,7 +154,17 @@ void printOutcome(const TuneSession& s) {
   }
 }
 
+/// Rank 0's text of `file` on every rank ("" when it does not exist there).
+std::string rootFileText(ProcessGroup& ranks, const fs::path& file) {
+  std::string text;
+  if (ranks.isRoot() && fs::exists(file)) text = readWholeFile(file);
+  ranks.broadcast(text);
+  return text;
+}
+
 void runTune(const TuneCliOptions& cli) {
+  ProcessGroup& ranks = ProcessGroup::world();
+  const bool root = ranks.isRoot();
   const bool resuming = !cli.resume_dir.empty();
   const fs::path out_dir(resuming ? cli.resume_dir : cli.out_dir);
   const Config config = loadConfigFile(cli.config_file);
@@ -166,7 +179,7 @@ void runTune(const TuneCliOptions& cli) {
 
   std::vector<TuneSession> sessions = makeTuneSessions(config);
   if (cli.list_parameters) {
-    listParameters(sessions);
+    if (root) listParameters(sessions);
     return;
   }
   const TunerOptions options = tunerOptions(tune);
@@ -179,40 +192,50 @@ void runTune(const TuneCliOptions& cli) {
     s.history_path = out_dir / (several ? "history_" + s.name + ".csv" : "history.csv");
   }
 
-  if (resuming && !fs::is_directory(out_dir)) {
+  if (resuming && root && !fs::is_directory(out_dir)) {
     throw CommandError(kExitUsageError,
                        "tune: --resume " + out_dir.string() + ": no such folder (start with -o)");
   }
   // Every checkpoint publishes a complete result (config, history, gains, summary) at once.
   // A resumed run starts from a copy of the stored one, read under the lock.
-  OutputFolder out(out_dir, "tune",
-                   resuming ? OutputFolder::Start::kFromTarget : OutputFolder::Start::kEmpty);
-  const std::string resolved_config = configToYaml(config);
-  if (resuming) refuseChangedConfig(out.staging(), cli.resume_dir, resolved_config);
-  std::string previous_summary;
-  if (resuming && fs::exists(out.staging() / "summary.yaml")) {
-    previous_summary = readWholeFile(out.staging() / "summary.yaml");
+  // Only rank 0 holds the folder; the other ranks keep no file.
+  std::optional<OutputFolder> out;
+  if (root) {
+    out.emplace(out_dir, "tune",
+                resuming ? OutputFolder::Start::kFromTarget : OutputFolder::Start::kEmpty);
   }
-  writeFileAtomically(out.staging() / kResolvedConfigFile, resolved_config);
+  const std::string resolved_config = configToYaml(config);
+  if (resuming && root) refuseChangedConfig(out->staging(), cli.resume_dir, resolved_config);
+  const fs::path staging = root ? out->staging() : fs::path();
+  const std::string previous_summary =
+      resuming ? rootFileText(ranks, staging / "summary.yaml") : std::string();
+  if (root) writeFileAtomically(staging / kResolvedConfigFile, resolved_config);
   for (auto& s : sessions)
-    s.history_path = out.staging() / (several ? "history_" + s.name + ".csv" : "history.csv");
+    s.history_path = staging / (several ? "history_" + s.name + ".csv" : "history.csv");
 
   const int threads = cli.threads >= 0 ? cli.threads : tune.threads;
   ThreadPool pool(static_cast<std::size_t>(threads));
   const bool terminal = ::isatty(STDOUT_FILENO) == 1;
-  std::cout << "flemc tune: " << sessions.size() << " controller(s), "
+  if (root)
+    std::cout << "flemc tune: " << sessions.size() << " controller(s), "
             << sessions.front().report.training_scenarios.size() << " training and "
             << sessions.front().report.validation_scenarios.size() << " validation scenario(s), "
-            << pool.threadCount() << " thread(s), budget " << tune.max_evaluations
+            << pool.threadCount() << " thread(s)"
+            << (ranks.distributed() ? " x " + std::to_string(ranks.size()) + " MPI ranks" : "")
+            << ", budget " << tune.max_evaluations
             << " evaluations / " << shortNumber(tune.max_wall_time_s) << " s per controller\n";
 
+  // Every rank catches SIGINT and SIGTERM (mpirun forwards them) and carries on until rank 0,
+  // which alone polls its flag, broadcasts the stop.
   ScopedInterruptHandler interrupt;
   for (auto& s : sessions) {
     TuneResume resume;
-    if (resuming && fs::exists(s.history_path)) {
+    const std::string stored_history =
+        resuming ? rootFileText(ranks, s.history_path) : std::string();
+    if (!stored_history.empty()) {
       resume.records = asUsageError("--resume: ", [&] {
-        return parseHistoryCsv(readWholeFile(s.history_path), s.tuned->space(),
-                               s.report.training_scenarios, s.history_path.string());
+        return parseHistoryCsv(stored_history, s.tuned->space(), s.report.training_scenarios,
+                               s.history_path.string());
       });
       if (!previous_summary.empty()) {
         resume.previous_wall_time_s = asUsageError(
@@ -228,30 +251,37 @@ void runTune(const TuneCliOptions& cli) {
     double last_elapsed_s = resume.previous_wall_time_s;
     RecorderOptions recorder_options;
     recorder_options.flush_every_evaluations = static_cast<std::size_t>(tune.checkpoint_every);
-    TuneRecorder recorder(s.history_path, s.tuned->space(), s.report.training_scenarios,
-                          recorder_options, [&](const std::vector<EvaluationRecord>& records) {
-                            s.report.summary = summarizeRecords(records, last_elapsed_s);
-                            writeCheckpoint(config, out.staging(), sessions,
-                                            TuneRunStatus::kRunning);
-                            out.checkpoint();
-                          });
+    std::optional<TuneRecorder> recorder;
     TuneHooks hooks;
-    hooks.stop_requested = &ScopedInterruptHandler::flag();
-    hooks.on_evaluation = [&](const EvaluationRecord& record, const TuneProgress& p) {
-      last_elapsed_s = p.elapsed_s;
-      recorder.record(record, p);
-      progress.update(p);
-    };
+    if (root) {
+      recorder.emplace(s.history_path, s.tuned->space(), s.report.training_scenarios,
+                       recorder_options, [&](const std::vector<EvaluationRecord>& records) {
+                         s.report.summary = summarizeRecords(records, last_elapsed_s);
+                         writeCheckpoint(config, staging, sessions, TuneRunStatus::kRunning);
+                         out->checkpoint();
+                       });
+      hooks.stop_requested = &ScopedInterruptHandler::flag();
+      hooks.on_evaluation = [&](const EvaluationRecord& record, const TuneProgress& p) {
+        last_elapsed_s = p.elapsed_s;
+        recorder->record(record, p);
+        progress.update(p);
+      };
+    }
     TuneSummary summary = asUsageError("", [&] {
       return runTuner(*s.training, s.tuned->space(), s.tuned->initial(), options, &pool, hooks,
-                      resume);
+                      resume, &ranks);
     });
-    progress.finish();
-    recorder.flush();  // the whole history (its hook writes a provisional summary)
+    if (root) {
+      progress.finish();
+      recorder->flush();  // the whole history (its hook writes a provisional summary)
+    }
     s.report.summary = std::move(summary);
+    // The stop reason is the same on every rank (rank 0 decided it), so all end alike.
     if (s.report.summary.stop_reason == TuneStopReason::kInterrupted) {
-      writeCheckpoint(config, out.staging(), sessions, TuneRunStatus::kInterrupted);
-      out.publish();
+      if (root) {
+        writeCheckpoint(config, staging, sessions, TuneRunStatus::kInterrupted);
+        out->publish();
+      }
       throw CommandError(kExitRuntimeFailure,
                          "tune: interrupted after " + std::to_string(s.report.summary.evaluations) +
                              " evaluations of " + s.name + "; the best gains so far are in " +
@@ -261,8 +291,10 @@ void runTune(const TuneCliOptions& cli) {
     if (s.report.summary.stop_reason == TuneStopReason::kWallTimeBudget) {
       // The best gains after a machine-speed-dependent number of evaluations are not the
       // outcome of the budget: published for inspection, but the run has failed.
-      writeCheckpoint(config, out.staging(), sessions, TuneRunStatus::kStoppedByWallTime);
-      out.publish();
+      if (root) {
+        writeCheckpoint(config, staging, sessions, TuneRunStatus::kStoppedByWallTime);
+        out->publish();
+      }
       throw CommandError(
           kExitRuntimeFailure,
           "tune: " + s.name + " stopped by tune.max_wall_time (" + shortNumber(tune.max_wall_time_s) +
@@ -272,16 +304,18 @@ void runTune(const TuneCliOptions& cli) {
               " are the best so far, not the outcome of the budget. Raise tune.max_wall_time "
               "and continue with: flemc tune " + cli.config_file + " --resume " + out_dir.string());
     }
-    validateTuneSession(s, options, &pool);
+    validateTuneSession(s, options, &pool, &ranks);
     s.finished = true;
+    if (!root) continue;
     printOutcome(s);
-    writeCheckpoint(config, out.staging(), sessions, TuneRunStatus::kRunning);
-    out.checkpoint();
+    writeCheckpoint(config, staging, sessions, TuneRunStatus::kRunning);
+    out->checkpoint();
   }
-  writeCheckpoint(config, out.staging(), sessions, TuneRunStatus::kFinished);
+  if (!root) return;
+  writeCheckpoint(config, staging, sessions, TuneRunStatus::kFinished);
   std::cout << "wrote " << (out_dir / "gains.yaml").string() << ", "
             << (out_dir / "summary.yaml").string() << " and the history\n";
-  figures::plotAndPublish(out, cli.plot, figures::writeTuneFigures);
+  figures::plotAndPublish(*out, cli.plot, figures::writeTuneFigures);
 }
 
 }  // namespace
@@ -290,7 +324,9 @@ void registerTuneCommand(CLI::App& app) {
   auto options = std::make_shared<TuneCliOptions>();
   CLI::App* sub = app.add_subcommand(
       "tune",
-      "Auto-tune controller gains against simulated scenarios (the config's tune: section)");
+      "Auto-tune controller gains against simulated scenarios (the config's tune: section). "
+      "`mpirun -n R flemc tune ...` splits every candidate's scenarios over R processes (threads "
+      "inside each) with the same result for any R; rank 0 writes the files");
   sub->add_option("CONFIG", options->config_file, "Config file with a tune: section")
       ->required()
       ->check(CLI::ExistingFile);

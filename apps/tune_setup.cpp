@@ -64,13 +64,15 @@ void prepareTuneSession(TuneSession& s, const Config& config, const FlatReferenc
   s.report.validation_scenarios = scenarioNames(validation);
 }
 
-void validateTuneSession(TuneSession& s, const TunerOptions& options,
-                         ThreadPool* pool) {
+void validateTuneSession(TuneSession& s, const TunerOptions& options, ThreadPool* pool,
+                         ProcessGroup* ranks) {
   if (!s.validation) return;
   s.report.validation_initial =
-      evaluateCandidate(*s.validation, s.tuned->initial(), options.aggregate, pool);
+      evaluateCandidate(*s.validation, s.tuned->initial(), options.aggregate, pool, ranks);
   s.report.validation_tuned = evaluateCandidate(*s.validation, s.report.summary.best_parameters,
-                                                options.aggregate, pool);
+                                                options.aggregate, pool, ranks);
+  // The per-scenario metrics are for the report, which only rank 0 writes.
+  if (ranks != nullptr && !ranks->isRoot()) return;
   const auto before = s.validation->simulateAll(s.tuned->initial(), pool);
   const auto after = s.validation->simulateAll(s.report.summary.best_parameters, pool);
   for (std::size_t i = 0; i < before.size(); ++i) {

@@ -13,6 +13,7 @@
 #include "flemc/config/config.hpp"
 #include "flemc/tune/closed_loop_cost.hpp"
 #include "flemc/tune/controller_designs.hpp"
+#include "flemc/tune/process_group.hpp"
 #include "flemc/tune/report.hpp"
 #include "flemc/tune/thread_pool.hpp"
 #include "flemc/tune/tuner.hpp"
@@ -58,9 +59,10 @@ void prepareTuneSession(TuneSession& session, const Config& config, const FlatRe
                         const TunerOptions& options);
 
 /// After the run: the initial and tuned designs' cost and metrics on the validation scenarios
-/// (nothing without them).
-void validateTuneSession(TuneSession& session, const TunerOptions& options,
-                         ThreadPool* pool);
+/// (nothing without them). Collective over `ranks` (may be null: this process alone); the
+/// per-scenario metrics are filled on rank 0 only.
+void validateTuneSession(TuneSession& session, const TunerOptions& options, ThreadPool* pool,
+                         ProcessGroup* ranks = nullptr);
 
 /// The tuned designs and reports of the sessions that have evaluated anything.
 struct TuneOutcome {

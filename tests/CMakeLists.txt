@@ -60,3 +60,33 @@ if(TARGET flemc_python)
     set_tests_properties(Python.example PROPERTIES ENVIRONMENT "${python_environment}")
   endif()
 endif()
+# The process group (flemc/tune/process_group.hpp) alone, and with FLEMC_WITH_MPI under
+# `mpirun -n 2` and `-n 3` on this machine (tests/mpi/mpirun.sh: shared memory only, ranks may
+# outnumber cores), with tune and campaign compared bit for bit against one process.
+add_executable(flemc_mpi_tests mpi/process_group_test.cpp)
+target_link_libraries(flemc_mpi_tests PRIVATE flemc::optim GTest::gtest flemc_warnings)
+add_test(NAME Mpi.ProcessGroup.alone COMMAND flemc_mpi_tests)
+# Under the sanitizers the MPI runs are left out: Open MPI's MPI_Init keeps allocations that
+# LeakSanitizer reports at every rank's exit (inside libmpi, libopen-pal and pmix, not flemc), and
+# its shared-memory transport maps memory ASan's shadow checks do not know. The serial path
+# above is still checked there.
+if(FLEMC_WITH_MPI AND NOT FLEMC_SANITIZE)
+  set(mpi_dir ${CMAKE_CURRENT_SOURCE_DIR}/mpi)
+  set(mpi_work ${CMAKE_CURRENT_BINARY_DIR}/mpi)
+  foreach(ranks 2 3)
+    add_test(NAME Mpi.ProcessGroup.ranks${ranks}
+             COMMAND ${mpi_dir}/mpirun.sh ${ranks} $<TARGET_FILE:flemc_mpi_tests>)
+    add_test(NAME Mpi.Tune.ranks${ranks}
+             COMMAND ${mpi_dir}/compare.sh $<TARGET_FILE:flemc> ${ranks} ${mpi_work}/tune${ranks}
+                     "gains.yaml history.csv summary.yaml" -- tune ${mpi_dir}/tune.yaml -o OUT)
+    add_test(NAME Mpi.Campaign.ranks${ranks}
+             COMMAND ${mpi_dir}/compare.sh $<TARGET_FILE:flemc> ${ranks}
+                     ${mpi_work}/campaign${ranks} "runs.csv summary.yaml" --
+                     campaign ${mpi_dir}/campaign.yaml -o OUT)
+    set_tests_properties(Mpi.ProcessGroup.ranks${ranks} Mpi.Tune.ranks${ranks}
+                         Mpi.Campaign.ranks${ranks} PROPERTIES PROCESSORS ${ranks} TIMEOUT 120)
+  endforeach()
+  add_test(NAME Mpi.StopAndResume
+           COMMAND ${mpi_dir}/stop_and_resume.sh $<TARGET_FILE:flemc> ${mpi_work}/stop)
+  set_tests_properties(Mpi.StopAndResume PROPERTIES PROCESSORS 3 TIMEOUT 300)
+endif()

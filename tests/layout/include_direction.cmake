@@ -6,7 +6,7 @@ cmake_minimum_required(VERSION 3.20)
 #   lib:      model <- schema <- control <- sim <- config, and logs (beside schema, below sim)
 #   planners: every lib folder
 #   optim:    tune and identify, each on every lib folder and planners, not on each other;
-#             campaign on those and tune (its thread pool)
+#             campaign on those and tune (its thread pool and process group)
 set(allowed_model "")
 set(allowed_schema model)
 set(allowed_logs model)
@@ -17,7 +17,7 @@ set(lib_folders model schema logs control sim config)
 set(allowed_planners ${lib_folders})
 set(allowed_tune ${lib_folders} planners)
 set(allowed_identify ${lib_folders} planners)
-# A campaign flies its runs on the tuner's thread pool.
+# A campaign flies its runs on the tuner's thread pool and process group (MPI ranks).
 set(allowed_campaign ${lib_folders} planners tune)
 
 # folder -> the directories holding its headers and sources

@@ -6,18 +6,22 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include "flemc/logs/csv_table.hpp"
 #include "flemc/schema/rules.hpp"
 #include "flemc/sim/run_statistics.hpp"
 #include "flemc/sim/simulation_log.hpp"
+#include "flemc/tune/process_group.hpp"
 #include "flemc/tune/thread_pool.hpp"
 
 namespace flemc {
 namespace {
 
-/// Runs per batch between progress reports (a few seconds of work on two cores).
+/// Runs per batch and rank between progress reports (a few seconds of work on two cores).
 constexpr std::size_t kRunsPerBatch = 64;
+
+static_assert(std::is_trivially_copyable_v<CampaignRun>, "runs are gathered from the ranks as bytes");
 
 /// Per controller columns of runs.csv, after <controller>_.
 constexpr const char* kFlightColumns[] = {"rms_position_m", "max_position_m", "rms_yaw_rad",
@@ -77,24 +81,39 @@ CampaignResult runCampaign(const CampaignConfig& campaign, const Scenario& base,
                            const std::vector<ControllerKind>& controllers,
                            const Vehicle& vehicle, const FlatReference& reference,
                            const CampaignControllerFactory& make_controller,
-                           const CampaignHooks& hooks, std::vector<CampaignRun> done) {
+                           const CampaignHooks& hooks, std::vector<CampaignRun> done,
+                           ProcessGroup* group) {
+  ProcessGroup& ranks = group != nullptr ? *group : ProcessGroup::serial();
   CampaignResult result;
   result.controllers = controllers;
   const auto total = static_cast<std::size_t>(campaign.runs);
-  result.runs = std::move(done);
-  if (result.runs.size() > total) result.runs.resize(total);
+  if (ranks.isRoot()) {
+    result.runs = std::move(done);
+    if (result.runs.size() > total) result.runs.resize(total);
+  }
+  std::vector<std::size_t> first_run{result.runs.size()};
+  ranks.broadcast(first_run);
+  std::size_t first = first_run.front();
   ThreadPool pool(static_cast<std::size_t>(campaign.threads));
-  while (result.runs.size() < total) {
-    if (hooks.stop_requested && hooks.stop_requested()) return result;
-    const std::size_t first = result.runs.size();
-    const std::size_t count = std::min(kRunsPerBatch, total - first);
-    result.runs.resize(first + count);
-    pool.parallelFor(count, [&](std::size_t i) {
-      result.runs[first + i] = flyCampaignRun(campaign, base, controllers, vehicle, reference,
-                                              make_controller, first + i);
-    });
-    if (hooks.progress) hooks.progress(first + count, total);
-    if (hooks.after_batch && first + count < total) hooks.after_batch(result);
+  const std::size_t batch = kRunsPerBatch * static_cast<std::size_t>(ranks.size());
+  while (first < total) {
+    // Rank 0 alone sees the signal; all ranks stop at the same batch.
+    const bool stop = ranks.broadcastCode(ranks.isRoot() && hooks.stop_requested &&
+                                          hooks.stop_requested()) != 0;
+    if (stop) return result;
+    const std::size_t count = std::min(batch, total - first);
+    std::vector<CampaignRun> runs = ranks.computeIndexed<CampaignRun>(
+        count, [&](IndexRange mine, std::span<CampaignRun> out) {
+          pool.parallelFor(mine.size(), [&](std::size_t k) {
+            out[k] = flyCampaignRun(campaign, base, controllers, vehicle, reference,
+                                    make_controller, first + mine.begin + k);
+          });
+        });
+    first += count;
+    if (!ranks.isRoot()) continue;
+    result.runs.insert(result.runs.end(), runs.begin(), runs.end());
+    if (hooks.progress) hooks.progress(first, total);
+    if (hooks.after_batch && first < total) hooks.after_batch(result);
   }
   result.complete = true;
   return result;

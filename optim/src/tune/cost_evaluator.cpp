@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "flemc/sim/run_statistics.hpp"
+#include "flemc/tune/process_group.hpp"
 #include "flemc/tune/thread_pool.hpp"
 
 namespace flemc {
@@ -39,7 +40,8 @@ double aggregateCosts(const std::vector<double>& scenario_costs, const CostAggre
 }
 
 CandidateCost evaluateCandidate(const CostEvaluator& evaluator, const ParameterValues& candidate,
-                                const CostAggregation& aggregate, ThreadPool* pool) {
+                                const CostAggregation& aggregate, ThreadPool* pool,
+                                ProcessGroup* group) {
   const std::size_t n = evaluator.scenarioCount();
   if (n == 0) throw std::invalid_argument("the cost evaluator has no scenarios");
   CandidateCost out;
@@ -50,15 +52,19 @@ CandidateCost evaluateCandidate(const CostEvaluator& evaluator, const ParameterV
     out.scenario_costs.assign(n, *penalty);
     out.rejected = true;
   } else {
-    out.scenario_costs.assign(n, 0.0);
-    const auto job = [&](std::size_t i) {
-      out.scenario_costs[i] = evaluator.scenarioCost(candidate, i);
-    };
-    if (pool != nullptr) {
-      pool->parallelFor(n, job);
-    } else {
-      for (std::size_t i = 0; i < n; ++i) job(i);
-    }
+    // The pre-check is deterministic in the candidate, so every rank takes this branch alike.
+    ProcessGroup& ranks = group != nullptr ? *group : ProcessGroup::serial();
+    out.scenario_costs = ranks.computeIndexed<double>(
+        n, [&](IndexRange mine, std::span<double> costs) {
+          const auto job = [&](std::size_t k) {
+            costs[k] = evaluator.scenarioCost(candidate, mine.begin + k);
+          };
+          if (pool != nullptr) {
+            pool->parallelFor(mine.size(), job);
+          } else {
+            for (std::size_t k = 0; k < mine.size(); ++k) job(k);
+          }
+        });
     for (std::size_t i = 0; i < n; ++i) {
       if (!std::isfinite(out.scenario_costs[i])) {
         throw std::logic_error("scenario '" + evaluator.scenarioName(i) +

@@ -10,6 +10,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "flemc/tune/process_group.hpp"
 #include "flemc/tune/thread_pool.hpp"
 
 namespace flemc {
@@ -59,11 +60,12 @@ using NloptHandle = std::unique_ptr<std::remove_pointer_t<nlopt_opt>, NloptDelet
 class TuneRun {
  public:
   TuneRun(const CostEvaluator& evaluator, const ParameterSpace& space, const TunerOptions& options,
-          ThreadPool* pool, const TuneHooks& hooks, const TuneResume& resume)
+          ThreadPool* pool, const TuneHooks& hooks, const TuneResume& resume, ProcessGroup& group)
       : evaluator_(evaluator),
         space_(space),
         options_(options),
         pool_(pool),
+        group_(group),
         hooks_(hooks),
         resume_(resume),
         start_(Clock::now()) {}
@@ -88,6 +90,7 @@ class TuneRun {
   const ParameterSpace& space_;
   const TunerOptions& options_;
   ThreadPool* pool_;
+  ProcessGroup& group_;
   const TuneHooks& hooks_;
   const TuneResume& resume_;
   Clock::time_point start_;
@@ -103,18 +106,32 @@ class TuneRun {
   bool stopped_ = false;
 };
 
+/// Rank 0's verdict on the things that differ between ranks (signals, the clock).
+enum class StopVerdict : int { kContinue = 0, kInterrupt = 1, kWallTime = 2 };
+
 bool TuneRun::mustStop() {
   if (stopped_) return true;
-  if (hooks_.stop_requested != nullptr && hooks_.stop_requested->load()) {
+  const bool budget_spent = summary_.history.size() >= options_.max_evaluations;
+  StopVerdict verdict = StopVerdict::kContinue;
+  if (group_.isRoot()) {
+    if (hooks_.stop_requested != nullptr && hooks_.stop_requested->load()) {
+      verdict = StopVerdict::kInterrupt;
+    } else if (!budget_spent &&
+               summary_.history.size() >= std::max<std::size_t>(1, resume_.records.size()) &&
+               elapsed() >= options_.max_wall_time_s) {
+      // The initial design is always evaluated (the summary reports its cost), and replayed
+      // evaluations are never cut by the clock, so a resume retraces the whole record.
+      verdict = StopVerdict::kWallTime;
+    }
+  }
+  verdict = static_cast<StopVerdict>(group_.broadcastCode(static_cast<int>(verdict)));
+  if (verdict == StopVerdict::kInterrupt) {
     summary_.stop_reason = TuneStopReason::kInterrupted;
     stopped_ = true;
-  } else if (summary_.history.size() >= options_.max_evaluations) {
+  } else if (budget_spent) {
     summary_.stop_reason = TuneStopReason::kEvaluationBudget;
     stopped_ = true;
-  } else if (summary_.history.size() >= std::max<std::size_t>(1, resume_.records.size()) &&
-             elapsed() >= options_.max_wall_time_s) {
-    // The initial design is always evaluated (the summary reports its cost), and replayed
-    // evaluations are never cut by the clock, so a resume retraces the whole record.
+  } else if (verdict == StopVerdict::kWallTime) {
     summary_.stop_reason = TuneStopReason::kWallTimeBudget;
     stopped_ = true;
   }
@@ -139,7 +156,8 @@ bool TuneRun::evaluate(const std::vector<double>& unit, double& cost_out,
     record = stored;
     ++summary_.replayed_evaluations;
   } else {
-    record.cost = evaluateCandidate(evaluator_, record.parameters, options_.aggregate, pool_);
+    record.cost =
+        evaluateCandidate(evaluator_, record.parameters, options_.aggregate, pool_, &group_);
     const double previous_best = summary_.history.empty() ? std::numeric_limits<double>::infinity()
                                                           : summary_.history.back().best_cost;
     record.best_cost = std::min(previous_best, record.cost.cost);
@@ -153,7 +171,7 @@ bool TuneRun::evaluate(const std::vector<double>& unit, double& cost_out,
   }
   summary_.history.push_back(record);
   ++stage_evaluations_;
-  if (hooks_.on_evaluation) {
+  if (hooks_.on_evaluation && group_.isRoot()) {
     TuneProgress p;
     p.evaluations = summary_.history.size();
     p.replayed = summary_.replayed_evaluations;
@@ -327,8 +345,9 @@ void TunerOptions::validate() const {
 
 TuneSummary runTuner(const CostEvaluator& evaluator, const ParameterSpace& space,
                      const ParameterValues& initial, const TunerOptions& options, ThreadPool* pool,
-                     const TuneHooks& hooks, const TuneResume& resume) {
-  TuneRun run(evaluator, space, options, pool, hooks, resume);
+                     const TuneHooks& hooks, const TuneResume& resume, ProcessGroup* group) {
+  TuneRun run(evaluator, space, options, pool, hooks, resume,
+              group != nullptr ? *group : ProcessGroup::serial());
   return run.run(initial);
 }
 

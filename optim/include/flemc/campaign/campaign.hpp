@@ -22,6 +22,8 @@
 
 namespace flemc {
 
+class ProcessGroup;
+
 /// What a campaign keeps of one flight (the wall time is left out: runs.csv is reproducible).
 struct CampaignFlight {
   double rms_position_error_m = 0.0;
@@ -70,11 +72,16 @@ struct CampaignHooks {
 /// or shorter, flight of the same campaign; their draws depend only on (seed, run), so the
 /// result equals one uninterrupted flight). Exceptions of a run (a drawn scenario the simulator
 /// refuses) are rethrown as std::invalid_argument naming the run.
+/// With a distributed group every rank calls it alike (collective): each batch is split over the
+/// ranks (threads inside each), gathered in run order, so the runs are bit-identical for any
+/// rank count. Rank 0's `done` counts, its hooks alone are called (its stop decision is
+/// broadcast), and only its result holds the runs (the other ranks' holds none, to spare memory).
 CampaignResult runCampaign(const CampaignConfig& campaign, const Scenario& base,
                            const std::vector<ControllerKind>& controllers,
                            const Vehicle& vehicle, const FlatReference& reference,
                            const CampaignControllerFactory& make_controller,
-                           const CampaignHooks& hooks = {}, std::vector<CampaignRun> done = {});
+                           const CampaignHooks& hooks = {}, std::vector<CampaignRun> done = {},
+                           ProcessGroup* group = nullptr);
 
 /// Flies run `run` of the campaign alone (what `flemc campaign --run K` reproduces): the same
 /// draw and seed as inside the campaign; `logs` and `results` (per controller, if given)

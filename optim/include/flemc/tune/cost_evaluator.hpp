@@ -15,6 +15,7 @@
 
 namespace flemc {
 
+class ProcessGroup;
 class ThreadPool;
 
 class CostEvaluator {
@@ -47,9 +48,13 @@ struct CandidateCost {
 double aggregateCosts(const std::vector<double>& scenario_costs, const CostAggregation& aggregate);
 
 /// Scores one candidate: the pre-check, then every scenario on the pool (or serially when pool
-/// is null), then the aggregate. Throws std::logic_error naming the scenario if the evaluator
-/// breaks its contract (a non-finite cost), and rethrows what a scenario throws.
+/// is null), then the aggregate. With a distributed group (collective: every rank calls it with
+/// the same candidate) each rank flies its block of the scenarios on its pool and every rank
+/// gets all costs, in scenario order, before the same aggregate: the result is bit-identical
+/// for any rank count. Throws std::logic_error naming the scenario if the evaluator breaks its
+/// contract (a non-finite cost), and rethrows what a scenario throws.
 CandidateCost evaluateCandidate(const CostEvaluator& evaluator, const ParameterValues& candidate,
-                                const CostAggregation& aggregate, ThreadPool* pool);
+                                const CostAggregation& aggregate, ThreadPool* pool,
+                                ProcessGroup* group = nullptr);
 
 }  // namespace flemc

@@ -28,6 +28,7 @@
 
 namespace flemc {
 
+class ProcessGroup;
 class ThreadPool;
 
 /// NLopt names: "GN_CRS2_LM", "GN_ISRES", "GN_DIRECT_L", "GN_ESCH" or "none".
@@ -116,11 +117,16 @@ struct TuneSummary {
 };
 
 /// Runs the tuner from `initial` (inside the space's bounds). The pool (may be null: serial)
-/// runs the scenarios of each candidate. Throws std::invalid_argument for bad options, bounds or
+/// runs the scenarios of each candidate. With a distributed group every rank calls runTuner
+/// alike (lockstep): each flies its block of every candidate's scenarios, all run the same
+/// NLopt on the same gathered costs, and rank 0 alone polls the stop flag and the clock and
+/// broadcasts the decision before every evaluation, so the ranks stop together and return the
+/// same summary (rank 0's wall times); the hooks are called on rank 0 only. Throws std::invalid_argument for bad options, bounds or
 /// a resume history that does not belong to this config; exceptions of the evaluator and hooks
 /// propagate (after NLopt has been stopped cleanly).
 TuneSummary runTuner(const CostEvaluator& evaluator, const ParameterSpace& space,
                      const ParameterValues& initial, const TunerOptions& options, ThreadPool* pool,
-                     const TuneHooks& hooks = {}, const TuneResume& resume = {});
+                     const TuneHooks& hooks = {}, const TuneResume& resume = {},
+                     ProcessGroup* group = nullptr);
 
 }  // namespace flemc
