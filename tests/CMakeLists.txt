@@ -66,11 +66,7 @@ endif()
 add_executable(flemc_mpi_tests mpi/process_group_test.cpp)
 target_link_libraries(flemc_mpi_tests PRIVATE flemc::optim GTest::gtest flemc_warnings)
 add_test(NAME Mpi.ProcessGroup.alone COMMAND flemc_mpi_tests)
-# Under the sanitizers the MPI runs are left out: Open MPI's MPI_Init keeps allocations that
-# LeakSanitizer reports at every rank's exit (inside libmpi, libopen-pal and pmix, not flemc), and
-# its shared-memory transport maps memory ASan's shadow checks do not know. The serial path
-# above is still checked there.
-if(FLEMC_WITH_MPI AND NOT FLEMC_SANITIZE)
+if(FLEMC_WITH_MPI)
   set(mpi_dir ${CMAKE_CURRENT_SOURCE_DIR}/mpi)
   set(mpi_work ${CMAKE_CURRENT_BINARY_DIR}/mpi)
   foreach(ranks 2 3)
@@ -89,4 +85,12 @@ if(FLEMC_WITH_MPI AND NOT FLEMC_SANITIZE)
   add_test(NAME Mpi.StopAndResume
            COMMAND ${mpi_dir}/stop_and_resume.sh $<TARGET_FILE:flemc> ${mpi_work}/stop)
   set_tests_properties(Mpi.StopAndResume PROPERTIES PROCESSORS 3 TIMEOUT 300)
+  if(FLEMC_SANITIZE)
+    # Open MPI's own allocations live until exit: LeakSanitizer is told about them, and only
+    # them (tests/mpi/lsan.supp says why each setting is needed).
+    get_property(mpi_tests DIRECTORY PROPERTY TESTS)
+    list(FILTER mpi_tests INCLUDE REGEX "^Mpi\\.")
+    set_tests_properties(${mpi_tests} PROPERTIES ENVIRONMENT
+      "LSAN_OPTIONS=suppressions=${mpi_dir}/lsan.supp:fast_unwind_on_malloc=0;OMPI_MCA_mca_base_component_disable_dlclose=1")
+  endif()
 endif()

@@ -98,7 +98,6 @@ void ProcessGroup::allGatherBlocks(void* all, std::size_t n, std::size_t element
   // In place: this rank's block already sits at its offset in `all`.
   MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, all, counts.data(), offsets.data(), MPI_BYTE,
                  MPI_COMM_WORLD);
-  ++timing_.gathers;
   timing_.gather_s += secondsSince(start);
 }
 
@@ -172,10 +171,10 @@ int ProcessGroupSession::finish(int exit_code, [[maybe_unused]] const std::strin
   if (timingRequested()) {
     const ProcessGroupTiming& t = group.timing();
     std::fprintf(stderr,
-                 "flemc: rank %d of %d: %zu gathers, compute %.6f s, all-gather %.6f s, "
-                 "%zu broadcasts %.6f s\n",
-                 group.rank(), group.size(), t.gathers, t.compute_s, t.gather_s, t.broadcasts,
-                 t.broadcast_s);
+                 "flemc: rank %d of %d: %zu computations of %zu results, compute %.6f s, "
+                 "all-gather %.6f s, %zu broadcasts %.6f s\n",
+                 group.rank(), group.size(), t.computations, t.indices, t.compute_s, t.gather_s,
+                 t.broadcasts, t.broadcast_s);
   }
   // {this rank's code, rank 0's code}, reduced by MAX: the job's code and rank 0's.
   int mine[2] = {exit_code, group.isRoot() ? exit_code : 0};

@@ -28,7 +28,8 @@ namespace flemc {
 
 /// Time spent in the operations of a ProcessGroup, per rank.
 struct ProcessGroupTiming {
-  std::size_t gathers = 0;
+  std::size_t computations = 0;  ///< computeIndexed calls
+  std::size_t indices = 0;       ///< results they computed, all ranks together
   double compute_s = 0.0;  ///< inside computeIndexed's compute callback (this rank's share)
   double gather_s = 0.0;   ///< inside the all-gather (transfer and waiting for slower ranks)
   std::size_t broadcasts = 0;
@@ -71,6 +72,8 @@ class ProcessGroup {
     compute(mine, std::span<T>(all.data() + mine.begin, mine.size()));
     timing_.compute_s +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ++timing_.computations;
+    timing_.indices += n;
     if (distributed() && n > 0) allGatherBlocks(all.data(), n, sizeof(T));
     return all;
   }
@@ -126,6 +129,8 @@ class ProcessGroupSession {
   /// prints its own only when rank 0 succeeded. A rank that fails while the others do not reach
   /// the end within kFailureGrace_s prints its message naming its rank and aborts the whole job
   /// (MPI_Abort), so one failing rank never leaves the others waiting forever.
+  /// With FLEMC_MPI_TIMING=1 in the environment every rank first prints its ProcessGroupTiming
+  /// to stderr (under mpirun only, -n 1 included).
   int finish(int exit_code, const std::string& error);
 
   /// How long a failed rank waits for the others to end as well [s].
