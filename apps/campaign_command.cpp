@@ -275,9 +275,11 @@ void registerCampaignCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "campaign",
       "Monte Carlo campaign: fly the controllers over campaign.runs draws of the "
-      "campaign.uncertainty distribution (failure shares, error quantiles, worst runs). "
-      "`mpirun -n R flemc campaign ...` splits the runs over R processes (threads inside each) "
-      "with the same files for any R; rank 0 writes them");
+      "campaign.uncertainty distribution (failure shares, error quantiles, worst runs)");
+  sub->footer(
+      "MPI: `mpirun -n R flemc campaign CONFIG -o DIR` splits the runs over R processes (threads "
+      "inside each) and writes the same files for any R (rank 0 writes them); --resume works "
+      "with any R; --run K runs without mpirun.");
   sub->add_option("CONFIG", options->config_file,
                   "Config file with a campaign: section (and the simulation: reference and "
                   "scenario it starts from)")

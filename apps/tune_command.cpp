@@ -324,9 +324,12 @@ void registerTuneCommand(CLI::App& app) {
   auto options = std::make_shared<TuneCliOptions>();
   CLI::App* sub = app.add_subcommand(
       "tune",
-      "Auto-tune controller gains against simulated scenarios (the config's tune: section). "
-      "`mpirun -n R flemc tune ...` splits every candidate's scenarios over R processes (threads "
-      "inside each) with the same result for any R; rank 0 writes the files");
+      "Auto-tune controller gains against simulated scenarios (the config's tune: section)");
+  sub->footer(
+      "MPI: `mpirun -n R flemc tune CONFIG -o DIR` splits every candidate's scenarios over R "
+      "processes (threads inside each) and writes the same files for any R (rank 0 writes "
+      "them); --resume works with any R. FLEMC_MPI_TIMING=1 prints each rank's time in the "
+      "collectives.");
   sub->add_option("CONFIG", options->config_file, "Config file with a tune: section")
       ->required()
       ->check(CLI::ExistingFile);

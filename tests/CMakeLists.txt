@@ -72,25 +72,33 @@ if(FLEMC_WITH_MPI)
   foreach(ranks 2 3)
     add_test(NAME Mpi.ProcessGroup.ranks${ranks}
              COMMAND ${mpi_dir}/mpirun.sh ${ranks} $<TARGET_FILE:flemc_mpi_tests>)
-    add_test(NAME Mpi.Tune.ranks${ranks}
-             COMMAND ${mpi_dir}/compare.sh $<TARGET_FILE:flemc> ${ranks} ${mpi_work}/tune${ranks}
-                     "gains.yaml history.csv summary.yaml" -- tune ${mpi_dir}/tune.yaml -o OUT)
-    add_test(NAME Mpi.Campaign.ranks${ranks}
-             COMMAND ${mpi_dir}/compare.sh $<TARGET_FILE:flemc> ${ranks}
-                     ${mpi_work}/campaign${ranks} "runs.csv summary.yaml" --
-                     campaign ${mpi_dir}/campaign.yaml -o OUT)
-    set_tests_properties(Mpi.ProcessGroup.ranks${ranks} Mpi.Tune.ranks${ranks}
-                         Mpi.Campaign.ranks${ranks} PROPERTIES PROCESSORS ${ranks} TIMEOUT 120)
+    set_tests_properties(Mpi.ProcessGroup.ranks${ranks} PROPERTIES PROCESSORS ${ranks} TIMEOUT 120)
+    if(FLEMC_SANITIZE)
+      # Open MPI keeps what MPI_Init allocates until exit: LeakSanitizer is told about those
+      # allocations, and only those (tests/mpi/lsan.supp says why each setting is needed).
+      set_tests_properties(Mpi.ProcessGroup.ranks${ranks} PROPERTIES ENVIRONMENT
+        "LSAN_OPTIONS=suppressions=${mpi_dir}/lsan.supp:fast_unwind_on_malloc=0;OMPI_MCA_mca_base_component_disable_dlclose=1")
+    endif()
   endforeach()
-  add_test(NAME Mpi.StopAndResume
-           COMMAND ${mpi_dir}/stop_and_resume.sh $<TARGET_FILE:flemc> ${mpi_work}/stop)
-  set_tests_properties(Mpi.StopAndResume PROPERTIES PROCESSORS 3 TIMEOUT 300)
-  if(FLEMC_SANITIZE)
-    # Open MPI's own allocations live until exit: LeakSanitizer is told about them, and only
-    # them (tests/mpi/lsan.supp says why each setting is needed).
-    get_property(mpi_tests DIRECTORY PROPERTY TESTS)
-    list(FILTER mpi_tests INCLUDE REGEX "^Mpi\\.")
-    set_tests_properties(${mpi_tests} PROPERTIES ENVIRONMENT
-      "LSAN_OPTIONS=suppressions=${mpi_dir}/lsan.supp:fast_unwind_on_malloc=0;OMPI_MCA_mca_base_component_disable_dlclose=1")
+  # The flemc runs under mpirun are left out of the sanitizer build: the slow unwinder the
+  # suppressions need (above) records every allocation's stack by DWARF, which makes the tune
+  # and campaign runs minutes long and the kill-in-the-middle test's timing meaningless. flemc's
+  # own code is checked by the sanitizers in the serial suite, and the only MPI code, the
+  # process group, by Mpi.ProcessGroup.* above.
+  if(NOT FLEMC_SANITIZE)
+    foreach(ranks 2 3)
+      add_test(NAME Mpi.Tune.ranks${ranks}
+               COMMAND ${mpi_dir}/compare.sh $<TARGET_FILE:flemc> ${ranks} ${mpi_work}/tune${ranks}
+                       "gains.yaml history.csv summary.yaml" -- tune ${mpi_dir}/tune.yaml -o OUT)
+      add_test(NAME Mpi.Campaign.ranks${ranks}
+               COMMAND ${mpi_dir}/compare.sh $<TARGET_FILE:flemc> ${ranks}
+                       ${mpi_work}/campaign${ranks} "runs.csv summary.yaml" --
+                       campaign ${mpi_dir}/campaign.yaml -o OUT)
+      set_tests_properties(Mpi.Tune.ranks${ranks} Mpi.Campaign.ranks${ranks} PROPERTIES
+                           PROCESSORS ${ranks} TIMEOUT 120)
+    endforeach()
+    add_test(NAME Mpi.StopAndResume
+             COMMAND ${mpi_dir}/stop_and_resume.sh $<TARGET_FILE:flemc> ${mpi_work}/stop)
+    set_tests_properties(Mpi.StopAndResume PROPERTIES PROCESSORS 3 TIMEOUT 300)
   endif()
 endif()
