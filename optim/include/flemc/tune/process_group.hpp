@@ -17,7 +17,6 @@
 
 #include <chrono>
 #include <cstddef>
-#include <cstring>
 #include <functional>
 #include <span>
 #include <string>
