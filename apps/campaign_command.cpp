@@ -215,6 +215,7 @@ void runCampaignCommand(const CampaignOptions& options) {
   double last_print_s = -kProgressPeriod_s;
   std::size_t last_checkpoint = done.size();
   // Every rank catches SIGINT and SIGTERM (mpirun forwards them); rank 0's flag stops them all.
+  // runCampaign calls the hooks on rank 0 only.
   ScopedInterruptHandler interrupt;
   CampaignHooks hooks;
   hooks.progress = [&](std::size_t runs_done, std::size_t total) {
@@ -239,7 +240,6 @@ void runCampaignCommand(const CampaignOptions& options) {
     writeCampaignFiles(out->staging(), so_far, campaign);
     out->checkpoint();
   };
-  if (!root) hooks = {};
   CampaignResult result;
   try {
     result = runCampaign(campaign, base, controllers, config.vehicle, *reference, factory, hooks,

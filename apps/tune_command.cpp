@@ -216,14 +216,15 @@ void runTune(const TuneCliOptions& cli) {
   const int threads = cli.threads >= 0 ? cli.threads : tune.threads;
   ThreadPool pool(static_cast<std::size_t>(threads));
   const bool terminal = ::isatty(STDOUT_FILENO) == 1;
-  if (root)
+  if (root) {
     std::cout << "flemc tune: " << sessions.size() << " controller(s), "
-            << sessions.front().report.training_scenarios.size() << " training and "
-            << sessions.front().report.validation_scenarios.size() << " validation scenario(s), "
-            << pool.threadCount() << " thread(s)"
-            << (ranks.distributed() ? " x " + std::to_string(ranks.size()) + " MPI ranks" : "")
-            << ", budget " << tune.max_evaluations
-            << " evaluations / " << shortNumber(tune.max_wall_time_s) << " s per controller\n";
+              << sessions.front().report.training_scenarios.size() << " training and "
+              << sessions.front().report.validation_scenarios.size() << " validation scenario(s), "
+              << pool.threadCount() << " thread(s)"
+              << (ranks.distributed() ? " x " + std::to_string(ranks.size()) + " MPI ranks" : "")
+              << ", budget " << tune.max_evaluations << " evaluations / "
+              << shortNumber(tune.max_wall_time_s) << " s per controller\n";
+  }
 
   // Every rank catches SIGINT and SIGTERM (mpirun forwards them) and carries on until rank 0,
   // which alone polls its flag, broadcasts the stop.
