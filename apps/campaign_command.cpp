@@ -252,7 +252,8 @@ void runCampaignCommand(const CampaignOptions& options) {
     if (!result.complete) throw CommandError(kExitRuntimeFailure, "campaign: interrupted");
     return;
   }
-  const std::vector<CampaignControllerSummary> summaries = writeCampaignFiles(out->staging(), result, campaign);
+  const std::vector<CampaignControllerSummary> summaries =
+      writeCampaignFiles(out->staging(), result, campaign);
   if (!result.complete) {
     out->publish();
     throw CommandError(kExitRuntimeFailure,
