@@ -119,18 +119,20 @@ FeasibilityReport checkFeasibility(const PlannedTrajectory& trajectory, const Ve
     const char* unit;
     double limit;
     bool lower;
+    double at_hover;  ///< the value at rest, level, zeta = g
+    int time_power;   ///< stretching time by k scales (value - at_hover) by 1/k^time_power
   };
   const Row rows[] = {
-      {"max_speed", "m/s", limits.max_velocity_m_s, false},
-      {"max_acceleration", "m/s^2", limits.max_acceleration_m_s2, false},
-      {"min_zeta", "m/s^2", limits.min_zeta_m_s2, true},
-      {"max_zeta", "m/s^2", limits.max_zeta_m_s2, false},
-      {"max_body_rate_xy", "rad/s", limits.max_body_rate_xy_rad_s, false},
-      {"max_body_rate_z", "rad/s", limits.max_body_rate_z_rad_s, false},
-      {"max_tilt", "rad", limits.max_tilt_rad, false},
-      {"max_torque_x", "N m", limits.max_torque_Nm[0], false},
-      {"max_torque_y", "N m", limits.max_torque_Nm[1], false},
-      {"max_torque_z", "N m", limits.max_torque_Nm[2], false},
+      {"max_speed", "m/s", limits.max_velocity_m_s, false, 0.0, 1},
+      {"max_acceleration", "m/s^2", limits.max_acceleration_m_s2, false, 0.0, 2},
+      {"min_zeta", "m/s^2", limits.min_zeta_m_s2, true, kGravity, 2},
+      {"max_zeta", "m/s^2", limits.max_zeta_m_s2, false, kGravity, 2},
+      {"max_body_rate_xy", "rad/s", limits.max_body_rate_xy_rad_s, false, 0.0, 1},
+      {"max_body_rate_z", "rad/s", limits.max_body_rate_z_rad_s, false, 0.0, 1},
+      {"max_tilt", "rad", limits.max_tilt_rad, false, 0.0, 2},  // tan(tilt) ~ |a_xy| / g
+      {"max_torque_x", "N m", limits.max_torque_Nm[0], false, 0.0, 2},
+      {"max_torque_y", "N m", limits.max_torque_Nm[1], false, 0.0, 2},
+      {"max_torque_z", "N m", limits.max_torque_Nm[2], false, 0.0, 2},
   };
   constexpr int kRows = sizeof(rows) / sizeof(rows[0]);
   for (const Row& r : rows) {
@@ -141,8 +143,20 @@ FeasibilityReport checkFeasibility(const PlannedTrajectory& trajectory, const Ve
     c.value = r.lower ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
     report.checks.push_back(c);
   }
+  // Relative distance of a value to row i's limit: positive inside, negative beyond it.
+  const auto margin_of = [&](int i, double value) {
+    return (rows[i].lower ? value - rows[i].limit : rows[i].limit - value) / std::abs(rows[i].limit);
+  };
+  // The time stretch that brings a value beyond row i's limit back to it, were the plan slowed
+  // uniformly near rest (an estimate elsewhere: a repair iterates on it).
+  const auto stretch_for = [&](int i, double value) {
+    const double ratio = (value - rows[i].at_hover) / (rows[i].limit - rows[i].at_hover);
+    return std::pow(std::max(ratio, 1.0), 1.0 / rows[i].time_power);
+  };
   const PiecewisePolynomial<3>& p = trajectory.position();
-  const auto visit = [&](double t) {
+  report.segment_stretch.assign(static_cast<std::size_t>(p.numSegments()), 1.0);
+  report.segment_inside_domain.assign(static_cast<std::size_t>(p.numSegments()), true);
+  const auto visit = [&](int segment, double t) {
     ++report.samples;
     const FlatOutputs y = trajectory.sample(t);
     const FlatMapResult r = flat_map.evaluate(y);
@@ -152,6 +166,7 @@ FeasibilityReport checkFeasibility(const PlannedTrajectory& trajectory, const Ve
                                 describe(r.status);
       }
       report.inside_domain = false;
+      report.segment_inside_domain[static_cast<std::size_t>(segment)] = false;
       return;
     }
     const double values[kRows] = {
@@ -173,14 +188,18 @@ FeasibilityReport checkFeasibility(const PlannedTrajectory& trajectory, const Ve
         c.value = values[i];
         c.t_s = t;
       }
+      if (margin_of(i, values[i]) < -rel_tol) {
+        double& stretch = report.segment_stretch[static_cast<std::size_t>(segment)];
+        stretch = std::max(stretch, stretch_for(i, values[i]));
+      }
     }
   };
   for (int s = 0; s < p.numSegments(); ++s) {
     for (int i = 0; i < samples_per_segment; ++i) {
-      visit(p.startTime(s) + p.duration(s) * i / samples_per_segment);
+      visit(s, p.startTime(s) + p.duration(s) * i / samples_per_segment);
     }
   }
-  visit(p.totalDuration());
+  visit(p.numSegments() - 1, p.totalDuration());
   for (int i = 0; i < kRows; ++i) {
     LimitCheck& c = report.checks[i];
     if (!std::isfinite(c.value)) {  // no sample inside D
@@ -189,7 +208,7 @@ FeasibilityReport checkFeasibility(const PlannedTrajectory& trajectory, const Ve
       c.satisfied = false;
       continue;
     }
-    c.margin = (rows[i].lower ? c.value - c.limit : c.limit - c.value) / std::abs(c.limit);
+    c.margin = margin_of(i, c.value);
     c.satisfied = c.margin >= -rel_tol;
   }
   report.feasible = report.inside_domain;

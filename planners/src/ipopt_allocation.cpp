@@ -44,9 +44,17 @@ constexpr int kMumpsMemPercent = 50;
 // Initial barrier parameter of the rounds that restart from a previous optimum.
 constexpr double kWarmMuInit = 1e-4;
 
-/// Rows of `all` (values g) with closeness >= kSelectCloseness, merged into `set` (sorted).
+/// Rows of `all` (values g) with closeness >= kSelectCloseness, merged into `set` (sorted), and
+/// in every segment at least its closest row: without one a segment's duration has no lower
+/// bound in the solve (a start slowed far inside every limit once gave an empty set, and ipopt
+/// shrank every duration to its minimum).
 std::vector<PeakRow> selectRows(const AllocationConstraints& all, const Eigen::VectorXd& g,
                                 const std::vector<PeakRow>& set) {
+  std::vector<int> closest(static_cast<std::size_t>(all.allRows().back().segment + 1), -1);
+  for (int i = 0; i < all.numConstraints(); ++i) {
+    int& c = closest[static_cast<std::size_t>(all.row(i).segment)];
+    if (c < 0 || all.rowCloseness(i, g[i]) > all.rowCloseness(c, g[c])) c = i;
+  }
   std::vector<PeakRow> out;
   std::size_t k = 0;
   for (int i = 0; i < all.numConstraints(); ++i) {
@@ -54,7 +62,10 @@ std::vector<PeakRow> selectRows(const AllocationConstraints& all, const Eigen::V
     const bool in_set = k < set.size() && set[k].segment == r.segment && set[k].window == r.window &&
                         set[k].limit == r.limit && set[k].is_max == r.is_max;
     if (in_set) ++k;
-    if (in_set || all.rowCloseness(i, g[i]) >= kSelectCloseness) out.push_back(r);
+    if (in_set || all.rowCloseness(i, g[i]) >= kSelectCloseness ||
+        closest[static_cast<std::size_t>(r.segment)] == i) {
+      out.push_back(r);
+    }
   }
   return out;
 }

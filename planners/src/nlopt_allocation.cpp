@@ -1,6 +1,7 @@
 // nlopt time allocation: minimise J(T) + rho sum T + penalties over log T with L-BFGS.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <nlopt.hpp>
@@ -29,6 +30,10 @@ struct NloptContext {
   double objective_scale = 1.0;  ///< J + rho sum T at the initial durations
   int evaluations = 0;
   std::vector<double> T;
+  /// The best point evaluated inside the FL domain: L-BFGS can end on a trial point outside it
+  /// (there it sees a flat objective and reports convergence), so the result is taken from here.
+  std::vector<double> best_T;
+  double best_f = std::numeric_limits<double>::infinity();
   Eigen::VectorXd dJ_dT, g, dP_dT;
   Eigen::Matrix3Xd dJ_dw;
 };
@@ -81,6 +86,10 @@ double objective(const std::vector<double>& z, std::vector<double>& grad, void* 
     grad_T += ctx.dP_dT;
     for (int i = 0; i < n; ++i) grad[i] = grad_T[i] * ctx.T[i];  // d/dlogT = T d/dT
   }
+  if (f < ctx.best_f) {
+    ctx.best_f = f;
+    ctx.best_T = ctx.T;
+  }
   return f;
 }
 
@@ -125,6 +134,10 @@ AllocationSummary allocateNlopt(TrajectoryBuilder& builder, const Vehicle& vehic
   summary.iterations = ctx.evaluations;
   summary.durations_s.resize(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) summary.durations_s[i] = std::exp(z[i]);
+  if (!ctx.best_T.empty() && ctx.best_f < f) {
+    summary.durations_s = ctx.best_T;
+    summary.message += " (at its best point inside the FL domain: it ended on a trial step outside)";
+  }
   return summary;
 }
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 #include "flemc/model/flat_map.hpp"
@@ -24,7 +25,9 @@ std::string format(double x) {
   return text;
 }
 
-std::vector<double> heuristicDurations(TrajectoryBuilder& builder, const DynamicLimits& limits) {
+}  // namespace
+
+std::vector<double> heuristicEstimate(TrajectoryBuilder& builder, const DynamicLimits& limits) {
   std::vector<double> T = trapezoidalDurations(builder.problem().waypoints_W, limits);
   for (int round = 0; round < kHeuristicMaxRounds; ++round) {
     if (builder.solve(T) != MinDerivativeStatus::kSuccess) break;
@@ -45,31 +48,126 @@ std::vector<double> heuristicDurations(TrajectoryBuilder& builder, const Dynamic
   return T;
 }
 
-/// Rounds of the heuristic's final stretch, and the margin each round adds to the worst ratio.
-constexpr int kFeasibleStretchRounds = 20;
+namespace {
+
+/// Rounds of the stretch, and the margin each round adds to the worst ratio.
+constexpr int kStretchRounds = 40;
 constexpr double kFeasibleStretchMargin = 1e-3;
 /// Stretch when a sample left the FL domain (no ratio to a limit exists there).
 constexpr double kOutsideDomainStretch = 1.5;
+/// The stretch a round scores for a segment outside the FL domain: worse than any limit breach.
+constexpr double kOutsideDomainScore = 1e3;
 
-/// Stretches all durations uniformly until the dense check passes: every limit eases as time
-/// stretches by k (speed and body rates as 1/k, accelerations, tilt and torques as 1/k^2 near
-/// rest boundaries), so k = the worst value / limit ratio (plus a margin) is always enough for
-/// one round's violations. Gives up (the caller reports the violation) after a few rounds, e.g.
-/// when fixed boundary derivatives do not scale with time.
-void stretchUntilFeasible(TrajectoryBuilder& builder, const Vehicle& vehicle,
-                          const DynamicLimits& limits, int check_samples, std::vector<double>& T) {
-  for (int round = 0; round < kFeasibleStretchRounds; ++round) {
-    if (builder.solve(T) != MinDerivativeStatus::kSuccess) return;
-    const FeasibilityReport report =
-        checkFeasibility(builder.trajectory(), vehicle, limits, check_samples);
-    if (report.feasible) return;
-    double k = report.inside_domain ? 1.0 : kOutsideDomainStretch;
-    for (const LimitCheck& c : report.checks) {
-      if (!c.satisfied) k = std::max(k, 1.0 - c.margin);
-    }
-    k *= 1.0 + kFeasibleStretchMargin;
-    for (double& t : T) t *= k;
+/// The most time (share of the total) the dense-check repair may add to an optimiser's result:
+/// its overshoots between grid points cost a few 1e-4 (measured on random walks of 10-1000
+/// segments); far more means the optimiser ended away from a feasible optimum, which is reported.
+constexpr double kMaxRepairStretch = 0.05;
+
+/// The largest stretch a segment still needs (1 when the check passes).
+double largestStretch(const FeasibilityReport& report) {
+  double worst = 1.0;
+  for (std::size_t s = 0; s < report.segment_stretch.size(); ++s) {
+    worst = std::max(worst, report.segment_inside_domain[s] ? report.segment_stretch[s]
+                                                            : kOutsideDomainScore);
   }
+  return worst;
+}
+
+/// nlopt starts from the made-feasible heuristic when the plain one needs more than this
+/// stretch somewhere: a 50x yaw-rate overshoot of a follow_velocity turn costs more penalty
+/// than a trial step out of the FL domain, so L-BFGS walked out of the domain and stopped there.
+constexpr double kNloptFarFromFeasibleStretch = 2.0;
+
+/// What the repair of the dense check did.
+struct StretchOutcome {
+  bool feasible = false;
+  int segments_stretched = 0;  ///< segments whose duration grew
+  double added_time_s = 0.0;   ///< total duration added
+};
+
+/// Stretches durations until the dense check passes, where the limits are broken: each segment
+/// that breaks a limit (or leaves the FL domain), with its neighbours up to `reach` segments away,
+/// by the stretch the dense check estimates for it (plus a margin). A slow corner or a yaw turn then costs time
+/// where it is, not on the whole plan (a uniform stretch made a follow_velocity walk 16x longer
+/// than needed). Stretching one segment alone can make it faster (the smooth solve moves speed
+/// into it from its short neighbours), so a round that does not lower the largest stretch is
+/// undone and the reach doubles; once it spans the plan the stretch is uniform, where every limit
+/// eases (speed and body rates as 1/k, accelerations, tilt and torques as 1/k^2 near rest
+/// boundaries). Gives up (the caller reports the violation) after its rounds, e.g. when fixed
+/// boundary derivatives do not scale with time. `first_reach` >= the segment count starts
+/// uniform.
+StretchOutcome stretchFrom(TrajectoryBuilder& builder, const Vehicle& vehicle,
+                           const DynamicLimits& limits, int check_samples, int first_reach,
+                           std::vector<double>& T) {
+  const std::vector<double> initial = T;
+  const int n = static_cast<int>(T.size());
+  const auto finish = [&](bool feasible) {
+    StretchOutcome out;
+    out.feasible = feasible;
+    for (std::size_t i = 0; i < T.size(); ++i) {
+      out.added_time_s += T[i] - initial[i];
+      if (T[i] > initial[i]) ++out.segments_stretched;
+    }
+    return out;
+  };
+  if (builder.solve(T) != MinDerivativeStatus::kSuccess) return finish(false);
+  FeasibilityReport accepted = checkFeasibility(builder.trajectory(), vehicle, limits, check_samples);
+  std::vector<double> candidate(T.size());
+  int reach = first_reach;
+  for (int round = 0; round < kStretchRounds && !accepted.feasible; ++round) {
+    const bool uniform = reach >= n;
+    std::vector<double> factor(T.size(), 1.0);
+    for (int s = 0; s < n; ++s) {
+      double f = 1.0;
+      if (!accepted.segment_inside_domain[s]) {
+        f = kOutsideDomainStretch;
+      } else if (accepted.segment_stretch[s] > 1.0) {
+        f = accepted.segment_stretch[s] * (1.0 + kFeasibleStretchMargin);
+      }
+      if (f == 1.0) continue;
+      const int from = uniform ? 0 : std::max(0, s - reach);
+      const int to = uniform ? n - 1 : std::min(n - 1, s + reach);
+      for (int i = from; i <= to; ++i) factor[i] = std::max(factor[i], f);
+    }
+    if (uniform) {  // one factor, the largest, for every segment
+      const double k = *std::max_element(factor.begin(), factor.end());
+      std::fill(factor.begin(), factor.end(), k);
+    }
+    for (int i = 0; i < n; ++i) candidate[i] = T[i] * factor[i];
+    if (builder.solve(candidate) != MinDerivativeStatus::kSuccess) {
+      if (uniform) break;
+      reach = std::max(1, 2 * reach);
+      continue;
+    }
+    FeasibilityReport report = checkFeasibility(builder.trajectory(), vehicle, limits, check_samples);
+    // A uniform stretch always eases the limits: it is kept even when the sampled worst stretch
+    // moved the wrong way (it only can through sampling), so the loop cannot stall there.
+    if (uniform || report.feasible || largestStretch(report) < largestStretch(accepted)) {
+      T = candidate;
+      accepted = std::move(report);
+    } else {
+      reach = std::max(1, 2 * reach);
+    }
+  }
+  return finish(accepted.feasible);
+}
+
+/// The local stretch and the uniform one from the same durations; keeps the shorter feasible
+/// plan (neither always wins: follow_velocity yaw blends with speed, so slowing a segment can
+/// sharpen its turn, and the local stretch then chases it), else the local attempt.
+StretchOutcome stretchUntilFeasible(TrajectoryBuilder& builder, const Vehicle& vehicle,
+                                    const DynamicLimits& limits, int check_samples,
+                                    std::vector<double>& T) {
+  std::vector<double> uniform_T = T;
+  const StretchOutcome local = stretchFrom(builder, vehicle, limits, check_samples, 0, T);
+  if (local.segments_stretched == 0) return local;
+  const StretchOutcome uniform = stretchFrom(builder, vehicle, limits, check_samples,
+                                             static_cast<int>(T.size()), uniform_T);
+  if (uniform.feasible && (!local.feasible || uniform.added_time_s < local.added_time_s)) {
+    T = std::move(uniform_T);
+    return uniform;
+  }
+  return local;
 }
 
 }  // namespace
@@ -172,6 +270,7 @@ AllocationSummary allocateTimes(TrajectoryBuilder& builder, const Vehicle& vehic
   limits.validate();
   checkBoundaryLimits(builder.problem(), vehicle, limits);
   const auto start = std::chrono::steady_clock::now();
+  const int check_samples = options.samples_per_segment * options.check_factor;
   AllocationSummary summary;
   switch (options.method) {
     case AllocationMethod::kFixed:
@@ -179,19 +278,62 @@ AllocationSummary allocateTimes(TrajectoryBuilder& builder, const Vehicle& vehic
       summary.message = "fixed durations";
       break;
     case AllocationMethod::kHeuristic:
-      summary.durations_s = heuristicDurations(builder, limits);
-      stretchUntilFeasible(builder, vehicle, limits,
-                           options.samples_per_segment * options.check_factor,
-                           summary.durations_s);
-      summary.message = "trapezoidal estimate, uniformly scaled to the velocity/acceleration "
-                        "limits, then stretched until every limit holds on the dense check";
+      summary.durations_s = heuristicEstimate(builder, limits);
+      summary.message = "trapezoidal estimate, uniformly scaled to the velocity/acceleration limits";
       break;
     case AllocationMethod::kNlopt:
-      summary = allocateNlopt(builder, vehicle, limits, options, heuristicDurations(builder, limits));
+    case AllocationMethod::kIpopt: {
+      // The optimisers start from the heuristic estimate, or where it leaves the FL domain (a
+      // follow_velocity turn), from the estimate made feasible; nlopt also where the estimate is
+      // far from feasible (its penalty there outweighs leaving the domain). Not always from the
+      // feasible one: a start far inside every limit selects few of ipopt's rows, and it then
+      // shrinks durations into limits it does not see; it ends slower or fails from there.
+      std::vector<double> start = heuristicEstimate(builder, limits);
+      const bool nlopt = options.method == AllocationMethod::kNlopt;
+      bool made_feasible = builder.solve(start) != MinDerivativeStatus::kSuccess;
+      if (!made_feasible) {
+        const FeasibilityReport at_start =
+            checkFeasibility(builder.trajectory(), vehicle, limits, check_samples);
+        made_feasible = !at_start.inside_domain ||
+                        (nlopt && largestStretch(at_start) > kNloptFarFromFeasibleStretch);
+      }
+      if (made_feasible) {
+        stretchUntilFeasible(builder, vehicle, limits, check_samples, start);
+      }
+      summary = options.method == AllocationMethod::kNlopt
+                    ? allocateNlopt(builder, vehicle, limits, options, start)
+                    : allocateIpopt(builder, vehicle, limits, options, start);
       break;
-    case AllocationMethod::kIpopt:
-      summary = allocateIpopt(builder, vehicle, limits, options, heuristicDurations(builder, limits));
-      break;
+    }
+  }
+  // The optimisers see the limits on a grid of samples_per_segment points (nlopt as penalties):
+  // a peak between grid points, or a penalty's small overshoot, can break a limit on the denser
+  // check. The heuristic scaled only speed and acceleration. The segments that break a limit are
+  // stretched until the dense check holds, so that a success always means a feasible plan; the
+  // message says what it cost. An optimiser's result that would need more than
+  // kMaxRepairStretch of extra time is not repaired but reported (its answer is not near a
+  // feasible optimum). Fixed durations are the user's.
+  if (options.method != AllocationMethod::kFixed && summary.status == AllocationStatus::kSuccess) {
+    std::vector<double> repaired = summary.durations_s;
+    const StretchOutcome repair =
+        stretchUntilFeasible(builder, vehicle, limits, check_samples, repaired);
+    double total = 0.0;
+    for (double t : summary.durations_s) total += t;
+    const bool optimiser = options.method != AllocationMethod::kHeuristic;
+    if (repair.feasible && repair.segments_stretched > 0 &&
+        (!optimiser || repair.added_time_s <= kMaxRepairStretch * total)) {
+      summary.durations_s = std::move(repaired);
+      summary.message += "; stretched " + std::to_string(repair.segments_stretched) + " of " +
+                         std::to_string(summary.durations_s.size()) +
+                         " segments until every limit holds on the dense check (+" +
+                         format(repair.added_time_s) + " s, " +
+                         format(100.0 * repair.added_time_s / total) + "%)";
+    } else if (repair.feasible && repair.segments_stretched > 0) {
+      summary.message += "; the dense check needs " + format(repair.added_time_s) +
+                         " s more (" + format(100.0 * repair.added_time_s / total) +
+                         "%), above the " + format(100.0 * kMaxRepairStretch) +
+                         "% a repair may add to an optimiser's result";
+    }
   }
   if (builder.solve(summary.durations_s) != MinDerivativeStatus::kSuccess) {
     summary.status = AllocationStatus::kSolverFailure;
@@ -200,8 +342,7 @@ AllocationSummary allocateTimes(TrajectoryBuilder& builder, const Vehicle& vehic
   summary.cost = builder.cost();
   summary.total_time_s = 0.0;
   for (double t : summary.durations_s) summary.total_time_s += t;
-  summary.feasibility = checkFeasibility(builder.trajectory(), vehicle, limits,
-                                         options.samples_per_segment * options.check_factor);
+  summary.feasibility = checkFeasibility(builder.trajectory(), vehicle, limits, check_samples);
   if (summary.status == AllocationStatus::kSuccess && !summary.feasibility.feasible) {
     summary.status = AllocationStatus::kLimitsViolated;
     summary.message += (summary.message.empty() ? "" : "; ") +

@@ -1,6 +1,7 @@
 #include "flemc/planners/time_allocation.hpp"
 
 #include <cmath>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -28,6 +29,27 @@ PlanProblem figure(YawMode mode) {
   p.yaw_waypoints_rad = {0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5};
   return p;
 }
+
+/// A random walk of `segments` steps of 1-4 m in random horizontal directions (height kept in
+/// 0.5-3 m), with a random yaw in (-pi, pi) at every waypoint: yaw values wrap around +-pi.
+PlanProblem randomWalk(int segments, unsigned seed, YawMode mode) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> step_m(1.0, 4.0), angle_rad(-M_PI, M_PI), climb_m(-0.3, 0.3);
+  PlanProblem p;
+  p.waypoints_W.resize(3, segments + 1);
+  Vec3 x(0.0, 0.0, 1.0);
+  for (int i = 0; i <= segments; ++i) {
+    p.waypoints_W.col(i) = x;
+    p.yaw_waypoints_rad.push_back(angle_rad(rng));
+    const double heading = angle_rad(rng), step = step_m(rng);
+    x += Vec3(step * std::cos(heading), step * std::sin(heading), climb_m(rng));
+    x.z() = std::clamp(x.z(), 0.5, 3.0);
+  }
+  p.yaw_mode = mode;
+  return p;
+}
+
+constexpr YawMode kEveryYawMode[] = {YawMode::kConstant, YawMode::kWaypoints, YawMode::kFollowVelocity};
 
 DynamicLimits limits() {
   DynamicLimits l = DynamicLimits::forVehicle(hummingbird(), 3.0, 5.0, 0.5, 4.0, 1.5);
@@ -98,8 +120,7 @@ TEST(TimeAllocation, IpoptsDenseAndLimitedMemoryHessiansReachTheSameOptimum) {
   for (YawMode yaw : {YawMode::kConstant, YawMode::kWaypoints, YawMode::kFollowVelocity}) {
     TrajectoryBuilder builder(figure(yaw));
     AllocationOptions o;
-    o.method = AllocationMethod::kHeuristic;
-    const std::vector<double> start = allocateTimes(builder, hummingbird(), limits(), o).durations_s;
+    const std::vector<double> start = heuristicEstimate(builder, limits());
     o.method = AllocationMethod::kIpopt;
     double total[2] = {0.0, 0.0};
     for (IpoptHessian h : {IpoptHessian::kDense, IpoptHessian::kLimitedMemory}) {
@@ -157,6 +178,76 @@ TEST(TimeAllocation, BoundaryConditionsBeyondTheLimitsAreRejected) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("max_velocity"), std::string::npos) << e.what();
   }
+}
+
+TEST(TimeAllocation, NloptEndsFeasibleOnRandomWalksForEveryYawMode) {
+  // Its penalties left limits broken by up to 1e-4 relative (yaw waypoints: 1.50013 > 1.5 rad/s);
+  // a plain follow_velocity estimate far from feasible made it step out of the FL domain and stop.
+  for (YawMode yaw : kEveryYawMode) {
+    for (unsigned seed : {1u, 2u, 3u}) {
+      TrajectoryBuilder builder(randomWalk(10, seed, yaw));
+      AllocationOptions o;
+      o.method = AllocationMethod::kNlopt;
+      const AllocationSummary s = allocateTimes(builder, hummingbird(), limits(), o);
+      EXPECT_EQ(s.status, AllocationStatus::kSuccess) << "seed " << seed << ": " << s.message;
+      EXPECT_TRUE(s.feasibility.feasible) << s.feasibility.violations();
+    }
+  }
+}
+
+TEST(TimeAllocation, IpoptSuccessMeansTheDenseCheckHolds) {
+  for (YawMode yaw : kEveryYawMode) {
+    for (unsigned seed : {1u, 2u, 3u}) {
+      TrajectoryBuilder builder(randomWalk(10, seed, yaw));
+      AllocationOptions o;
+      o.method = AllocationMethod::kIpopt;
+      const AllocationSummary s = allocateTimes(builder, hummingbird(), limits(), o);
+      if (s.status == AllocationStatus::kSuccess) {
+        EXPECT_TRUE(s.feasibility.feasible) << s.feasibility.violations();
+      }
+    }
+  }
+}
+
+TEST(TimeAllocation, IpoptFromASlowStartReachesTheSameOptimum) {
+  // Started far inside every limit, few rows are near their bound; a segment with no row had no
+  // lower bound and ipopt shrank it to its minimum. Every segment now keeps its closest row.
+  constexpr double kSlowdown = 4.0;
+  constexpr double kSameOptimumRelTol = 1e-5;  // two ipopt solves to kIpoptTol = 1e-6
+  TrajectoryBuilder builder(figure(YawMode::kConstant));
+  AllocationOptions o;
+  o.method = AllocationMethod::kIpopt;
+  std::vector<double> start = heuristicEstimate(builder, limits());
+  const AllocationSummary usual = allocateIpopt(builder, hummingbird(), limits(), o, start);
+  for (double& t : start) t *= kSlowdown;
+  const AllocationSummary slow = allocateIpopt(builder, hummingbird(), limits(), o, start);
+  ASSERT_EQ(slow.status, AllocationStatus::kSuccess) << slow.message;
+  double usual_total = 0.0, slow_total = 0.0;
+  for (double t : usual.durations_s) usual_total += t;
+  for (double t : slow.durations_s) slow_total += t;
+  EXPECT_NEAR(slow_total, usual_total, kSameOptimumRelTol * usual_total);
+}
+
+TEST(TimeAllocation, HeuristicStretchesOnlyTheSegmentsThatBreakALimit) {
+  // Two straight legs and a turn: after the speed/acceleration scaling a few segments overshoot
+  // a limit between samples; the repair stretches those, and most keep the estimate's durations
+  // (the uniform stretch changed all of them).
+  PlanProblem p;
+  p.waypoints_W.resize(3, 13);
+  p.waypoints_W << 0.0, 2.0, 4.0, 6.0, 8.0, 10.0, 12.0, 12.0, 12.0, 12.0, 12.0, 12.0, 12.0,
+                   0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2.0, 4.0, 6.0, 8.0, 10.0, 12.0,
+                   1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0;
+  p.yaw_mode = YawMode::kConstant;
+  TrajectoryBuilder builder(p);
+  AllocationOptions o;
+  o.method = AllocationMethod::kHeuristic;
+  const std::vector<double> estimate = heuristicEstimate(builder, limits());
+  const AllocationSummary s = allocateTimes(builder, hummingbird(), limits(), o);
+  ASSERT_TRUE(s.feasibility.feasible) << s.feasibility.violations();
+  ASSERT_NE(s.durations_s, estimate) << "the case must need a stretch to test it";
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < estimate.size(); ++i) kept += s.durations_s[i] == estimate[i] ? 1 : 0;
+  EXPECT_GE(2 * kept, estimate.size()) << s.message;
 }
 
 }  // namespace

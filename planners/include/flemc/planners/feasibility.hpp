@@ -103,6 +103,11 @@ struct FeasibilityReport {
   std::string domain_message;  ///< the first sample outside D, if any
   std::vector<LimitCheck> checks;
   int samples = 0;
+  /// Per segment: the factor its time would need to stretch by for the limits it breaks (1 when
+  /// it breaks none; exact for a uniform stretch near rest, an estimate elsewhere), and whether
+  /// every one of its samples is inside D. Lets a repair stretch where the limits are broken.
+  std::vector<double> segment_stretch;
+  std::vector<bool> segment_inside_domain;
   /// "max_speed 5.3 > 5 m/s at t = 2.1 s; ..." for the violated rows (empty when feasible).
   std::string violations() const;
 };

@@ -3,7 +3,8 @@
 //   fixed      the user's durations;
 //   heuristic  per segment a trapezoidal-velocity time from max_velocity / max_acceleration,
 //              then one uniform time scale (repeated until it settles) so that the solved
-//              polynomial meets |v| and |a|;
+//              polynomial meets |v| and |a|, then the segments that break any limit on the
+//              dense check are stretched until it passes (locally or uniformly, the shorter);
 //   nlopt      minimise J + rho sum T (J the position cost) with analytic gradients (envelope
 //              theorem) by L-BFGS over log T, the dynamic limits as smooth quadratic penalties;
 //   ipopt      hard constraints on every limit through the flat map: per segment the peak of
@@ -12,6 +13,8 @@
 //              the polynomial class) or J + rho sum T, exact Jacobian (duration sensitivities of
 //              the banded solve + dual numbers through the flat map), a limited-memory BFGS
 //              Hessian (see IpoptHessian).
+// An optimiser's result that breaks a limit between its grid points is stretched the same way
+// (when that adds at most a few percent), so success always means the dense check holds.
 // Every method ends with the dense feasibility check; the result is a summary, never a throw,
 // except for input that no method can use (std::invalid_argument, message names the rule).
 
@@ -66,6 +69,10 @@ void checkBoundaryLimits(const PlanProblem& problem, const Vehicle& vehicle, con
 
 /// Trapezoidal-velocity duration of each segment from its straight-line length.
 std::vector<double> trapezoidalDurations(const Eigen::Matrix3Xd& waypoints_W, const DynamicLimits& limits);
+
+/// The heuristic's estimate before its dense-check stretch: trapezoidal durations uniformly
+/// scaled until the solved polynomial meets |v| and |a| (the optimisers' usual start).
+std::vector<double> heuristicEstimate(TrajectoryBuilder& builder, const DynamicLimits& limits);
 
 /// Runs the chosen method. `fixed_durations_s` is used by kFixed (and must then have N entries)
 /// and ignored otherwise. Leaves `builder` solved at the returned durations.
