@@ -489,17 +489,125 @@ bool AllocationConstraints::peakJacobian(TrajectoryBuilder& builder, Eigen::Matr
       });
 }
 
+namespace {
+
+/// Carries weights on one segment's polynomial coefficients (Dim x 2k, ascending powers) back to
+/// its end-point derivatives through the Hermite map, which is linear in them: accumulates the
+/// start-side weights into waypoint j's columns and the end-side ones into waypoint j+1's of
+/// `waypoint_weights` (Dim x k(N+1)). Returns the weights on the end-side derivatives (Dim x k),
+/// which the caller also needs for the explicit dependence on T_j.
+template <int Dim>
+Eigen::Matrix<double, Dim, Eigen::Dynamic> hermiteAdjoint(
+    int order, double duration_s, int j, const Eigen::Matrix<double, Dim, Eigen::Dynamic>& coefficient_weights,
+    Eigen::Matrix<double, Dim, Eigen::Dynamic>& waypoint_weights) {
+  const int k = order;
+  Eigen::Matrix<double, 1, Eigen::Dynamic> start = Eigen::RowVectorXd::Zero(k), end = start;
+  Eigen::Matrix<double, 1, Eigen::Dynamic> basis(1, 2 * k);
+  Eigen::Matrix<double, Dim, Eigen::Dynamic> end_weights(Dim, k);
+  for (int side = 0; side < 2; ++side) {
+    for (int m = 0; m < k; ++m) {
+      (side == 0 ? start : end)[m] = 1.0;
+      hermiteCoefficients<1>(k, duration_s, start, end, basis);
+      (side == 0 ? start : end)[m] = 0.0;
+      const Eigen::Matrix<double, Dim, 1> w = coefficient_weights * basis.transpose();
+      waypoint_weights.col(static_cast<Eigen::Index>(j + side) * k + m) += w;
+      if (side == 1) end_weights.col(m) = w;
+    }
+  }
+  return end_weights;
+}
+
+/// Weights on a segment's coefficients from weights on the derivatives of orders q0.. of its
+/// polynomial at local time tau (d^q/dtau^q of sum_m c_m tau^m).
+template <int Dim>
+void addDerivativeWeights(const Eigen::Matrix<double, Dim, 1>& weight, int q, double tau,
+                          Eigen::Matrix<double, Dim, Eigen::Dynamic>& coefficient_weights) {
+  double tau_pow = 1.0;
+  for (int m = q; m < coefficient_weights.cols(); ++m) {
+    coefficient_weights.col(m) += fallingFactorial(m, q) * tau_pow * weight;
+    tau_pow *= tau;
+  }
+}
+
+}  // namespace
+
 bool AllocationConstraints::peakJacobianTransposeTimes(TrajectoryBuilder& builder, const Eigen::VectorXd& w,
                                                        Eigen::VectorXd& wT_dg_dT) {
+  // Reverse mode, O(N): every weighted row's gradient w.r.t. the inputs at its peak is carried
+  // to its segment's coefficients, through the Hermite map to the end-point derivatives (plus the
+  // explicit dependence on T_j), and from there to every duration by one adjoint solve of the
+  // banded system. The forward Jacobian (peakJacobian) needs every dc/dT, O(N^2).
   assert(w.size() == numConstraints());
-  wT_dg_dT.setZero(builder.numSegments());
+  const int n = builder.numSegments();
+  wT_dg_dT.setZero(n);
   if ((w.array() == 0.0).all()) return true;
-  const auto weight = [&](std::size_t q) { return w[static_cast<Eigen::Index>(q)]; };
-  return forEachPeakJacobianRow(
-      builder, [&](std::size_t q) { return weight(q) != 0.0; },
-      [&](std::size_t q, const auto& jacobian_row) {
-        wT_dg_dT += weight(q) * jacobian_row.transpose();
-      });
+  const bool yaw_solved = builder.yawIsSolved();
+  const int kp = builder.positionProblem().order;
+  const int ky = builder.yawProblem().order;
+  const PiecewisePolynomial<3>& pos = builder.positionSolution().polynomial;
+  Eigen::Matrix3Xd position_weights = Eigen::Matrix3Xd::Zero(3, static_cast<Eigen::Index>(kp) * (n + 1));
+  Eigen::Matrix<double, 1, Eigen::Dynamic> yaw_weights =
+      Eigen::RowVectorXd::Zero(static_cast<Eigen::Index>(ky) * (n + 1));
+  Eigen::Matrix3Xd position_coefficient_weights(3, 2 * kp);
+  Eigen::Matrix<double, 1, Eigen::Dynamic> yaw_coefficient_weights(1, 2 * ky);
+  std::array<double, kNumLimits> g;
+  Eigen::Matrix<double, kNumLimits, kLimitInputs> dg_dx;
+  std::size_t r = 0;
+  while (r < rows_.size()) {
+    const int j = rows_[r].segment;
+    const double T = builder.positionProblem().durations_s[j];
+    position_coefficient_weights.setZero();
+    yaw_coefficient_weights.setZero();
+    bool any = false;
+    for (; r < rows_.size() && rows_[r].segment == j; ++r) {
+      const double weight = w[static_cast<Eigen::Index>(r)];
+      if (weight == 0.0) continue;
+      any = true;
+      const double fraction = peak_fraction_[r];
+      const double tau = fraction * T;
+      LimitInputs x;
+      sampleInputs(builder, {j, fraction}, x, nullptr);
+      if (functions_.evaluate(x, g, &dg_dx, limitStage(rows_[r].limit)) != DomainStatus::kInside) {
+        return false;
+      }
+      const Eigen::Matrix<double, 1, kLimitInputs> dg = weight * dg_dx.row(static_cast<int>(rows_[r].limit));
+      for (int q = 1; q <= 4; ++q) {  // v, a, jerk, snap
+        const Eigen::Vector3d wq = dg.segment<3>(3 * (q - 1)).transpose();
+        addDerivativeWeights<3>(wq, q, tau, position_coefficient_weights);
+        wT_dg_dT[j] += fraction * wq.dot(pos.evaluateLocal(j, tau, q + 1));  // the sample moves with T_j
+      }
+      if (yaw_solved) {
+        const PiecewisePolynomial<1>& yaw = builder.yawSolution().polynomial;
+        for (int q = 0; q < 3; ++q) {  // psi, its rate and acceleration
+          const Eigen::Matrix<double, 1, 1> wq(dg[12 + q]);
+          addDerivativeWeights<1>(wq, q, tau, yaw_coefficient_weights);
+          wT_dg_dT[j] += fraction * dg[12 + q] * yaw.evaluateLocal(j, tau, q + 1)[0];
+        }
+      }
+    }
+    if (!any) continue;
+    // Moving the end of segment j at fixed end-point data: the end derivatives of dp/dT_j are
+    // -p^(m+1)(T_j), its start derivatives zero (as in coefficientSensitivities).
+    const Eigen::Matrix3Xd end_weights =
+        hermiteAdjoint<3>(kp, T, j, position_coefficient_weights, position_weights);
+    for (int m = 0; m < kp; ++m) wT_dg_dT[j] -= end_weights.col(m).dot(pos.evaluateLocal(j, T, m + 1));
+    if (yaw_solved) {
+      const PiecewisePolynomial<1>& yaw = builder.yawSolution().polynomial;
+      const Eigen::Matrix<double, 1, Eigen::Dynamic> yaw_end =
+          hermiteAdjoint<1>(ky, T, j, yaw_coefficient_weights, yaw_weights);
+      for (int m = 0; m < ky; ++m) wT_dg_dT[j] -= yaw_end[m] * yaw.evaluateLocal(j, T, m + 1)[0];
+    }
+  }
+  Eigen::VectorXd through_solve;
+  minDerivativeDurationGradient(builder.positionProblem(), builder.positionSolution(),
+                                builder.positionWorkspace(), position_weights, through_solve);
+  wT_dg_dT += through_solve;
+  if (yaw_solved) {
+    minDerivativeDurationGradient(builder.yawProblem(), builder.yawSolution(), builder.yawWorkspace(),
+                                  yaw_weights, through_solve);
+    wT_dg_dT += through_solve;
+  }
+  return true;
 }
 
 }  // namespace flemc

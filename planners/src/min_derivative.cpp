@@ -373,11 +373,24 @@ struct MinDerivativeKernel {
         r.row(m - 1) = -std::pow(time_scale, 2 * K - 1 - m) * g.col(side * K + m).transpose();
       }
     }
-    // Forward: y_i -= G_{i-1}^T y_{i-1}; z_i = S_i^-1 y_i. Backward: x_i = z_i - G_i x_{i+1}.
+    substitute(ws, j, n);
+    for (int i = n; i >= 0; --i) {
+      const Eigen::Map<const RhsF> x(y.data() + static_cast<std::size_t>(i) * F * Dim);
+      for (int m = 1; m < K; ++m) {
+        out.col(static_cast<Eigen::Index>(i) * K + m) = x.row(m - 1).transpose() / std::pow(time_scale, m);
+      }
+    }
+  }
+
+  /// Solves H x = y in place in ws.rhs_ with the factorisation of the last solve, where y is
+  /// zero at the waypoints before `first` (so the forward sweep starts there).
+  /// Forward: y_i -= G_{i-1}^T y_{i-1}; z_i = S_i^-1 y_i. Backward: x_i = z_i - G_i x_{i+1}.
+  static void substitute(MinDerivativeWorkspace& ws, int first, int n) {
+    std::vector<double>& y = ws.rhs_;
     RhsF y_prev = RhsF::Zero();
-    for (int i = j; i <= n; ++i) {
+    for (int i = first; i <= n; ++i) {
       Eigen::Map<RhsF> r(y.data() + static_cast<std::size_t>(i) * F * Dim);
-      if (i > j) {
+      if (i > first) {
         const Eigen::Map<const MatF> G_prev(ws.gain_.data() + static_cast<std::size_t>(i - 1) * F * F);
         r.noalias() -= G_prev.transpose() * y_prev;
       }
@@ -386,16 +399,51 @@ struct MinDerivativeKernel {
       L.template triangularView<Eigen::Lower>().solveInPlace(r);
       L.template triangularView<Eigen::Lower>().transpose().solveInPlace(r);
     }
-    for (int i = n; i >= 0; --i) {
+    for (int i = n - 1; i >= 0; --i) {
       Eigen::Map<RhsF> x(y.data() + static_cast<std::size_t>(i) * F * Dim);
-      if (i < n) {
-        const Eigen::Map<const MatF> G(ws.gain_.data() + static_cast<std::size_t>(i) * F * F);
-        const Eigen::Map<const RhsF> x_next(y.data() + static_cast<std::size_t>(i + 1) * F * Dim);
-        x.noalias() -= G * x_next;
-      }
+      const Eigen::Map<const MatF> G(ws.gain_.data() + static_cast<std::size_t>(i) * F * F);
+      const Eigen::Map<const RhsF> x_next(y.data() + static_cast<std::size_t>(i + 1) * F * Dim);
+      x.noalias() -= G * x_next;
+    }
+  }
+
+  /// out_l = <weights, d(waypoint derivatives)/dT_l> for every l by one adjoint solve: with
+  /// H x_l = y_l the sensitivity system above (H symmetric), <nu, x_l> = <H^-1 nu, y_l>, and y_l
+  /// is non-zero only at waypoints l and l+1. O(N) for all N durations together.
+  static void durationGradient(const MinDerivativeProblem<Dim>& problem,
+                               const MinDerivativeSolution<Dim>& sol, MinDerivativeWorkspace& ws,
+                               const Eigen::Matrix<double, Dim, Eigen::Dynamic>& weights,
+                               Eigen::VectorXd& out) {
+    const int n = problem.numSegments();
+    assert(ws.num_segments_ == n && ws.order_ == K && weights.cols() == K * (n + 1));
+    const double time_scale = ws.time_scale_s_;
+    std::vector<double>& y = ws.rhs_;
+    // The sensitivity is x / time_scale^m in order m: the weights carry that factor into nu.
+    for (int i = 0; i <= n; ++i) {
+      Eigen::Map<RhsF> r(y.data() + static_cast<std::size_t>(i) * F * Dim);
       for (int m = 1; m < K; ++m) {
-        out.col(static_cast<Eigen::Index>(i) * K + m) = x.row(m - 1).transpose() / std::pow(time_scale, m);
+        const bool fixed = (ws.fixed_mask_[i] >> (m - 1) & 1u) != 0;
+        r.row(m - 1) = fixed ? Eigen::Matrix<double, 1, Dim>::Zero().eval()
+                             : (weights.col(static_cast<Eigen::Index>(i) * K + m).transpose() /
+                                std::pow(time_scale, m)).eval();
       }
+    }
+    substitute(ws, 0, n);
+    out.resize(n);
+    Mat2K Q, dQ;
+    for (int l = 0; l < n; ++l) {
+      physicalQuadratic(problem.durations_s[l], Q, &dQ);
+      const Eigen::Matrix<double, Dim, 2 * K> g = segmentData(sol, l) * dQ;
+      double sum = 0.0;
+      for (int side = 0; side < 2; ++side) {
+        const int i = l + side;
+        const Eigen::Map<const RhsF> lambda(y.data() + static_cast<std::size_t>(i) * F * Dim);
+        for (int m = 1; m < K; ++m) {
+          if ((ws.fixed_mask_[i] >> (m - 1) & 1u) != 0) continue;
+          sum -= std::pow(time_scale, 2 * K - 1 - m) * lambda.row(m - 1).dot(g.col(side * K + m).transpose());
+        }
+      }
+      out[l] = sum;
     }
   }
 };
@@ -444,6 +492,17 @@ void minDerivativeDurationSensitivity(const MinDerivativeProblem<Dim>& problem,
 }
 
 template <int Dim>
+void minDerivativeDurationGradient(const MinDerivativeProblem<Dim>& problem,
+                                   const MinDerivativeSolution<Dim>& solution,
+                                   MinDerivativeWorkspace& workspace,
+                                   const Eigen::Matrix<double, Dim, Eigen::Dynamic>& weights,
+                                   Eigen::VectorXd& gradient_T) {
+  dispatchOrder<Dim, MinDerivativeKernel>(problem.order, [&](auto kernel) {
+    decltype(kernel)::durationGradient(problem, solution, workspace, weights, gradient_T);
+  });
+}
+
+template <int Dim>
 void hermiteCoefficients(int order, double duration_s,
                          const Eigen::Ref<const Eigen::Matrix<double, Dim, Eigen::Dynamic>>& start,
                          const Eigen::Ref<const Eigen::Matrix<double, Dim, Eigen::Dynamic>>& end,
@@ -473,6 +532,9 @@ void hermiteCoefficients(int order, double duration_s,
   template void minDerivativeDurationSensitivity<Dim>(                                              \
       const MinDerivativeProblem<Dim>&, const MinDerivativeSolution<Dim>&, MinDerivativeWorkspace&, \
       int, Eigen::Matrix<double, Dim, Eigen::Dynamic>&);                                            \
+  template void minDerivativeDurationGradient<Dim>(                                                 \
+      const MinDerivativeProblem<Dim>&, const MinDerivativeSolution<Dim>&, MinDerivativeWorkspace&, \
+      const Eigen::Matrix<double, Dim, Eigen::Dynamic>&, Eigen::VectorXd&);                         \
   template void hermiteCoefficients<Dim>(                                                           \
       int, double, const Eigen::Ref<const Eigen::Matrix<double, Dim, Eigen::Dynamic>>&,             \
       const Eigen::Ref<const Eigen::Matrix<double, Dim, Eigen::Dynamic>>&,                          \

@@ -210,22 +210,33 @@ TEST(AllocationConstraints, PeakJacobianRowsAreTheWholeMapsAtThePeaks) {
 }
 
 TEST(AllocationConstraints, WeightedJacobianIsTheJacobiansTransposeTimesTheWeights) {
-  SolvedTightPlan plan(YawMode::kWaypoints);
-  ASSERT_TRUE(plan.solved);
-  TrajectoryBuilder& builder = plan.builder;
-  AllocationConstraints& c = plan.constraints;
-  Eigen::VectorXd g, wJ;
-  Eigen::MatrixXd J;
-  ASSERT_TRUE(c.evaluate(builder, g, &J));
-  Eigen::VectorXd w = Eigen::VectorXd::Zero(c.numConstraints());
-  ASSERT_TRUE(c.peakJacobianTransposeTimes(builder, w, wJ));
-  EXPECT_EQ(wJ, Eigen::VectorXd::Zero(4));
-  // Weights on a few rows, two of them sharing a segment (possibly a peak location).
-  for (int r : {0, 1, 7, c.numConstraints() / 2, c.numConstraints() - 1}) w[r] = 0.5 + r;
-  ASSERT_TRUE(c.peakJacobianTransposeTimes(builder, w, wJ));
-  const Eigen::VectorXd expected = J.transpose() * w;
-  // The same products summed in another order: round-off only.
-  EXPECT_LE((wJ - expected).norm(), 1e-12 * (1.0 + expected.norm()));
+  // Reverse mode (one adjoint solve) against the forward Jacobian (every dc/dT), itself checked
+  // against differences above: the same derivatives summed in another order, so round-off only
+  // (1e-11 relative: a few hundred terms of O(1) scaled rows; a wrong term is O(1)).
+  constexpr double kReverseModeRelTol = 1e-11;
+  for (YawMode mode : {YawMode::kConstant, YawMode::kWaypoints, YawMode::kFollowVelocity}) {
+    SolvedTightPlan plan(mode);
+    ASSERT_TRUE(plan.solved);
+    TrajectoryBuilder& builder = plan.builder;
+    AllocationConstraints& c = plan.constraints;
+    Eigen::VectorXd g, wJ;
+    Eigen::MatrixXd J;
+    ASSERT_TRUE(c.evaluate(builder, g, &J));
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(c.numConstraints());
+    ASSERT_TRUE(c.peakJacobianTransposeTimes(builder, w, wJ));
+    EXPECT_EQ(wJ, Eigen::VectorXd::Zero(4));
+    // Weights on a few rows, two of them sharing a segment (possibly a peak location), then on
+    // every row.
+    for (int r : {0, 1, 7, c.numConstraints() / 2, c.numConstraints() - 1}) w[r] = 0.5 + r;
+    for (int pass = 0; pass < 2; ++pass) {
+      ASSERT_TRUE(c.peakJacobianTransposeTimes(builder, w, wJ));
+      const Eigen::VectorXd expected = J.transpose() * w;
+      EXPECT_LE((wJ - expected).norm(), kReverseModeRelTol * (1.0 + expected.norm()))
+          << "mode " << static_cast<int>(mode) << " pass " << pass << "\n"
+          << wJ.transpose() << "\n" << expected.transpose();
+      for (int r = 0; r < c.numConstraints(); ++r) w[r] = std::sin(1.0 + r);
+    }
+  }
 }
 
 TEST(Feasibility, TableNamesTheViolatedLimit) {

@@ -217,6 +217,35 @@ TEST(MinDerivative, DurationSensitivityMatchesCentralDifferences) {
   }
 }
 
+TEST(MinDerivative, DurationGradientIsTheSensitivitiesWeighted) {
+  // The adjoint solve against the per-duration sensitivities (themselves checked against finite
+  // differences above), with boundary and interior fixed derivatives, for every order and both
+  // dimensions the planner uses. Same arithmetic in another order: agreement to round-off.
+  constexpr double kRoundOffTol = 1e-10;
+  std::mt19937 rng(23);
+  std::normal_distribution<double> weight(0.0, 1.0);
+  for (int k : {2, 3, 4, 5}) {
+    for (bool fixed : {false, true}) {
+      const MinDerivativeProblem<3> p = randomProblem<3>(7, k, rng, true, fixed);
+      MinDerivativeWorkspace ws;
+      MinDerivativeSolution<3> s;
+      solveMinDerivative(p, ws, s);
+      const Eigen::Matrix3Xd w = Eigen::Matrix3Xd::NullaryExpr(3, k * (p.numSegments() + 1),
+                                                               [&] { return weight(rng); });
+      Eigen::VectorXd gradient;
+      minDerivativeDurationGradient(p, s, ws, w, gradient);
+      ASSERT_EQ(gradient.size(), p.numSegments());
+      Eigen::Matrix3Xd sens;
+      for (int l = 0; l < p.numSegments(); ++l) {
+        minDerivativeDurationSensitivity(p, s, ws, l, sens);
+        const double expected = w.cwiseProduct(sens).sum();
+        EXPECT_NEAR(gradient[l], expected, kRoundOffTol * (1.0 + w.norm() * sens.norm()))
+            << "k " << k << " fixed " << fixed << " T" << l;
+      }
+    }
+  }
+}
+
 TEST(MinDerivative, ValidateNamesTheBrokenRule) {
   std::mt19937 rng(18);
   const MinDerivativeProblem<3> good = randomProblem<3>(4, 4, rng, false, false);

@@ -111,8 +111,9 @@ class AllocationConstraints {
   /// points (values only) do not pay for the sensitivities.
   bool peakJacobian(TrajectoryBuilder& builder, Eigen::MatrixXd& dg_dT);
   /// w^T dg/dT (N entries) at the peaks of the last peakValues() call, the same as
-  /// peakJacobian()'s transpose times w, but the Jacobian rows are evaluated only where w is
-  /// non-zero (a penalty's gradient needs only the violated rows), and nothing when w = 0.
+  /// peakJacobian()'s transpose times w, in reverse mode: O(N) (one adjoint solve of the banded
+  /// system) where the Jacobian needs O(N^2); rows with w = 0 cost nothing (a penalty's gradient
+  /// needs only the violated rows).
   bool peakJacobianTransposeTimes(TrajectoryBuilder& builder, const Eigen::VectorXd& w,
                                   Eigen::VectorXd& wT_dg_dT);
 

@@ -110,6 +110,17 @@ void minDerivativeDurationSensitivity(const MinDerivativeProblem<Dim>& problem,
                                       MinDerivativeWorkspace& workspace, int segment,
                                       Eigen::Matrix<double, Dim, Eigen::Dynamic>& d_derivatives_dT);
 
+/// The duration gradient of a linear function of the solution, sum over waypoints i and orders m
+/// of <weights(i k + m), derivative(i, m)> (weights Dim x k(N+1), the solution's layout):
+/// gradient_T[l] = <weights, minDerivativeDurationSensitivity(l)>, for all l by one adjoint solve
+/// on the factorisation left in `workspace` by the last solve of this problem. O(N) in all.
+template <int Dim>
+void minDerivativeDurationGradient(const MinDerivativeProblem<Dim>& problem,
+                                   const MinDerivativeSolution<Dim>& solution,
+                                   MinDerivativeWorkspace& workspace,
+                                   const Eigen::Matrix<double, Dim, Eigen::Dynamic>& weights,
+                                   Eigen::VectorXd& gradient_T);
+
 /// Coefficients of the degree 2k-1 Hermite interpolant on [0, T] from the end-point derivatives
 /// (orders 0..k-1) at both ends: the map used by the solver, exposed for time allocation.
 /// start/end are Dim x k, coefficients Dim x 2k (ascending powers of local time).
