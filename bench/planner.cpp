@@ -1,6 +1,7 @@
 // Planner benchmarks: the O(N) fixed-time minimum-snap solve against the dense KKT baseline, and
 // the time-allocation methods. Run a Release build:
 //   build/bench/flemc_bench_planner --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <algorithm>
 #include <random>
 
 #include <benchmark/benchmark.h>
@@ -9,6 +10,7 @@
 #include "flemc/planners/dense_min_derivative.hpp"
 #include "flemc/planners/min_derivative.hpp"
 #include "flemc/planners/time_allocation.hpp"
+#include "../tests/support/random_walk.hpp"
 
 namespace {
 
@@ -117,6 +119,38 @@ void BM_PeakConstraints(benchmark::State& state) {
   state.counters["rows"] = constraints.numConstraints();
 }
 BENCHMARK(BM_PeakConstraints)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+/// Allocation with every limit on a random walk of range(0) segments (seed 1), yaw mode range(1)
+/// (0 constant, 1 waypoints, 2 follow_velocity): time, solver iterations, time per iteration,
+/// total plan time and whether the dense check holds.
+void BM_AllocationRandomWalk(benchmark::State& state, flemc::AllocationMethod method) {
+  constexpr flemc::YawMode kModes[] = {flemc::YawMode::kConstant, flemc::YawMode::kWaypoints,
+                                       flemc::YawMode::kFollowVelocity};
+  const flemc::Vehicle vehicle = benchVehicle();
+  const flemc::DynamicLimits limits = flemc::DynamicLimits::forVehicle(vehicle, 3.0, 5.0, 0.5, 4.0, 1.5);
+  flemc::TrajectoryBuilder builder(flemc::testing::randomWalk(
+      static_cast<int>(state.range(0)), 1u, kModes[state.range(1)]));
+  flemc::AllocationOptions options;
+  options.method = method;
+  flemc::AllocationSummary s;
+  for (auto _ : state) {
+    s = flemc::allocateTimes(builder, vehicle, limits, options);
+    // Through a const copy: the read-write form of DoNotOptimize may move a double through an
+    // integer register with this compiler and corrupted total_time_s.
+    const double total_time_s = s.total_time_s;
+    benchmark::DoNotOptimize(total_time_s);
+  }
+  state.counters["solver_iterations"] = s.iterations;
+  state.counters["ms_per_iteration"] = s.solve_time_ms / std::max(1, s.iterations);
+  state.counters["plan_time_s"] = s.total_time_s;
+  state.counters["feasible"] = s.feasibility.feasible ? 1 : 0;
+  state.counters["success"] = s.status == flemc::AllocationStatus::kSuccess ? 1 : 0;
+}
+// Iterations(1) for the long ones: each is seconds; the counters, not the spread, are the point.
+BENCHMARK_CAPTURE(BM_AllocationRandomWalk, nlopt, flemc::AllocationMethod::kNlopt)
+    ->ArgsProduct({{10, 100, 1000}, {0, 1, 2}})->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_AllocationRandomWalk, ipopt, flemc::AllocationMethod::kIpopt)
+    ->ArgsProduct({{10, 30}, {0, 1, 2}})->Iterations(1)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_CAPTURE(BM_Allocation, ipopt_N10, flemc::AllocationMethod::kIpopt)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Allocation, nlopt_N10, flemc::AllocationMethod::kNlopt)->Unit(benchmark::kMillisecond);

@@ -1,9 +1,10 @@
 #include "flemc/planners/time_allocation.hpp"
 
 #include <cmath>
-#include <random>
 
 #include <gtest/gtest.h>
+
+#include "support/random_walk.hpp"
 
 namespace flemc {
 namespace {
@@ -30,24 +31,7 @@ PlanProblem figure(YawMode mode) {
   return p;
 }
 
-/// A random walk of `segments` steps of 1-4 m in random horizontal directions (height kept in
-/// 0.5-3 m), with a random yaw in (-pi, pi) at every waypoint: yaw values wrap around +-pi.
-PlanProblem randomWalk(int segments, unsigned seed, YawMode mode) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> step_m(1.0, 4.0), angle_rad(-M_PI, M_PI), climb_m(-0.3, 0.3);
-  PlanProblem p;
-  p.waypoints_W.resize(3, segments + 1);
-  Vec3 x(0.0, 0.0, 1.0);
-  for (int i = 0; i <= segments; ++i) {
-    p.waypoints_W.col(i) = x;
-    p.yaw_waypoints_rad.push_back(angle_rad(rng));
-    const double heading = angle_rad(rng), step = step_m(rng);
-    x += Vec3(step * std::cos(heading), step * std::sin(heading), climb_m(rng));
-    x.z() = std::clamp(x.z(), 0.5, 3.0);
-  }
-  p.yaw_mode = mode;
-  return p;
-}
+using testing::randomWalk;
 
 constexpr YawMode kEveryYawMode[] = {YawMode::kConstant, YawMode::kWaypoints, YawMode::kFollowVelocity};
 
