@@ -1,5 +1,6 @@
 #include "flemc/planners/min_derivative.hpp"
 
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <stdexcept>
@@ -320,10 +321,15 @@ struct MinDerivativeKernel {
   /// Physical Q(T) (2K x 2K) and dQ/dT for one segment.
   static void physicalQuadratic(double T, Mat2K& Q, Mat2K* dQ_dT) {
     const Mat2K& Qt = HermiteConstants<K>::get().Qt;
+    // Exponents e = 1 - 2K + (a mod K) + (b mod K) run over 1 - 2K .. -1: a table of 1/T powers
+    // instead of a pow per entry (the allocation solvers call this per segment per iteration).
+    std::array<double, 2 * K> inv_T_pow;  // inv_T_pow[p] = T^-p
+    inv_T_pow[0] = 1.0;
+    for (int p = 1; p < 2 * K; ++p) inv_T_pow[p] = inv_T_pow[p - 1] / T;
     for (int b = 0; b < 2 * K; ++b) {
       for (int a = 0; a < 2 * K; ++a) {
         const int e = 1 - 2 * K + a % K + b % K;
-        Q(a, b) = Qt(a, b) * std::pow(T, e);
+        Q(a, b) = Qt(a, b) * inv_T_pow[-e];
         if (dQ_dT != nullptr) (*dQ_dT)(a, b) = Q(a, b) * e / T;
       }
     }
