@@ -212,6 +212,33 @@ TEST(TimeAllocation, IpoptFromASlowStartReachesTheSameOptimum) {
   EXPECT_NEAR(slow_total, usual_total, kSameOptimumRelTol * usual_total);
 }
 
+TEST(TimeAllocation, IpoptsOptimumDoesNotDependOnRoundOff) {
+  // The follow_velocity time-optimal case once took 92 or 200 iterations depending on round-off
+  // in the start: the path may change, the optimum must not beyond the solver's tolerance.
+  constexpr double kRoundOffPerturbation = 1e-12;  // relative, on every starting duration
+  constexpr double kSameOptimumRelTol = 1e-5;      // two ipopt solves to kIpoptTol = 1e-6
+  std::vector<PlanProblem> problems;
+  for (YawMode yaw : kEveryYawMode) problems.push_back(figure(yaw));
+  problems.push_back(randomWalk(10, 3u, YawMode::kFollowVelocity));
+  for (const PlanProblem& problem : problems) {
+    const int yaw = static_cast<int>(problem.yaw_mode);
+    TrajectoryBuilder builder(problem);
+    AllocationOptions o;
+    o.method = AllocationMethod::kIpopt;
+    std::vector<double> start = heuristicEstimate(builder, limits());
+    double totals[2] = {0.0, 0.0};
+    for (int pass = 0; pass < 2; ++pass) {
+      const AllocationSummary s = allocateIpopt(builder, hummingbird(), limits(), o, start);
+      ASSERT_EQ(s.status, AllocationStatus::kSuccess) << s.message;
+      for (double t : s.durations_s) totals[pass] += t;
+      for (std::size_t i = 0; i < start.size(); ++i) {
+        start[i] *= 1.0 + (i % 2 == 0 ? 1.0 : -1.0) * kRoundOffPerturbation;
+      }
+    }
+    EXPECT_NEAR(totals[1], totals[0], kSameOptimumRelTol * totals[0]) << "yaw " << yaw;
+  }
+}
+
 TEST(TimeAllocation, HeuristicStretchesOnlyTheSegmentsThatBreakALimit) {
   // Two straight legs and a turn: after the speed/acceleration scaling a few segments overshoot
   // a limit between samples; the repair stretches those, and most keep the estimate's durations
