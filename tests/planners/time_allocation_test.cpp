@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/random_walk.hpp"
+
 namespace flemc {
 namespace {
 
@@ -28,6 +30,10 @@ PlanProblem figure(YawMode mode) {
   p.yaw_waypoints_rad = {0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5};
   return p;
 }
+
+using testing::randomWalk;
+
+constexpr YawMode kEveryYawMode[] = {YawMode::kConstant, YawMode::kWaypoints, YawMode::kFollowVelocity};
 
 DynamicLimits limits() {
   DynamicLimits l = DynamicLimits::forVehicle(hummingbird(), 3.0, 5.0, 0.5, 4.0, 1.5);
@@ -98,8 +104,7 @@ TEST(TimeAllocation, IpoptsDenseAndLimitedMemoryHessiansReachTheSameOptimum) {
   for (YawMode yaw : {YawMode::kConstant, YawMode::kWaypoints, YawMode::kFollowVelocity}) {
     TrajectoryBuilder builder(figure(yaw));
     AllocationOptions o;
-    o.method = AllocationMethod::kHeuristic;
-    const std::vector<double> start = allocateTimes(builder, hummingbird(), limits(), o).durations_s;
+    const std::vector<double> start = heuristicEstimate(builder, limits());
     o.method = AllocationMethod::kIpopt;
     double total[2] = {0.0, 0.0};
     for (IpoptHessian h : {IpoptHessian::kDense, IpoptHessian::kLimitedMemory}) {
@@ -157,6 +162,103 @@ TEST(TimeAllocation, BoundaryConditionsBeyondTheLimitsAreRejected) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("max_velocity"), std::string::npos) << e.what();
   }
+}
+
+TEST(TimeAllocation, NloptEndsFeasibleOnRandomWalksForEveryYawMode) {
+  // Its penalties left limits broken by up to 1e-4 relative (yaw waypoints: 1.50013 > 1.5 rad/s);
+  // a plain follow_velocity estimate far from feasible made it step out of the FL domain and stop.
+  for (YawMode yaw : kEveryYawMode) {
+    for (unsigned seed : {1u, 2u, 3u}) {
+      TrajectoryBuilder builder(randomWalk(10, seed, yaw));
+      AllocationOptions o;
+      o.method = AllocationMethod::kNlopt;
+      const AllocationSummary s = allocateTimes(builder, hummingbird(), limits(), o);
+      EXPECT_EQ(s.status, AllocationStatus::kSuccess) << "seed " << seed << ": " << s.message;
+      EXPECT_TRUE(s.feasibility.feasible) << s.feasibility.violations();
+    }
+  }
+}
+
+TEST(TimeAllocation, IpoptSuccessMeansTheDenseCheckHolds) {
+  for (YawMode yaw : kEveryYawMode) {
+    for (unsigned seed : {1u, 2u, 3u}) {
+      TrajectoryBuilder builder(randomWalk(10, seed, yaw));
+      AllocationOptions o;
+      o.method = AllocationMethod::kIpopt;
+      const AllocationSummary s = allocateTimes(builder, hummingbird(), limits(), o);
+      if (s.status == AllocationStatus::kSuccess) {
+        EXPECT_TRUE(s.feasibility.feasible) << s.feasibility.violations();
+      }
+    }
+  }
+}
+
+TEST(TimeAllocation, IpoptFromASlowStartReachesTheSameOptimum) {
+  // Started far inside every limit, few rows are near their bound; a segment with no row had no
+  // lower bound and ipopt shrank it to its minimum. Every segment now keeps its closest row.
+  constexpr double kSlowdown = 4.0;
+  constexpr double kSameOptimumRelTol = 1e-5;  // two ipopt solves to kIpoptTol = 1e-6
+  TrajectoryBuilder builder(figure(YawMode::kConstant));
+  AllocationOptions o;
+  o.method = AllocationMethod::kIpopt;
+  std::vector<double> start = heuristicEstimate(builder, limits());
+  const AllocationSummary usual = allocateIpopt(builder, hummingbird(), limits(), o, start);
+  for (double& t : start) t *= kSlowdown;
+  const AllocationSummary slow = allocateIpopt(builder, hummingbird(), limits(), o, start);
+  ASSERT_EQ(slow.status, AllocationStatus::kSuccess) << slow.message;
+  double usual_total = 0.0, slow_total = 0.0;
+  for (double t : usual.durations_s) usual_total += t;
+  for (double t : slow.durations_s) slow_total += t;
+  EXPECT_NEAR(slow_total, usual_total, kSameOptimumRelTol * usual_total);
+}
+
+TEST(TimeAllocation, IpoptsOptimumDoesNotDependOnRoundOff) {
+  // The follow_velocity time-optimal case once took 92 or 200 iterations depending on round-off
+  // in the start: the path may change, the optimum must not beyond the solver's tolerance.
+  constexpr double kRoundOffPerturbation = 1e-12;  // relative, on every starting duration
+  constexpr double kSameOptimumRelTol = 1e-5;      // two ipopt solves to kIpoptTol = 1e-6
+  std::vector<PlanProblem> problems;
+  for (YawMode yaw : kEveryYawMode) problems.push_back(figure(yaw));
+  problems.push_back(randomWalk(10, 3u, YawMode::kFollowVelocity));
+  for (const PlanProblem& problem : problems) {
+    const int yaw = static_cast<int>(problem.yaw_mode);
+    TrajectoryBuilder builder(problem);
+    AllocationOptions o;
+    o.method = AllocationMethod::kIpopt;
+    std::vector<double> start = heuristicEstimate(builder, limits());
+    double totals[2] = {0.0, 0.0};
+    for (int pass = 0; pass < 2; ++pass) {
+      const AllocationSummary s = allocateIpopt(builder, hummingbird(), limits(), o, start);
+      ASSERT_EQ(s.status, AllocationStatus::kSuccess) << s.message;
+      for (double t : s.durations_s) totals[pass] += t;
+      for (std::size_t i = 0; i < start.size(); ++i) {
+        start[i] *= 1.0 + (i % 2 == 0 ? 1.0 : -1.0) * kRoundOffPerturbation;
+      }
+    }
+    EXPECT_NEAR(totals[1], totals[0], kSameOptimumRelTol * totals[0]) << "yaw " << yaw;
+  }
+}
+
+TEST(TimeAllocation, HeuristicStretchesOnlyTheSegmentsThatBreakALimit) {
+  // Two straight legs and a turn: after the speed/acceleration scaling a few segments overshoot
+  // a limit between samples; the repair stretches those, and most keep the estimate's durations
+  // (the uniform stretch changed all of them).
+  PlanProblem p;
+  p.waypoints_W.resize(3, 13);
+  p.waypoints_W << 0.0, 2.0, 4.0, 6.0, 8.0, 10.0, 12.0, 12.0, 12.0, 12.0, 12.0, 12.0, 12.0,
+                   0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2.0, 4.0, 6.0, 8.0, 10.0, 12.0,
+                   1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0;
+  p.yaw_mode = YawMode::kConstant;
+  TrajectoryBuilder builder(p);
+  AllocationOptions o;
+  o.method = AllocationMethod::kHeuristic;
+  const std::vector<double> estimate = heuristicEstimate(builder, limits());
+  const AllocationSummary s = allocateTimes(builder, hummingbird(), limits(), o);
+  ASSERT_TRUE(s.feasibility.feasible) << s.feasibility.violations();
+  ASSERT_NE(s.durations_s, estimate) << "the case must need a stretch to test it";
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < estimate.size(); ++i) kept += s.durations_s[i] == estimate[i] ? 1 : 0;
+  EXPECT_GE(2 * kept, estimate.size()) << s.message;
 }
 
 }  // namespace
