@@ -85,11 +85,13 @@ def test_write_gives_the_files_of_flemc_plan(tmp_path, demo_config_path, traject
     run_cli("plan", demo_config_path, "-o", tmp_path / "cli")
     for name in ("trajectory.csv", "trajectory.yaml", "crazyswarm.csv"):
         assert (tmp_path / "py" / name).read_text() == (tmp_path / "cli" / name).read_text()
-    # The CSV holds 15 significant digits of sample()'s values.
+    # The CSV holds 15 significant digits of sample()'s values. A value that crosses zero is
+    # a sum of terms of the column's size: its round-off is relative to that size, not to it.
     csv = read_csv_columns(tmp_path / "py" / "trajectory.csv")
     s = trajectory.sample(csv["t"])
     for name, column in csv.items():
-        np.testing.assert_allclose(s[name], column, rtol=1e-13, atol=1e-13)
+        np.testing.assert_allclose(s[name], column, rtol=1e-13,
+                                   atol=1e-13 * (1.0 + np.max(np.abs(column))), err_msg=name)
 
 
 def test_plan_errors():
