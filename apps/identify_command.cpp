@@ -49,8 +49,12 @@ void printSummary(const IdentificationSummary& s, const std::string& dir) {
     }
   }
   const char* ax = "xyz";
-  std::printf("  held-out specific force     R2 model / hover baseline\n");
-  for (int a = 0; a < 3; ++a) {
+  if (s.validation_samples == 0) {
+    std::printf("  held-out specific force: none (no validation samples)\n");
+  } else {
+    std::printf("  held-out specific force     R2 model / hover baseline\n");
+  }
+  for (int a = 0; a < 3 && s.validation_samples > 0; ++a) {
     if (!s.translational.axes[static_cast<std::size_t>(a)]) continue;
     const auto& m = s.validation.specific_force[static_cast<std::size_t>(a)];
     const auto& b = s.validation.specific_force_baseline[static_cast<std::size_t>(a)];
@@ -64,7 +68,17 @@ void printSummary(const IdentificationSummary& s, const std::string& dir) {
     std::printf("  open-loop velocity error: n/a (no validation stretch of %.3g s)\n", s.validation.open_loop_horizon_s);
   }
   for (const auto& w : s.warnings) std::printf("  warning: %s\n", w.c_str());
-  std::printf("  wrote %s/{vehicle.yaml, identification.yaml, residuals.csv}\n", dir.c_str());
+  if (!s.from_prior.empty()) {
+    std::printf("  from the prior:");
+    for (const auto& k : s.from_prior) std::printf(" %s", k.c_str());
+    std::printf("\n");
+  }
+  for (const auto& r : s.refusals) std::printf("  refused: %s\n", r.c_str());
+  if (s.accepted()) {
+    std::printf("  wrote %s/{vehicle.yaml, identification.yaml, residuals.csv}\n", dir.c_str());
+  } else {
+    std::printf("  wrote %s/{identification.yaml, residuals.csv}; no vehicle.yaml\n", dir.c_str());
+  }
 }
 
 }  // namespace
@@ -88,23 +102,40 @@ void registerIdentifyCommand(CLI::App& app) {
     }
     if (config.identify.log.empty()) {
       throw CommandError(kExitUsageError,
-                         "flemc identify: " + args->config +
+                         "identify: " + args->config +
                              ": no flight log: set identify.log in the config or pass --log FILE");
     }
     const std::filesystem::path base = std::filesystem::path(args->config).parent_path();
+    const bool had_result = std::filesystem::exists(args->out_dir);
     OutputFolder out(args->out_dir, "identify");  // locked before the work, published at the end
+    // A run that stops replaces an earlier result with what it wrote (maybe nothing), so that
+    // the folder never shows an earlier run's result as if it were this one's; with no earlier
+    // result and nothing written, no folder appears.
+    bool wrote = false;
+    auto fail = [&](ExitCode code, const std::string& message) {
+      if (had_result || wrote) out.publish();
+      return CommandError(code, "identify: " + message);
+    };
     IdentificationSummary summary;
     try {
       summary = runIdentification(config.identify, config.vehicle, base);
+    } catch (const IdentificationRefused& e) {  // too little airborne time, inputs too slow
+      throw fail(kExitRuntimeFailure, e.what());
     } catch (const InputError& e) {  // bad log content or a column the map names is missing
-      throw CommandError(kExitUsageError, std::string("flemc identify: ") + e.what());
+      throw fail(kExitUsageError, e.what());
     } catch (const std::invalid_argument& e) {
-      throw CommandError(kExitUsageError, std::string("flemc identify: ") + e.what());
+      throw fail(kExitUsageError, e.what());
     } catch (const std::exception& e) {
-      throw CommandError(kExitRuntimeFailure, std::string("flemc identify: ") + e.what());
+      throw fail(kExitRuntimeFailure, e.what());
     }
     writeIdentificationOutputs(summary, out.staging());
+    wrote = true;
     printSummary(summary, args->out_dir);
+    if (!summary.accepted()) {
+      std::string why;
+      for (const auto& r : summary.refusals) why += (why.empty() ? "" : "; ") + r;
+      throw fail(kExitRuntimeFailure, "no vehicle.yaml written: " + why);
+    }
     figures::plotAndPublish(out, args->plot, figures::writeIdentifyFigures);
   });
 }

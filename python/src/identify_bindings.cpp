@@ -90,6 +90,9 @@ py::dict identify(const PyConfig& c, const std::optional<fs::path>& log,
   out["parameters"] = parameters;
   out["validation"] = validationDict(s);
   out["warnings"] = s.warnings;
+  out["accepted"] = s.accepted();  // false: vehicle_yaml is not a result to use (see refusals)
+  out["refusals"] = s.refusals;
+  out["from_prior"] = s.from_prior;
   out["wall_time_s"] = s.wall_time_s;
   out["residuals"] = residuals;
   out["vehicle"] = s.vehicle;
@@ -114,7 +117,8 @@ void bindIdentify(py::module_& m) {
         "parameters: {name: {value, std_dev (None when not identifiable), identifiable, "
         "note}} in SI units, validation: held-out specific-force R^2 and RMSE [m/s^2] per "
         "axis (model and hover baseline) and the open-loop velocity error [m/s], warnings, "
-        "wall_time_s [s], residuals: arrays per column of residuals.csv, vehicle (a "
+        "accepted (false: identify would write no vehicle.yaml), refusals (why), from_prior "
+        "(vehicle keys holding the prior's value), wall_time_s [s], residuals: arrays per column of residuals.csv, vehicle (a "
         "flemc.Vehicle), vehicle_yaml (vehicle.yaml's text, usable as a vehicle: section), "
         "identification_yaml}. flemc.LogError for a log that cannot be read.");
 }

@@ -171,5 +171,128 @@ TEST_F(IdentifyCommand, UnknownConfigKeyNamesIt) {
   EXPECT_NE(err.find("no_such_option"), std::string::npos) << err;
 }
 
+
+/// The first `rows` data rows of the Crazyflie log (with its header), written to `name`.
+fs::path truncatedCrazyflieLog(const fs::path& dir, const std::string& name, std::size_t rows) {
+  std::ifstream in(kCrazyflieLog);
+  std::ofstream out(dir / name);
+  std::string line;
+  for (std::size_t i = 0; i <= rows && std::getline(in, line); ++i) out << line << "\n";
+  return dir / name;
+}
+
+TEST_F(IdentifyCommand, SecondLogResidualsHoldBothLogsWithTheirFlags) {
+  // The validation log is shorter than the fit log: residuals.csv once read the validation
+  // flags past the end of the shorter log (garbage flags; an invalid read under ASan).
+  constexpr std::size_t kValidationRows = 1400;  // 14 s at 100 Hz: the first hop
+  const fs::path validation = truncatedCrazyflieLog(dir_, "validation.csv", kValidationRows);
+  std::string text = crazyflieConfig(kCrazyflieLog);
+  text.replace(text.find("{mode: fraction, fit_fraction: 0.7}"), 35,
+               "{mode: second_log, log: '" + validation.string() + "'}");
+  std::string err;
+  ASSERT_EQ(run(text, err), 0) << err;
+  const YAML::Node id = YAML::LoadFile((dir_ / "out" / "identification.yaml").string());
+  const auto fit_rows = id["log"]["rows_used"].as<std::size_t>();
+  const auto validation_samples = id["log"]["validation_samples"].as<std::size_t>();
+  ASSERT_GT(validation_samples, 0u);
+  std::ifstream csv(dir_ / "out" / "residuals.csv");
+  std::string header;
+  std::getline(csv, header);
+  ASSERT_EQ(header.rfind("t,fit,validation,", 0), 0u) << header;
+  ASSERT_NE(header.find(",log"), std::string::npos) << header;
+  std::size_t rows[2] = {0, 0}, fit_flags[2] = {0, 0}, validation_flags[2] = {0, 0};
+  for (std::string line; std::getline(csv, line);) {
+    std::vector<double> v;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) v.push_back(std::stod(cell));
+    const auto log = static_cast<std::size_t>(v.back());
+    ASSERT_LT(log, 2u) << line;
+    ASSERT_TRUE(v[1] == 0.0 || v[1] == 1.0) << line;
+    ASSERT_TRUE(v[2] == 0.0 || v[2] == 1.0) << line;
+    ++rows[log];
+    fit_flags[log] += v[1] == 1.0;
+    validation_flags[log] += v[2] == 1.0;
+  }
+  EXPECT_EQ(rows[0], fit_rows);
+  EXPECT_EQ(rows[1], kValidationRows);
+  EXPECT_EQ(validation_flags[0], 0u);  // the fit log validates nothing
+  EXPECT_EQ(fit_flags[1], 0u);         // the validation log fits nothing
+  EXPECT_EQ(validation_flags[1], validation_samples);
+  EXPECT_EQ(fit_flags[0], id["log"]["fit_samples"].as<std::size_t>());
+}
+
+TEST_F(IdentifyCommand, NoValidationSampleIsSaidAndRefused) {
+  std::string text = crazyflieConfig(kCrazyflieLog);
+  text.replace(text.find("{mode: fraction, fit_fraction: 0.7}"), 35,
+               "{mode: time_ranges, ranges: [[1000, 1001]]}");
+  std::string err;
+  const RunResult r = CommandTest::run("identify '" + write("config.yaml", text).string() + "' -o '" +
+                                       (dir_ / "out").string() + "'");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.out.find("none (no validation samples)"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("rmse 0 / 0"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("no held-out samples"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "vehicle.yaml"));
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "identification.yaml"));  // the diagnosis stays
+}
+
+TEST_F(IdentifyCommand, MessagesCarryOnePrefix) {
+  std::string err;
+  EXPECT_EQ(run(crazyflieConfigWithoutLog(), err), 2);
+  EXPECT_EQ(err.rfind("flemc: identify: ", 0), 0u) << err;
+  EXPECT_EQ(err.find("flemc: flemc"), std::string::npos) << err;
+}
+
+TEST_F(IdentifyCommand, EmptyULogIsBadInput) {
+  const fs::path empty = write("empty.ulg", "");
+  std::string err;
+  EXPECT_EQ(run("vehicle: iris\nidentify: {log: '" + empty.string() + "'}\n", err), 2) << err;
+  EXPECT_NE(err.find("empty.ulg"), std::string::npos) << err;
+  EXPECT_NE(err.find("0 bytes"), std::string::npos) << err;
+}
+
+TEST_F(IdentifyCommand, AFailedRunLeavesNoEarlierResult) {
+  std::string err;
+  ASSERT_EQ(run(crazyflieConfig(kCrazyflieLog), err), 0) << err;
+  ASSERT_TRUE(fs::exists(dir_ / "out" / "vehicle.yaml"));
+  EXPECT_EQ(run(crazyflieConfig(kCrazyflieLog, "{min_altitude: 100.0}"), err), 2);
+  EXPECT_TRUE(fs::is_directory(dir_ / "out"));
+  for (const auto& entry : fs::directory_iterator(dir_ / "out"))
+    EXPECT_EQ(entry.path().filename(), kOutputMarkerFile) << entry.path();
+}
+
+TEST_F(IdentifyCommand, ShortOrSlowLogIsRefusedUpFrontWithItsNumbers) {
+  std::string err;
+  // Airborne time: the Crazyflie flies ~16 s; ask for more.
+  std::string text = crazyflieConfig(kCrazyflieLog);
+  text += "  min_airborne: 60\n";
+  EXPECT_EQ(run(text, err), 1);
+  EXPECT_NE(err.find("s airborne, the fit needs at least 60 s"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "vehicle.yaml"));
+  // Input rate: its PWM updates at the 100 Hz log rate; ask for more.
+  text = crazyflieConfig(kCrazyflieLog) + "  min_input_rate: 150\n";
+  EXPECT_EQ(run(text, err), 1);
+  EXPECT_NE(err.find("Hz"), std::string::npos) << err;
+  EXPECT_NE(err.find("identify.min_input_rate"), std::string::npos) << err;
+}
+
+/// Real PX4 logs: about 1 s airborne and 10 Hz motor outputs. Each is refused with the numbers
+/// (never a vehicle.yaml from a fit worse than hovering).
+class IdentifyPx4Log : public IdentifyCommand, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(IdentifyPx4Log, IsRefusedWithAClearMessage) {
+  const std::string log = std::string(FLEMC_SOURCE_DIR) + "/data/logs/" + GetParam();
+  std::string err;
+  const int code = run("vehicle: iris\nidentify: {log: '" + log + "'}\n", err);
+  EXPECT_EQ(code, 1) << err;
+  EXPECT_NE(err.find("not enough to identify from"), std::string::npos) << err;
+  EXPECT_NE(err.find("s airborne"), std::string::npos) << err;
+  EXPECT_NE(err.find("Hz"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "vehicle.yaml"));
+}
+
+INSTANTIATE_TEST_SUITE_P(RealLogs, IdentifyPx4Log,
+                         ::testing::Values("cubeorange-mc-hop.ulg", "f450-hop.ulg"));
+
 }  // namespace
 }  // namespace flemc

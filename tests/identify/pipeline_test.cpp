@@ -51,6 +51,9 @@ TEST(IdentificationPipeline, CanonicalLogToVehicleFile) {
   }
   ASSERT_TRUE(s.has_rotational);
   ASSERT_TRUE(s.has_motor_lag);
+  EXPECT_TRUE(s.accepted());
+  for (const auto& r : s.refusals) ADD_FAILURE() << r;
+  for (const auto& v : s.verdicts) EXPECT_TRUE(v.accepted) << v.key << ": " << v.reason;
   writeIdentificationOutputs(s, dir / "out");
   const Vehicle v = loadVehicleFile(dir / "out" / "vehicle.yaml");
   const Vehicle& t = truth.vehicle;

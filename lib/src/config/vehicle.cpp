@@ -260,6 +260,13 @@ Vehicle loadVehicleFile(const std::filesystem::path& file, const ConfigLoadOptio
   return spec.toVehicle();
 }
 
+Vehicle readVehicleText(std::string_view text, const std::string& name) {
+  VehicleSpec spec;
+  ConfigReader reader;
+  reader.readString(text, name, spec);
+  return spec.toVehicle();
+}
+
 std::string vehicleToYaml(const Vehicle& vehicle, std::string_view header) {
   return toConfigYaml(VehicleSpec::fromVehicle(vehicle), header);
 }

@@ -1,8 +1,10 @@
 #include "flemc/identify/identification.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
@@ -16,6 +18,11 @@
 
 namespace flemc {
 namespace {
+
+/// Sample step assumed for the open-loop horizon when the log has no median step [s].
+constexpr double kFallbackStepS = 0.01;
+/// Width of a line of the key list in the vehicle.yaml comment [characters].
+constexpr std::size_t kCommentWidth = 80;
 
 std::array<bool, 3> axesFrom(const std::string& s) {
   return {s.find('x') != std::string::npos, s.find('y') != std::string::npos,
@@ -49,38 +56,66 @@ SignalMap signalFrom(const std::optional<SignalColumnsConfig>& c, const std::str
   return s;
 }
 
+/// A measured figure for a message: 3 significant digits.
+std::string figure(double v) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.3g", v);
+  return text;
+}
+
 std::string num(double v) {
   if (!std::isfinite(v)) return ".nan";
   return formatConfigNumber(v);
 }
 
-/// Residual and model columns for residuals.csv.
-void buildResiduals(IdentificationSummary& s, const SplitData& split,
-                    const std::vector<Vec3>& f_pred, const std::vector<Vec3>& f_meas,
-                    const std::vector<Vec3>* dw_pred, const std::vector<Vec3>* dw_meas) {
-  const IdentificationData& d = s.log.data;
-  const std::size_t n = d.size();
+/// One log's rows of residuals.csv: its data, flags and per-sample columns.
+struct ResidualRows {
+  const IdentificationData* data;
+  const std::vector<char>* fit;         ///< 1 where the sample was fitted
+  const std::vector<char>* validation;  ///< 1 where the sample was held out
+  const std::vector<Vec3>* f_pred;
+  const std::vector<Vec3>* f_meas;
+  const std::vector<Vec3>* dw_pred;     ///< null without the rotational model
+  const std::vector<Vec3>* dw_meas;
+};
+
+/// Residual and model columns for residuals.csv: the fit log's rows, then (second_log) the
+/// validation log's, told apart by the `log` column (0 fit log, 1 validation log).
+void buildResiduals(IdentificationSummary& s, const std::vector<ResidualRows>& logs) {
+  const bool rotational = logs.front().dw_pred != nullptr;
   s.residual_names = {"t", "fit", "validation"};
   const char* ax = "xyz";
   for (int a = 0; a < 3; ++a) s.residual_names.push_back(std::string("f_meas_") + ax[a]);
   for (int a = 0; a < 3; ++a) s.residual_names.push_back(std::string("f_model_") + ax[a]);
   for (int a = 0; a < 3; ++a) s.residual_names.push_back(std::string("f_residual_") + ax[a]);
-  if (dw_pred) {
+  if (rotational) {
     for (int a = 0; a < 3; ++a) s.residual_names.push_back(std::string("dw_meas_") + ax[a]);
     for (int a = 0; a < 3; ++a) s.residual_names.push_back(std::string("dw_model_") + ax[a]);
   }
-  s.residual_columns.assign(s.residual_names.size(), std::vector<double>(n, 0.0));
-  for (std::size_t i = 0; i < n; ++i) {
-    std::size_t c = 0;
-    s.residual_columns[c++][i] = d.t_s[i];
-    s.residual_columns[c++][i] = split.fit.airborne[i];
-    s.residual_columns[c++][i] = split.validation.airborne[i];
-    for (int a = 0; a < 3; ++a) s.residual_columns[c++][i] = f_meas[i][a];
-    for (int a = 0; a < 3; ++a) s.residual_columns[c++][i] = f_pred[i][a];
-    for (int a = 0; a < 3; ++a) s.residual_columns[c++][i] = f_meas[i][a] - f_pred[i][a];
-    if (dw_pred) {
-      for (int a = 0; a < 3; ++a) s.residual_columns[c++][i] = (*dw_meas)[i][a];
-      for (int a = 0; a < 3; ++a) s.residual_columns[c++][i] = (*dw_pred)[i][a];
+  s.residual_names.push_back("log");
+  std::size_t total = 0;
+  for (const auto& l : logs) total += l.data->size();
+  s.residual_columns.assign(s.residual_names.size(), {});
+  for (auto& column : s.residual_columns) column.reserve(total);
+  for (std::size_t li = 0; li < logs.size(); ++li) {
+    const ResidualRows& l = logs[li];
+    const std::size_t n = l.data->size();
+    // Every per-sample array belongs to this log (the flags of another log do not fit it).
+    assert(l.fit->size() == n && l.validation->size() == n && l.f_pred->size() == n && l.f_meas->size() == n);
+    assert(!rotational || (l.dw_pred->size() == n && l.dw_meas->size() == n));
+    for (std::size_t i = 0; i < n; ++i) {
+      std::size_t c = 0;
+      s.residual_columns[c++].push_back(l.data->t_s[i]);
+      s.residual_columns[c++].push_back((*l.fit)[i]);
+      s.residual_columns[c++].push_back((*l.validation)[i]);
+      for (int a = 0; a < 3; ++a) s.residual_columns[c++].push_back((*l.f_meas)[i][a]);
+      for (int a = 0; a < 3; ++a) s.residual_columns[c++].push_back((*l.f_pred)[i][a]);
+      for (int a = 0; a < 3; ++a) s.residual_columns[c++].push_back((*l.f_meas)[i][a] - (*l.f_pred)[i][a]);
+      if (rotational) {
+        for (int a = 0; a < 3; ++a) s.residual_columns[c++].push_back((*l.dw_meas)[i][a]);
+        for (int a = 0; a < 3; ++a) s.residual_columns[c++].push_back((*l.dw_pred)[i][a]);
+      }
+      s.residual_columns[c++].push_back(static_cast<double>(li));
     }
   }
 }
@@ -237,8 +272,15 @@ IdentificationSummary runIdentification(const IdentifyConfig& c, const Vehicle& 
   s.mass_kg = prior.mass_kg;
   s.airborne_samples = s.log.data.airborneCount();
 
+  s.rates = measureLogRates(s.log.data);
+  LogRequirements requirements;
+  requirements.min_airborne_s = c.min_airborne_s;
+  requirements.min_input_rate_hz = c.min_input_rate_hz;
+  requireAdequateLog(s.log.data, requirements, s.log.source);
+
   SplitData split;
-  if (c.validation.mode == ValidationMode::kSecondLog) {
+  const bool second_log = c.validation.mode == ValidationMode::kSecondLog;
+  if (second_log) {
     if (c.validation.log.empty()) throw std::invalid_argument("identify.validation.log: required for mode second_log");
     split.fit = s.log.data;
     split.validation = loadIdentificationLog(c, resolve(c.validation.log)).data;
@@ -263,9 +305,10 @@ IdentificationSummary runIdentification(const IdentifyConfig& c, const Vehicle& 
   // Motor lag first: the translational and rotational fits follow the rotor speeds between
   // samples with it.
   stage("motor lag");
+  const MotorLagFitOptions lag_options;
   if (s.log.data.has.rotor_command && s.log.data.rotor_input_kind == RotorInputKind::kRotorSpeed && c.motor_lag) {
     try {
-      s.motor_lag = fitMotorLag(split.fit, MotorLagFitOptions{});
+      s.motor_lag = fitMotorLag(split.fit, lag_options);
       s.has_motor_lag = true;
       for (const auto& w : s.motor_lag.uncertainty.warnings) s.warnings.push_back(w);
     } catch (const std::invalid_argument& e) {
@@ -289,7 +332,7 @@ IdentificationSummary runIdentification(const IdentifyConfig& c, const Vehicle& 
     s.validation.specific_force[static_cast<std::size_t>(a)] = channelMetrics(f_val_pred, f_val_meas, split.validation.airborne, a);
     s.validation.specific_force_baseline[static_cast<std::size_t>(a)] = channelMetrics(f_val_base, f_val_meas, split.validation.airborne, a);
   }
-  const double step = s.log.quality.median_step_s > 0 ? s.log.quality.median_step_s : 0.01;
+  const double step = s.log.quality.median_step_s > 0 ? s.log.quality.median_step_s : kFallbackStepS;
   s.validation.open_loop_steps = std::max(1, static_cast<int>(std::lround(c.validation.open_loop_horizon_s / step)));
   s.validation.open_loop_horizon_s = s.validation.open_loop_steps * step;
   auto rms = [](const std::vector<Vec3>& e, const std::array<bool, 3>& axes) {
@@ -305,34 +348,14 @@ IdentificationSummary runIdentification(const IdentifyConfig& c, const Vehicle& 
   s.validation.open_loop_velocity_rmse_mps = rms(ol, to.specific_force_axes);
   s.validation.open_loop_velocity_rmse_baseline_mps = rms(ol_base, to.specific_force_axes);
 
-  s.vehicle = prior;
-  const auto& th = s.translational.theta;
-  if (s.log.data.rotor_input_kind == RotorInputKind::kRotorSpeed) {
-    s.vehicle.thrust_coefficient = s.translational.thrustCoefficientPerMass() * s.mass_kg;
-  }
-  if (s.translational.fitted[kMotorTau] || s.translational.motor_tau_searched) {
-    s.vehicle.motor_time_constant_up_s = th[kMotorTau];
-    s.vehicle.motor_time_constant_down_s = th[kMotorTau];
-  }
-  for (int a = 0; a < 3; ++a) {
-    if (s.translational.fitted[static_cast<std::size_t>(kDragX + a)] &&
-        s.translational.uncertainty.parameters[static_cast<std::size_t>(kDragX + a)].identifiable) {
-      s.vehicle.rotor_drag_per_s(a, a) = th[static_cast<std::size_t>(kDragX + a)];
-    }
-  }
-
-  if (s.has_motor_lag) {
-    s.vehicle.motor_time_constant_up_s = s.motor_lag.tau_up_s;
-    s.vehicle.motor_time_constant_down_s = s.motor_lag.tau_down_s;
-  }
-
   const std::vector<Vec3> f_all_pred = predictSpecificForce(s.log.data, s.translational);
   const std::vector<Vec3> f_all_meas = measuredSpecificForce(s.log.data, s.translational);
-  std::vector<Vec3> dw_pred, dw_meas;
+  std::vector<Vec3> dw_pred, dw_meas, dw_val_pred, dw_val_meas;
   stage("rotational fit");
   if (c.rotational && s.log.data.has.body_rate) {
     RotationalFitOptions ro;
     ro.fit_moment_constant = c.fit_drag_torque;
+    ro.prior_moment_constant_m = momentConstantOf(prior);
     ro.gyro_bias = c.gyro_bias;
     ro.angular_acceleration_noise_radps2 = c.angular_acceleration_noise_radps2;
     ro.max_iterations = c.max_iterations;
@@ -340,29 +363,27 @@ IdentificationSummary runIdentification(const IdentifyConfig& c, const Vehicle& 
     try {
       // Noise-free rotor speeds (simulated from the commands with the fitted lag) as torque
       // regressors where available: noise in a regressor would bias the inertia up.
-      IdentificationData rot_fit = split.fit;
-      IdentificationData rot_all = s.log.data;
-      if (s.has_motor_lag) {
-        rot_fit.rotor_input = simulateRotorSpeeds(split.fit, s.motor_lag);
-        rot_all.rotor_input = simulateRotorSpeeds(s.log.data, s.motor_lag);
-      }
-      s.rotational = fitRotational(rot_fit, s.translational, prior, s.mass_kg, ro);
+      auto regressors = [&](const IdentificationData& d) {
+        IdentificationData out = d;
+        if (s.has_motor_lag) out.rotor_input = simulateRotorSpeeds(d, s.motor_lag);
+        return out;
+      };
+      s.rotational = fitRotational(regressors(split.fit), s.translational, prior, s.mass_kg, ro);
       s.has_rotational = true;
       for (const auto& w : s.rotational.warnings) s.warnings.push_back(w);
       for (const auto& w : s.rotational.uncertainty.warnings) s.warnings.push_back(w);
-      dw_pred = predictAngularAcceleration(rot_all, s.translational, prior, s.rotational);
+      dw_pred = predictAngularAcceleration(regressors(s.log.data), s.translational, prior, s.rotational);
       dw_meas = angularAcceleration(s.log.data);
+      if (second_log) {
+        dw_val_pred = predictAngularAcceleration(regressors(split.validation), s.translational, prior, s.rotational);
+        dw_val_meas = angularAcceleration(split.validation);
+      }
+      // The validation samples are rows of the fit log unless they come from a second log.
+      const std::vector<Vec3>& vp = second_log ? dw_val_pred : dw_pred;
+      const std::vector<Vec3>& vm = second_log ? dw_val_meas : dw_meas;
       s.validation.has_angular_acceleration = true;
       for (int a = 0; a < 3; ++a) {
-        s.validation.angular_acceleration[static_cast<std::size_t>(a)] = channelMetrics(dw_pred, dw_meas, split.validation.airborne, a);
-      }
-      const auto& rt = s.rotational.theta;
-      for (int a = 0; a < 3; ++a) {
-        const auto& p = s.rotational.uncertainty.parameters[static_cast<std::size_t>(a)];
-        if (s.rotational.fitted[static_cast<std::size_t>(a)] && p.identifiable) s.vehicle.inertia_kgm2(a, a) = rt[static_cast<std::size_t>(a)];
-      }
-      if (s.rotational.fitted[kMomentConstant] && s.rotational.uncertainty.parameters[kMomentConstant].identifiable) {
-        s.vehicle.drag_torque_coefficient = rt[kMomentConstant] * s.vehicle.thrust_coefficient;
+        s.validation.angular_acceleration[static_cast<std::size_t>(a)] = channelMetrics(vp, vm, split.validation.airborne, a);
       }
     } catch (const std::invalid_argument& e) {
       s.warnings.push_back(std::string("rotational fit skipped: ") + e.what());
@@ -371,34 +392,82 @@ IdentificationSummary runIdentification(const IdentifyConfig& c, const Vehicle& 
     s.warnings.push_back("rotational fit skipped: the log has no body rates");
   }
 
+  // Every value on its own: accepted ones replace the prior's.
+  IdentifiedParameters ip;
+  ip.prior = &prior;
+  ip.mass_kg = s.mass_kg;
+  ip.rotor_speed_input = s.log.data.rotor_input_kind == RotorInputKind::kRotorSpeed;
+  ip.translational = &s.translational;
+  ip.motor_tau_min_s = to.motor_tau_min_s;
+  ip.motor_tau_max_s = to.motor_tau_max_s;
+  ip.motor_lag = s.has_motor_lag ? &s.motor_lag : nullptr;
+  ip.motor_lag_min_s = lag_options.tau_min_s;
+  ip.motor_lag_max_s = lag_options.tau_max_s;
+  ip.rotational = s.has_rotational ? &s.rotational : nullptr;
+  ip.input_rate_hz = s.rates.input_rate_hz;
+  ip.prior_moment_constant_m = momentConstantOf(prior);
+  AssembledVehicle assembled = assembleVehicle(ip);
+  s.vehicle = assembled.vehicle;
+  s.verdicts = std::move(assembled.verdicts);
+  s.from_prior = std::move(assembled.from_prior);
+  for (const auto& v : s.verdicts) {
+    if (!v.accepted) s.warnings.push_back(v.key + " not used (the prior's value is kept): " + v.reason);
+  }
+
+  // The result as a whole: it must predict held-out data better than hovering does, and the
+  // vehicle must pass the vehicle rules of every other command.
+  const char* axes = "xyz";
+  if (s.validation_samples == 0) {
+    s.refusals.push_back("no held-out samples: the fit cannot be checked against the hover baseline "
+                         "(identify.validation selects none of the " +
+                         std::to_string(s.airborne_samples) + " airborne samples)");
+  } else {
+    for (int a = 0; a < 3; ++a) {
+      const auto ia = static_cast<std::size_t>(a);
+      if (!s.translational.axes[ia]) continue;
+      const ChannelMetrics& m = s.validation.specific_force[ia];
+      const ChannelMetrics& b = s.validation.specific_force_baseline[ia];
+      if (!(m.rmse < b.rmse)) {
+        s.refusals.push_back(std::string("held-out specific force ") + axes[a] + ": the model (rmse " + figure(m.rmse) +
+                             " m/s^2, R2 " + figure(m.r2) + ") is no better than the hover baseline (rmse " +
+                             figure(b.rmse) + " m/s^2, R2 " + figure(b.r2) +
+                             "): the log does not excite what the model explains");
+      }
+    }
+  }
   try {
-    validateVehicle(s.vehicle);
+    readVehicleText(identifiedVehicleYaml(s), "vehicle.yaml");
   } catch (const std::exception& e) {
-    s.warnings.push_back(std::string("identified inertia/drag not physical (") + e.what() +
-                         "); vehicle.yaml keeps the prior's inertia and rotor drag");
-    s.vehicle.inertia_kgm2 = prior.inertia_kgm2;
-    s.vehicle.rotor_drag_per_s = prior.rotor_drag_per_s;
+    s.refusals.push_back(std::string("the identified vehicle fails the vehicle rules of flemc config --check: ") +
+                         e.what());
   }
 
   // Disturbance per channel from the fit part's residual.
   stage("disturbance");
-  const char* ax = "xyz";
   std::vector<double> res(s.log.data.size());
   for (int a = 0; a < 3; ++a) {
     if (!to.specific_force_axes[static_cast<std::size_t>(a)]) continue;
     for (std::size_t i = 0; i < res.size(); ++i) res[i] = f_all_meas[i][a] - f_all_pred[i][a];
     s.disturbance.push_back(fitDisturbanceChannel(res, s.log.data.t_s, split.fit.airborne,
-                                                  std::string("specific_force_") + ax[a], "m/s^2"));
+                                                  std::string("specific_force_") + axes[a], "m/s^2"));
   }
   if (s.has_rotational) {
     for (int a = 0; a < 3; ++a) {
       for (std::size_t i = 0; i < res.size(); ++i) res[i] = dw_meas[i][a] - dw_pred[i][a];
       s.disturbance.push_back(fitDisturbanceChannel(res, s.log.data.t_s, split.fit.airborne,
-                                                    std::string("angular_acceleration_") + ax[a], "rad/s^2"));
+                                                    std::string("angular_acceleration_") + axes[a], "rad/s^2"));
     }
   }
-  buildResiduals(s, split, f_all_pred, f_all_meas, s.has_rotational ? &dw_pred : nullptr,
-                 s.has_rotational ? &dw_meas : nullptr);
+  std::vector<ResidualRows> rows;
+  const std::vector<char> none(s.log.data.size(), 0);
+  rows.push_back({&s.log.data, &split.fit.airborne, second_log ? &none : &split.validation.airborne, &f_all_pred,
+                  &f_all_meas, s.has_rotational ? &dw_pred : nullptr, s.has_rotational ? &dw_meas : nullptr});
+  const std::vector<char> none_val(second_log ? split.validation.size() : 0, 0);
+  if (second_log) {
+    rows.push_back({&split.validation, &none_val, &split.validation.airborne, &f_val_pred, &f_val_meas,
+                    s.has_rotational ? &dw_val_pred : nullptr, s.has_rotational ? &dw_val_meas : nullptr});
+  }
+  buildResiduals(s, rows);
   s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }
@@ -416,6 +485,24 @@ std::string identificationYaml(const IdentificationSummary& s) {
   y << "  airborne_samples: " << s.airborne_samples << "\n  fit_samples: " << s.fit_samples
     << "\n  validation_samples: " << s.validation_samples << "\n";
   y << "  rotor_input: " << (s.log.data.rotor_input_kind == RotorInputKind::kRotorSpeed ? "rotor_speed" : "command") << "\n";
+  y << "  airborne_s: " << num(s.rates.airborne_s) << "\n  sample_rate_hz: " << num(s.rates.sample_rate_hz)
+    << "\n  input_rate_hz: " << num(s.rates.input_rate_hz) << "  # rotor-input updates per airborne second\n";
+  y << "result:\n  accepted: " << (s.accepted() ? "true" : "false")
+    << "  # false: no vehicle.yaml was written, for the reasons below\n  refusals:";
+  if (s.refusals.empty()) y << " []";
+  y << "\n";
+  for (const auto& r : s.refusals) y << "    - " << quoted(r) << "\n";
+  y << "  vehicle:  # every identified vehicle value: used, or rejected (the prior's kept) and why\n";
+  for (const auto& v : s.verdicts) {
+    y << "    " << v.key << ": {value: " << num(v.value) << ", std_dev: "
+      << (std::isfinite(v.std_dev) ? num(v.std_dev) : std::string("null")) << ", accepted: "
+      << (v.accepted ? "true" : "false");
+    if (!v.accepted) y << ", reason: " << quoted(v.reason);
+    y << "}\n";
+  }
+  y << "  from_prior: [";
+  for (std::size_t i = 0; i < s.from_prior.size(); ++i) y << (i ? ", " : "") << s.from_prior[i];
+  y << "]\n";
   const auto& t = s.translational;
   y << "translational:\n  specific_force_frame: " << (t.source == SpecificForceSource::kWorld ? "world" : "body") << "\n";
   y << "  input_scale: " << num(t.constants.input_scale) << "  # rotor input normaliser x = input / input_scale\n";
@@ -489,24 +576,33 @@ std::string identificationYaml(const IdentificationSummary& s) {
 std::string identifiedVehicleYaml(const IdentificationSummary& s) {
   std::ostringstream h;
   h << "Identified by flemc identify from " << s.log.source << ".\n";
-  h << "Values not identified from this log are the prior vehicle's.\n";
-  h << "Standard deviations (1 sigma):\n";
-  auto line = [&](const ParameterEstimate& p) {
-    if (p.fixed) return;
-    h << "  " << p.name << " = " << num(p.value)
-      << (p.identifiable ? " +- " + num(p.std_dev) : std::string(" (not identifiable from this log)")) << "\n";
-  };
-  for (const auto& p : s.translational.uncertainty.parameters) line(p);
-  if (s.translational.motor_tau_searched) {
-    h << "  motor_time_constant_s = " << num(s.translational.theta[kMotorTau])
-      << " (1-D search of the equation error; no standard deviation without output error)\n";
+  h << "Identified and used (1 sigma):\n";
+  for (const auto& v : s.verdicts) {
+    if (!v.accepted) continue;
+    h << "  " << v.key << " = " << num(v.value)
+      << (std::isfinite(v.std_dev) ? " +- " + num(v.std_dev) : std::string(" (no standard deviation: 1-D search)"))
+      << "\n";
   }
-  if (s.has_rotational) {
-    for (const auto& p : s.rotational.uncertainty.parameters) line(p);
+  bool rejected = false;
+  for (const auto& v : s.verdicts) rejected = rejected || !v.accepted;
+  if (rejected) {
+    h << "Identified but not used:\n";
+    for (const auto& v : s.verdicts) {
+      if (!v.accepted) h << "  " << v.key << " = " << num(v.value) << ": " << v.reason << "\n";
+    }
   }
-  if (s.has_motor_lag) {
-    for (const auto& p : s.motor_lag.uncertainty.parameters) line(p);
+  static constexpr std::string_view kFromPrior = "From the prior vehicle (not identified from this log):";
+  h << kFromPrior;
+  std::size_t column = kFromPrior.size();
+  for (const auto& k : s.from_prior) {
+    if (column > 0 && column + k.size() > kCommentWidth) {
+      h << "\n ";
+      column = 0;
+    }
+    h << " " << k;
+    column += k.size() + 1;
   }
+  h << "\n";
   if (s.log.data.rotor_input_kind != RotorInputKind::kRotorSpeed) {
     h << "The log has motor commands, not rotor speeds: thrust_coefficient is the prior's; the\n"
          "identified command -> thrust map is in identification.yaml.\n";
@@ -516,7 +612,7 @@ std::string identifiedVehicleYaml(const IdentificationSummary& s) {
 
 void writeIdentificationOutputs(const IdentificationSummary& s, const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
-  writeFileAtomically(dir / "vehicle.yaml", identifiedVehicleYaml(s));
+  if (s.accepted()) writeFileAtomically(dir / "vehicle.yaml", identifiedVehicleYaml(s));
   writeFileAtomically(dir / "identification.yaml", identificationYaml(s));
   writeCsvTable(dir / "residuals.csv", s.residual_names, s.residual_columns);
 }

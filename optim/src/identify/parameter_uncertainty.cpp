@@ -192,6 +192,7 @@ UncertaintySummary analyseUncertainty(ceres::Problem& problem, double* block,
       out.warnings.push_back(s.str());
       for (int i : {ia, ib}) {
         auto& p = out.parameters[static_cast<std::size_t>(i)];
+        if (p.identifiable) p.correlated = true;
         p.identifiable = false;
         if (p.note.empty()) p.note = s.str();
       }
@@ -199,8 +200,9 @@ UncertaintySummary analyseUncertainty(ceres::Problem& problem, double* block,
   }
   for (int j = 0; j < nf; ++j) {
     if (unexcited[static_cast<std::size_t>(j)]) {
-      out.parameters[static_cast<std::size_t>(free_index[static_cast<std::size_t>(j)])]
-          .identifiable = false;
+      auto& p = out.parameters[static_cast<std::size_t>(free_index[static_cast<std::size_t>(j)])];
+      p.identifiable = false;
+      p.correlated = false;
     }
   }
   return out;

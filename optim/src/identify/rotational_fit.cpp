@@ -208,7 +208,9 @@ RotationalFitResult fitRotational(const IdentificationData& data, const Translat
   th = {prior.inertia_kgm2(0, 0) * mass_kg / prior.mass_kg, prior.inertia_kgm2(1, 1) * mass_kg / prior.mass_kg,
         prior.inertia_kgm2(2, 2) * mass_kg / prior.mass_kg,
         prior.drag_torque_coefficient / prior.thrust_coefficient};
-  if (data.rotor_input_kind == RotorInputKind::kRotorSpeed && thrust.thrustCoefficientPerMass() > 0.0) {
+  if (o.prior_moment_constant_m) {
+    th[kMomentConstant] = *o.prior_moment_constant_m;
+  } else if (data.rotor_input_kind == RotorInputKind::kRotorSpeed && thrust.thrustCoefficientPerMass() > 0.0) {
     // Yaw torque is the prior's k_m Omega^2: kappa relative to the identified k_f.
     th[kMomentConstant] = prior.drag_torque_coefficient / (thrust.thrustCoefficientPerMass() * mass_kg);
   }

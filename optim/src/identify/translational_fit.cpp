@@ -594,6 +594,7 @@ TranslationalFitResult fitTranslational(const IdentificationData& data,
   for (int i : at_bound) {
     auto& p = res.uncertainty.parameters[static_cast<std::size_t>(i)];
     p.identifiable = false;
+    p.correlated = false;
     p.note = "at its bound: not an estimate";
   }
   return res;

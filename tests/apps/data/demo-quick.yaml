@@ -49,3 +49,7 @@ identify:
   motor_lag: true
   rotational: true
   validation: {mode: fraction, fit_fraction: 0.7, open_loop_horizon: 0.5}
+  # So short a flight (3.3 s) excites the thrust, not the horizontal drag: the horizontal
+  # held-out fit would be no better than hovering, and identify would refuse the result.
+  residual_axes: z
+  min_airborne: 3.0  # the 5 s default would refuse the flight outright

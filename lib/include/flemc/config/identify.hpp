@@ -159,6 +159,9 @@ struct IdentifyConfig {
   bool fit_drag_torque = false;
   bool gyro_bias = true;
   double angular_acceleration_noise_radps2 = 1.0;
+  /// Refusal thresholds (flemc::LogRequirements documents the defaults).
+  double min_airborne_s = 5.0;
+  double min_input_rate_hz = 5.0;
   ValidationConfig validation;
 
   template <class V>
@@ -197,6 +200,11 @@ struct IdentifyConfig {
     v.field("gyro_bias", gyro_bias, "fit a gyro bias from attitude increments");
     v.field("angular_acceleration_noise", angular_acceleration_noise_radps2,
             "angular-acceleration residual scale [rad/s^2]", Positive{});
+    v.field("min_airborne", min_airborne_s,
+            "refuse a log with less airborne time than this [s] (0 = no check)", NonNegative{});
+    v.field("min_input_rate", min_input_rate_hz,
+            "refuse a log whose rotor inputs update slower than this [Hz] (0 = no check)",
+            NonNegative{});
     v.field("validation", validation, "fit on one part, validate on another");
   }
   template <class C>

@@ -126,6 +126,9 @@ void validateVehicle(const Vehicle& vehicle, const std::string& path = "vehicle"
 
 /// Reads a vehicle file (the keys of a vehicle section at top level; may use `preset:`).
 Vehicle loadVehicleFile(const std::filesystem::path& file, const ConfigLoadOptions& options = {});
+/// The same for vehicle-file text held in memory (`name` stands for the file in messages): the
+/// reader and the rules `flemc config --check` applies. Throws ConfigError.
+Vehicle readVehicleText(std::string_view text, const std::string& name);
 /// The YAML text of a vehicle file for `vehicle` (readable by loadVehicleFile and as a section).
 std::string vehicleToYaml(const Vehicle& vehicle, std::string_view header = {});
 

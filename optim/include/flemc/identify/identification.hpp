@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "flemc/config/identify.hpp"
+#include "flemc/identify/acceptance.hpp"
 #include "flemc/identify/column_map.hpp"
 #include "flemc/identify/disturbance_model.hpp"
 #include "flemc/identify/identification_data.hpp"
@@ -53,7 +54,14 @@ struct IdentificationSummary {
   RotationalFitResult rotational;
   ValidationMetrics validation;
   std::vector<DisturbanceChannelModel> disturbance;
-  Vehicle vehicle;  ///< the prior with every identified value replaced
+  LogRates rates;   ///< airborne time, log and rotor-input rates of the fit log
+  Vehicle vehicle;  ///< the prior with every accepted identified value replaced
+  std::vector<ParameterVerdict> verdicts;  ///< every identified vehicle value, accepted or not
+  std::vector<std::string> from_prior;     ///< vehicle keys that hold the prior's value
+  /// Why no vehicle.yaml is written (held-out fit worse than the hover baseline, no held-out
+  /// samples, a vehicle the vehicle rules reject); empty when the result is accepted.
+  std::vector<std::string> refusals;
+  bool accepted() const { return refusals.empty(); }
   std::vector<std::string> warnings;
   double wall_time_s = 0.0;
   std::vector<std::string> residual_names;
@@ -69,15 +77,19 @@ inline constexpr std::array<std::string_view, 6> kIdentificationStages{
 using IdentificationProgress = std::function<void(std::string_view stage, std::size_t index)>;
 
 /// Runs the pipeline. `base_dir` resolves relative log paths (the config file's folder).
+/// Throws IdentificationRefused up front for a log short of identify.min_airborne or
+/// identify.min_input_rate; a fit whose result is refused returns with `refusals` filled.
 IdentificationSummary runIdentification(const IdentifyConfig& config, const Vehicle& prior,
                                         const std::filesystem::path& base_dir,
                                         const IdentificationProgress& progress = {});
 
 /// identification.yaml text: parameters, standard deviations, warnings, metrics, Ceres summary.
 std::string identificationYaml(const IdentificationSummary& summary);
-/// vehicle.yaml text (the vehicle schema) with the standard deviations in a comment block.
+/// vehicle.yaml text (the vehicle schema) with the standard deviations, the rejected values
+/// and the keys taken from the prior in a comment block.
 std::string identifiedVehicleYaml(const IdentificationSummary& summary);
-/// Writes the three files into `dir` (created if missing), each through a temporary file.
+/// Writes identification.yaml and residuals.csv into `dir` (created if missing), and
+/// vehicle.yaml when the result is accepted, each through a temporary file.
 void writeIdentificationOutputs(const IdentificationSummary& summary,
                                 const std::filesystem::path& dir);
 

@@ -35,6 +35,9 @@ struct ParameterEstimate {
   double std_dev = 0.0;    ///< NaN when not identifiable
   bool fixed = false;      ///< held constant (not fitted)
   bool identifiable = true;
+  /// Not identifiable only because it is highly correlated with another parameter: its
+  /// marginal standard deviation (which carries the correlation) still bounds it.
+  bool correlated = false;
   std::string note;        ///< why it is not identifiable, when it is not
 };
 

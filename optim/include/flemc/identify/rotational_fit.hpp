@@ -28,7 +28,12 @@ namespace flemc {
 enum RotationParam : int { kInertiaX = 0, kInertiaY, kInertiaZ, kMomentConstant, kNumRotationParams };
 
 struct RotationalFitOptions {
-  bool fit_moment_constant = false;  ///< else kappa is held at the prior vehicle's k_m / k_f
+  /// Fit kappa = k_m / k_f; else it is held at prior_moment_constant_m, or without that at the
+  /// prior's absolute k_m over the identified k_f.
+  bool fit_moment_constant = false;
+  /// The prior's kappa when the prior gave the ratio (`moment_constant`) [m]: then the prior's
+  /// k_f error does not land in J_zz through an absolute k_m held fixed.
+  std::optional<double> prior_moment_constant_m;
   bool fit_inertia_z = true;
   bool gyro_bias = true;
   double angular_acceleration_noise_radps2 = 1.0;  ///< residual scale [rad/s^2]
