@@ -2,6 +2,7 @@
 // by the config's `identify.log`; writes DIR/vehicle.yaml, DIR/identification.yaml and
 // DIR/residuals.csv.
 // The logic is flemc::runIdentification() in optim/; this file parses options and prints.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -35,7 +36,10 @@ void printSummary(const IdentificationSummary& s, const std::string& dir) {
               s.validation_samples, s.wall_time_s);
   for (const auto& p : s.translational.uncertainty.parameters) {
     if (p.fixed) continue;
-    if (p.identifiable) {
+    if (p.identifiable && std::isfinite(p.std_dev_hac)) {
+      std::printf("  %-28s %12.6g +- %.3g (correlated residuals: %.3g)\n", p.name.c_str(), p.value, p.std_dev,
+                  p.std_dev_hac);
+    } else if (p.identifiable) {
       std::printf("  %-28s %12.6g +- %.3g\n", p.name.c_str(), p.value, p.std_dev);
     } else {
       std::printf("  %-28s %12.6g (not identifiable from this log)\n", p.name.c_str(), p.value);
@@ -44,8 +48,8 @@ void printSummary(const IdentificationSummary& s, const std::string& dir) {
   if (s.has_rotational) {
     for (const auto& p : s.rotational.uncertainty.parameters) {
       if (p.fixed) continue;
-      std::printf("  %-28s %12.6g +- %.3g%s\n", p.name.c_str(), p.value, p.std_dev,
-                  p.identifiable ? "" : " (not identifiable)");
+      std::printf("  %-28s %12.6g +- %.3g (correlated residuals: %.3g)%s\n", p.name.c_str(), p.value,
+                  p.std_dev, p.std_dev_hac, p.identifiable ? "" : " (not identifiable)");
     }
   }
   const char* ax = "xyz";

@@ -74,6 +74,15 @@ TEST(LogRates, ShortOrSlowLogIsRefusedWithItsNumbers) {
   EXPECT_NO_THROW(requireAdequateLog(inputLog(6.0, 200.0, 100.0, false), req, "ok.csv"));
 }
 
+/// A free, identifiable estimate.
+ParameterEstimate estimate(const std::string& name, double value, double std_dev) {
+  ParameterEstimate p;
+  p.name = name;
+  p.value = value;
+  p.std_dev = std_dev;
+  return p;
+}
+
 /// A translational result with every parameter free and identifiable at `theta` (input scale 1).
 TranslationalFitResult translational(double c2, double drag) {
   TranslationalFitResult t;
@@ -94,7 +103,7 @@ TranslationalFitResult translational(double c2, double drag) {
     const auto i = static_cast<std::size_t>(kDragX + a);
     t.theta[i] = drag;
     t.fitted[i] = true;
-    t.uncertainty.parameters[i] = {"drag", drag, 0.01 * drag, false, true, false, {}};
+    t.uncertainty.parameters[i] = estimate("drag", drag, 0.01 * drag);
   }
   return t;
 }
@@ -105,7 +114,7 @@ RotationalFitResult rotational(const Vec3& J) {
   r.uncertainty.parameters.resize(kNumRotationParams);
   for (int a = 0; a < 3; ++a) {
     r.theta[static_cast<std::size_t>(a)] = J[a];
-    r.uncertainty.parameters[static_cast<std::size_t>(a)] = {"J", J[a], 0.01 * J[a], false, true, false, {}};
+    r.uncertainty.parameters[static_cast<std::size_t>(a)] = estimate("J", J[a], 0.01 * J[a]);
   }
   r.uncertainty.parameters[kMomentConstant].fixed = true;
   return r;
@@ -159,7 +168,7 @@ TEST(AssembleVehicle, LagAtItsBoundOrUnresolvedIsNotWritten) {
   TranslationalFitResult t = translational(prior.thrust_coefficient / prior.mass_kg, 0.25);
   t.fitted[kMotorTau] = true;
   t.theta[kMotorTau] = 0.2;  // the search's upper bound
-  t.uncertainty.parameters[kMotorTau] = {"tau", 0.2, 0.001, false, true, false, {}};
+  t.uncertainty.parameters[kMotorTau] = estimate("tau", 0.2, 0.001);
   IdentifiedParameters in;
   in.prior = &prior;
   in.mass_kg = prior.mass_kg;

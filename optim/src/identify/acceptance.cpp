@@ -48,7 +48,7 @@ double medianAirborneStep(const IdentificationData& d) {
 ParameterVerdict judge(const std::string& key, double value, double std_dev, bool identifiable,
                        const std::string& note, double lower, double upper, bool bounds_are_fit_bounds,
                        const AcceptanceOptions& o) {
-  ParameterVerdict v{key, value, std_dev, false, {}};
+  ParameterVerdict v{key, value, std_dev, std_dev, false, {}};
   if (!std::isfinite(value)) {
     v.reason = "not finite";
   } else if (!identifiable) {
@@ -72,7 +72,9 @@ ParameterVerdict judgeEstimate(const std::string& key, const ParameterEstimate& 
   // A value correlated with another keeps a meaningful marginal standard deviation: it is
   // judged on that, not refused for the correlation alone.
   const bool usable = p.identifiable || (p.correlated && std::isfinite(p.std_dev));
-  return judge(key, p.value * scale, p.std_dev * scale, usable, p.note, lower, upper, fit_bounds, o);
+  ParameterVerdict v = judge(key, p.value * scale, p.honestStdDev() * scale, usable, p.note, lower, upper, fit_bounds, o);
+  v.std_dev_naive = p.std_dev * scale;
+  return v;
 }
 
 /// The principal-moment triangle J_i <= J_j + J_k of a diagonal inertia, and positivity.
@@ -234,7 +236,7 @@ AssembledVehicle assembleVehicle(const IdentifiedParameters& in, const Acceptanc
     const ParameterEstimate& p = t.uncertainty.parameters[kMotorTau];
     // The searched lag has no standard deviation (no output error): judged on its bounds.
     ParameterVerdict verdict = judge("motor_time_constant", t.theta[kMotorTau],
-                                     t.motor_tau_searched ? kNaN : p.std_dev,
+                                     t.motor_tau_searched ? kNaN : p.honestStdDev(),
                                      t.motor_tau_searched || p.identifiable, p.note,
                                      in.motor_tau_min_s, in.motor_tau_max_s, true, o);
     lagResolved(verdict);

@@ -128,6 +128,7 @@ void writeParameters(std::ostringstream& y, const UncertaintySummary& u, const s
       continue;
     }
     y << ", std_dev: " << (p.identifiable ? num(p.std_dev) : std::string("null"));
+    if (std::isfinite(p.std_dev_hac)) y << ", std_dev_correlated: " << num(p.std_dev_hac);
     if (!p.identifiable) y << ", identifiable: false";
     y << "}\n";
   }
@@ -495,7 +496,8 @@ std::string identificationYaml(const IdentificationSummary& s) {
   y << "  vehicle:  # every identified vehicle value: used, or rejected (the prior's kept) and why\n";
   for (const auto& v : s.verdicts) {
     y << "    " << v.key << ": {value: " << num(v.value) << ", std_dev: "
-      << (std::isfinite(v.std_dev) ? num(v.std_dev) : std::string("null")) << ", accepted: "
+      << (std::isfinite(v.std_dev) ? num(v.std_dev) : std::string("null")) << ", std_dev_naive: "
+      << (std::isfinite(v.std_dev_naive) ? num(v.std_dev_naive) : std::string("null")) << ", accepted: "
       << (v.accepted ? "true" : "false");
     if (!v.accepted) y << ", reason: " << quoted(v.reason);
     y << "}\n";
@@ -518,6 +520,8 @@ std::string identificationYaml(const IdentificationSummary& s) {
       << "  # 1-D search of the equation error (no std_dev without output error)\n";
   }
   y << "  residual_variance_factor: " << num(t.uncertainty.residual_variance_factor) << "\n";
+  y << "  correlated_residuals_bandwidth_blocks: " << t.uncertainty.hac_bandwidth_blocks
+    << "  # Newey-West lag window of std_dev_correlated\n";
   y << "  windows: " << t.windows << "\n  output_error: " << (t.output_error_used ? "true" : "false") << "\n";
   y << "  converged: " << (t.converged ? "true" : "false") << "\n";
   y << "  ceres: " << quoted(t.ceres_report) << "\n";
@@ -576,11 +580,12 @@ std::string identificationYaml(const IdentificationSummary& s) {
 std::string identifiedVehicleYaml(const IdentificationSummary& s) {
   std::ostringstream h;
   h << "Identified by flemc identify from " << s.log.source << ".\n";
-  h << "Identified and used (1 sigma):\n";
+  h << "Identified and used (1 sigma, robust to correlated residuals; naive sigma in brackets):\n";
   for (const auto& v : s.verdicts) {
     if (!v.accepted) continue;
     h << "  " << v.key << " = " << num(v.value)
-      << (std::isfinite(v.std_dev) ? " +- " + num(v.std_dev) : std::string(" (no standard deviation: 1-D search)"))
+      << (std::isfinite(v.std_dev) ? " +- " + figure(v.std_dev) + " (" + figure(v.std_dev_naive) + ")"
+                                   : std::string(" (no standard deviation: 1-D search)"))
       << "\n";
   }
   bool rejected = false;

@@ -27,9 +27,54 @@ Eigen::MatrixXd normalMatrix(const ceres::CRSMatrix& J) {
   return H;
 }
 
+/// Andrews' (1991) plug-in constant of the Bartlett kernel's bandwidth, 1.1447 (alpha N)^(1/3).
+constexpr double kBartlettBandwidthConstant = 1.1447;
+
+/// Newey-West covariance H^+ S H^+ of all columns, with S the Bartlett-weighted sum of the
+/// autocovariances of the per-block scores g_b = J_b^T r_b up to `bandwidth` blocks; the
+/// bandwidth from Andrews' AR(1) plug-in on the scores of the first `nf` columns.
+Eigen::MatrixXd neweyWestCovariance(const ceres::CRSMatrix& J, const std::vector<double>& r,
+                                    const std::vector<int>& block_rows, const Eigen::MatrixXd& H,
+                                    int nf, double max_rho, int& bandwidth) {
+  const int nb = static_cast<int>(block_rows.size()) - 1;
+  const int p = J.num_cols;
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(p, nb);
+  for (int b = 0; b < nb; ++b) {
+    for (int row = block_rows[static_cast<std::size_t>(b)]; row < block_rows[static_cast<std::size_t>(b) + 1]; ++row) {
+      for (int k = J.rows[row]; k < J.rows[row + 1]; ++k) g(J.cols[k], b) += J.values[k] * r[static_cast<std::size_t>(row)];
+    }
+  }
+  // AR(1) per score component of the target block -> alpha -> bandwidth.
+  double num = 0.0, den = 0.0;
+  for (int a = 0; a < nf; ++a) {
+    double c0 = 0.0, c1 = 0.0;
+    for (int b = 0; b < nb; ++b) c0 += g(a, b) * g(a, b);
+    for (int b = 1; b < nb; ++b) c1 += g(a, b) * g(a, b - 1);
+    if (!(c0 > 0.0)) continue;
+    const double rho = std::clamp(c1 / c0, -max_rho, max_rho);
+    const double s2 = (1.0 - rho * rho) * c0 / nb;  // innovation variance
+    num += 4.0 * rho * rho * s2 * s2 / (std::pow(1.0 - rho, 6) * std::pow(1.0 + rho, 2));
+    den += s2 * s2 / std::pow(1.0 - rho, 4);
+  }
+  const double alpha = den > 0.0 ? num / den : 0.0;
+  bandwidth = std::clamp(static_cast<int>(std::ceil(kBartlettBandwidthConstant * std::cbrt(alpha * nb))), 0,
+                         std::max(0, nb - 1));
+  Eigen::MatrixXd S = g * g.transpose();
+  for (int l = 1; l <= bandwidth; ++l) {
+    const double w = 1.0 - static_cast<double>(l) / (bandwidth + 1.0);
+    const Eigen::MatrixXd G = g.rightCols(nb - l) * g.leftCols(nb - l).transpose();
+    S += w * (G + G.transpose());
+  }
+  const Eigen::MatrixXd Hi = H.completeOrthogonalDecomposition().pseudoInverse();
+  return Hi * S * Hi;
+}
+
 }  // namespace
 
 void UncertaintyOptions::validate() const {
+  if (!(max_score_autocorrelation > 0.0 && max_score_autocorrelation < 1.0)) {
+    throw std::invalid_argument("uncertainty: max_score_autocorrelation must be in (0, 1)");
+  }
   if (!(null_eigenvalue_ratio > 0.0 && null_eigenvalue_ratio < 1.0)) {
     throw std::invalid_argument("uncertainty: null_eigenvalue_ratio must be in (0, 1)");
   }
@@ -78,9 +123,11 @@ UncertaintySummary analyseUncertainty(ceres::Problem& problem, double* block,
   std::stable_partition(blocks.begin(), blocks.end(), [&](double* b) { return b == block; });
   ceres::Problem::EvaluateOptions eval;
   eval.parameter_blocks = blocks;
+  problem.GetResidualBlocks(&eval.residual_blocks);  // in the order added: time order
   double cost = 0.0;
   ceres::CRSMatrix J;
-  problem.Evaluate(eval, &cost, nullptr, nullptr, &J);
+  std::vector<double> residuals;
+  problem.Evaluate(eval, &cost, &residuals, nullptr, &J);
   const int dof = std::max(1, J.num_rows - J.num_cols);
   out.residual_variance_factor =
       options.scale_by_residual_variance ? 2.0 * cost / static_cast<double>(dof) : 1.0;
@@ -93,6 +140,16 @@ UncertaintySummary analyseUncertainty(ceres::Problem& problem, double* block,
     const Eigen::MatrixXd Hn = H.bottomRightCorner(nn, nn);
     const Eigen::MatrixXd Hc = H.topRightCorner(nf, nn);
     H_theta -= Hc * Hn.completeOrthogonalDecomposition().pseudoInverse() * Hc.transpose();
+  }
+
+  Eigen::MatrixXd C_hac;
+  if (options.correlated_residuals && J.num_cols > 0) {
+    std::vector<int> block_rows{0};
+    for (const auto id : eval.residual_blocks) {
+      block_rows.push_back(block_rows.back() + problem.GetCostFunctionForResidualBlock(id)->num_residuals());
+    }
+    C_hac = neweyWestCovariance(J, residuals, block_rows, H, nf, options.max_score_autocorrelation,
+                                out.hac_bandwidth_blocks);
   }
 
   // Rank deficiency in correlation form (units removed).
@@ -169,8 +226,14 @@ UncertaintySummary analyseUncertainty(ceres::Problem& problem, double* block,
   }
   C *= out.residual_variance_factor;
   for (int a = 0; a < nk; ++a) {
-    out.parameters[static_cast<std::size_t>(kept_layout[static_cast<std::size_t>(a)])].std_dev =
-        std::sqrt(std::max(C(a, a), 0.0));
+    const int i = kept_layout[static_cast<std::size_t>(a)];
+    auto& p = out.parameters[static_cast<std::size_t>(i)];
+    p.std_dev = std::sqrt(std::max(C(a, a), 0.0));
+    if (C_hac.size() > 0) {
+      // The target block's tangent column of layout entry i (free entries in layout order).
+      const auto column = std::find(free_index.begin(), free_index.end(), i) - free_index.begin();
+      p.std_dev_hac = std::sqrt(std::max(C_hac(column, column), 0.0));
+    }
   }
   for (int a = 0; a < nk; ++a) {
     for (int b = 0; b < nk; ++b) {

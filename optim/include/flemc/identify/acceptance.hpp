@@ -72,7 +72,10 @@ struct AcceptanceOptions {
 struct ParameterVerdict {
   std::string key;      ///< vehicle key, e.g. thrust_coefficient, inertia_zz, rotor_drag_x
   double value = 0.0;   ///< identified value, in the vehicle key's unit
-  double std_dev = 0.0; ///< its standard deviation (NaN when none)
+  /// Its standard deviation (NaN when none): the larger of the naive one and the one robust
+  /// to correlated residuals.
+  double std_dev = 0.0;
+  double std_dev_naive = 0.0;  ///< assuming independent residuals (NaN when none)
   bool accepted = false;
   std::string reason;   ///< why it was rejected (empty when accepted)
 };

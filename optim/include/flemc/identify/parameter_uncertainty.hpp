@@ -3,6 +3,9 @@
 // log does not excite (a near-null direction of the information matrix, or |correlation| above a
 // limit) is named instead of being given a standard deviation that means nothing.
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -25,6 +28,15 @@ struct UncertaintyOptions {
   /// Scale the covariance by the fitted residual variance (chi^2 / dof) when the assumed noise
   /// levels may be wrong (foreign logs). Off when the noise is known (Monte-Carlo tests).
   bool scale_by_residual_variance = true;
+  /// Also estimate a covariance robust to residuals correlated in time (Newey-West sandwich
+  /// over the residual blocks in the order they were added, which every fit adds in time
+  /// order). The naive covariance assumes independent residuals and under-covers when model
+  /// errors are coloured (turbulence, unmodelled dynamics, a log slower than the model).
+  bool correlated_residuals = true;
+  /// AR(1) coefficient of the scores above which the bandwidth plug-in is evaluated at this
+  /// value [-]: at rho -> 1 Andrews' formula diverges; 0.98 gives a bandwidth of about
+  /// 1.1 (1e4 N)^(1/3) blocks, a sizeable share of any log.
+  double max_score_autocorrelation = 0.98;
   void validate() const;
 };
 
@@ -33,6 +45,12 @@ struct ParameterEstimate {
   std::string name;
   double value = 0.0;
   double std_dev = 0.0;    ///< NaN when not identifiable
+  /// Standard deviation robust to correlated residuals (Newey-West); NaN when not computed.
+  double std_dev_hac = std::numeric_limits<double>::quiet_NaN();
+  /// The larger of the two: what the result is judged and reported by.
+  double honestStdDev() const {
+    return std::isfinite(std_dev_hac) ? std::max(std_dev, std_dev_hac) : std_dev;
+  }
   bool fixed = false;      ///< held constant (not fitted)
   bool identifiable = true;
   /// Not identifiable only because it is highly correlated with another parameter: its
@@ -46,6 +64,7 @@ struct UncertaintySummary {
   Eigen::MatrixXd correlation;                ///< over all parameters (0 rows/cols for fixed)
   std::vector<std::string> warnings;          ///< correlation and rank-deficiency findings
   double residual_variance_factor = 1.0;      ///< chi^2 / dof applied (1 when not scaled)
+  int hac_bandwidth_blocks = 0;               ///< Newey-West lag window (0: not computed)
   bool covariance_ok = false;                 ///< ceres::Covariance succeeded
   const ParameterEstimate* find(const std::string& name) const;
 };
