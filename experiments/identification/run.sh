@@ -31,5 +31,17 @@ for log in iris crazyflie; do
   "$flemc" identify "$root/data/configs/identify-$log.yaml" -o "$out/identify-$log" --plot
 done
 
+# Real PX4 logs: identify refuses each (exit 1) with its airborne time and rates.
+px4_logs=("$root/data/logs/cubeorange-mc-hop.ulg" "$root/data/logs/f450-hop.ulg")
+sitl="${FLEMC_SITL_LOG:-/work/shared/flight-logs/px4/sitl-x500-events.ulg}"  # 1.5 MB, not in the repository
+[ -f "$sitl" ] && px4_logs+=("$sitl")
+for log in "${px4_logs[@]}"; do
+  echo; echo "== real PX4 log (expected: refused): $log"
+  printf 'vehicle: iris\nidentify: {log: "%s"}\n' "$log" > "$out/px4.yaml"
+  status=0
+  "$flemc" identify "$out/px4.yaml" -o "$out/identify-px4" || status=$?
+  echo "exit $status"
+done
+
 echo; echo "== synthetic 60 s at 200 Hz: accuracy, sigma, time; accuracy vs noise and log length"
 FLEMC_BENCH_VERBOSE=1 "$bench" --benchmark_counters_tabular=true
