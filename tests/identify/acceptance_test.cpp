@@ -264,5 +264,21 @@ TEST(MomentConstant, PriorAbsoluteDragTorqueIsKept) {
   EXPECT_EQ(s.vehicle.drag_torque_coefficient, c.prior.drag_torque_coefficient);
 }
 
+TEST(IdentificationResult, AVehicleTheVehicleRulesRejectIsNotWritten) {
+  // A prior built in code (not read through the config reader) whose rotors cannot lift it:
+  // whatever the fit finds, the assembled vehicle breaks the rules `flemc config --check`
+  // applies, so the result is refused and no vehicle.yaml is written.
+  RatioCase c("rules");
+  c.prior.rotor_speed_max_rad_s = 0.5 * c.prior.hoverRotorSpeed();
+  const IdentificationSummary s = runIdentification(c.config, c.prior, c.dir);
+  ASSERT_FALSE(s.accepted());
+  bool named = false;
+  for (const auto& r : s.refusals) named = named || r.find("flemc config --check") != std::string::npos;
+  EXPECT_TRUE(named);
+  writeIdentificationOutputs(s, c.dir / "out");
+  EXPECT_FALSE(std::filesystem::exists(c.dir / "out" / "vehicle.yaml"));
+  EXPECT_TRUE(std::filesystem::exists(c.dir / "out" / "identification.yaml"));
+}
+
 }  // namespace
 }  // namespace flemc
