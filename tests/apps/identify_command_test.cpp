@@ -289,6 +289,12 @@ TEST_P(IdentifyPx4Log, IsRefusedWithAClearMessage) {
   EXPECT_NE(err.find("s airborne"), std::string::npos) << err;
   EXPECT_NE(err.find("Hz"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(dir_ / "out" / "vehicle.yaml"));
+  // With the up-front checks off the fit runs, and the held-out check refuses its result.
+  EXPECT_EQ(run("vehicle: iris\nidentify: {log: '" + log + "', min_airborne: 0, min_input_rate: 0}\n", err), 1)
+      << err;
+  EXPECT_NE(err.find("no better than the hover baseline"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "vehicle.yaml"));
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "identification.yaml"));
 }
 
 INSTANTIATE_TEST_SUITE_P(RealLogs, IdentifyPx4Log,
