@@ -239,6 +239,7 @@ AssembledVehicle assembleVehicle(const IdentifiedParameters& in, const Acceptanc
                                      t.motor_tau_searched ? kNaN : p.honestStdDev(),
                                      t.motor_tau_searched || p.identifiable, p.note,
                                      in.motor_tau_min_s, in.motor_tau_max_s, true, o);
+    verdict.std_dev_naive = t.motor_tau_searched ? kNaN : p.std_dev;
     lagResolved(verdict);
     if (keep(verdict)) {
       v.motor_time_constant_up_s = t.theta[kMotorTau];
