@@ -25,6 +25,28 @@ struct LineResidual {
   }
 };
 
+/// Least-squares line y = offset + slope x through the samples, and its uncertainty analysis.
+struct LineFit {
+  std::array<double, 2> theta{0.0, 0.0};  ///< offset, slope
+  UncertaintySummary uncertainty;
+};
+
+LineFit fitLine(const std::vector<double>& x, const std::vector<double>& y) {
+  LineFit fit;
+  ceres::Problem problem;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<LineResidual, 1, 2>(new LineResidual{x[i], y[i]}), nullptr,
+        fit.theta.data());
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  fit.uncertainty = analyseUncertainty(problem, fit.theta.data(), {"offset", "slope"}, {false, false}, {});
+  return fit;
+}
+
 constexpr int kTrials = 200;
 constexpr int kSamples = 2000;
 constexpr double kNoiseCorrelation = 0.95;  // AR(1) coefficient per sample: ~20-sample memory
@@ -48,22 +70,12 @@ TEST(ParameterUncertainty, CorrelatedResidualsAreCoveredByTheRobustSigma) {
       e = kNoiseCorrelation * e + std::sqrt(1.0 - kNoiseCorrelation * kNoiseCorrelation) * unit(rng);
       y[static_cast<std::size_t>(i)] = 0.5 + kTrueSlope * x[static_cast<std::size_t>(i)] + 0.1 * e;
     }
-    std::array<double, 2> theta{0.0, 0.0};
-    ceres::Problem problem;
-    for (int i = 0; i < kSamples; ++i) {
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LineResidual, 1, 2>(
-                                   new LineResidual{x[static_cast<std::size_t>(i)], y[static_cast<std::size_t>(i)]}),
-                               nullptr, theta.data());
-    }
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::DENSE_QR;
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-    const UncertaintySummary u = analyseUncertainty(problem, theta.data(), {"offset", "slope"}, {false, false}, {});
+    const LineFit fit = fitLine(x, y);
+    const UncertaintySummary& u = fit.uncertainty;
     const ParameterEstimate& slope = u.parameters[1];
     ASSERT_TRUE(std::isfinite(slope.std_dev_hac));
     EXPECT_GT(u.hac_bandwidth_blocks, 0);
-    const double error = std::abs(theta[1] - kTrueSlope);
+    const double error = std::abs(fit.theta[1] - kTrueSlope);
     naive_covered += error <= 2.0 * slope.std_dev;
     robust_covered += error <= 2.0 * slope.honestStdDev();
   }
@@ -79,20 +91,12 @@ TEST(ParameterUncertainty, IndependentResidualsKeepTheNaiveSigma) {
   // White noise: the robust sigma agrees with the naive one (within the estimator's spread).
   std::mt19937 rng(3);
   std::normal_distribution<double> unit(0.0, 1.0);
-  std::array<double, 2> theta{0.0, 0.0};
-  ceres::Problem problem;
-  std::vector<LineResidual> rows;
+  std::vector<double> x(kSamples), y(kSamples);
   for (int i = 0; i < kSamples; ++i) {
-    const double x = std::sin(0.01 * i);
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LineResidual, 1, 2>(
-                                 new LineResidual{x, 0.5 + kTrueSlope * x + 0.1 * unit(rng)}),
-                             nullptr, theta.data());
+    x[static_cast<std::size_t>(i)] = std::sin(0.01 * i);
+    y[static_cast<std::size_t>(i)] = 0.5 + kTrueSlope * x[static_cast<std::size_t>(i)] + 0.1 * unit(rng);
   }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  const UncertaintySummary u = analyseUncertainty(problem, theta.data(), {"offset", "slope"}, {false, false}, {});
+  const UncertaintySummary u = fitLine(x, y).uncertainty;
   // A Bartlett estimate of a white score's variance is within ~20 % at 2000 samples.
   constexpr double kWhiteAgreement = 0.2;
   EXPECT_NEAR(u.parameters[1].std_dev_hac / u.parameters[1].std_dev, 1.0, kWhiteAgreement);

@@ -164,15 +164,19 @@ TEST(TimeAllocation, BoundaryConditionsBeyondTheLimitsAreRejected) {
   }
 }
 
+AllocationSummary allocateOnWalk(AllocationMethod method, unsigned seed, YawMode yaw) {
+  TrajectoryBuilder builder(randomWalk(10, seed, yaw));
+  AllocationOptions o;
+  o.method = method;
+  return allocateTimes(builder, hummingbird(), limits(), o);
+}
+
 TEST(TimeAllocation, NloptEndsFeasibleOnRandomWalksForEveryYawMode) {
   // Its penalties left limits broken by up to 1e-4 relative (yaw waypoints: 1.50013 > 1.5 rad/s);
   // a plain follow_velocity estimate far from feasible made it step out of the FL domain and stop.
   for (YawMode yaw : kEveryYawMode) {
     for (unsigned seed : {1u, 2u, 3u}) {
-      TrajectoryBuilder builder(randomWalk(10, seed, yaw));
-      AllocationOptions o;
-      o.method = AllocationMethod::kNlopt;
-      const AllocationSummary s = allocateTimes(builder, hummingbird(), limits(), o);
+      const AllocationSummary s = allocateOnWalk(AllocationMethod::kNlopt, seed, yaw);
       EXPECT_EQ(s.status, AllocationStatus::kSuccess) << "seed " << seed << ": " << s.message;
       EXPECT_TRUE(s.feasibility.feasible) << s.feasibility.violations();
     }
@@ -182,10 +186,7 @@ TEST(TimeAllocation, NloptEndsFeasibleOnRandomWalksForEveryYawMode) {
 TEST(TimeAllocation, IpoptSuccessMeansTheDenseCheckHolds) {
   for (YawMode yaw : kEveryYawMode) {
     for (unsigned seed : {1u, 2u, 3u}) {
-      TrajectoryBuilder builder(randomWalk(10, seed, yaw));
-      AllocationOptions o;
-      o.method = AllocationMethod::kIpopt;
-      const AllocationSummary s = allocateTimes(builder, hummingbird(), limits(), o);
+      const AllocationSummary s = allocateOnWalk(AllocationMethod::kIpopt, seed, yaw);
       if (s.status == AllocationStatus::kSuccess) {
         EXPECT_TRUE(s.feasibility.feasible) << s.feasibility.violations();
       }
