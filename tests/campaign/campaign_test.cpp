@@ -68,6 +68,29 @@ TEST(Campaign, ARunFlownAloneIsTheSameRun) {
   EXPECT_FALSE(logs[0].rows.empty());
 }
 
+TEST(Campaign, DrawnFigureEightsAreFlownAndReproducedAlone) {
+  // Every run flies a figure-eight instead of the hover: its log moves along x, and a run flown
+  // alone is the same flight.
+  CampaignConfig c = config(6, 2);
+  c.uncertainty.figure_eight_share = 1.0;
+  c.uncertainty.figure_eight_amplitude_m = ScalarDistribution::uniform(0.5, 1.0);
+  c.uncertainty.figure_eight_period_s = ScalarDistribution::uniform(4.0, 8.0);
+  const HoverReference hover(Vec3(0.0, 0.0, 1.0), 0.0, 3.0);
+  const CampaignResult all =
+      runCampaign(c, baseScenario(), {ControllerKind::kSe3}, Vehicle{}, hover, kFactory);
+  std::vector<SimulationLog> logs;
+  const CampaignRun alone =
+      flyCampaignRun(c, baseScenario(), {ControllerKind::kSe3}, Vehicle{}, hover, kFactory, 4, &logs);
+  EXPECT_EQ(alone.flights[0].rms_position_error_m, all.runs[4].flights[0].rms_position_error_m);
+  ASSERT_EQ(logs.size(), 1u);
+  ASSERT_FALSE(logs[0].rows.empty());
+  double reach_x_m = 0.0;
+  for (const SimulationLogRow& row : logs[0].rows) reach_x_m = std::max(reach_x_m, std::abs(row[kLogPxRef]));
+  EXPECT_GT(reach_x_m, 0.25) << "the reference of a drawn figure-eight run moves";
+  const CampaignResult hovering = fly(6, 2);
+  EXPECT_NE(all.runs[4].flights[0].rms_position_error_m, hovering.runs[4].flights[0].rms_position_error_m);
+}
+
 TEST(Campaign, SummaryIsTheStatisticsOfItsRuns) {
   const CampaignResult r = fly(40, 2);
   const std::vector<CampaignControllerSummary> s = summarizeCampaign(r, 4);
@@ -89,7 +112,12 @@ TEST(Campaign, SummaryIsTheStatisticsOfItsRuns) {
   ASSERT_EQ(s[0].worst_runs.size(), 4u);
   EXPECT_TRUE(r.runs[s[0].worst_runs[0]].flights[0].diverged);
   // The initial error drives the failures: its rank correlation is the largest.
-  const int initial_error = kNumDrawnParameters - 1;
+  const auto column = [](std::string_view name) {
+    const auto& names = ScenarioDistribution::kParameterNames;
+    return static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
+  };
+  const int initial_error = column("initial_position_error_m");
+  ASSERT_LT(initial_error, kNumDrawnParameters);
   for (int p = 0; p < kNumDrawnParameters; ++p)
     EXPECT_LE(std::abs(s[0].sensitivity[p]), std::abs(s[0].sensitivity[initial_error]));
 }

@@ -4,7 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <string_view>
+
+#include "flemc/schema/error.hpp"
+#include "flemc/sim/hover_reference.hpp"
+#include "flemc/sim/scenario_reference.hpp"
 
 namespace flemc {
 namespace {
@@ -88,6 +95,81 @@ TEST(ScenarioDistribution, NothingVariesByDefault) {
   EXPECT_EQ(s.initial_error.position_W_m, Vec3::Zero());
   EXPECT_EQ(p[7], 0.0);   // no centre-of-mass direction without an offset
   EXPECT_EQ(p[11], 0.0);  // no wind direction without a wind speed
+}
+
+TEST(ScenarioDistribution, ReferenceSharesDrawTheReferenceAndLeaveTheOtherDrawsAlone) {
+  // 4000 runs: a share's binomial sigma is <= 0.8 %; 4 sigma is a 1-in-30000 false alarm.
+  constexpr int kRuns = 4000;
+  constexpr double kShareTol = 0.032;
+  ScenarioDistribution mixed = varied();
+  mixed.figure_eight_share = 0.3;
+  mixed.hover_share = 0.2;
+  mixed.figure_eight_amplitude_m = ScalarDistribution::uniform(0.5, 2.0);
+  mixed.figure_eight_period_s = ScalarDistribution::uniform(6.0, 12.0);
+  const auto column = [](std::string_view name) {
+    for (int k = 0; k < kNumDrawnParameters; ++k) {
+      if (ScenarioDistribution::kParameterNames[k] == name) return k;
+    }
+    return -1;
+  };
+  const int kind = column("reference_kind"), amplitude = column("figure_eight_amplitude_m"),
+            period = column("figure_eight_period_s");
+  ASSERT_GE(std::min({kind, amplitude, period}), 0);
+  int eights = 0, hovers = 0;
+  for (int run = 0; run < kRuns; ++run) {
+    DrawnParameters with{}, without{};
+    const Scenario s = mixed.draw(base(), 11, static_cast<std::uint64_t>(run), &with);
+    varied().draw(base(), 11, static_cast<std::uint64_t>(run), &without);
+    for (int k = 0; k < kind; ++k) ASSERT_EQ(with[k], without[k]) << ScenarioDistribution::kParameterNames[k];
+    EXPECT_EQ(static_cast<int>(with[kind]), static_cast<int>(s.reference_override.kind));
+    if (s.reference_override.kind == ReferenceKind::kFigureEight) {
+      ++eights;
+      EXPECT_EQ(s.reference_override.figure_eight_amplitude_m, with[amplitude]);
+      EXPECT_GE(with[amplitude], 0.5);
+      EXPECT_LE(with[amplitude], 2.0);
+      EXPECT_GE(with[period], 6.0);
+      EXPECT_LE(with[period], 12.0);
+    } else {
+      hovers += s.reference_override.kind == ReferenceKind::kHover ? 1 : 0;
+      EXPECT_EQ(with[amplitude], 0.0);  // no size where no figure-eight is flown
+      EXPECT_EQ(with[period], 0.0);
+    }
+  }
+  EXPECT_NEAR(eights / static_cast<double>(kRuns), 0.3, kShareTol);
+  EXPECT_NEAR(hovers / static_cast<double>(kRuns), 0.2, kShareTol);
+}
+
+TEST(ScenarioDistribution, ReferenceSharesAboveOneAreRejectedByName) {
+  ScenarioDistribution d;
+  d.figure_eight_share = 0.7;
+  d.hover_share = 0.4;
+  try {
+    d.check(CheckContext("campaign.uncertainty", nullptr));
+    ADD_FAILURE() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("hover_share"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ScenarioReference, ReplacementsStartWhereTheReferenceStartsAndLastAsLong) {
+  const HoverReference configured(Vec3(1.0, 2.0, 1.5), 0.4, 12.0);
+  Scenario s;
+  EXPECT_EQ(&ScenarioReference(s, configured).get(), &configured);
+  s.reference_override.kind = ReferenceKind::kFigureEight;
+  s.reference_override.figure_eight_amplitude_m = 1.5;
+  s.reference_override.figure_eight_period_s = 8.0;
+  const ScenarioReference eight(s, configured);
+  const FlatOutputs start = eight.get().sample(0.0);
+  EXPECT_EQ(start.r_W, configured.sample(0.0).r_W);
+  EXPECT_EQ(start.psi, 0.4);
+  EXPECT_EQ(eight.get().duration_s(), 12.0);
+  // Half a lap later: back through the centre; a quarter lap: at the end of the long axis.
+  EXPECT_NEAR((eight.get().sample(4.0).r_W - start.r_W).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(eight.get().sample(2.0).r_W.x() - start.r_W.x(), 1.5, 1e-12);
+  s.reference_override.kind = ReferenceKind::kHover;
+  const ScenarioReference hover(s, configured);
+  EXPECT_EQ(hover.get().sample(7.0).r_W, configured.sample(0.0).r_W);
+  EXPECT_EQ(hover.get().sample(7.0).v_W, Vec3::Zero());
 }
 
 }  // namespace

@@ -12,18 +12,22 @@ namespace {
 /// Streams of a run's draws (deriveSeed of the run seed), one per quantity, far from the
 /// simulation's own streams (RandomStream).
 constexpr std::uint64_t kFirstDrawStream = 1000;
-/// The initial error's direction (a unit vector, not a column of runs.csv).
-constexpr std::uint64_t kInitialErrorDirectionStream = kFirstDrawStream + kNumDrawnParameters;
+/// The initial error's direction (a unit vector, not a column of runs.csv). Fixed: the
+/// quantities added later draw from the streams after it, so earlier campaigns draw the same.
+constexpr std::uint64_t kInitialErrorDirectionStream = kFirstDrawStream + 14;
 /// Vertical turbulence as a fraction of the horizontal one (the usual low-altitude ratio).
 constexpr double kVerticalTurbulenceFraction = 0.5;
 
 enum Parameter : int {
   kMass, kInertia, kThrust, kDragTorque, kLag, kRotorDrag, kComOffset, kComDirection,
-  kLatency, kNoise, kWindSpeed, kWindDirection, kTurbulence, kInitialError
+  kLatency, kNoise, kWindSpeed, kWindDirection, kTurbulence, kInitialError,
+  kReferenceKind, kEightAmplitude, kEightPeriod
 };
+static_assert(kEightPeriod + 1 == kNumDrawnParameters, "one Parameter per runs.csv column");
 
 RandomSource streamOf(std::uint64_t run_seed, Parameter p) {
-  return RandomSource(deriveSeed(run_seed, kFirstDrawStream + static_cast<std::uint64_t>(p)));
+  const std::uint64_t stream = kFirstDrawStream + static_cast<std::uint64_t>(p);
+  return RandomSource(deriveSeed(run_seed, stream < kInitialErrorDirectionStream ? stream : stream + 1));
 }
 
 /// A unit vector uniform on the sphere (uniform z and azimuth: Archimedes' hat-box theorem).
@@ -62,6 +66,14 @@ void ScenarioDistribution::check(const CheckContext& c) const {
   nonNegative("wind_speed", wind_speed_m_s);
   nonNegative("turbulence_intensity", turbulence_intensity);
   nonNegative("initial_position_error", initial_position_error_m);
+  if (figure_eight_share > 0.0) {
+    positive("figure_eight_amplitude", figure_eight_amplitude_m);
+    positive("figure_eight_period", figure_eight_period_s);
+  }
+  c.require(figure_eight_share + hover_share <= 1.0, "hover_share",
+            "figure_eight_share + hover_share = " +
+                formatConfigNumber(figure_eight_share + hover_share) +
+                ": the shares of runs that replace the reference add up to at most 1");
 }
 
 ScenarioDistribution ScenarioDistribution::widened(double factor) const {
@@ -82,6 +94,8 @@ ScenarioDistribution ScenarioDistribution::widened(double factor) const {
   nonNegative(w.wind_speed_m_s);
   nonNegative(w.turbulence_intensity);
   nonNegative(w.initial_position_error_m);
+  scale(w.figure_eight_amplitude_m);
+  scale(w.figure_eight_period_s);
   return w;
 }
 
@@ -116,8 +130,29 @@ Scenario ScenarioDistribution::draw(const Scenario& base, std::uint64_t campaign
     p[kWindDirection] = 2.0 * std::numbers::pi * wind_direction.uniform();
   }
 
+  // The reference: one uniform draw against the shares (only when some share is non-zero, so
+  // a campaign without them shows no reference column that varied).
+  if (figure_eight_share > 0.0 || hover_share > 0.0) {
+    RandomSource kind = streamOf(run_seed, kReferenceKind);
+    const double u = kind.uniform();
+    p[kReferenceKind] = u < figure_eight_share ? static_cast<double>(ReferenceKind::kFigureEight)
+                        : u < figure_eight_share + hover_share
+                            ? static_cast<double>(ReferenceKind::kHover)
+                            : static_cast<double>(ReferenceKind::kConfigured);
+  }
+  const auto reference_kind = static_cast<ReferenceKind>(static_cast<int>(p[kReferenceKind]));
+  if (reference_kind == ReferenceKind::kFigureEight) {
+    one(kEightAmplitude, figure_eight_amplitude_m);
+    one(kEightPeriod, figure_eight_period_s);
+  }
+
   Scenario s = base;
   s.name = "run_" + std::to_string(run);
+  s.reference_override.kind = reference_kind;
+  if (reference_kind == ReferenceKind::kFigureEight) {
+    s.reference_override.figure_eight_amplitude_m = p[kEightAmplitude];
+    s.reference_override.figure_eight_period_s = p[kEightPeriod];
+  }
   s.seed = run_seed;
   ModelMismatch& m = s.mismatch;
   m.mass_scale *= p[kMass];

@@ -11,6 +11,7 @@
 #include "flemc/logs/csv_table.hpp"
 #include "flemc/schema/rules.hpp"
 #include "flemc/sim/run_statistics.hpp"
+#include "flemc/sim/scenario_reference.hpp"
 #include "flemc/sim/simulation_log.hpp"
 #include "flemc/tune/process_group.hpp"
 #include "flemc/tune/thread_pool.hpp"
@@ -58,6 +59,7 @@ CampaignRun flyCampaignRun(const CampaignConfig& campaign, const Scenario& base,
   out.run = run;
   out.seed = campaignRunSeed(campaign.seed, run);
   const Scenario scenario = campaign.uncertainty.draw(base, campaign.seed, run, &out.drawn);
+  const ScenarioReference flown(scenario, reference);  // the draw may replace the reference
   try {
     ClosedLoopSimulator simulator(vehicle, scenario);
     if (logs) logs->assign(controllers.size(), SimulationLog{});
@@ -65,8 +67,8 @@ CampaignRun flyCampaignRun(const CampaignConfig& campaign, const Scenario& base,
     for (std::size_t c = 0; c < controllers.size(); ++c) {
       const std::unique_ptr<Controller> controller = make_controller(controllers[c], scenario);
       SimulationLog* log = logs ? &(*logs)[c] : nullptr;
-      if (log) log->reserve(simulator.logRowCount(reference));
-      const SimulationResult r = simulator.run(*controller, reference, log);
+      if (log) log->reserve(simulator.logRowCount(flown.get()));
+      const SimulationResult r = simulator.run(*controller, flown.get(), log);
       out.flights[c] = flightOf(r);
       if (results) (*results)[c] = r;
     }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "flemc/sim/scenario_reference.hpp"
 #include "flemc/tune/thread_pool.hpp"
 
 namespace flemc {
@@ -57,7 +58,8 @@ SimulationResult ClosedLoopCostEvaluator::simulate(const ParameterValues& c,
   const Scenario& s = scenarios_.at(scenario);
   const auto controller = design_.make(full, s);
   ClosedLoopSimulator simulator(vehicle_, s);
-  return simulator.run(*controller, reference_);
+  const ScenarioReference flown(s, reference_);  // a drawn scenario may replace the reference
+  return simulator.run(*controller, flown.get());
 }
 
 std::vector<SimulationResult> ClosedLoopCostEvaluator::simulateAll(const ParameterValues& c,

@@ -79,6 +79,16 @@ struct TorqueDisturbanceOptions {
   }
 };
 
+/// What a scenario flies instead of the simulation's reference (set by a Monte Carlo draw; a
+/// scenario of a config always flies the configured reference).
+enum class ReferenceKind { kConfigured, kFigureEight, kHover };
+
+struct ReferenceOverride {
+  ReferenceKind kind = ReferenceKind::kConfigured;
+  double figure_eight_amplitude_m = 1.0;  ///< along x; across (y) half of it
+  double figure_eight_period_s = 10.0;
+};
+
 struct Scenario {
   std::string name = "nominal";
   /// Simulated time [s]; 0 means the reference's duration.
@@ -95,6 +105,8 @@ struct Scenario {
   double metrics_start_s = 0.0;
   /// A position error above this bound stops the run as diverged [m].
   double divergence_position_error_m = 5.0;
+  /// Not a config key: a campaign's or robust tune's draw sets it (ScenarioReference).
+  ReferenceOverride reference_override;
 
   template <class V>
   void visit(V& v) {

@@ -10,6 +10,8 @@
 //     mass_scale: {distribution: uniform, lower: 0.8, upper: 1.2}   # truth / model
 //     wind_speed: {distribution: uniform, lower: 0, upper: 8}       # [m/s], direction uniform
 //     unstated_latency: {distribution: uniform, lower: 0, upper: 0.01}  # [s]
+//     figure_eight_share: 0.3    # of the runs fly a random figure-eight instead of the reference
+//     figure_eight_amplitude: {distribution: uniform, lower: 0.5, upper: 2}  # [m]
 
 #include <array>
 #include <cstdint>
@@ -23,7 +25,7 @@ namespace flemc {
 
 /// The drawn quantities of one run, in the order of ScenarioDistribution::kParameterNames
 /// (the columns of a campaign's runs.csv).
-inline constexpr int kNumDrawnParameters = 14;
+inline constexpr int kNumDrawnParameters = 17;
 using DrawnParameters = std::array<double, kNumDrawnParameters>;
 
 struct ScenarioDistribution {
@@ -39,15 +41,24 @@ struct ScenarioDistribution {
   ScalarDistribution wind_speed_m_s = ScalarDistribution::fixed(0.0);
   ScalarDistribution turbulence_intensity = ScalarDistribution::fixed(0.0);
   ScalarDistribution initial_position_error_m = ScalarDistribution::fixed(0.0);
+  /// Shares of the runs that fly a figure-eight, or hover, instead of the configured reference
+  /// (ScenarioReference: from its start point, with its heading and duration).
+  double figure_eight_share = 0.0;
+  double hover_share = 0.0;
+  ScalarDistribution figure_eight_amplitude_m = ScalarDistribution::fixed(1.0);
+  ScalarDistribution figure_eight_period_s = ScalarDistribution::fixed(10.0);
 
   /// Column names of DrawnParameters: the quantities above plus the directions drawn with
-  /// the centre-of-mass offset, the wind and the initial error.
+  /// the centre-of-mass offset and the wind, and the reference a run flies (reference_kind 0:
+  /// the configured one, 1: a figure-eight, 2: hover; the figure-eight's size and period are 0
+  /// in runs that do not fly one).
   static constexpr std::array<std::string_view, kNumDrawnParameters> kParameterNames{
       "mass_scale",           "inertia_scale",         "thrust_coefficient_scale",
       "drag_torque_coefficient_scale", "rotor_lag_scale", "rotor_drag_scale",
       "com_offset_m",         "com_direction_rad",     "unstated_latency_s",
       "sensor_noise_scale",   "wind_speed_m_s",        "wind_direction_rad",
-      "turbulence_intensity", "initial_position_error_m"};
+      "turbulence_intensity", "initial_position_error_m", "reference_kind",
+      "figure_eight_amplitude_m", "figure_eight_period_s"};
 
   template <class V>
   void visit(V& v) {
@@ -71,9 +82,19 @@ struct ScenarioDistribution {
             "vertical), on top of the scenario's own turbulence");
     v.field("initial_position_error", initial_position_error_m,
             "initial position offset [m], in a uniformly drawn direction");
+    v.field("figure_eight_share", figure_eight_share,
+            "share of the runs that fly a figure-eight through the reference's start point "
+            "instead of the reference (same heading and duration)", InRange{0.0, 1.0});
+    v.field("hover_share", hover_share,
+            "share of the runs that hover at the reference's start point instead", InRange{0.0, 1.0});
+    v.field("figure_eight_amplitude", figure_eight_amplitude_m,
+            "a drawn figure-eight's half-length along x [m] (half of it across)");
+    v.field("figure_eight_period", figure_eight_period_s,
+            "a drawn figure-eight's period [s] (one lap: the long axis once, the short twice)");
   }
   /// Scales positive, latencies, speeds, offsets and intensities non-negative (over each
-  /// distribution's whole range).
+  /// distribution's whole range); figure-eight size and period positive; the reference shares
+  /// add up to at most 1.
   void check(const CheckContext& c) const;
 
   /// Every range widened about its centre by `factor` (>= 1): scales keep a positive lower
