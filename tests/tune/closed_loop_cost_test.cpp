@@ -176,6 +176,26 @@ TEST(TuneClosedLoopCost, DeterministicAndBitIdenticalOnThePool) {
   for (const double cost : a.scenario_costs) EXPECT_LT(cost, TuneCostConfig{}.divergence);
 }
 
+TEST(TuneClosedLoopCost, AScenarioFliesTheReferenceItsDrawChose) {
+  // A robust tune's draw can replace the hover by a figure-eight: that scenario is flown along
+  // it (a moving reference costs a slow PD loop far more than holding a point).
+  const Vehicle vehicle = hummingbird();
+  const PdDesign design(vehicle);
+  const TunedParameters tuned(design, {});
+  const HoverReference reference(Vec3(0.0, 0.0, 1.0), 0.3, 3.0);
+  std::vector<Scenario> scenarios = hoverScenarios();
+  scenarios.push_back(scenarios[0]);
+  scenarios.back().name = "figure_eight";
+  scenarios.back().reference_override.kind = ReferenceKind::kFigureEight;
+  scenarios.back().reference_override.figure_eight_amplitude_m = 1.0;
+  scenarios.back().reference_override.figure_eight_period_s = 3.0;
+  const ClosedLoopCostEvaluator evaluator(design, tuned, vehicle, reference, scenarios, {});
+  const ParameterValues x{3.0, 0.8};
+  const SimulationResult held = evaluator.simulate(x, 0);
+  const SimulationResult moving = evaluator.simulate(x, 3);
+  EXPECT_GT(moving.metrics.rms_position_error_m, 2.0 * held.metrics.rms_position_error_m);
+}
+
 TEST(TuneClosedLoopCost, PreCheckRejectsWithoutSimulating) {
   const Vehicle vehicle = hummingbird();
   const PdDesign design(vehicle);
