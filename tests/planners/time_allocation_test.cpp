@@ -183,6 +183,17 @@ TEST(TimeAllocation, NloptEndsFeasibleOnRandomWalksForEveryYawMode) {
   }
 }
 
+TEST(TimeAllocation, NloptEndsFeasibleOnA200SegmentFollowVelocityWalk) {
+  // Where nlopt once stepped out of the FL domain ("|phi| >= pi/2 ... no feed-forward exists
+  // there") and failed; O(N) per evaluation now, about a second here.
+  TrajectoryBuilder builder(randomWalk(200, 1u, YawMode::kFollowVelocity));
+  AllocationOptions o;
+  o.method = AllocationMethod::kNlopt;
+  const AllocationSummary s = allocateTimes(builder, hummingbird(), limits(), o);
+  EXPECT_EQ(s.status, AllocationStatus::kSuccess) << s.message;
+  EXPECT_TRUE(s.feasibility.feasible) << s.feasibility.violations();
+}
+
 TEST(TimeAllocation, IpoptSuccessMeansTheDenseCheckHolds) {
   for (YawMode yaw : kEveryYawMode) {
     for (unsigned seed : {1u, 2u, 3u}) {
