@@ -1,5 +1,6 @@
 // flemc simulate CONFIG -o DIR: every scenario of the config's simulation: section with every
-// listed controller; writes DIR/<scenario>/<controller>/log.csv, DIR/metrics.yaml and
+// listed controller; writes DIR/<scenario>/<controller>/log.csv (and log.ulg, PX4 ULog, with
+// simulation.ulog.write), DIR/metrics.yaml and
 // DIR/metrics.csv and prints
 // a side-by-side table.
 #include <filesystem>
@@ -66,15 +67,23 @@ void runSimulate(const SimulateOptions& options) {
                              ": shorten the duration or raise simulation.max_log_rows");
   }
 
+  ULogWriteOptions ulog_options;
+  ulog_options.rates_hz = sim.ulog.rates.byTopic();
+  // actuator_motors.control is normalised: 1 is the vehicle's highest rotor speed.
+  ulog_options.motor_speed_max_radps = config.vehicle.rotor_speed_max_rad_s;
   const std::vector<SimulationRecord> records = flySimulationScenarios(
       config, *reference, sim.write_logs, [&](const SimulationRecord& record, SimulationLog* log) {
-        if (log) writeSimulationLogCsv(*log, out_dir / record.scenario / record.controller / "log.csv");
+        if (!log) return;
+        const fs::path run_dir = out_dir / record.scenario / record.controller;
+        writeSimulationLogCsv(*log, run_dir / "log.csv");
+        if (sim.ulog.write) writeSimulationLogULog(*log, run_dir / "log.ulg", ulog_options);
       });
   writeFileAtomically(out_dir / "metrics.yaml", simulationMetricsYaml(records));
   writeFileAtomically(out_dir / "metrics.csv", simulationMetricsCsv(records));
   std::cout << simulationMetricsTable(records);
   std::cout << "wrote " << (fs::path(options.out_dir) / "metrics.yaml").string() << ", metrics.csv";
-  if (sim.write_logs) std::cout << " and " << records.size() << " flight logs";
+  if (sim.write_logs)
+    std::cout << " and " << records.size() << " flight logs" << (sim.ulog.write ? " (csv and ulg)" : "");
   std::cout << "\n";
   figures::plotAndPublish(out, options.plot, [&](const fs::path& dir) {
     return figures::writeSimulationFigures(dir, &config.vehicle);

@@ -1,6 +1,7 @@
 #include "flemc/config/simulation.hpp"
 
 #include <algorithm>
+#include <sstream>
 
 namespace flemc {
 
@@ -19,6 +20,13 @@ void FigureEightSpec::check(const CheckContext& c) const {
   c.require(amplitude_m.z() == 0.0, "amplitude", "the third entry must be 0 (the curve is flat)");
 }
 
+std::map<std::string, double> ULogRatesSpec::byTopic() const {
+  std::map<std::string, double> rates;
+  const std::vector<std::string>& topics = ulogWriterTopics();
+  for (std::size_t k = 0; k < topics.size() && k < rates_hz.size(); ++k) rates[topics[k]] = rates_hz[k];
+  return rates;
+}
+
 void SimulationConfig::check(const CheckContext& c) const {
   const int references = (trajectory ? 1 : 0) + (hover ? 1 : 0) + (figure_eight ? 1 : 0);
   c.require(references <= 1, figure_eight ? "figure_eight" : "hover",
@@ -35,6 +43,21 @@ void SimulationConfig::check(const CheckContext& c) const {
       c.require(scenarios[i].name != scenarios[j].name, key,
                 "scenario name \"" + scenarios[i].name + "\" is used twice");
   }
+  c.require(!ulog.write || write_logs, joinKeyPath("ulog", "write"),
+            "writes log.ulg beside log.csv and needs write_logs: true");
+  // The simulator logs one row per control step: a topic cannot be logged faster than that.
+  const auto hz = [](double rate) {
+    std::ostringstream o;
+    o << rate << " Hz";
+    return o.str();
+  };
+  const std::vector<std::string>& topics = ulogWriterTopics();
+  for (std::size_t k = 0; k < topics.size(); ++k)
+    for (const Scenario& scenario : scenarios)
+      c.require(ulog.rates.rates_hz[k] <= scenario.controller_rate_hz,
+                joinKeyPath(joinKeyPath("ulog", "rates"), topics[k]),
+                "is " + hz(ulog.rates.rates_hz[k]) + ", above the log rate of scenario " +
+                    scenario.name + " (its controller_rate, " + hz(scenario.controller_rate_hz) + ")");
 }
 
 }  // namespace flemc

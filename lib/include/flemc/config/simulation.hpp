@@ -7,15 +7,18 @@
 //     figure_eight: {amplitude: [2, 1, 0], period: 5}     # or an analytic figure-eight
 //                                           # (neither: the config's plan: section)
 //     write_logs: true                      # DIR/<scenario>/<controller>/log.csv
+//     ulog: {write: false, rates: {vehicle_attitude: 20, ...}}  # and log.ulg (PX4 ULog)
 //     scenarios:
 //       - name: nominal                     # keys of Scenario (scenario.hpp)
 //         duration: 10
 //         ...
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "flemc/logs/ulog_writer.hpp"
 #include "flemc/model/types.hpp"
 #include "flemc/schema/fields.hpp"
 #include "flemc/schema/rules.hpp"
@@ -67,6 +70,40 @@ struct FigureEightSpec {
   void check(const CheckContext& c) const;
 };
 
+/// Logging rate of each PX4 topic in log.ulg [Hz], one key per topic of ulogWriterTopics().
+struct ULogRatesSpec {
+  /// rates_hz[k] belongs to ulogWriterTopics()[k]; defaults PX4-like (ulogDefaultRatesHz()).
+  std::vector<double> rates_hz = [] {
+    std::vector<double> r;
+    for (const std::string& topic : ulogWriterTopics()) r.push_back(ulogDefaultRatesHz().at(topic));
+    return r;
+  }();
+
+  template <class V>
+  void visit(V& v) {
+    const std::vector<std::string>& topics = ulogWriterTopics();
+    for (std::size_t k = 0; k < topics.size(); ++k)
+      v.field(topics[k], rates_hz[k], "rate at which this topic is logged [Hz]", Positive{});
+  }
+  /// The rates by topic name, as ULogWriteOptions takes them.
+  std::map<std::string, double> byTopic() const;
+};
+
+/// The PX4 ULog copy of each run's log (log.ulg beside log.csv), read by `flemc log` and
+/// `flemc identify` like a PX4 flight log.
+struct SimulationULogSpec {
+  bool write = false;
+  ULogRatesSpec rates;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("write", write,
+            "also write <out>/<scenario>/<controller>/log.ulg (PX4 ULog; needs write_logs)");
+    v.field("rates", rates,
+            "logging rate per PX4 topic [Hz], each at most the scenario's controller_rate");
+  }
+};
+
 struct SimulationConfig {
   std::vector<ControllerKind> controllers{ControllerKind::kFlEmc, ControllerKind::kSe3};
   /// The reference: the trajectory.yaml written by `flemc plan` (relative to the
@@ -75,6 +112,7 @@ struct SimulationConfig {
   std::optional<HoverReferenceSpec> hover;
   std::optional<FigureEightSpec> figure_eight;
   bool write_logs = true;
+  SimulationULogSpec ulog;
   /// Control steps of one run (rows of its log.csv); more is refused with the estimate.
   int max_log_rows = 1000000;
   std::vector<Scenario> scenarios{Scenario{}};
@@ -90,6 +128,7 @@ struct SimulationConfig {
     v.field("hover", hover, "reference: hold a point instead of following a trajectory");
     v.field("figure_eight", figure_eight, "reference: an analytic figure-eight");
     v.field("write_logs", write_logs, "write <out>/<scenario>/<controller>/log.csv");
+    v.field("ulog", ulog, "PX4 ULog copy of each flight log");
     v.field("max_log_rows", max_log_rows,
             "most control steps of one run, the rows of its log.csv (1e6 rows: 33 min at "
             "500 Hz, about 0.6 GB of CSV); a longer run is refused before it starts",
@@ -97,7 +136,8 @@ struct SimulationConfig {
     v.field("scenarios", scenarios, "named scenarios, each run with every controller",
             NonEmpty{});
   }
-  /// At most one reference; no controller twice; scenario names unique folder names.
+  /// At most one reference; no controller twice; scenario names unique folder names; ULog
+  /// rates at most every scenario's log (controller) rate.
   void check(const CheckContext& c) const;
 };
 

@@ -15,6 +15,9 @@
 #include <string_view>
 #include <vector>
 
+#include "flemc/logs/flight_log.hpp"
+#include "flemc/logs/ulog_writer.hpp"
+
 namespace flemc {
 
 /// Column indices of a simulation log row.
@@ -54,5 +57,13 @@ struct SimulationLog {
 std::string simulationLogCsv(const SimulationLog& log);
 /// Writes simulationLogCsv(log) atomically (temporary file + rename); throws std::runtime_error.
 void writeSimulationLogCsv(const SimulationLog& log, const std::filesystem::path& path);
+
+/// The canonical columns as a FlightLog named `source` (motor commands as rotor speeds
+/// [rad/s]; no airborne flag: the simulator does not land). Throws std::invalid_argument when
+/// the log is empty or its times do not increase.
+FlightLog flightLogFromSimulationLog(const SimulationLog& log, std::string source);
+/// Writes the log as a PX4 ULog (ulog_writer.hpp) atomically; throws as the writer does.
+void writeSimulationLogULog(const SimulationLog& log, const std::filesystem::path& path,
+                            const ULogWriteOptions& options);
 
 }  // namespace flemc
