@@ -51,6 +51,7 @@ void SimulationConfig::check(const CheckContext& c) const {
     o << rate << " Hz";
     return o.str();
   };
+  if (!ulog.write) return;  // the rates matter only when a ULog is written
   const std::vector<std::string>& topics = ulogWriterTopics();
   for (std::size_t k = 0; k < topics.size(); ++k)
     for (const Scenario& scenario : scenarios)

@@ -189,12 +189,15 @@ const std::vector<std::string>& ulogWriterTopics() {
 }
 
 const std::map<std::string, double>& ulogDefaultRatesHz() {
-  // PX4-like defaults: the intervals PX4's logger uses for these topics in its default profile
-  // (vehicle_attitude every 50 ms, vehicle_local_position 100 ms, ...). sensor_combined is the
-  // high-rate IMU topic flemc identifies from; PX4 logs it at 100 Hz and faster.
+  // PX4's logger default profile (src/modules/logger/logged_topics.cpp, v1.16):
+  // vehicle_local_position every 100 ms, vehicle_attitude 50 ms, vehicle_angular_velocity 20 ms,
+  // actuator_motors 100 ms. sensor_combined and esc_status are logged there at the rate they
+  // are published: sensor_combined at the IMU integration rate (IMU_INTEG_RATE, 200 Hz by
+  // default); esc_status depends on the ESC protocol's telemetry, here a slow 4 Hz (which
+  // identify refuses as an input: a user's log with such telemetry gets the same answer).
   static const std::map<std::string, double> rates{
       {"vehicle_local_position", 10.0}, {"vehicle_attitude", 20.0},
-      {"vehicle_angular_velocity", 50.0}, {"sensor_combined", 100.0},
+      {"vehicle_angular_velocity", 50.0}, {"sensor_combined", 200.0},
       {"actuator_motors", 10.0},        {"esc_status", 4.0}};
   return rates;
 }

@@ -35,8 +35,9 @@ namespace flemc {
 /// Topics the writer can write, in the order their formats appear in the file.
 const std::vector<std::string>& ulogWriterTopics();
 
-/// PX4-like default logging rates [Hz] per topic: the intervals of PX4's logger default profile
-/// as they show in typical PX4 logs (attitude 20 Hz, local position 10 Hz, ...).
+/// Default logging rates [Hz] per topic: the intervals of PX4's logger default profile
+/// (attitude 20 Hz, local position 10 Hz, ...; sensor_combined at PX4's default IMU rate,
+/// esc_status at a slow ESC telemetry rate; see the definition).
 const std::map<std::string, double>& ulogDefaultRatesHz();
 
 struct ULogWriteOptions {
