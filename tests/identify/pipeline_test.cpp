@@ -15,6 +15,7 @@
 #include "flemc/config/vehicle.hpp"
 #include "flemc/logs/flight_log_csv.hpp"
 #include "identify/synthetic_6dof.hpp"
+#include "identify/pipeline_setup.hpp"
 #include "identify/synthetic_flight_log.hpp"
 
 namespace flemc {
@@ -27,17 +28,8 @@ TEST(IdentificationPipeline, CanonicalLogToVehicleFile) {
   std::filesystem::create_directories(dir);
   writeFlightLogCsv(dir / "log.csv", test::toFlightLog(test::generate6Dof(truth)));
 
-  IdentifyConfig c;
-  c.log = "log.csv";
-  c.airborne.min_altitude_m = -1.0;  // the flight starts in the air
-  c.specific_force_noise_mps2 = truth.accel_noise_mps2;
-  c.velocity_noise_mps = truth.velocity_noise_mps;
-  c.output_error = false;
-  Vehicle prior = truth.vehicle;
-  prior.inertia_kgm2 *= 1.4;
-  prior.thrust_coefficient *= 0.8;
-  prior.rotor_drag_per_s.setZero();
-  prior.motor_time_constant_up_s = prior.motor_time_constant_down_s = 0.02;
+  IdentifyConfig c = test::pipelineConfig(truth, "log.csv");
+  const Vehicle prior = test::pipelinePrior(truth);
   std::vector<std::pair<std::string, std::size_t>> stages;
   const IdentificationSummary s =
       runIdentification(c, prior, dir, [&](std::string_view stage, std::size_t index) {

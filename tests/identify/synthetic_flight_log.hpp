@@ -4,21 +4,13 @@
 
 #include "flemc/identify/identification_data.hpp"
 #include "flemc/logs/flight_log.hpp"
+#include "support/flight_logs.hpp"
 
 namespace flemc::test {
 
 inline FlightLog toFlightLog(const IdentificationData& d) {
-  FlightLog log;
   const Eigen::Index n = static_cast<Eigen::Index>(d.size());
-  log.t_s.resize(n);
-  log.p_W_m.resize(n, 3);
-  log.v_W_mps.resize(n, 3);
-  log.q_WB_wxyz.resize(n, 4);
-  log.w_B_radps.resize(n, 3);
-  log.f_B_mps2.resize(n, 3);
-  log.motor_cmd.resize(n, 4);
-  log.rotor_speed_radps.resize(n, 4);
-  log.motor_cmd_unit = MotorCommandUnit::kRotorSpeedRadPerS;
+  FlightLog log = rotorSpeedFlightLog(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
     log.t_s[i] = d.t_s[k];

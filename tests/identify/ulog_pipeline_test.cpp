@@ -12,6 +12,7 @@
 #include "flemc/identify/identification.hpp"
 #include "flemc/logs/ulog_writer.hpp"
 #include "identify/synthetic_6dof.hpp"
+#include "identify/pipeline_setup.hpp"
 #include "identify/synthetic_flight_log.hpp"
 
 namespace flemc {
@@ -34,17 +35,8 @@ ULogIdentification identifyFromULog(const test::Synthetic6Dof& truth, const ULog
   std::filesystem::create_directories(dir);
   writeFlightLogULog(dir / "log.ulg", test::toFlightLog(test::generate6Dof(truth)), options);
 
-  IdentifyConfig c;
-  c.log = "log.ulg";
-  c.airborne.min_altitude_m = -1.0;  // the flight starts in the air
-  c.specific_force_noise_mps2 = truth.accel_noise_mps2;
-  c.velocity_noise_mps = truth.velocity_noise_mps;
-  c.output_error = false;
-  Vehicle prior = truth.vehicle;
-  prior.inertia_kgm2 *= 1.4;
-  prior.thrust_coefficient *= 0.8;
-  prior.rotor_drag_per_s.setZero();
-  prior.motor_time_constant_up_s = prior.motor_time_constant_down_s = 0.02;
+  IdentifyConfig c = test::pipelineConfig(truth, "log.ulg");
+  const Vehicle prior = test::pipelinePrior(truth);
   ULogIdentification run{runIdentification(c, prior, dir, {}), {}};
   writeIdentificationOutputs(run.summary, dir / "out");
   run.identified = loadVehicleFile(dir / "out" / "vehicle.yaml");

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "support/config_test_util.hpp"
+#include "support/flight_logs.hpp"
 #include "flemc/logs/ulog_flight_log.hpp"
 #include "flemc/logs/ulog_reader.hpp"
 #include "flemc/logs/ulog_writer.hpp"
@@ -30,17 +31,8 @@ constexpr double kRpmRoundingRadps = 0.5 * 2.0 * std::numbers::pi / 60.0;
 // Smooth signals on every axis with different frequencies, so a swapped or unflipped axis shows.
 FlightLog syntheticLog() {
   const auto n = static_cast<Eigen::Index>(kDurationS * kLogRateHz) + 1;
-  FlightLog log;
+  FlightLog log = test::rotorSpeedFlightLog(n);
   log.source = "synthetic";
-  log.t_s.resize(n);
-  log.p_W_m.resize(n, 3);
-  log.v_W_mps.resize(n, 3);
-  log.q_WB_wxyz.resize(n, 4);
-  log.w_B_radps.resize(n, 3);
-  log.f_B_mps2.resize(n, 3);
-  log.motor_cmd.resize(n, 4);
-  log.rotor_speed_radps.resize(n, 4);
-  log.motor_cmd_unit = MotorCommandUnit::kRotorSpeedRadPerS;
   for (Eigen::Index i = 0; i < n; ++i) {
     const double t = static_cast<double>(i) / kLogRateHz;
     log.t_s[i] = t;
