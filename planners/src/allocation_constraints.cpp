@@ -147,7 +147,9 @@ DomainStatus limitValuesT(const Eigen::Matrix<S, kLimitInputs, 1>& x, double mas
   y.psi = psi.v;
   y.psi_rate = psi.d1;
   y.psi_acc = psi.d2;
-  const FlatMapPartsT<S> parts = flatMapMath<S>(y, S(mass_kg), J.cast<S>(), J_inv.cast<S>());
+  // The limits read no Euler angle: the map without them (two atan2 fewer, the same values).
+  const FlatMapPartsT<S> parts =
+      flatMapMath<S, false>(y, S(mass_kg), J.cast<S>(), J_inv.cast<S>());
   g = limitValues<S>(parts, y.v_W, y.a_W);
   return DomainStatus::kInside;
 }
@@ -175,7 +177,7 @@ void stageLimitValuesT(const Eigen::Matrix<S, kLimitInputs, 1>& x, LimitStage st
   y.snap_W = x.template segment<3>(9);
   const TimeJet<S> source{x[12], x[13], x[14]};
   const TimeJet<S> psi = mode == YawMode::kFollowVelocity ? followVelocityPsi(y, source, follow) : source;
-  const FlatAttitudeT<S> att = flatAttitudeMath<S>(thrust, y.jerk_W, psi.v, psi.d1);
+  const FlatAttitudeT<S> att = flatAttitudeMath<S, false>(thrust, y.jerk_W, psi.v, psi.d1);
   g[static_cast<int>(LimitId::kBodyRateXy)] = att.w_B[0] * att.w_B[0] + att.w_B[1] * att.w_B[1];
   g[static_cast<int>(LimitId::kBodyRateZ)] = att.w_B[2];
 }

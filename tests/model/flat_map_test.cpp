@@ -309,6 +309,25 @@ TEST(FlatMapMath, DoubleTemplateEqualsEvaluate) {
   EXPECT_LT((p.R_WB.col(2) - p.n_W).norm(), kUlpTol);
 }
 
+TEST(FlatMapMath, WithoutAnglesIsTheSameMapBitForBit) {
+  // The planners' limit searches skip phi and theta; everything else must not move by one ulp.
+  const Mat3 J_inv = kHummingbirdInertia.inverse();
+  for (double t : {0.2, 1.3, 2.9}) {
+    const FlatOutputs y = PolynomialTrajectory{}.at(t);
+    const FlatMapPartsT<double> with = flatMapMath<double>(y, kHummingbirdMass_kg, kHummingbirdInertia, J_inv);
+    const FlatMapPartsT<double> without =
+        flatMapMath<double, false>(y, kHummingbirdMass_kg, kHummingbirdInertia, J_inv);
+    EXPECT_EQ(without.phi, 0.0);
+    EXPECT_EQ(without.theta, 0.0);
+    EXPECT_EQ(with.R_WB, without.R_WB);
+    EXPECT_EQ(with.w_B, without.w_B);
+    EXPECT_EQ(with.u_B, without.u_B);
+    EXPECT_EQ(with.torque_B_Nm, without.torque_B_Nm);
+    EXPECT_EQ(with.cos_tilt, without.cos_tilt);
+    EXPECT_EQ(with.zeta, without.zeta);
+  }
+}
+
 // ---- Domain, NaN, batch ------------------------------------------------------------------------
 
 FlatOutputs hoverOutputs() {

@@ -73,12 +73,14 @@ struct FlatMapPartsT {
 };
 
 /// The flat map from an already computed thrust vector (lets a caller check the domain on it
-/// first, as FlatMap::evaluate does). J_inv must be J^-1.
-template <typename Scalar>
+/// first, as FlatMap::evaluate does). J_inv must be J^-1. kWithAngles = false: phi and theta
+/// are left at 0, the rest is the same (see flatAttitudeMath).
+template <typename Scalar, bool kWithAngles = true>
 FlatMapPartsT<Scalar> flatMapMathFromThrust(const ThrustVectorT<Scalar>& thrust,
                                             const FlatOutputsT<Scalar>& y, const Scalar& mass_kg,
                                             const Mat3T<Scalar>& J, const Mat3T<Scalar>& J_inv) {
-  const FlatAttitudeT<Scalar> att = flatAttitudeMath<Scalar>(thrust, y.jerk_W, y.psi, y.psi_rate);
+  const FlatAttitudeT<Scalar> att =
+      flatAttitudeMath<Scalar, kWithAngles>(thrust, y.jerk_W, y.psi, y.psi_rate);
   const FlatInputT<Scalar> in = flatInputMath<Scalar>(thrust, att, y.snap_W, y.psi_acc, J, J_inv);
   FlatMapPartsT<Scalar> out;
   out.t_W = thrust.t_W;
@@ -101,10 +103,11 @@ FlatMapPartsT<Scalar> flatMapMathFromThrust(const ThrustVectorT<Scalar>& thrust,
 }
 
 /// The flat map (inside D only; check with FlatMap::evaluate or checkThrustVector first).
-template <typename Scalar>
+template <typename Scalar, bool kWithAngles = true>
 FlatMapPartsT<Scalar> flatMapMath(const FlatOutputsT<Scalar>& y, const Scalar& mass_kg,
                                   const Mat3T<Scalar>& J, const Mat3T<Scalar>& J_inv) {
-  return flatMapMathFromThrust<Scalar>(thrustVectorMath<Scalar>(y.a_W), y, mass_kg, J, J_inv);
+  return flatMapMathFromThrust<Scalar, kWithAngles>(thrustVectorMath<Scalar>(y.a_W), y, mass_kg,
+                                                    J, J_inv);
 }
 
 /// Same, inverting J here (3x3 cofactor inverse; pass J_inv yourself in hot loops).

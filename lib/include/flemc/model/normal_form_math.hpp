@@ -110,7 +110,9 @@ struct FlatAttitudeT {
 /// n = t/zeta = R e3 = [s_theta, -s_phi c_theta, c_phi c_theta] -> theta = asin(n_x),
 /// phi = atan2(-n_y, n_z); R^T jerk = [zeta w_y, -zeta w_x, chi];
 /// w_z = psi_rate + t_theta c_psi w_x - t_theta s_psi w_y. Valid when checkThrustVector == kInside.
-template <typename Scalar>
+/// kWithAngles = false leaves phi and theta at 0 (everything else reads their sines and cosines,
+/// so it is the same bit for bit): the planners' limit searches skip two atan2 per sample.
+template <typename Scalar, bool kWithAngles = true>
 FlatAttitudeT<Scalar> flatAttitudeMath(const ThrustVectorT<Scalar>& thrust,
                                        const Vec3T<Scalar>& jerk_W, const Scalar& psi,
                                        const Scalar& psi_rate) {
@@ -126,9 +128,11 @@ FlatAttitudeT<Scalar> flatAttitudeMath(const ThrustVectorT<Scalar>& thrust,
   out.trig.c_phi = t[2] / thrust.zeta_c_theta;
   out.trig.s_psi = sin(psi);
   out.trig.c_psi = cos(psi);
-  // atan2 forms of asin(n_x) and atan2(-n_y, n_z): same values, well conditioned near the lock.
-  out.theta = atan2(t[0], thrust.zeta_c_theta);
-  out.phi = atan2(-t[1], t[2]);
+  if constexpr (kWithAngles) {
+    // atan2 forms of asin(n_x) and atan2(-n_y, n_z): same values, well conditioned near the lock.
+    out.theta = atan2(t[0], thrust.zeta_c_theta);
+    out.phi = atan2(-t[1], t[2]);
+  }
   out.psi = psi;
   out.R_WB = rotationFromEulerXyzTrig(out.trig);
 
