@@ -315,11 +315,14 @@ void AllocationConstraints::sampleInputs(const TrajectoryBuilder& builder, const
   const double T = builder.positionProblem().durations_s[j];
   const double tau = p.fraction * T;
   const PiecewisePolynomial<3>& pos = builder.positionSolution().polynomial;
-  for (int q = 1; q <= 4; ++q) x.segment<3>(3 * (q - 1)) = pos.evaluateLocal(j, tau, q);
+  Vec3 position_orders[4];  // v, a, jerk, snap
+  pos.evaluateLocalOrders(j, tau, 1, position_orders);
+  for (int q = 0; q < 4; ++q) x.segment<3>(3 * q) = position_orders[q];
   const bool yaw_solved = builder.yawIsSolved();
   if (yaw_solved) {
-    const PiecewisePolynomial<1>& yaw = builder.yawSolution().polynomial;
-    for (int q = 0; q < 3; ++q) x[12 + q] = yaw.evaluateLocal(j, tau, q)[0];
+    Eigen::Matrix<double, 1, 1> yaw_orders[3];  // psi, its rate and acceleration
+    builder.yawSolution().polynomial.evaluateLocalOrders(j, tau, 0, yaw_orders);
+    for (int q = 0; q < 3; ++q) x[12 + q] = yaw_orders[q][0];
   } else {
     x.segment<3>(12) << builder.problem().yaw_rad, 0.0, 0.0;
   }
@@ -353,9 +356,10 @@ bool AllocationConstraints::evaluatePointLimit(const TrajectoryBuilder& builder,
     // v and a only; the rest stays unread.
     const int j = p.segment;
     const double tau = p.fraction * builder.positionProblem().durations_s[j];
-    const PiecewisePolynomial<3>& pos = builder.positionSolution().polynomial;
-    x.segment<3>(0) = pos.evaluateLocal(j, tau, 1);
-    x.segment<3>(3) = pos.evaluateLocal(j, tau, 2);
+    Vec3 orders[2];
+    builder.positionSolution().polynomial.evaluateLocalOrders(j, tau, 1, orders);
+    x.segment<3>(0) = orders[0];
+    x.segment<3>(3) = orders[1];
   } else {
     sampleInputs(builder, p, x, nullptr);
   }

@@ -117,5 +117,23 @@ TEST(PiecewisePolynomial, RejectsBadShapes) {
   EXPECT_THROW(PiecewisePolynomial<1>(3, std::vector<double>{}), std::invalid_argument);
 }
 
+TEST(PiecewisePolynomial, SeveralOrdersInOnePassEqualEvaluateLocalBitForBit) {
+  std::mt19937 rng(7);
+  for (int degree : {3, 5, 7, 9}) {
+    const PiecewisePolynomial<3> p = randomPolynomial(degree, 3, rng);
+    for (int seg = 0; seg < 3; ++seg) {
+      for (double tau : {0.0, 0.37, 1.1}) {
+        Eigen::Vector3d orders[4];
+        p.evaluateLocalOrders(seg, tau, 1, orders);  // v, a, jerk, snap: what the limit search reads
+        for (int q = 0; q < 4; ++q) EXPECT_EQ(orders[q], p.evaluateLocal(seg, tau, q + 1)) << q;
+        Eigen::Vector3d beyond[2];
+        p.evaluateLocalOrders(seg, tau, degree, beyond);  // the last order and one past the degree
+        EXPECT_EQ(beyond[0], p.evaluateLocal(seg, tau, degree));
+        EXPECT_EQ(beyond[1], Eigen::Vector3d::Zero());
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace flemc

@@ -74,6 +74,11 @@ class PiecewisePolynomial {
   Point evaluate(double t_s, int derivative = 0) const;
   /// d^q p / dt^q of one segment at local time tau [s] (not clamped).
   Point evaluateLocal(int segment, double tau_s, int derivative = 0) const;
+  /// d^q p / dtau^q for q = first .. first + Count - 1 of one segment at local time tau, in one
+  /// pass over the coefficients (the hot loops need several orders at a point). Each order's sum
+  /// is evaluateLocal's, operation for operation: the same values bit for bit.
+  template <int Count>
+  void evaluateLocalOrders(int segment, double tau_s, int first, Point (&out)[Count]) const;
   /// Derivatives 0 .. out.cols()-1 at global time t (clamped), one Horner pass per order.
   void evaluateDerivatives(double t_s, Eigen::Ref<Eigen::Matrix<double, Dim, Eigen::Dynamic>> out) const;
 
@@ -96,6 +101,20 @@ class PiecewisePolynomial {
   std::vector<double> start_times_s_;
   std::vector<double> coefficients_;  ///< segment-major, each a column-major Dim x (degree+1)
 };
+
+template <int Dim>
+template <int Count>
+void PiecewisePolynomial<Dim>::evaluateLocalOrders(int segment, double tau_s, int first,
+                                                   Point (&out)[Count]) const {
+  for (Point& p : out) p.setZero();
+  const double* c = coefficients_.data() + static_cast<std::size_t>(segment) * stride();
+  for (int m = degree_; m >= first; --m) {
+    for (int k = 0; k < Count && first + k <= m; ++k) {
+      const double f = fallingFactorial(m, first + k);
+      for (int d = 0; d < Dim; ++d) out[k][d] = out[k][d] * tau_s + f * c[m * Dim + d];
+    }
+  }
+}
 
 extern template class PiecewisePolynomial<1>;
 extern template class PiecewisePolynomial<3>;
