@@ -286,7 +286,8 @@ AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehic
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetNumericValue("tol", kIpoptTol);
   app->Options()->SetNumericValue("constr_viol_tol", kIpoptConstraintTol);
-  app->Options()->SetIntegerValue("max_iter", options.max_iterations);
+  app->Options()->SetIntegerValue(
+      "max_iter", options.max_iterations > 0 ? options.max_iterations : kIpoptAutomaticIterations);
   app->Options()->SetStringValue("mu_strategy", "adaptive");
   // AMD ordering: cheapest for this arrowhead KKT (few variables, dense constraint columns).
   app->Options()->SetIntegerValue("mumps_pivot_order", kMumpsAmdOrdering);

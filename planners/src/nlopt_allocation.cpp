@@ -1,12 +1,15 @@
 // nlopt time allocation: minimise J(T) + rho sum T + penalties over log T with L-BFGS.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include <nlopt.hpp>
 
 #include "flemc/planners/allocation_constraints.hpp"
+#include "flemc/planners/stall_rule.hpp"
 #include "flemc/planners/time_allocation.hpp"
 
 namespace flemc {
@@ -23,6 +26,17 @@ constexpr double kOutsideDomainObjective = 1e6;
 // Upper bound of every duration relative to its initial value.
 constexpr double kMaxDurationFactor = 50.0;
 
+// The automatic budget (max_iterations = 0). A fixed count does not fit every size: 200
+// evaluations converge a 10-segment walk but leave a 100-segment one 2-50 % above its optimum
+// (follow_velocity yaw needed 3915 evaluations at N = 100). So L-BFGS runs until its best
+// objective improves by less than kStallRelTol over kStallWindow evaluations (at N = 1000,
+// constant yaw, 1217 evaluations, 0.7 % above the value after 3000), capped at
+// kEvaluationsPerSegment per segment (at least kMinEvaluations) for a run that keeps creeping.
+constexpr int kStallWindow = 100;
+constexpr double kStallRelTol = 1e-3;
+constexpr int kEvaluationsPerSegment = 20;
+constexpr int kMinEvaluations = 400;
+
 struct NloptContext {
   TrajectoryBuilder* builder = nullptr;
   AllocationConstraints* constraints = nullptr;
@@ -36,6 +50,10 @@ struct NloptContext {
   double best_f = std::numeric_limits<double>::infinity();
   Eigen::VectorXd dJ_dT, g, dP_dT;
   Eigen::Matrix3Xd dJ_dw;
+  /// The automatic budget's stopping rule (null with a user's max_iterations).
+  StallRule* stall = nullptr;
+  nlopt::opt* opt = nullptr;
+  bool stopped_by_stall = false;
 };
 
 /// J + rho sum T and its gradient w.r.t. T (T already in ctx.T, builder solved).
@@ -90,6 +108,10 @@ double objective(const std::vector<double>& z, std::vector<double>& grad, void* 
     ctx.best_f = f;
     ctx.best_T = ctx.T;
   }
+  if (ctx.stall != nullptr && ctx.stall->stalled(ctx.best_f)) {
+    ctx.stopped_by_stall = true;
+    ctx.opt->force_stop();  // optimize() then throws nlopt::forced_stop; the result is best_T
+  }
   return f;
 }
 
@@ -116,15 +138,30 @@ AllocationSummary allocateNlopt(TrajectoryBuilder& builder, const Vehicle& vehic
   opt.set_upper_bounds(upper);
   opt.set_ftol_rel(kNloptFtolRel);
   opt.set_xtol_rel(kNloptXtolRel);
-  opt.set_maxeval(options.max_iterations);
+  const bool automatic = options.max_iterations == 0;
+  StallRule stall(kStallWindow, kStallRelTol);
+  const int budget =
+      automatic ? std::max(kMinEvaluations, kEvaluationsPerSegment * n) : options.max_iterations;
+  opt.set_maxeval(budget);
+  ctx.opt = &opt;
+  if (automatic) ctx.stall = &stall;
   std::vector<double> z(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) z[i] = std::log(std::max(initial_s[i], options.min_duration_s));
   AllocationSummary summary;
   double f = 0.0;
   try {
     const nlopt::result r = opt.optimize(z, f);
-    summary.message = "nlopt L-BFGS: " + std::string(r == nlopt::MAXEVAL_REACHED ? "evaluation limit reached"
-                                                                                 : "converged");
+    summary.message = "nlopt L-BFGS: " + std::string(r == nlopt::MAXEVAL_REACHED
+                                                         ? "evaluation limit (" + std::to_string(budget) +
+                                                               ") reached before it converged"
+                                                         : "converged");
+  } catch (const nlopt::forced_stop&) {  // only the stall rule forces a stop
+    char text[160];
+    std::snprintf(text, sizeof(text),
+                  "nlopt L-BFGS: stopped after %d evaluations, its best objective improving by less "
+                  "than %g%% over the last %d",
+                  ctx.evaluations, 100.0 * kStallRelTol, kStallWindow);
+    summary.message = text;
   } catch (const nlopt::roundoff_limited&) {
     summary.message = "nlopt L-BFGS: converged (roundoff limited)";
   } catch (const std::exception& e) {
@@ -134,7 +171,9 @@ AllocationSummary allocateNlopt(TrajectoryBuilder& builder, const Vehicle& vehic
   summary.iterations = ctx.evaluations;
   summary.durations_s.resize(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) summary.durations_s[i] = std::exp(z[i]);
-  if (!ctx.best_T.empty() && ctx.best_f < f) {
+  if (ctx.stopped_by_stall) {
+    summary.durations_s = ctx.best_T;  // a forced stop leaves z unspecified
+  } else if (!ctx.best_T.empty() && ctx.best_f < f) {
     summary.durations_s = ctx.best_T;
     summary.message += " (at its best point inside the FL domain: it ended on a trial step outside)";
   }

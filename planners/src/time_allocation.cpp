@@ -192,7 +192,7 @@ void AllocationOptions::validate() const {
   if (method == AllocationMethod::kNlopt && rho <= 0.0) {
     fail("time_allocation.rho must be > 0 for nlopt (J alone is minimised by T -> infinity)");
   }
-  if (max_iterations < 1) fail("time_allocation.max_iterations must be >= 1");
+  if (max_iterations < 0) fail("time_allocation.max_iterations must be >= 0 (0: automatic)");
   if (samples_per_segment < 2) fail("time_allocation.samples_per_segment must be >= 2");
   if (check_factor < 1) fail("time_allocation.check_factor must be >= 1");
   if (!(std::isfinite(penalty_weight) && penalty_weight > 0.0)) fail("penalty_weight must be > 0");

@@ -1,6 +1,8 @@
 #include "flemc/planners/time_allocation.hpp"
 
 #include <cmath>
+#include <sstream>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -192,6 +194,54 @@ TEST(TimeAllocation, NloptEndsFeasibleOnA200SegmentFollowVelocityWalk) {
   const AllocationSummary s = allocateTimes(builder, hummingbird(), limits(), o);
   EXPECT_EQ(s.status, AllocationStatus::kSuccess) << s.message;
   EXPECT_TRUE(s.feasibility.feasible) << s.feasibility.violations();
+}
+
+/// A random walk's size and yaw mode.
+struct WalkCase {
+  int segments;
+  YawMode yaw;
+};
+
+std::string walkCaseName(const ::testing::TestParamInfo<WalkCase>& info) {
+  static constexpr const char* kYawNames[] = {"constant", "waypoints", "follow_velocity"};
+  // A stream, not operator+: GCC 12's false -Wrestrict positive at -O2.
+  std::ostringstream name;
+  name << "N" << info.param.segments << "_" << kYawNames[static_cast<int>(info.param.yaw)];
+  return name.str();
+}
+
+class NloptOnLongWalks : public ::testing::TestWithParam<WalkCase> {};
+
+TEST_P(NloptOnLongWalks, EndsFeasibleWithTheAutomaticBudget) {
+  // The automatic budget: L-BFGS runs until its progress stalls (a fixed 200 evaluations left
+  // 100-segment walks 2-50 % above their optimum), then the dense-check repair.
+  TrajectoryBuilder builder(randomWalk(GetParam().segments, 1u, GetParam().yaw));
+  AllocationOptions o;
+  o.method = AllocationMethod::kNlopt;
+  const AllocationSummary s = allocateTimes(builder, hummingbird(), limits(), o);
+  EXPECT_EQ(s.status, AllocationStatus::kSuccess) << s.message;
+  EXPECT_TRUE(s.feasibility.feasible) << s.feasibility.violations();
+  EXPECT_EQ(s.message.find("evaluation limit"), std::string::npos) << s.message;
+}
+
+INSTANTIATE_TEST_SUITE_P(TimeAllocation, NloptOnLongWalks,
+                         ::testing::Values(WalkCase{100, YawMode::kConstant},
+                                           WalkCase{100, YawMode::kWaypoints},
+                                           WalkCase{100, YawMode::kFollowVelocity},
+                                           WalkCase{1000, YawMode::kConstant},
+                                           WalkCase{1000, YawMode::kWaypoints},
+                                           WalkCase{1000, YawMode::kFollowVelocity}),
+                         walkCaseName);
+
+TEST(TimeAllocation, NloptSaysWhenItsEvaluationLimitEndedIt) {
+  TrajectoryBuilder builder(randomWalk(100, 1u, YawMode::kWaypoints));
+  AllocationOptions o;
+  o.method = AllocationMethod::kNlopt;
+  o.max_iterations = 20;  // the user's count: no stopping rule
+  const AllocationSummary s = allocateTimes(builder, hummingbird(), limits(), o);
+  EXPECT_NE(s.message.find("evaluation limit (20) reached before it converged"), std::string::npos)
+      << s.message;
+  EXPECT_LT(s.iterations, 2 * o.max_iterations);
 }
 
 TEST(TimeAllocation, IpoptSuccessMeansTheDenseCheckHolds) {

@@ -110,7 +110,7 @@ struct PlanTimeAllocationConfig {
   PlanAllocationMethod method = PlanAllocationMethod::kHeuristic;
   PlanObjective objective = PlanObjective::kTime;
   double rho = 100.0;
-  int max_iterations = 200;
+  int max_iterations = 0;
   int samples_per_segment = 16;
 
   template <class V>
@@ -121,8 +121,10 @@ struct PlanTimeAllocationConfig {
             "limits as penalties; ipopt: hard limits");
     v.field("objective", objective, "ipopt's objective: time = sum T, cost_and_time = J + rho sum T");
     v.field("rho", rho, "weight of the total time in J + rho sum T", NonNegative{});
-    v.field("max_iterations", max_iterations, "optimiser iterations (ipopt) / evaluations (nlopt)",
-            AtLeast{1});
+    v.field("max_iterations", max_iterations,
+            "optimiser iterations (ipopt) / evaluations (nlopt); 0: automatic (ipopt 200, nlopt "
+            "until its progress stalls)",
+            AtLeast{0});
     v.field("samples_per_segment", samples_per_segment,
             "limit-search grid per segment for nlopt/ipopt (peaks are refined between)",
             AtLeast{2});

@@ -6,7 +6,8 @@
 //              polynomial meets |v| and |a|, then the segments that break any limit on the
 //              dense check are stretched until it passes (locally or uniformly, the shorter);
 //   nlopt      minimise J + rho sum T (J the position cost) with analytic gradients (envelope
-//              theorem) by L-BFGS over log T, the dynamic limits as smooth quadratic penalties;
+//              theorem) by L-BFGS over log T, the dynamic limits as smooth quadratic penalties,
+//              by default until its progress stalls (max_iterations = 0; see allocateNlopt);
 //   ipopt      hard constraints on every limit through the flat map: per segment the peak of
 //              each limit (grid of samples_per_segment intervals, refined to the exact peak for
 //              rows near their bound; see AllocationConstraints), objective sum T (fastest within
@@ -38,13 +39,19 @@ struct AllocationOptions {
   AllocationMethod method = AllocationMethod::kHeuristic;
   AllocationObjective objective = AllocationObjective::kTime;  ///< ipopt; nlopt always J + rho sum T
   double rho = 100.0;             ///< weight of the total time in J + rho sum T [J per s]
-  int max_iterations = 200;       ///< solver iterations (ipopt) / evaluations (nlopt)
+  /// Solver iterations (ipopt) / evaluations (nlopt); 0: automatic (ipopt
+  /// kIpoptAutomaticIterations; nlopt until its progress stalls, see allocateNlopt).
+  int max_iterations = 0;
   int samples_per_segment = 16;   ///< peak-search grid intervals per segment (ipopt, nlopt)
   int check_factor = 10;          ///< the final check samples this many times more densely
   double penalty_weight = 1e3;    ///< nlopt: penalty weight relative to the initial objective
   double min_duration_s = 1e-2;   ///< lower bound of every duration during optimisation [s]
   void validate() const;          ///< throws std::invalid_argument naming the broken rule
 };
+
+/// ipopt's iteration limit when AllocationOptions::max_iterations is 0 (automatic): enough for the
+/// 10-30 segment plans ipopt is for (its dense Jacobian is O(N^2) per iteration).
+inline constexpr int kIpoptAutomaticIterations = 200;
 
 enum class AllocationStatus {
   kSuccess,          ///< solved and the dense check holds every limit
