@@ -123,7 +123,9 @@ void listParameters(const std::vector<TuneSession>& sessions) {
 void printOutcome(const TuneSession& s) {
   const auto& r = s.report;
   const auto& sum = r.summary;
-  std::cout << s.name << ": training cost " << shortNumber(sum.initial_cost.cost) << " -> "
+  // Relative costs are ratios to the initial design's, which scores 1.
+  std::cout << s.name << ": training cost" << (r.aggregate.relative_to_initial ? " (relative)" : "")
+            << " " << shortNumber(sum.initial_cost.cost) << " -> "
             << shortNumber(sum.best_cost.cost) << " ("
             << shortNumber(sum.best_cost.cost / sum.initial_cost.cost) << " x)";
   if (r.validation_initial && r.validation_tuned) {

@@ -69,8 +69,9 @@ void validateTuneSession(TuneSession& s, const TunerOptions& options, ThreadPool
   if (!s.validation) return;
   s.report.validation_initial =
       evaluateCandidate(*s.validation, s.tuned->initial(), options.aggregate, pool, ranks);
-  s.report.validation_tuned = evaluateCandidate(*s.validation, s.report.summary.best_parameters,
-                                                options.aggregate, pool, ranks);
+  s.report.validation_tuned =
+      evaluateCandidate(*s.validation, s.report.summary.best_parameters, options.aggregate, pool,
+                        ranks, s.report.validation_initial->scenario_costs);
   // The per-scenario metrics are for the report, which only rank 0 writes.
   if (ranks != nullptr && !ranks->isRoot()) return;
   const auto before = s.validation->simulateAll(s.tuned->initial(), pool);

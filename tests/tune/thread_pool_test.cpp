@@ -79,6 +79,18 @@ TEST(TuneCostEvaluator, AggregatesAndRejects) {
   EXPECT_DOUBLE_EQ(aggregateCosts(ten, {CostAggregate::kCvar, 1.0}), 5.5);
   EXPECT_DOUBLE_EQ(aggregateCosts(ten, {CostAggregate::kQuantile, 0.2, 0.9}), 9.1);
   EXPECT_THROW(aggregateCosts({}, {CostAggregate::kMean}), std::invalid_argument);
+  // Relative to the initial design: ratios 2 and 2.5 before the aggregate; the initial design's
+  // own costs (no reference given) are all ratio 1.
+  const CostAggregation relative_max{CostAggregate::kMax, 0.2, 0.9, true};
+  const std::vector<double> initial{1.0, 4.0};
+  EXPECT_DOUBLE_EQ(aggregateCosts({2.0, 10.0}, relative_max, initial), 2.5);
+  EXPECT_DOUBLE_EQ(aggregateCosts({2.0, 10.0}, {CostAggregate::kMean, 0.2, 0.9, true}, initial),
+                   2.25);
+  EXPECT_EQ(aggregateCosts({3.0, 7.0}, relative_max), 1.0);
+  EXPECT_DOUBLE_EQ(aggregateCosts({2.0, 10.0}, {CostAggregate::kMax}, initial), 10.0);
+  EXPECT_THROW(aggregateCosts({2.0}, relative_max, initial), std::invalid_argument);
+  const std::vector<double> zero_initial{1.0, 0.0};
+  EXPECT_THROW(aggregateCosts({2.0, 1.0}, relative_max, zero_initial), std::invalid_argument);
   EXPECT_EQ(parseCostAggregate("max"), CostAggregate::kMax);
   EXPECT_THROW(parseCostAggregate("median"), std::invalid_argument);
 

@@ -65,6 +65,39 @@ TEST(TuneTuner, ConvergesOnShiftedRosenbrockInLogSpace) {
   EXPECT_EQ(s.initial_parameters, startPoint(2));
 }
 
+/// Two scenarios that disagree: a heavy one wants log10 p = 1, a light one 0. From
+/// log10 p = -0.1 the mean's optimum (0.91) makes the light scenario 42x worse than the start.
+class ConflictingScenarios : public CostEvaluator {
+ public:
+  static constexpr double kStartLog10 = -0.1;
+  std::size_t scenarioCount() const override { return 2; }
+  std::string scenarioName(std::size_t s) const override { return s == 0 ? "heavy" : "light"; }
+  double scenarioCost(const ParameterValues& p, std::size_t s) const override {
+    const double z = std::log10(p[0]);
+    constexpr double kFloor = 0.01;  // keeps every cost positive
+    return s == 0 ? 10.0 * (z - 1.0) * (z - 1.0) + kFloor : z * z + kFloor;
+  }
+};
+
+TEST(TuneTuner, RelativeMaxAggregateIsWorseThanTheInitialDesignOnNoScenario) {
+  const ConflictingScenarios evaluator;
+  const auto space = test::logSpace(1);
+  const ParameterValues start{std::pow(10.0, ConflictingScenarios::kStartLog10)};
+  auto options = baseOptions();
+  options.aggregate = {CostAggregate::kMax, 0.2, 0.9, true};
+  const auto relative = runTuner(evaluator, space, start, options, nullptr);
+  EXPECT_EQ(relative.initial_cost.cost, 1.0);  // the initial design against itself
+  EXPECT_LT(relative.best_cost.cost, 0.8);     // both scenarios improve together (minimax 0.72)
+  for (std::size_t s = 0; s < 2; ++s) {
+    EXPECT_LT(relative.best_cost.scenario_costs[s], relative.initial_cost.scenario_costs[s]) << s;
+  }
+  // The same run on absolute costs trades the light scenario for the heavy one: what the
+  // relative aggregate is there to prevent (and what makes this test able to fail).
+  options.aggregate = {CostAggregate::kMean};
+  const auto absolute = runTuner(evaluator, space, start, options, nullptr);
+  EXPECT_GT(absolute.best_cost.scenario_costs[1], 10.0 * absolute.initial_cost.scenario_costs[1]);
+}
+
 TEST(TuneTuner, EveryGlobalAlgorithmWithEitherPolishFindsTheQuadraticMinimum) {
   const AnalyticEvaluator evaluator(TestFunction::kQuadratic, {0.5, -1.0, 1.2}, 3);
   const auto space = test::logSpace(3);

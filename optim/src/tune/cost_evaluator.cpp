@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <stdexcept>
+#include <string>
 
 #include "flemc/sim/run_statistics.hpp"
 #include "flemc/tune/process_group.hpp"
@@ -19,8 +20,38 @@ CostAggregate parseCostAggregate(std::string_view word) {
 
 std::string_view toString(CostAggregate aggregate) { return enumName(aggregate); }
 
-double aggregateCosts(const std::vector<double>& scenario_costs, const CostAggregation& aggregate) {
-  if (scenario_costs.empty()) throw std::invalid_argument("no scenario costs to aggregate");
+namespace {
+
+/// cost_i / initial_i; the initial design's own costs (initial_costs empty) give exactly 1 each.
+std::vector<double> relativeCosts(const std::vector<double>& scenario_costs,
+                                  std::span<const double> initial_costs) {
+  if (initial_costs.empty()) return std::vector<double>(scenario_costs.size(), 1.0);
+  if (initial_costs.size() != scenario_costs.size()) {
+    throw std::invalid_argument("relative_to_initial: " + std::to_string(scenario_costs.size()) +
+                                " scenario costs against " + std::to_string(initial_costs.size()) +
+                                " initial ones");
+  }
+  std::vector<double> ratios(scenario_costs.size());
+  for (std::size_t i = 0; i < ratios.size(); ++i) {
+    if (!(initial_costs[i] > 0.0)) {
+      throw std::invalid_argument("relative_to_initial: the initial design costs " +
+                                  std::to_string(initial_costs[i]) + " on scenario " +
+                                  std::to_string(i) + ", nothing to compare against");
+    }
+    ratios[i] = scenario_costs[i] / initial_costs[i];
+  }
+  return ratios;
+}
+
+}  // namespace
+
+double aggregateCosts(const std::vector<double>& given_costs, const CostAggregation& aggregate,
+                      std::span<const double> initial_costs) {
+  if (given_costs.empty()) throw std::invalid_argument("no scenario costs to aggregate");
+  const std::vector<double> ratios = aggregate.relative_to_initial
+                                         ? relativeCosts(given_costs, initial_costs)
+                                         : std::vector<double>{};
+  const std::vector<double>& scenario_costs = aggregate.relative_to_initial ? ratios : given_costs;
   switch (aggregate.kind) {
     case CostAggregate::kMax:
       return *std::max_element(scenario_costs.begin(), scenario_costs.end());
@@ -41,7 +72,7 @@ double aggregateCosts(const std::vector<double>& scenario_costs, const CostAggre
 
 CandidateCost evaluateCandidate(const CostEvaluator& evaluator, const ParameterValues& candidate,
                                 const CostAggregation& aggregate, ThreadPool* pool,
-                                ProcessGroup* group) {
+                                ProcessGroup* group, std::span<const double> initial_costs) {
   const std::size_t n = evaluator.scenarioCount();
   if (n == 0) throw std::invalid_argument("the cost evaluator has no scenarios");
   CandidateCost out;
@@ -72,7 +103,7 @@ CandidateCost evaluateCandidate(const CostEvaluator& evaluator, const ParameterV
       }
     }
   }
-  out.cost = aggregateCosts(out.scenario_costs, aggregate);
+  out.cost = aggregateCosts(out.scenario_costs, aggregate, initial_costs);
   return out;
 }
 

@@ -193,6 +193,9 @@ std::string formatTuneSummaryYaml(const std::vector<ControllerTuneReport>& repor
     if (r.aggregate.kind == CostAggregate::kCvar) emitNumber(out, "cvar_share", r.aggregate.cvar_share);
     if (r.aggregate.kind == CostAggregate::kQuantile)
       emitNumber(out, "quantile_level", r.aggregate.quantile_level);
+    if (r.aggregate.relative_to_initial) {
+      out << YAML::Key << "relative_to_initial" << YAML::Value << true;
+    }
     emitStage(out, "global", toString(r.global_algorithm), s.global);
     emitStage(out, "local", toString(r.local_algorithm), s.local);
 

@@ -156,8 +156,12 @@ bool TuneRun::evaluate(const std::vector<double>& unit, double& cost_out,
     record = stored;
     ++summary_.replayed_evaluations;
   } else {
-    record.cost =
-        evaluateCandidate(evaluator_, record.parameters, options_.aggregate, pool_, &group_);
+    // Relative costs compare with the initial design, the first record (its own ratios are 1).
+    const std::span<const double> initial_costs =
+        summary_.history.empty() ? std::span<const double>{}
+                                 : std::span<const double>(summary_.history.front().cost.scenario_costs);
+    record.cost = evaluateCandidate(evaluator_, record.parameters, options_.aggregate, pool_,
+                                    &group_, initial_costs);
     const double previous_best = summary_.history.empty() ? std::numeric_limits<double>::infinity()
                                                           : summary_.history.back().best_cost;
     record.best_cost = std::min(previous_best, record.cost.cost);

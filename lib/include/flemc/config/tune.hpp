@@ -54,6 +54,10 @@ struct CostAggregation {
   CostAggregate kind = CostAggregate::kMean;
   double cvar_share = 0.2;      ///< cvar: the worst share of the scenarios averaged, in (0, 1]
   double quantile_level = 0.9;  ///< quantile: its level, in [0, 1]
+  /// Each scenario scored by its cost over the initial design's on the same scenario (paired by
+  /// the common random numbers) before the aggregate: the initial design then scores exactly 1
+  /// under every aggregate, and a candidate below 1 under `max` is worse on no scenario.
+  bool relative_to_initial = false;
   bool operator==(const CostAggregation&) const = default;
 };
 
@@ -170,6 +174,7 @@ struct TuneConfig {
   CostAggregate aggregate = CostAggregate::kMean;
   double cvar_share = 0.2;
   double quantile_level = 0.9;
+  bool relative_to_initial = false;  ///< aggregate cost ratios to the initial design's
   TuneCostConfig cost;
   TuneParameterSets parameters;
   std::vector<Scenario> training;
@@ -213,6 +218,10 @@ struct TuneConfig {
             Above{0.0}, InRange{0.0, 1.0});
     v.field("quantile_level", quantile_level, "the level of the quantile aggregate",
             InRange{0.0, 1.0});
+    v.field("relative_to_initial", relative_to_initial,
+            "aggregate each scenario's cost divided by the initial design's on the same scenario "
+            "(same draws): the initial design scores 1, the tuner minimises regressions against "
+            "it (with max: no scenario worse) instead of absolute costs");
     v.field("cost", cost, "weights of the scenario cost");
     v.field("parameters", parameters, "the searched numbers and their bounds");
     v.field("training", training, "scenarios the cost is computed on");
@@ -241,7 +250,9 @@ struct TuneConfig {
   }
   /// No controller twice; scenario names unique within training and within validation.
   void check(const CheckContext& c) const;
-  CostAggregation aggregation() const { return {aggregate, cvar_share, quantile_level}; }
+  CostAggregation aggregation() const {
+    return {aggregate, cvar_share, quantile_level, relative_to_initial};
+  }
   /// Draws per robust validation set (0 without robust tuning).
   int validationDraws() const { return draws == 0 ? 0 : (validation_draws > 0 ? validation_draws : draws); }
 };

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -45,7 +46,12 @@ struct CandidateCost {
 
 /// Aggregates in index order (the same floating-point sum whatever produced the values). CVaR
 /// averages the ceil(share n) largest costs; the quantile interpolates as numpy's default.
-double aggregateCosts(const std::vector<double>& scenario_costs, const CostAggregation& aggregate);
+/// With `relative_to_initial`, `initial_costs` (the initial design's costs on the same scenarios,
+/// all positive) divide the costs first; empty: `scenario_costs` are the initial design's own,
+/// and every ratio is 1. Throws std::invalid_argument on a size mismatch or a non-positive
+/// initial cost (nothing to compare against).
+double aggregateCosts(const std::vector<double>& scenario_costs, const CostAggregation& aggregate,
+                      std::span<const double> initial_costs = {});
 
 /// Scores one candidate: the pre-check, then every scenario on the pool (or serially when pool
 /// is null), then the aggregate. With a distributed group (collective: every rank calls it with
@@ -53,8 +59,10 @@ double aggregateCosts(const std::vector<double>& scenario_costs, const CostAggre
 /// gets all costs, in scenario order, before the same aggregate: the result is bit-identical
 /// for any rank count. Throws std::logic_error naming the scenario if the evaluator breaks its
 /// contract (a non-finite cost), and rethrows what a scenario throws.
+/// `initial_costs`: as for aggregateCosts (used only with `relative_to_initial`).
 CandidateCost evaluateCandidate(const CostEvaluator& evaluator, const ParameterValues& candidate,
                                 const CostAggregation& aggregate, ThreadPool* pool,
-                                ProcessGroup* group = nullptr);
+                                ProcessGroup* group = nullptr,
+                                std::span<const double> initial_costs = {});
 
 }  // namespace flemc
