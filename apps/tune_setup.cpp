@@ -51,8 +51,10 @@ void prepareTuneSession(TuneSession& s, const Config& config, const FlatReferenc
   });
   if (!validation.empty()) {
     s.validation = asUsageError("tune.validation: ", [&] {
+      // Validation measures: every scenario is flown, whatever the linear check says.
       return std::make_unique<ClosedLoopCostEvaluator>(*s.design, *s.tuned, config.vehicle,
-                                                       reference, validation, tune.cost);
+                                                       reference, validation, tune.cost,
+                                                       LinearPreCheck::kFly);
     });
   }
   s.report.controller = s.name;

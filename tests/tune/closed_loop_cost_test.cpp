@@ -206,6 +206,15 @@ TEST(TuneClosedLoopCost, PreCheckRejectsWithoutSimulating) {
   EXPECT_TRUE(rejected.rejected);
   EXPECT_EQ(design.made(), 0u);
   EXPECT_DOUBLE_EQ(rejected.cost, unstableDesignCost(15.0 / PdDesign::kUnstableBandwidth, {}));
+  // Validation flies what the check would reject: the cost is that of the flights.
+  const ClosedLoopCostEvaluator flown(design, tuned, vehicle, reference, hoverScenarios(), {},
+                                      LinearPreCheck::kFly);
+  const auto measured = evaluateCandidate(flown, {15.0, 0.8}, CostAggregation{}, nullptr);
+  EXPECT_FALSE(measured.rejected);
+  EXPECT_EQ(design.made(), hoverScenarios().size());
+  for (std::size_t i = 0; i < measured.scenario_costs.size(); ++i) {
+    EXPECT_EQ(measured.scenario_costs[i], flown.scenarioCost({15.0, 0.8}, i)) << i;
+  }
   EXPECT_THROW(ClosedLoopCostEvaluator(design, tuned, vehicle, reference, {}, {}),
                std::invalid_argument);
 }

@@ -29,18 +29,21 @@ double unstableDesignCost(double spectral_radius, const TuneCostConfig& w) {
 
 ClosedLoopCostEvaluator::ClosedLoopCostEvaluator(
     const TunableController& design, const TunedParameters& tuned, const Vehicle& vehicle,
-    const FlatReference& reference, std::vector<Scenario> scenarios, const TuneCostConfig& weights)
+    const FlatReference& reference, std::vector<Scenario> scenarios, const TuneCostConfig& weights,
+    LinearPreCheck pre_check)
     : design_(design),
       tuned_(tuned),
       vehicle_(vehicle),
       reference_(reference),
       scenarios_(std::move(scenarios)),
-      weights_(weights) {
+      weights_(weights),
+      pre_check_(pre_check) {
   if (scenarios_.empty()) throw std::invalid_argument("the scenario list is empty");
   for (const auto& s : scenarios_) s.validate();
 }
 
 std::optional<double> ClosedLoopCostEvaluator::rejectionCost(const ParameterValues& c) const {
+  if (pre_check_ == LinearPreCheck::kFly) return std::nullopt;
   const std::vector<double> full = tuned_.fullValues(c);
   // The worst scenario decides (rates and sensors differ between scenarios).
   std::optional<double> worst;

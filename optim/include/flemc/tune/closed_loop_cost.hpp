@@ -31,18 +31,24 @@ double runCost(const SimulationMetrics& metrics, double planned_duration_s,
 /// stability): divergence + divergence_slope * (1 + min(rho - 1, 1)).
 double unstableDesignCost(double spectral_radius, const TuneCostConfig& weights);
 
+/// Whether a candidate the design's linear check finds unstable is scored without flying
+/// (training: it saves the runs and gives the optimiser a slope back to stability) or flown like
+/// any other (validation: it measures what the design does, it does not screen it).
+enum class LinearPreCheck { kReject, kFly };
+
 class ClosedLoopCostEvaluator final : public CostEvaluator {
  public:
   /// design, tuned and reference must outlive the evaluator. Scenarios are validated here
   /// (ConfigError naming the key) and must be non-empty (std::invalid_argument).
   ClosedLoopCostEvaluator(const TunableController& design, const TunedParameters& tuned,
                           const Vehicle& vehicle, const FlatReference& reference,
-                          std::vector<Scenario> scenarios, const TuneCostConfig& weights);
+                          std::vector<Scenario> scenarios, const TuneCostConfig& weights,
+                          LinearPreCheck pre_check = LinearPreCheck::kReject);
 
   std::size_t scenarioCount() const override { return scenarios_.size(); }
   std::string scenarioName(std::size_t i) const override { return scenarios_.at(i).name; }
-  /// Rejects when the design's linear check finds any scenario unstable (the worst radius sets
-  /// the cost, unstableDesignCost).
+  /// With LinearPreCheck::kReject: rejects when the design's linear check finds any scenario
+  /// unstable (the worst radius sets the cost, unstableDesignCost); kFly: never.
   std::optional<double> rejectionCost(const ParameterValues& candidate) const override;
   double scenarioCost(const ParameterValues& candidate, std::size_t scenario) const override;
 
@@ -60,6 +66,7 @@ class ClosedLoopCostEvaluator final : public CostEvaluator {
   const FlatReference& reference_;
   std::vector<Scenario> scenarios_;
   TuneCostConfig weights_;
+  LinearPreCheck pre_check_;
 };
 
 }  // namespace flemc
