@@ -50,4 +50,19 @@ TEST_F(RobustTune, ReportsTheHeldOutAndShiftedDraws) {
   EXPECT_NE(history.find("draw_2"), std::string::npos) << history.substr(0, 300);
 }
 
+TEST_F(RobustTune, RelativeToInitialScoresTheDefaultsAtOne) {
+  std::string text = kConfig;
+  const std::string cvar = "  aggregate: cvar\n  cvar_share: 0.5\n";
+  text.replace(text.find(cvar), cvar.size(), "  aggregate: max\n  relative_to_initial: true\n");
+  const fs::path config = write("t.yaml", text);
+  const fs::path out = dir_ / "out";
+  const RunResult r = run("tune '" + config.string() + "' -o '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  // The initial design against itself: exactly 1 on training and validation.
+  EXPECT_NE(r.out.find("se3: training cost (relative) 1 -> "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(", validation 1 -> "), std::string::npos) << r.out;
+  const std::string summary = slurp(out / "summary.yaml");
+  EXPECT_NE(summary.find("relative_to_initial: true"), std::string::npos) << summary;
+}
+
 }  // namespace
