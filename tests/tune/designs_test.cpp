@@ -62,6 +62,29 @@ TEST(TuneDesigns, FlEmcOffersItsBandwidthsByConfigKey) {
   EXPECT_EQ(o.disturbance_order, options.disturbance_order);
 }
 
+TEST(TuneDesigns, FlEmcOffersTheStatedLatenciesOnRequest) {
+  const Config config = hummingbirdConfig();
+  FlEmcOptions options;
+  options.measurement_latency.attitude_s = 0.004;
+  const FlEmcTunable design(options, config.vehicle);
+  const auto& position = design.parameters()[indexOf(design, "measurement_latency.position")];
+  const auto& attitude = design.parameters()[indexOf(design, "measurement_latency.attitude")];
+  EXPECT_FALSE(position.tuned_by_default);
+  EXPECT_EQ(position.scale, ParameterScale::kLinear);
+  EXPECT_EQ(position.value, 0.0);
+  EXPECT_EQ(attitude.value, 0.004);  // the configured latency is where the search starts
+  auto values = valuesOf(design);
+  values[indexOf(design, "measurement_latency.position")] = 0.006;
+  const FlEmcOptions o = design.optionsWith(values);
+  EXPECT_EQ(o.measurement_latency.position_s, 0.006);
+  EXPECT_EQ(o.measurement_latency.attitude_s, 0.004);
+  EXPECT_EQ(o.measurement_latency.gyro_s, 0.0);
+  EXPECT_EQ(o.horizontal.predictor.bandwidth_hz, options.horizontal.predictor.bandwidth_hz);
+  const TunedParameters chosen(
+      design, {test::parameter("measurement_latency.position", 0.0, 0.01, ParameterScale::kLinear)});
+  EXPECT_EQ(chosen.space().names(), std::vector<std::string>{"measurement_latency.position"});
+}
+
 TEST(TuneDesigns, FlEmcRefusesToTuneAnOverriddenLoop) {
   const Config config = hummingbirdConfig();
   FlEmcOptions options;

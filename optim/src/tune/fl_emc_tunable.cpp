@@ -41,8 +41,23 @@ constexpr std::array<LoopRef, 2> kLoops{
      {"predictor", &ChannelGroupOptions::predictor, kPredictorBandwidthMinHz,
       kPredictorBandwidthMaxHz}}};
 
-/// Parameter order: for every group and loop, bandwidth then spread.
+/// Parameter order: for every group and loop, bandwidth then spread; then the stated latencies.
 constexpr std::size_t kValuesPerLoop = 2;
+constexpr std::size_t kLoopValues = kGroups.size() * kLoops.size() * kValuesPerLoop;
+
+// Stated sensor latencies the design compensates (measurement_latency) [s], searched on request:
+// with an unstated latency drawn from a distribution, the best latency to state is near its
+// middle, not 0. Up to 20 ms, the largest latency of the analyze: default uncertainty set.
+constexpr double kStatedLatencyMaxS = 0.02;
+
+struct LatencyRef {
+  const char* name;
+  double MeasurementLatency::*latency;
+  const char* what;
+};
+constexpr std::array<LatencyRef, 2> kLatencies{
+    {{"measurement_latency.position", &MeasurementLatency::position_s, "position"},
+     {"measurement_latency.attitude", &MeasurementLatency::attitude_s, "attitude"}}};
 
 PoleSet& loopOf(FlEmcOptions& o, std::size_t group, std::size_t loop) {
   return (o.*(kGroups[group].group)).*(kLoops[loop].loop);
@@ -72,11 +87,19 @@ FlEmcTunable::FlEmcTunable(const FlEmcOptions& options, const Vehicle& vehicle)
                              poles.spread, kSpreadMin, kSpreadMax, ParameterScale::kLog, false});
     }
   }
+  for (const LatencyRef& l : kLatencies) {
+    parameters_.push_back({l.name,
+                           std::string("stated ") + l.what +
+                               " sensor latency the predictors compensate (rounded to control "
+                               "steps) [s]",
+                           options_.measurement_latency.*(l.latency), 0.0, kStatedLatencyMaxS,
+                           ParameterScale::kLinear, false});
+  }
 }
 
 void FlEmcTunable::checkTunable(const std::vector<std::string>& tuned) const {
   for (const auto& name : tuned) {
-    for (std::size_t i = 0; i < parameters_.size(); ++i) {
+    for (std::size_t i = 0; i < kLoopValues; ++i) {
       if (parameters_[i].name != name) continue;
       const std::size_t loop_index = i / kValuesPerLoop;
       const PoleSet& poles =
@@ -104,6 +127,9 @@ FlEmcOptions FlEmcTunable::optionsWith(std::span<const double> values) const {
       poles.bandwidth_hz = values[i];
       poles.spread = values[i + 1];
     }
+  }
+  for (std::size_t k = 0; k < kLatencies.size(); ++k) {
+    o.measurement_latency.*(kLatencies[k].latency) = values[kLoopValues + k];
   }
   return o;
 }

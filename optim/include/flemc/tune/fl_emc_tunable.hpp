@@ -3,7 +3,10 @@
 // controller.fl_emc (so gains.yaml and the tune: section use the same words):
 //   <group>.<loop>.bandwidth  [Hz], group horizontal | vertical | yaw, loop control | predictor
 //   <group>.<loop>.spread     [-], ratio of neighbouring poles' bandwidths
-// The six bandwidths are searched by default; the spreads on request. Disturbance order and
+//   measurement_latency.position, measurement_latency.attitude [s], the latencies the design
+//     states (and its predictors compensate)
+// The six bandwidths are searched by default; the spreads and latencies on request (robust
+// tuning over an unstated latency: the latency to state). Disturbance order and
 // measurement sets stay as configured (compare runs to choose them). The pre-check is the
 // design's linear stability check under each scenario's sensor rates, latencies, rotor lag and
 // mismatch (checkFlEmcStability).
