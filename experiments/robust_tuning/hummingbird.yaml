@@ -1,6 +1,7 @@
-# Robust tuning on the hummingbird: FL-EMC, SE(3) and INDI each tuned (300 evaluations) on 64 draws of what a user
-# of a roughly known vehicle meets (the same 64 for every candidate), scored by the CVaR of the
-# scenario costs (the mean of the worst 20 %), and validated on 128 independent draws and on 128
+# Robust tuning on the hummingbird: FL-EMC, SE(3) and INDI each tuned (300 evaluations) on 128 draws of what a user
+# of a roughly known vehicle meets (the same 128 for every candidate), scored by the largest ratio
+# of a draw's cost to the default gains' cost on that draw (relative_to_initial with max: the
+# tune may make no training draw worse), and validated on 128 independent draws and on 128
 # draws of the distribution widened x1.5. experiments/robust_tuning/run.sh runs it (and the other
 # presets' configs, which differ only in the vehicle line).
 vehicle: hummingbird
@@ -15,8 +16,20 @@ tune:
   max_wall_time: 1800          # s per controller: far above what the budget takes, so the
                                # evaluation budget ends every run and the gains never depend on
                                # the machine's speed
-  aggregate: cvar
-  cvar_share: 0.2
+  aggregate: max
+  relative_to_initial: true
+  parameters:
+    # FL-EMC: the default set (the six bandwidths, default bounds) and the latencies it states:
+    # over the drawn unstated latency the best latency to state is not 0.
+    fl_emc:
+      - {name: horizontal.control.bandwidth, lower: 0.1, upper: 5, scale: log}
+      - {name: horizontal.predictor.bandwidth, lower: 0.3, upper: 40, scale: log}
+      - {name: vertical.control.bandwidth, lower: 0.1, upper: 5, scale: log}
+      - {name: vertical.predictor.bandwidth, lower: 0.3, upper: 40, scale: log}
+      - {name: yaw.control.bandwidth, lower: 0.1, upper: 5, scale: log}
+      - {name: yaw.predictor.bandwidth, lower: 0.3, upper: 40, scale: log}
+      - {name: measurement_latency.position, lower: 0, upper: 0.01, scale: linear}
+      - {name: measurement_latency.attitude, lower: 0, upper: 0.01, scale: linear}
   training:
     - name: noisy
       metrics_start: 2
@@ -37,7 +50,7 @@ tune:
     wind_speed: {distribution: uniform, lower: 0.0, upper: 6.0}
     turbulence_intensity: {distribution: fixed, value: 0.1}
     initial_position_error: {distribution: uniform, lower: 0.0, upper: 0.05}
-  draws: 64
+  draws: 128
   validation_draws: 128
   draw_seed: 7
   shift_widening: 1.5
