@@ -9,6 +9,7 @@
 #include "flemc/control/indi_controller.hpp"
 #include "flemc/sim/closed_loop.hpp"
 #include "flemc/sim/figure_eight_reference.hpp"
+#include "flemc/sim/hover_reference.hpp"
 
 namespace flemc {
 namespace {
@@ -49,6 +50,47 @@ TEST(IndiSimulation, DefaultsFlyEveryPreset) {
     ASSERT_FALSE(r.metrics.diverged) << name << ": " << describe(r.cause);
     EXPECT_LT(r.metrics.rms_position_error_m, kRmsBound_m) << name;
   }
+}
+
+/// Campaign run 429 on the Crazyflie (experiments/campaign), rounded: a truth 29 % lighter with
+/// 7.5 % more k_f (its thrust per mass 1.52x the model's) and 4 % less inertia, rotors 15 %
+/// faster than the preset's 72 ms, 6 ms of position and attitude latency the controller is not
+/// told about, 6.3 m/s of wind with 10 % turbulence, noisy sensors.
+Scenario lightCrazyflieScenario(double duration_s) {
+  Scenario s = windyScenario();
+  s.name = "light_crazyflie";
+  s.duration_s = duration_s;
+  s.metrics_start_s = 1.0;
+  s.mismatch.mass_scale = 0.706;
+  s.mismatch.inertia_scale = 0.963;
+  s.mismatch.thrust_coefficient_scale = 1.075;
+  s.mismatch.motor_time_constant_scale = 0.846;
+  s.sensors.position.latency_s = s.sensors.attitude.latency_s = 0.006;
+  s.wind.mean_W_m_s = Vec3(2.5, -5.8, 0.0);
+  s.wind.turbulence.intensity_m_s = Vec3(0.63, 0.63, 0.32);
+  return s;
+}
+
+TEST(IndiSimulation, ALighterTruthOnTheSlowRotorsHoldsItsAttitude) {
+  // The thrust-axis part of the measured residual is the truth's 1.52x thrust effectiveness;
+  // left in the W-frame disturbance it followed every tilt through the filter into the thrust
+  // direction and the body-rate feed-forward, stiffening the attitude loop 1.5x against the
+  // 72 ms rotors: the loop limit-cycled from the start at 5 Hz (body rates +-10 rad/s, rotors
+  // between 0 and their maximum; 269 mm RMS here, and diverged in the campaign). Measured as a
+  // thrust effectiveness, it divides the thrust command instead (measured: 2.5 mm RMS, kappa
+  // 1.48 at the end against the truth's 1.52).
+  constexpr double kRmsBound_m = 0.02;
+  constexpr double kTruthEffectiveness = 1.075 / 0.706;
+  constexpr double kEffectivenessTolerance = 0.15;
+  const Vehicle v = preset("crazyflie");
+  const Scenario s = lightCrazyflieScenario(4.0);
+  const HoverReference hover(Vec3(0.0, 0.0, 1.5), 0.0, s.duration_s);
+  IndiController indi(IndiOptions{}, v, s.controller_rate_hz);
+  ClosedLoopSimulator sim(v, s);
+  const SimulationResult r = sim.run(indi, hover);
+  ASSERT_FALSE(r.metrics.diverged) << describe(r.cause);
+  EXPECT_LT(r.metrics.rms_position_error_m, kRmsBound_m);
+  EXPECT_NEAR(indi.thrustEffectiveness(), kTruthEffectiveness, kEffectivenessTolerance);
 }
 
 TEST(IndiSimulation, OneSeedOneRun) {

@@ -18,6 +18,14 @@ namespace {
 constexpr double kMinThrustVectorNorm = 1e-9;
 /// The filter's cut-off must stay below this fraction of the controller rate (Nyquist).
 constexpr double kMaxCutoffToRate = 0.5;
+/// The measured thrust effectiveness (realised over modelled thrust per mass) is kept within
+/// these bounds [-]: the increment converges for effectiveness errors below a factor of two
+/// (its loop gain is 1 - 1 / kappa), and mass and k_f errors of 30 % and 15 % stay inside.
+constexpr double kMinThrustEffectiveness = 0.5;
+constexpr double kMaxThrustEffectiveness = 2.0;
+/// Below this modelled thrust per mass the effectiveness is not measured (the ratio would be
+/// accelerometer noise over almost nothing): the previous value is kept [m/s^2].
+constexpr double kMinThrustForEffectiveness_m_s2 = 0.1 * kGravity;
 
 double validatedRate(double control_rate_hz) {
   if (!(control_rate_hz > 0.0) || !std::isfinite(control_rate_hz)) {
@@ -91,6 +99,7 @@ void IndiController::reset(const FlatReference& reference) {
   slow_disturbance_W_.reset(Vec3::Zero());
   last_b3_d_ = held_.R_WB.col(2);
   disturbance_W_.setZero();
+  thrust_effectiveness_ = 1.0;
   a_c_W_ = y.a_W;
   t_c_W_ = y.a_W - gravityW();
   alpha_c_B_ = w_dot_B;
@@ -130,9 +139,22 @@ RotorSpeeds IndiController::update(const Measurements& m, const FlatReference& r
   const Vec3 p_hat_W = estimator_.position();
   const Vec3 v_hat_W = estimator_.velocity();
 
-  // What the model misses, measured: the filtered specific force less the filtered thrust.
+  // What the model misses, measured: the filtered specific force less the filtered thrust. Its
+  // part along the (filtered) thrust axis is a thrust-effectiveness error (mass, k_f): it
+  // scales the thrust and turns with the vehicle, so it is measured as the ratio kappa of
+  // realised to modelled thrust and divides the thrust command; only the part across the axis is
+  // a force on the vehicle (wind, drag) that the thrust vector must lean against. Kept in one
+  // W-frame vector, a lighter truth's excess thrust would follow every tilt through the filter
+  // and steer the thrust direction and the feed-forward against the vehicle's own attitude.
   if (options_.thrust_increment) {
-    disturbance_W_ = specific_force_W_.value() - thrust_vector_W_.value();
+    const Vec3& t_f_W = thrust_vector_W_.value();
+    const double t_f_norm = t_f_W.norm();
+    if (t_f_norm > kMinThrustForEffectiveness_m_s2) {
+      thrust_effectiveness_ =
+          std::clamp(specific_force_W_.value().dot(t_f_W) / (t_f_norm * t_f_norm),
+                     kMinThrustEffectiveness, kMaxThrustEffectiveness);
+    }
+    disturbance_W_ = specific_force_W_.value() - thrust_effectiveness_ * t_f_W;
   }
   // Flatness feed-forward: body rate (jerk) and angular acceleration (snap) of the reference,
   // flown against the slowly filtered disturbance when that is on (its thrust vector is then
@@ -153,7 +175,8 @@ RotorSpeeds IndiController::update(const Measurements& m, const FlatReference& r
   a_c_W_ =
       y.a_W + options_.kx_per_s2 * (y.r_W - p_hat_W) + options_.kv_per_s * (y.v_W - v_hat_W);
   t_c_W_ = a_c_W_ - gravityW() - disturbance_W_;
-  const double thrust_N = std::clamp(vehicle_.mass_kg * t_c_W_.dot(held_.R_WB.col(2)),
+  const double thrust_N = std::clamp(vehicle_.mass_kg * t_c_W_.dot(held_.R_WB.col(2)) /
+                                         thrust_effectiveness_,
                                      options_.min_thrust_to_weight * vehicle_.mass_kg * kGravity,
                                      options_.max_thrust_fraction * mixer_.thrustMax_N());
   const double t_norm = t_c_W_.norm();

@@ -8,9 +8,10 @@
 // current command by what is missing. With LPF the filter of low_pass_filter.hpp (the same on
 // every measurement and on the actuator signal, so both carry the same lag) and z-up W:
 //   outer loop:  a_c   = a_ref + k_x (r_ref - p^) + k_v (v_ref - v^)
-//                t_c   = t_f + (a_c - a_f)                       (thrust vector / m, in W)
+//                t_c   = kappa t_f + (a_c - a_f)                 (thrust vector / m, in W)
 //                a_f   = LPF(R f_B) + g_W  (accelerometer),  t_f = LPF(T(Omega)/m R e3)
-//                T     = m t_c . R e3 (clamped),  b3_d = t_c / |t_c|,  R_d from b3_d and psi_ref
+//                kappa = (a_f - g_W) . t_f / |t_f|^2              (thrust effectiveness)
+//                T     = m t_c . R e3 / kappa (clamped),  b3_d = t_c / |t_c|,  R_d from b3_d, psi_ref
 //   inner loop:  alpha = k_R e_R + k_W (R^T R_d w_ref - w) + R^T R_d w_ref_dot
 //                        - w x (R^T R_d w_ref)                      (body angular acceleration)
 //                tau   = tau_f + J (alpha - w_dot_f)
@@ -20,8 +21,13 @@
 // acceleration (from jerk and snap) at the reference flown against the measured disturbance:
 // a_ref - d_s and jerk_ref - d_s', d_s the disturbance through a slower filter (R_d follows
 // t_c, which contains -d, so the reference's own rates would leave the turning of -d to the
-// attitude feedback). a_f - t_f - g_W is what the model misses (drag, wind, mass and
-// thrust-coefficient errors), cancelled with the filter's lag; likewise tau_f - J w_dot_f for
+// attitude feedback). a_f - t_f - g_W is what the model misses, cancelled with the filter's
+// lag: its part along the thrust axis is a thrust-effectiveness error (mass, k_f), measured as
+// kappa, which turns with the vehicle and divides the thrust; the part across it,
+// a_f - kappa t_f - g_W, is a force (wind, drag) the thrust vector leans against and the
+// feed-forward flies against (one W-frame vector would feed a lighter truth's excess thrust
+// back from every tilt into b3_d and w_ref: an attitude limit cycle on slow rotors, see
+// docs/controllers.md); likewise tau_f - J w_dot_f for
 // torques (the gyroscopic term included, so it is not modelled). Omega are the rotor speeds,
 // modelled from the commands through the rotor lag (rotor_speed_model.hpp), or, with
 // measured_rotor_speeds, measured (Measurements::has_rotor_speed: the model restarts from each
@@ -131,9 +137,12 @@ class IndiController final : public Controller {
   RotorSpeeds update(const Measurements& measurements, const FlatReference& reference) override;
   ControllerTelemetry telemetry() const override { return telemetry_; }
 
-  /// a_f - t_f - g_W of the last step: the filtered specific force the model misses, in W
-  /// [m/s^2] (zero without the thrust increment).
+  /// a_f - kappa t_f - g_W of the last step: the filtered specific force the model misses
+  /// across the thrust axis, in W [m/s^2] (zero without the thrust increment).
   const Vec3& disturbanceEstimate() const { return disturbance_W_; }
+  /// The measured thrust effectiveness of the last step: the filtered specific force along the
+  /// filtered thrust axis over the modelled thrust per mass (1 without the thrust increment).
+  double thrustEffectiveness() const { return thrust_effectiveness_; }
   /// The last commanded acceleration a_c [m/s^2], thrust vector per unit mass t_c [m/s^2] and
   /// body angular acceleration alpha [rad/s^2] (for tests and logs).
   const Vec3& accelerationCommand() const { return a_c_W_; }
@@ -164,6 +173,7 @@ class IndiController final : public Controller {
   Vec3 last_torque_B_ = Vec3::Zero();  ///< tau(Omega) at the previous step
   Vec3 last_b3_d_ = Vec3::UnitZ();
   Vec3 disturbance_W_ = Vec3::Zero();
+  double thrust_effectiveness_ = 1.0;  ///< realised / modelled thrust per mass, measured
   Vec3 a_c_W_ = Vec3::Zero();
   Vec3 t_c_W_ = Vec3::Zero();
   Vec3 alpha_c_B_ = Vec3::Zero();
