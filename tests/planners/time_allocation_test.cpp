@@ -1,6 +1,7 @@
 #include "flemc/planners/time_allocation.hpp"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -212,7 +213,17 @@ std::string walkCaseName(const ::testing::TestParamInfo<WalkCase>& info) {
 
 class NloptOnLongWalks : public ::testing::TestWithParam<WalkCase> {};
 
+#if defined(__SANITIZE_ADDRESS__)
+// Under the sanitizers the same code runs at 100 segments; 1000 takes minutes there.
+constexpr int kLongestSanitizedWalk = 100;
+#else
+constexpr int kLongestSanitizedWalk = std::numeric_limits<int>::max();
+#endif
+
 TEST_P(NloptOnLongWalks, EndsFeasibleWithTheAutomaticBudget) {
+  if (GetParam().segments > kLongestSanitizedWalk) {
+    GTEST_SKIP() << "sanitizer build: the 100-segment walks cover this code";
+  }
   // The automatic budget: L-BFGS runs until its progress stalls (a fixed 200 evaluations left
   // 100-segment walks 2-50 % above their optimum), then the dense-check repair.
   TrajectoryBuilder builder(randomWalk(GetParam().segments, 1u, GetParam().yaw));
