@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Robust tuning on every preset: experiments/robust_tuning/hummingbird.yaml with the vehicle line
-# replaced, FL-EMC, SE(3) and INDI each tuned on 64 draws by the CVaR of their costs, then
-# compared with their defaults on 128 held-out draws and 128 draws of the widened distribution.
+# replaced, FL-EMC, SE(3) and INDI each tuned on 128 draws by their largest cost ratio to the
+# defaults, then compared with their defaults on 128 held-out draws and 128 draws of the widened
+# distribution.
 #   experiments/robust_tuning/run.sh [OUT_DIR]      (default out/robust_tuning)
 # Uses $FLEMC, else build/apps/flemc (build first: scripts/dev build). Writes OUT_DIR/<preset>/
 # (gains.yaml, summary.yaml, history_*.csv), OUT_DIR/<preset>.txt and OUT_DIR/tables.txt.
