@@ -101,6 +101,10 @@ TEST(RobustTune, BadInputNamesTheKey) {
   testing::expectConfigError(load("  cvar_share: 1.5\n"), "tune.cvar_share", 3, "t.yaml", "");
   testing::expectConfigError(load("  shift_widening: 0.5\n"), "tune.shift_widening", 3, "t.yaml",
                              "");
+  testing::expectConfigError(
+      load("  relative_to_initial: true\n  cost: {position: 0, yaw: 0, effort: 0}\n"),
+      "tune.relative_to_initial", 3, "t.yaml", "no ratio exists");
+  EXPECT_NO_THROW(load("  relative_to_initial: true\n  cost: {position: 0, yaw: 1}\n")());
 }
 
 }  // namespace

@@ -52,6 +52,13 @@ void TuneConfig::check(const CheckContext& c) const {
   const auto name = [](const Scenario& s) { return s.name; };
   requireUniqueNames(c, training, "training", name, "scenario");
   requireUniqueNames(c, validation, "validation", name, "scenario");
+  // Ratios need a positive initial cost on every scenario: some weight on what a flight that
+  // holds does (a divergence alone costs something, a held flight then nothing).
+  c.require(!relative_to_initial || cost.position_per_m > 0.0 || cost.yaw_per_rad > 0.0 ||
+                cost.effort_per_Nm > 0.0,
+            "relative_to_initial",
+            "needs a positive cost.position, cost.yaw or cost.effort weight (with only "
+            "saturation and divergence weighted a flight that holds costs 0: no ratio exists)");
   if (draws == 0) return;
   c.require(!training.empty(), "training", "robust tuning (draws > 0) needs a training scenario to draw on");
   for (std::size_t i = 0; i < validation.size(); ++i) {
