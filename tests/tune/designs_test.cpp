@@ -83,6 +83,17 @@ TEST(TuneDesigns, FlEmcOffersTheStatedLatenciesOnRequest) {
   const TunedParameters chosen(
       design, {test::parameter("measurement_latency.position", 0.0, 0.01, ParameterScale::kLinear)});
   EXPECT_EQ(chosen.space().names(), std::vector<std::string>{"measurement_latency.position"});
+  // A latency cannot be negative: such a bound is refused before any evaluation, naming it.
+  try {
+    const TunedParameters negative(
+        design,
+        {test::parameter("measurement_latency.position", -0.01, 0.01, ParameterScale::kLinear)});
+    ADD_FAILURE() << "a negative latency bound was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("lower bound of 'measurement_latency.position'"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(TuneDesigns, FlEmcRefusesToTuneAnOverriddenLoop) {

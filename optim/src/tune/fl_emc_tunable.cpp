@@ -93,7 +93,7 @@ FlEmcTunable::FlEmcTunable(const FlEmcOptions& options, const Vehicle& vehicle)
                                " sensor latency the predictors compensate (rounded to control "
                                "steps) [s]",
                            options_.measurement_latency.*(l.latency), 0.0, kStatedLatencyMaxS,
-                           ParameterScale::kLinear, false});
+                           ParameterScale::kLinear, false, 0.0});
   }
 }
 

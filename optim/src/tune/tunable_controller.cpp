@@ -30,6 +30,13 @@ TunedParameters::TunedParameters(const TunableController& design,
   } else {
     for (const auto& c : chosen) {
       full_index_.push_back(findOffered(c.name));
+      const TunableParameter& p = offered[full_index_.back()];
+      if (c.lower < p.lowest_allowed) {
+        std::ostringstream m;
+        m << "tune.parameters." << design.name() << ": the lower bound of '" << c.name << "' is "
+          << c.lower << ", below the least value it may take, " << p.lowest_allowed;
+        throw std::invalid_argument(m.str());
+      }
       specs.push_back({c.name, c.lower, c.upper, c.scale});
       starts.push_back(c.initial);
     }

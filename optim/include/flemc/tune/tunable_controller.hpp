@@ -3,6 +3,7 @@
 // SE(3)'s gains) from which a fresh Controller is built. The tuner searches a chosen subset of
 // them (TunedParameters); the rest keep the design's values.
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -26,6 +27,8 @@ struct TunableParameter {
   double upper = 0.0;
   ParameterScale scale = ParameterScale::kLog;
   bool tuned_by_default = true;  ///< part of the default searched set
+  /// The least value the design accepts at all: bounds a config chooses must not go below it.
+  double lowest_allowed = -std::numeric_limits<double>::infinity();
 };
 
 class TunableController {
