@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace flemc {
 namespace {
 
@@ -38,16 +41,77 @@ TEST(LaggedRotorSpeed, MatchesAFineIntegrationHeldAndRamped) {
                         Case{420.0, 420.0, 420.0}}) {
     for (const double s : {0.5 * kH, kH}) {
       const double tau = c.c0 > c.x0 ? lag.tau_up_s : lag.tau_down_s;
-      lag.command_zero_order_hold = true;
+      lag.command_holds_per_step = 1;
       EXPECT_NEAR(laggedRotorSpeed(c.x0, c.c0, c.c1, kH, s, lag),
                   integrateLag(c.x0, c.c0, 0.0, s, tau), kTolerance)
           << c.x0 << " " << c.c0 << " " << s;
-      lag.command_zero_order_hold = false;  // the command ramps from c0 to c1 over the step
+      lag.command_holds_per_step = 0;  // the command ramps from c0 to c1 over the step
       EXPECT_NEAR(laggedRotorSpeed(c.x0, c.c0, c.c1, kH, s, lag),
                   integrateLag(c.x0, c.c0, (c.c1 - c.c0) / kH, s, tau), kTolerance)
           << c.x0 << " " << c.c0 << " " << s;
     }
   }
+}
+
+TEST(LaggedRotorSpeed, MatchesAFineIntegrationOfACommandHeldInPieces) {
+  MotorLagFitResult lag;
+  lag.tau_up_s = 0.015;
+  lag.tau_down_s = 0.03;
+  constexpr double kH = 0.005;
+  constexpr double kTolerance = 1e-9;  // rad/s, as above
+  // Speed below the first piece's command, above the second's: the lag switches inside the step.
+  const double x0 = 440.0, c0 = 450.0, c1 = 350.0;
+  for (const int pieces : {2, 3}) {
+    lag.command_holds_per_step = pieces;
+    for (const double s : {0.3 * kH, 0.7 * kH, kH}) {
+      // Independent: integrate piece by piece, each piece's lag by the direction at its start.
+      double x = x0, start = 0.0;
+      for (int j = 0; j < pieces && start < s; ++j) {
+        const double c = c0 + (c1 - c0) * j / pieces;
+        const double dt = std::min(kH / pieces, s - start);
+        x = integrateLag(x, c, 0.0, dt, c > x ? lag.tau_up_s : lag.tau_down_s);
+        start += kH / pieces;
+      }
+      EXPECT_NEAR(laggedRotorSpeed(x0, c0, c1, kH, s, lag), x, kTolerance) << pieces << " " << s;
+    }
+  }
+}
+
+TEST(MotorLagFit, PicksTheCommandShapeOfTheLog) {
+  // A 600 Hz staircase command logged at 200 Hz: three held pieces per step.
+  MotorLagFitResult truth;
+  truth.tau_up_s = 0.02;
+  truth.tau_down_s = 0.04;
+  truth.command_holds_per_step = 3;
+  constexpr double kH = 0.005;
+  constexpr int kSamples = 2000;
+  IdentificationData d;
+  d.rotor_input_kind = RotorInputKind::kRotorSpeed;
+  d.has.rotor_input = d.has.rotor_command = true;
+  d.resize(kSamples);
+  // Commands on the log rows follow a multisine; between rows the staircase takes the values
+  // linear between them, as the shape assumes.
+  Vec4 x = Vec4::Constant(500.0);
+  for (int k = 0; k < kSamples; ++k) {
+    const double t = k * kH;
+    d.t_s[static_cast<std::size_t>(k)] = t;
+    for (int i = 0; i < 4; ++i) {
+      d.rotor_command[static_cast<std::size_t>(k)][i] = 500.0 + 60.0 * std::sin(2.0 * M_PI * (1.0 + i) * t) +
+                                                        30.0 * std::sin(2.0 * M_PI * 7.0 * t + i);
+    }
+  }
+  for (int k = 0; k < kSamples; ++k) {
+    d.rotor_input[static_cast<std::size_t>(k)] = x;
+    if (k + 1 == kSamples) break;
+    for (int i = 0; i < 4; ++i) {
+      x[i] = laggedRotorSpeed(x[i], d.rotor_command[static_cast<std::size_t>(k)][i],
+                              d.rotor_command[static_cast<std::size_t>(k) + 1][i], kH, kH, truth);
+    }
+  }
+  const MotorLagFitResult fit = fitMotorLag(d, MotorLagFitOptions{});
+  EXPECT_EQ(fit.command_holds_per_step, 3);
+  EXPECT_NEAR(fit.tau_up_s, truth.tau_up_s, 1e-6 * truth.tau_up_s);
+  EXPECT_NEAR(fit.tau_down_s, truth.tau_down_s, 1e-6 * truth.tau_down_s);
 }
 
 }  // namespace

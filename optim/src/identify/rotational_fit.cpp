@@ -1,5 +1,6 @@
 #include "flemc/identify/rotational_fit.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -47,26 +48,31 @@ std::vector<Vec4> rotorThrusts(const IdentificationData& d, const TranslationalF
 }
 
 /// Per-rotor thrust [N] averaged over [t_k, t_k+1] for every k < n - 1: the rotor speed starts
-/// at the sample's speed and follows the command (held, or ramped to the next one) with the
-/// fitted up/down lag, as simulateRotorSpeeds() integrates it; three-point Gauss-Legendre in
-/// time (exact for the thrust of a polynomial of degree 5 in t, and the exponential is smooth
-/// inside an interval: the kinks sit on the samples). Battery and airspeed at t_k.
+/// at the sample's speed and follows the command in the motor-lag fit's shape with the fitted
+/// up/down lag, as simulateRotorSpeeds() integrates it; three-point Gauss-Legendre in time on
+/// each held piece of the command (a whole step when linear), where the speed is smooth (exact
+/// for the thrust of a polynomial of degree 5 in t; the kinks sit on the piece boundaries).
+/// Battery and airspeed at t_k.
 std::vector<Vec4> intervalMeanRotorThrusts(const IdentificationData& d,
                                            const TranslationalFitResult& t, double mass_kg,
                                            const MotorLagFitResult& lag) {
   static const std::array<double, 3> kNodes{0.5 - 0.5 * 0.7745966692414834, 0.5,
                                             0.5 + 0.5 * 0.7745966692414834};  // sqrt(3/5)
   static const std::array<double, 3> kWeights{5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+  const int pieces = std::max(lag.command_holds_per_step, 1);
   std::vector<Vec4> out(d.size() > 0 ? d.size() - 1 : 0, Vec4::Zero());
   for (std::size_t k = 0; k + 1 < d.size(); ++k) {
     const double h = d.t_s[k + 1] - d.t_s[k];
     const ThrustMap map = thrustMapAt(d, k, t, mass_kg);
     for (int r = 0; r < 4; ++r) {
       double mean = 0.0;
-      for (std::size_t j = 0; j < kNodes.size(); ++j) {
-        const double speed = laggedRotorSpeed(d.rotor_input[k][r], d.rotor_command[k][r],
-                                              d.rotor_command[k + 1][r], h, kNodes[j] * h, lag);
-        mean += kWeights[j] * map(speed / t.constants.input_scale);  // normalised input
+      for (int j = 0; j < pieces; ++j) {
+        for (std::size_t q = 0; q < kNodes.size(); ++q) {
+          const double s = (j + kNodes[q]) * h / pieces;
+          const double speed = laggedRotorSpeed(d.rotor_input[k][r], d.rotor_command[k][r],
+                                                d.rotor_command[k + 1][r], h, s, lag);
+          mean += kWeights[q] / pieces * map(speed / t.constants.input_scale);  // normalised input
+        }
       }
       out[k][r] = mean;
     }

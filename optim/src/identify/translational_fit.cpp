@@ -128,7 +128,7 @@ Prepared prepare(const IdentificationData& d, const TranslationModelConstants& c
   MotorLagFitResult lag;
   lag.tau_up_s = c.rotor_lag_tau_up_s;
   lag.tau_down_s = c.rotor_lag_tau_down_s;
-  lag.command_zero_order_hold = c.rotor_command_zero_order_hold;
+  lag.command_holds_per_step = c.rotor_command_holds_per_step;
   for (std::size_t k = 0; k + 1 < n; ++k) {
     for (int i = 0; i < 4; ++i) {
       p.u_mid[k][i] = lagged_speeds ? laggedRotorSpeed(d.rotor_input[k][i], d.rotor_command[k][i],
@@ -410,7 +410,7 @@ TranslationalFitResult fitTranslational(const IdentificationData& data,
   if (o.rotor_lag && !commands) {
     res.constants.rotor_lag_tau_up_s = o.rotor_lag->tau_up_s;
     res.constants.rotor_lag_tau_down_s = o.rotor_lag->tau_down_s;
-    res.constants.rotor_command_zero_order_hold = o.rotor_lag->command_zero_order_hold;
+    res.constants.rotor_command_holds_per_step = o.rotor_lag->command_holds_per_step;
   }
   if (data.has.battery) {
     double vsum = 0.0;

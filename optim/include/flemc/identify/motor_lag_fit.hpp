@@ -20,10 +20,15 @@ struct MotorLagFitOptions {
   /// Steps where |command - speed| is below this are skipped (they carry no lag information
   /// and are dominated by noise) [rad/s].
   double min_error_rad_s = 1.0;
-  /// Commands held over each sample step (a digital controller logged at its own rate, as
-  /// `flemc simulate` writes); false: commands linear between samples (controller faster than
-  /// the log).
-  bool command_zero_order_hold = true;
+  /// Shapes of the command between two logged samples that the fit tries, keeping the one with
+  /// the smallest cost (the log does not say how often its controller updates). n >= 1: held in
+  /// n equal pieces whose values are linear between the two logged commands (n = 1: held over
+  /// the step, a controller at the log rate as `flemc simulate` writes; n = 2: a controller
+  /// twice as fast as the log, of which every other command is logged); 0: linear (a
+  /// controller much faster than the log). Holding a command that in truth changed inside the
+  /// step delays the model by up to half a step, which the lag absorbs: on a 400 Hz controller
+  /// logged at 200 Hz, n = 1 put tau 3-4 % low at 60-76 sigma and the inertia 0.8 % high.
+  std::vector<int> command_shapes{1, 2, 3, 4, 5, 0};
   UncertaintyOptions uncertainty;
   void validate() const;
 };
@@ -32,7 +37,10 @@ struct MotorLagFitResult {
   double tau_up_s = 0.0;
   double tau_down_s = 0.0;
   UncertaintySummary uncertainty;  ///< parameters motor_time_constant_up_s, _down_s
-  bool command_zero_order_hold = true;  ///< the command model used (for simulateRotorSpeeds)
+  /// The command shape used (one of MotorLagFitOptions::command_shapes): pieces held per
+  /// sample step, 0 linear.
+  int command_holds_per_step = 1;
+  double cost = 0.0;  ///< final Ceres cost with that shape
   std::size_t samples_up = 0;
   std::size_t samples_down = 0;
   std::string ceres_report;
@@ -46,9 +54,10 @@ MotorLagFitResult fitMotorLag(const IdentificationData& data, const MotorLagFitO
 namespace flemc {
 
 /// Rotor speed s seconds into a sample step [0, h] that started at speed0, the command going
-/// from command0 to command1 over the step (command1 = command0 when held), with the fitted
-/// up/down lag chosen by the direction at the step start: the exact first-order response
-/// x(s) = c(s) - slope tau + (x0 - c0 + slope tau) e^(-s / tau).
+/// from command0 to command1 over the step in the fitted shape (lag.command_holds_per_step):
+/// held pieces, each the exact first-order response c_j + (x - c_j) e^(-dt / tau) with the up
+/// or down lag by the direction at the piece's start; or linear, the exact response
+/// x(s) = c(s) - slope tau + (x0 - c0 + slope tau) e^(-s / tau) with the lag of the step start.
 double laggedRotorSpeed(double speed0, double command0, double command1, double h, double s,
                         const MotorLagFitResult& lag);
 

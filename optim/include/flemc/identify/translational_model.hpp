@@ -53,7 +53,7 @@ struct TranslationModelConstants {
   /// by +0.03 %, 16 sigma, in the output-error integration.
   double rotor_lag_tau_up_s = 0.0;
   double rotor_lag_tau_down_s = 0.0;
-  bool rotor_command_zero_order_hold = true;
+  int rotor_command_holds_per_step = 1;  ///< the motor-lag fit's command shape
 };
 
 template <class T>
