@@ -101,6 +101,7 @@ MotorLagFitResult fitMotorLag(const IdentificationData& d, const MotorLagFitOpti
   for (std::size_t c = 0; c < o.command_shapes.size(); ++c) {
     const int holds = o.command_shapes[c];
     auto problem = std::make_unique<ceres::Problem>();
+    if (best) taus[c] = taus[best_index];  // start from the best so far: few iterations
     double& up = taus[c][0];
     double& down = taus[c][1];
     for (const auto& s : airborneSegments(d, 3)) {
