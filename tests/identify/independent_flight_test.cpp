@@ -34,6 +34,7 @@ TEST(IndependentFlight, WrenchMatchesTheVehicleAllocationMatrix) {
 struct Scorecard {
   double worst_sigma = 0.0;
   double kf_pct = 0.0, drag_pct = 0.0, wind_pct = 0.0, inertia_pct = 0.0, lag_pct = 0.0;
+  int command_holds_per_step = -1;  ///< the command shape the motor-lag fit chose
 };
 
 Scorecard identifyIndependent(const test::IndependentFlight& truth, const std::string& tag) {
@@ -65,6 +66,9 @@ Scorecard identifyIndependent(const test::IndependentFlight& truth, const std::s
   std::printf("  [%s] command shape: %d held pieces per step (0: linear), %.3f s\n", tag.c_str(),
               s.motor_lag.command_holds_per_step, s.wall_time_s);
   Scorecard card;
+  card.command_holds_per_step = s.motor_lag.command_holds_per_step;
+  EXPECT_NE(identificationYaml(s).find("command_holds_per_step: " + std::to_string(card.command_holds_per_step)),
+            std::string::npos);
   auto check = [&](const char* name, double est, double tru, double sigma, double scale, double& worst_pct) {
     const double pct = 100.0 * std::abs(est - tru) / scale;
     worst_pct = std::max(worst_pct, pct);
@@ -129,6 +133,8 @@ TEST_P(IndependentIdentification, MeetsTheAccuracyTargets) {
   const std::string tag = std::to_string(truth.command_rate_hz) + "Hz-cmd-" + std::to_string(truth.log_rate_hz) +
                           "Hz-log" + (truth.noise ? "" : "-clean");
   const Scorecard c = identifyIndependent(truth, tag);
+  // Commands n times faster than the log are held in n pieces per log step.
+  EXPECT_EQ(c.command_holds_per_step, std::max(1, truth.command_rate_hz / truth.log_rate_hz));
   const double f = truth.noise ? 1.0 : kNoiseFreeFraction;
   EXPECT_LE(c.kf_pct, f * kKfTargetPct);
   EXPECT_LE(c.drag_pct, f * kDragWindTargetPct);

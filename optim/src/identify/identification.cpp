@@ -538,6 +538,9 @@ std::string identificationYaml(const IdentificationSummary& s) {
   if (s.has_motor_lag) {
     y << "motor_lag:\n  parameters:\n";
     writeParameters(y, s.motor_lag.uncertainty, "    ");
+    y << "  # the command between two logged samples, as the fit found it: held in this many\n"
+      << "  # pieces per sample step (1: a controller at the log rate), 0: linear\n"
+      << "  command_holds_per_step: " << s.motor_lag.command_holds_per_step << "\n";
     y << "  ceres: " << quoted(s.motor_lag.ceres_report) << "\n";
   }
   const char* ax = "xyz";
