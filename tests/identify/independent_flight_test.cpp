@@ -133,6 +133,9 @@ TEST_P(IndependentIdentification, MeetsTheAccuracyTargets) {
   const std::string tag = std::to_string(truth.command_rate_hz) + "Hz-cmd-" + std::to_string(truth.log_rate_hz) +
                           "Hz-log" + (truth.noise ? "" : "-clean");
   const Scorecard c = identifyIndependent(truth, tag);
+  std::printf("  [%s] largest errors: k_f/m %.3f %%, drag %.3f %%, wind %.3f %%, inertia %.3f %%, lag %.3f %%; "
+              "worst %.2f sigma\n",
+              tag.c_str(), c.kf_pct, c.drag_pct, c.wind_pct, c.inertia_pct, c.lag_pct, c.worst_sigma);
   // Commands n times faster than the log are held in n pieces per log step.
   EXPECT_EQ(c.command_holds_per_step, std::max(1, truth.command_rate_hz / truth.log_rate_hz));
   const double f = truth.noise ? 1.0 : kNoiseFreeFraction;

@@ -6,7 +6,8 @@
 // angular acceleration (logged, or central differences of the gyro), Ceres, covariance.
 // With commanded rotor speeds and a fitted motor lag, the equation error is taken over each
 // sample interval instead: the gyro increment (w_k+1 - w_k) / h against the torque averaged over
-// the interval, the rotor speeds following the held command with the lag inside it. A central
+// the interval, the rotor speeds following the command (in the shape the motor-lag fit chose:
+// held, held in pieces, or linear) with the lag inside it. A central
 // difference averages the angular acceleration over two samples while the torque at the sample
 // does not: on a 200 Hz log of a fast attitude loop that bias puts J ~0.4 % high, many sigmas.
 // The gyro bias comes from attitude increments (integrated gyro vs measured attitude), a linear
