@@ -94,6 +94,8 @@ MotorLagFitResult fitMotorLag(const IdentificationData& d, const MotorLagFitOpti
                                 std::to_string(res.samples_down) + " down)");
   }
   // One fit per command shape; the smallest cost wins (every shape fits the same residuals).
+  // The held shapes are tried in the order given (increasing piece counts), stopping at the
+  // first whose cost rises.
   // Each candidate's tau blocks stay alive beside its problem (Ceres keeps pointers to them).
   std::vector<std::array<double, 2>> taus(o.command_shapes.size(), {tau_up, tau_down});
   std::unique_ptr<ceres::Problem> best;
@@ -126,7 +128,12 @@ MotorLagFitResult fitMotorLag(const IdentificationData& d, const MotorLagFitOpti
     so.linear_solver_type = ceres::DENSE_QR;
     ceres::Solver::Summary summary;
     ceres::Solve(so, problem.get(), &summary);
-    if (best && !(summary.final_cost < res.cost)) continue;
+    if (best && !(summary.final_cost < res.cost)) {
+      // The held shapes come in increasing piece counts: the model's delay falls with each, so
+      // once the cost rises more pieces fit worse still; skip to the linear shape.
+      while (c + 1 < o.command_shapes.size() && o.command_shapes[c + 1] > holds) ++c;
+      continue;
+    }
     res.ceres_report = summary.BriefReport();
     res.cost = summary.final_cost;
     res.command_holds_per_step = holds;

@@ -28,6 +28,8 @@ struct MotorLagFitOptions {
   /// controller much faster than the log). Holding a command that in truth changed inside the
   /// step delays the model by up to half a step, which the lag absorbs: on a 400 Hz controller
   /// logged at 200 Hz, n = 1 put tau 3-4 % low at 60-76 sigma and the inertia 0.8 % high.
+  /// Held shapes in increasing piece counts; the search along them stops at the first whose
+  /// cost rises.
   std::vector<int> command_shapes{1, 2, 3, 4, 5, 0};
   UncertaintyOptions uncertainty;
   void validate() const;
