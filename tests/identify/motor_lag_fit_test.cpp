@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace flemc {
 namespace {
@@ -112,6 +113,16 @@ TEST(MotorLagFit, PicksTheCommandShapeOfTheLog) {
   EXPECT_EQ(fit.command_holds_per_step, 3);
   EXPECT_NEAR(fit.tau_up_s, truth.tau_up_s, 1e-6 * truth.tau_up_s);
   EXPECT_NEAR(fit.tau_down_s, truth.tau_down_s, 1e-6 * truth.tau_down_s);
+}
+
+TEST(MotorLagFit, CommandShapesMustBeGiven) {
+  MotorLagFitOptions o;
+  o.command_shapes.clear();
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o.command_shapes = {1, -1};
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o.command_shapes = {1, 2, 0};
+  EXPECT_NO_THROW(o.validate());
 }
 
 }  // namespace
