@@ -1,6 +1,7 @@
 // flemc plan CONFIG -o DIR: plan the config's `plan:` section for its vehicle and write
 // trajectory.csv, trajectory.yaml, crazyswarm.csv (degree <= 7) and summary.yaml into DIR
-// (all or nothing: see flemc/logs/output_folder.hpp).
+// (all or nothing: see flemc/logs/output_folder.hpp). In mode excitation the trajectory is the
+// identification manoeuvre of planners/excitation_design.hpp, with excitation.yaml beside.
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -14,6 +15,8 @@
 #include "figures/plot_option.hpp"
 #include "flemc/config/config.hpp"
 #include "flemc/logs/output_folder.hpp"
+#include "flemc/planners/excitation_design.hpp"
+#include "flemc/planners/excitation_export.hpp"
 #include "flemc/planners/plan_request.hpp"
 #include "flemc/planners/trajectory_export.hpp"
 
@@ -28,9 +31,69 @@ struct PlanOptions {
   bool allow_infeasible = false;  ///< write a trajectory that breaks a limit (exit 0, a warning)
 };
 
+/// Mode excitation: design, check, write the usual files and excitation.yaml.
+void runExcitationPlan(const PlanOptions& options, const Config& config, OutputFolder& out) {
+  const PlanConfig& plan = config.plan;
+  const PlanLimitsConfig& l = plan.limits;
+  PlanRequest request;
+  request.limits = DynamicLimits::forVehicle(config.vehicle, l.max_velocity_m_s, l.max_acceleration_m_s2,
+                                             l.max_tilt_rad, l.max_body_rate_xy_rad_s, l.max_body_rate_z_rad_s);
+  request.problem.position_order = plan.order.position;
+  request.problem.yaw_order = plan.order.yaw;
+  request.allocation.method = AllocationMethod::kFixed;
+  request.sample_rate_hz = plan.sample_rate_hz;
+  const double rows = std::floor(plan.excitation.duration_s * plan.sample_rate_hz) + 2.0;
+  if (!(rows <= plan.max_samples)) {
+    throw CommandError(kExitUsageError, options.config_file + ": plan: trajectory.csv would hold about " +
+                                            std::to_string(static_cast<long long>(rows)) +
+                                            " samples, more than plan.max_samples " +
+                                            std::to_string(plan.max_samples));
+  }
+  std::optional<ExcitationDesign> designed;
+  try {
+    designed = designExcitation(plan.excitation, plan.order, request.limits, config.vehicle);
+  } catch (const std::invalid_argument& e) {
+    throw CommandError(kExitUsageError, options.config_file + ": plan: " + e.what());
+  } catch (const ExcitationInfeasible& e) {
+    throw CommandError(kExitRuntimeFailure, std::string("plan: excitation: ") + e.what());
+  } catch (const std::runtime_error& e) {
+    throw CommandError(kExitRuntimeFailure, std::string("plan: excitation: ") + e.what());
+  }
+  const ExcitationDesign& d = *designed;
+  const PiecewisePolynomial<3>& position = d.trajectory.position();
+  AllocationSummary a;
+  a.message = "excitation design";
+  a.durations_s.assign(position.durations().begin(), position.durations().end());
+  a.total_time_s = position.totalDuration();
+  a.cost = position.cost(plan.order.position);
+  a.iterations = d.evaluations;
+  a.solve_time_ms = d.solve_time_ms;
+  a.feasibility = d.feasibility;
+  const PlanResult result{d.trajectory, a};
+  PlanFiles files;
+  try {
+    files = renderPlanFiles(result, request, config.vehicle);
+  } catch (const std::runtime_error& e) {
+    throw CommandError(kExitRuntimeFailure, std::string("plan: ") + e.what());
+  }
+  files.files.emplace_back("excitation.yaml", renderExcitationYaml(d));
+  writeFilesAtomically(out.staging(), files);
+  std::cout << "designed an excitation of " << a.total_time_s << " s: " << d.scale * 100.0
+            << " % of the requested amplitudes (limiting: " << d.limiting << "), information gain "
+            << d.gain << " nats (flat-spectrum start " << d.initial_gain << "), " << d.evaluations
+            << " designs in " << d.solve_time_ms << " ms";
+  for (const auto& f : files.files) std::cout << "\n  " << options.output_dir << "/" << f.first;
+  std::cout << "\n";
+  figures::plotAndPublish(out, options.plot, figures::writePlanFigures);
+}
+
 void runPlan(const PlanOptions& options) {
   const Config config = loadConfigFile(options.config_file);
   OutputFolder out(options.output_dir, "plan");  // locked before the work, published at the end
+  if (config.plan.mode == PlanMode::kExcitation) {
+    runExcitationPlan(options, config, out);
+    return;
+  }
   PlanRequest request;
   std::optional<PlanResult> planned;
   try {

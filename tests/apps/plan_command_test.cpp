@@ -118,5 +118,38 @@ TEST_F(PlanCommand, ATrajectoryBreakingALimitFailsUnlessAllowed) {
   EXPECT_TRUE(fs::exists(out / "trajectory.csv"));
 }
 
+const std::string kExcitation =
+    "  mode: excitation\n"
+    "  excitation: {center: [0, 0, 1.5], duration: 12, ramp: 1.5, min_frequency: 0.2, "
+    "max_frequency: 1.0, max_iterations: 1, information_rate: 20}\n";
+
+TEST_F(PlanCommand, ExcitationWritesThePlanFilesAndTheDesign) {
+  const fs::path out = dir_ / "excite";
+  const RunResult r = run("plan '" + config(kExcitation).string() + "' -o '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("limiting:"), std::string::npos) << r.out;
+  for (const char* f : {"trajectory.csv", "trajectory.yaml", "crazyswarm.csv", "summary.yaml", "excitation.yaml"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  EXPECT_NE(slurp(out / "summary.yaml").find("feasible: true"), std::string::npos);
+  const std::string design = slurp(out / "excitation.yaml");
+  for (const char* key : {"scale:", "limiting:", "information_gain:", "information_gain_initial:", "psi_rad:",
+                          "phases_rad:", "inertia_zz_kgm2:", "predicted_sigma:"}) {
+    EXPECT_NE(design.find(key), std::string::npos) << key;
+  }
+  // A min-snap trajectory.yaml of 0.05 s knots: 240 segments, read back by simulate.
+  EXPECT_NE(slurp(out / "summary.yaml").find("segments: 240"), std::string::npos);
+}
+
+TEST_F(PlanCommand, ExcitationThatCannotFitIsRefused) {
+  // Too short for two ramps and a period of min_frequency: a config error naming the keys.
+  expectRejected("  mode: excitation\n  excitation: {duration: 5, ramp: 2, min_frequency: 0.5}\n",
+                 "plan.excitation.duration", 2);
+  // A tilt limit of half a degree leaves almost no amplitude: a runtime failure naming the limit.
+  expectRejected(kExcitation + "  limits: {max_tilt: 0.0087}\n", "max_tilt", 1);
+  expectRejected(kExcitation + kWaypoints, "remove plan.waypoints", 2);
+  expectRejected("  mode: excitation\n  excitation: {knot_interval: 0.2}\n", "knot_interval", 2);
+}
+
 }  // namespace
 }  // namespace flemc

@@ -1,5 +1,7 @@
 #include "flemc/config/plan.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace flemc {
@@ -11,8 +13,42 @@ void PlanYawConfig::check(const CheckContext& c) const {
                 formatConfigNumber(blend_start_speed_m_s) + ")");
 }
 
+void PlanExcitationConfig::check(const CheckContext& c) const {
+  c.require(max_frequency_hz > min_frequency_hz, {"max_frequency", "min_frequency"},
+            "max_frequency must be above min_frequency (" + formatConfigNumber(max_frequency_hz) +
+                " <= " + formatConfigNumber(min_frequency_hz) + ")");
+  // The multisines are harmonics of 1 / duration; each of the four channels (x, y, z, yaw)
+  // needs at least one inside [min_frequency, max_frequency].
+  const double harmonics = std::floor(max_frequency_hz * duration_s + kExcitationHarmonicSlack) -
+                           std::ceil(min_frequency_hz * duration_s - kExcitationHarmonicSlack) + 1.0;
+  c.require(harmonics >= kExcitationChannels, {"duration", "min_frequency", "max_frequency"},
+            "the band [" + formatConfigNumber(min_frequency_hz) + ", " +
+                formatConfigNumber(max_frequency_hz) + "] Hz holds " +
+                formatConfigNumber(std::max(harmonics, 0.0)) + " harmonics of 1 / duration (" +
+                formatConfigNumber(duration_s) + " s); the four channels x, y, z, yaw need at least " +
+                std::to_string(kExcitationChannels) + ": lengthen duration or widen the band");
+  const double needed_s = 2.0 * ramp_s + 1.0 / min_frequency_hz;
+  c.require(duration_s >= needed_s, {"duration", "ramp", "min_frequency"},
+            "duration " + formatConfigNumber(duration_s) + " s is too short: the two ramps (" +
+                formatConfigNumber(ramp_s) + " s each) and one period of min_frequency (" +
+                formatConfigNumber(1.0 / min_frequency_hz) + " s) need " +
+                formatConfigNumber(needed_s) + " s");
+  const double knots_per_period = 1.0 / (max_frequency_hz * knot_interval_s);
+  c.require(knots_per_period >= kExcitationMinKnotsPerPeriod, {"knot_interval", "max_frequency"},
+            "knot_interval " + formatConfigNumber(knot_interval_s) + " s gives " +
+                formatConfigNumber(knots_per_period) + " knots per period of max_frequency; at least " +
+                formatConfigNumber(kExcitationMinKnotsPerPeriod) + " are needed");
+  c.require(amplitude_m.maxCoeff() > 0.0 || yaw_amplitude_rad > 0.0, {"amplitude", "yaw_amplitude"},
+            "every amplitude is zero: nothing would be excited");
+}
+
 void PlanConfig::check(const CheckContext& c) const {
   const std::size_t n = waypoints_m.size();
+  if (mode == PlanMode::kExcitation) {
+    c.require(n == 0, "waypoints",
+              "mode excitation plans around plan.excitation.center: remove plan.waypoints");
+    return;
+  }
   c.require(n != 1, "waypoints", "a plan needs at least two waypoints, got 1");
   for (std::size_t i = 0; i + 1 < n; ++i) {
     c.require((waypoints_m[i + 1] - waypoints_m[i]).norm() >= kMinWaypointSpacingM,

@@ -8,6 +8,12 @@
 //     yaw: {mode: waypoints, values: [0, 1.57, 3.14]}
 //     time_allocation: {method: ipopt}
 //     limits: {max_velocity: 3, max_tilt: 0.5}
+//
+// or, for an identification manoeuvre around a hover point (planners/excitation_design.hpp):
+//
+//   plan:
+//     mode: excitation
+//     excitation: {center: [0, 0, 1.5], duration: 30}
 
 #include <array>
 #include <numbers>
@@ -28,6 +34,7 @@ inline constexpr double kMinWaypointSpacingM = 1e-6;
 enum class PlanYawMode { kConstant, kWaypoints, kFollowVelocity };
 enum class PlanAllocationMethod { kFixed, kHeuristic, kNlopt, kIpopt };
 enum class PlanObjective { kTime, kCostAndTime };
+enum class PlanMode { kWaypoints, kExcitation };
 
 template <>
 struct EnumNames<PlanYawMode> {
@@ -48,6 +55,82 @@ template <>
 struct EnumNames<PlanObjective> {
   static constexpr std::array<std::pair<PlanObjective, std::string_view>, 2> kNames{
       {{PlanObjective::kTime, "time"}, {PlanObjective::kCostAndTime, "cost_and_time"}}};
+};
+
+template <>
+struct EnumNames<PlanMode> {
+  static constexpr std::array<std::pair<PlanMode, std::string_view>, 2> kNames{
+      {{PlanMode::kWaypoints, "waypoints"}, {PlanMode::kExcitation, "excitation"}}};
+};
+
+/// Channels of an excitation manoeuvre: x, y, z and yaw, each with its own harmonics.
+inline constexpr int kExcitationChannels = 4;
+/// Fewest polynomial knots per period of the highest frequency: below about 8 the minimum-snap
+/// interpolant visibly departs from the sinusoid between the knots.
+inline constexpr double kExcitationMinKnotsPerPeriod = 8.0;
+/// Round-off allowance when counting harmonics f * duration at the band edges.
+inline constexpr double kExcitationHarmonicSlack = 1e-9;
+
+/// The identification manoeuvre of plan mode excitation: multisine position and yaw around a
+/// hover point, tapered to rest at both ends, scaled until every plan limit holds.
+struct PlanExcitationConfig {
+  Vec3 center_m{0.0, 0.0, 1.0};
+  double yaw_rad = 0.0;
+  double duration_s = 30.0;
+  double ramp_s = 2.0;
+  double min_frequency_hz = 0.1;
+  double max_frequency_hz = 1.0;
+  Vec3 amplitude_m{1.0, 1.0, 0.5};
+  double yaw_amplitude_rad = 1.0;
+  double min_amplitude_fraction = 0.05;
+  double knot_interval_s = 0.05;
+  double specific_force_noise_m_s2 = 0.05;
+  double angular_acceleration_noise_rad_s2 = 1.0;
+  double information_rate_hz = 50.0;
+  int max_iterations = 60;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("center", center_m, "hover point the manoeuvre starts and ends at, at rest [m]");
+    v.field("yaw", yaw_rad, "heading at the hover point (the report's psi) [rad]");
+    v.field("duration", duration_s, "length of the manoeuvre [s]", Positive{});
+    v.field("ramp", ramp_s,
+            "taper at each end: the excitation grows from rest over this time and dies out "
+            "over the last (C^4 smooth steps) [s]",
+            Positive{});
+    v.field("min_frequency", min_frequency_hz,
+            "lowest frequency of the multisines (harmonics of 1 / duration) [Hz]", Positive{});
+    v.field("max_frequency", max_frequency_hz, "highest frequency of the multisines [Hz]",
+            Positive{});
+    v.field("amplitude", amplitude_m,
+            "largest excursion from the center per axis [m]; the design scales below it until "
+            "every limit holds",
+            NonNegative{});
+    v.field("yaw_amplitude", yaw_amplitude_rad, "largest excursion of psi from yaw [rad]",
+            NonNegative{});
+    v.field("min_amplitude_fraction", min_amplitude_fraction,
+            "the request fails (exit 1) when the limits leave less than this fraction of the "
+            "amplitudes (a manoeuvre that small excites nothing)",
+            InRange{0.0, 1.0});
+    v.field("knot_interval", knot_interval_s,
+            "spacing of the points the minimum-derivative polynomial passes through (at least 8 "
+            "per period of max_frequency) [s]",
+            Positive{});
+    v.field("specific_force_noise", specific_force_noise_m_s2,
+            "accelerometer noise the information is weighted with (1 sigma) [m/s^2]",
+            Positive{});
+    v.field("angular_acceleration_noise", angular_acceleration_noise_rad_s2,
+            "noise of the angular acceleration from gyro increments (1 sigma) [rad/s^2]",
+            Positive{});
+    v.field("information_rate", information_rate_hz,
+            "samples per second of the Fisher information sum [Hz]", Positive{});
+    v.field("max_iterations", max_iterations,
+            "design search passes (each tries every channel's weight and spectral slope)",
+            AtLeast{0});
+  }
+  /// Cross-field rules: two ramps fit in the duration with a period of min_frequency, the
+  /// band is ordered and holds a harmonic for every channel, the knots resolve max_frequency.
+  void check(const CheckContext& c) const;
 };
 
 struct PlanYawConfig {
@@ -166,6 +249,8 @@ struct PlanOrderConfig {
 inline constexpr double kMaxPlanSampleRateHz = 10000.0;
 
 struct PlanConfig {
+  PlanMode mode = PlanMode::kWaypoints;
+  PlanExcitationConfig excitation;
   std::vector<Vec3> waypoints_m;
   std::optional<std::vector<double>> segment_times_s;
   PlanYawConfig yaw;
@@ -180,6 +265,12 @@ struct PlanConfig {
 
   template <class V>
   void visit(V& v) {
+    v.field("mode", mode,
+            "waypoints: a minimum-derivative trajectory through waypoints; excitation: an "
+            "identification manoeuvre around a hover point (plan.excitation)");
+    v.field("excitation", excitation,
+            "mode excitation: multisine position and yaw chosen to make the identify parameters "
+            "identifiable, within limits");
     v.field("waypoints", waypoints_m, "positions [x, y, z] the trajectory passes through [m]");
     v.field("segment_times", segment_times_s,
             "duration of each segment (one fewer than waypoints) [s]; used by method fixed",
