@@ -45,11 +45,14 @@ struct RotorCheck {
   double t_s = 0.0;
 };
 
-RotorCheck checkRotorSpeeds(const PlannedTrajectory& trajectory, const Vehicle& vehicle, int samples_per_segment) {
+RotorCheck checkRotorSpeeds(const PlannedTrajectory& trajectory, const Vehicle& vehicle, double rotor_margin,
+                            int samples_per_segment) {
   const FlatMap flat_map(vehicle.mass_kg, vehicle.inertia_kgm2);
   const Mat4 M_inv = vehicle.allocationMatrix().inverse();
-  const double lo = vehicle.rotor_speed_min_rad_s * vehicle.rotor_speed_min_rad_s;
-  const double hi = vehicle.rotor_speed_max_rad_s * vehicle.rotor_speed_max_rad_s;
+  const double min_sq = vehicle.rotor_speed_min_rad_s * vehicle.rotor_speed_min_rad_s;
+  const double max_sq = vehicle.rotor_speed_max_rad_s * vehicle.rotor_speed_max_rad_s;
+  const double lo = min_sq + rotor_margin * (max_sq - min_sq);
+  const double hi = max_sq - rotor_margin * (max_sq - min_sq);
   const PiecewisePolynomial<3>& p = trajectory.position();
   RotorCheck out;
   for (int s = 0; s < p.numSegments(); ++s) {
@@ -75,8 +78,9 @@ struct DesignCheck {
 };
 
 DesignCheck checkDesign(const PlannedTrajectory& t, const Vehicle& vehicle, const DynamicLimits& limits,
-                        int samples_per_segment) {
-  return {checkFeasibility(t, vehicle, limits, samples_per_segment), checkRotorSpeeds(t, vehicle, samples_per_segment)};
+                        double rotor_margin, int samples_per_segment) {
+  return {checkFeasibility(t, vehicle, limits, samples_per_segment),
+          checkRotorSpeeds(t, vehicle, rotor_margin, samples_per_segment)};
 }
 
 struct Channels {
@@ -166,7 +170,7 @@ struct Evaluator {
   }
 
   bool feasible(const PlannedTrajectory& t, int samples) const {
-    return checkDesign(t, vehicle, limits, samples).feasible();
+    return checkDesign(t, vehicle, limits, config.rotor_margin, samples).feasible();
   }
 
   /// Largest scale in [kSmallestScale, 1] whose search check holds (0 when none does).
@@ -218,7 +222,7 @@ std::string limitingName(const DesignCheck& check) {
 std::string violations(const DesignCheck& check) {
   std::string out = check.limits.violations();
   if (check.rotors.margin < -kFeasibilityRelTol) {
-    out += (out.empty() ? "" : "; ") + std::string("rotor_speed outside the rotor range at t = ") +
+    out += (out.empty() ? "" : "; ") + std::string("rotor_speed outside the rotor range less rotor_margin at t = ") +
            std::to_string(check.rotors.t_s) + " s";
   }
   return out;
@@ -248,7 +252,8 @@ ExcitationDesign designExcitation(const PlanExcitationConfig& config, const Plan
     const auto dev = ev.deviation(ev.signals(g, p));
     const double refused = std::max(best.scale, kSmallestScale) * 2.0;
     const DesignCheck r =
-        checkDesign(ev.scaled(dev, std::min(refused, 1.0)), vehicle, limits, kExcitationSearchSamplesPerKnot);
+        checkDesign(ev.scaled(dev, std::min(refused, 1.0)), vehicle, limits, config.rotor_margin,
+                    kExcitationSearchSamplesPerKnot);
     throw ExcitationInfeasible(
         "the limits leave " + std::to_string(best.scale * 100.0) +
         " % of the requested excitation amplitudes, below min_amplitude_fraction " +
@@ -297,7 +302,7 @@ ExcitationDesign designExcitation(const PlanExcitationConfig& config, const Plan
   DesignCheck report;
   for (int i = 0; i < kFinalShrinkTries; ++i) {
     trajectory = ev.scaled(dev, scale);
-    report = checkDesign(trajectory, vehicle, limits, kExcitationFinalSamplesPerKnot);
+    report = checkDesign(trajectory, vehicle, limits, config.rotor_margin, kExcitationFinalSamplesPerKnot);
     if (report.feasible()) break;
     scale *= kFinalShrink;
   }

@@ -83,6 +83,7 @@ struct PlanExcitationConfig {
   Vec3 amplitude_m{1.0, 1.0, 0.5};
   double yaw_amplitude_rad = 1.0;
   double min_amplitude_fraction = 0.05;
+  double rotor_margin = 0.1;
   double knot_interval_s = 0.05;
   double specific_force_noise_m_s2 = 0.05;
   double angular_acceleration_noise_rad_s2 = 1.0;
@@ -112,6 +113,11 @@ struct PlanExcitationConfig {
             "the request fails (exit 1) when the limits leave less than this fraction of the "
             "amplitudes (a manoeuvre that small excites nothing)",
             InRange{0.0, 1.0});
+    v.field("rotor_margin", rotor_margin,
+            "fraction of the rotor range [min^2, max^2] of Omega^2 the nominal manoeuvre leaves "
+            "free at each end, for the controller's feedback on a vehicle that differs from the "
+            "nominal one (a saturated rotor spoils the torque the fit sees)",
+            InRange{0.0, 0.45});
     v.field("knot_interval", knot_interval_s,
             "spacing of the points the minimum-derivative polynomial passes through (at least 8 "
             "per period of max_frequency) [s]",

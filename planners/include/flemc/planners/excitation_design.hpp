@@ -48,8 +48,9 @@ struct ExcitationDesign {
   double gain = 0.0;             ///< of the result [nats]
   int evaluations = 0;           ///< designs scored
   FeasibilityReport feasibility;  ///< the final dense check of the plan limits
-  /// Worst margin of the rotor speeds^2 against [min^2, max^2] on the same samples, relative to
-  /// max^2 (the plan's zeta and per-axis torque limits do not bound them in combination).
+  /// Worst margin of the rotor speeds^2 against [min^2, max^2] narrowed by config.rotor_margin
+  /// at each end, on the same samples, relative to max^2 (the plan's zeta and per-axis torque
+  /// limits do not bound them in combination).
   double rotor_speed_margin = 0.0;
   IdentificationVector prior_sigma;
   IdentificationVector posterior_sigma;  ///< what a fit of the noise model would report
