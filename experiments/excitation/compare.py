@@ -35,7 +35,9 @@ def estimates(path):
     veh = d["result"]["vehicle"]
     tr = d["translational"]
     p = tr["parameters"]
-    out = {"k_f/m": (tr["thrust_coefficient_per_mass"], veh["thrust_coefficient"]["std_dev"] / tr["mass_kg"], True)}
+    # identify marks the thrust term not identifiable (std_dev null) when the log cannot separate it.
+    kf_sigma = None if p["thrust_c2_mps2"]["std_dev"] is None else veh["thrust_coefficient"]["std_dev"] / tr["mass_kg"]
+    out = {"k_f/m": (tr["thrust_coefficient_per_mass"], kf_sigma, True)}
     for a in "xyz":
         q = p[f"drag_{a}_per_s"]
         accepted = veh.get(f"rotor_drag_{a}", {}).get("accepted", True)
@@ -52,11 +54,13 @@ def estimates(path):
 
 
 def cell(est, t):
+    """A sigma of None (identify: not identifiable) counts as infinitely large."""
     value, sigma, accepted = est
     err = abs(value - t)
     rel = f" ({100 * err / abs(t):.3g} %)" if t != 0 else ""
-    note = "" if accepted else " (at bound)"
-    return err, sigma, f"{value:.6g}{note} | {err:.2g}{rel} | {sigma:.2g}"
+    note = "" if accepted else " (not used)"
+    shown = "not identifiable" if sigma is None else f"{sigma:.2g}"
+    return err, float("inf") if sigma is None else sigma, f"{value:.6g}{note} | {err:.2g}{rel} | {shown}"
 
 
 def main():

@@ -22,6 +22,9 @@ constexpr double kMaxSlope = 2.0;
 constexpr double kLogWeightStep = 1.0;
 constexpr double kSlopeStep = 0.5;
 constexpr double kSmallestStepFraction = 1.0 / 16.0;
+/// Uniform spectral slopes tried as starts besides the flat spectrum: amplitude ~ 1/f (velocity
+/// flat) and 1/f^2 (acceleration flat).
+constexpr std::array<double, 2> kStartSlopes{1.0, 2.0};
 /// Scale bisection: from this smallest scale (below it nothing is excited) to 1, this many halvings
 /// of the log range (relative precision ~ ln(1e4) / 2^14 = 6e-4).
 constexpr double kSmallestScale = 1e-4;
@@ -262,6 +265,20 @@ ExcitationDesign designExcitation(const PlanExcitationConfig& config, const Plan
         "); raise the limits, lower max_frequency or the amplitudes, or lengthen the ramps");
   }
   const double initial_gain = best.gain;
+  // The compass search is local: start it from the best of a few spectral shapes (the same
+  // slope on every channel), so that a band wider than the limits can use is not stuck with
+  // its top harmonics at full amplitude.
+  if (config.max_iterations > 0) {
+    for (double slope : kStartSlopes) {
+      std::array<double, kExcitationChannels> trial_p;
+      trial_p.fill(slope);
+      const Evaluator::Score s = ev.score(g, trial_p);
+      if (s.gain > best.gain) {
+        best = s;
+        p = trial_p;
+      }
+    }
+  }
   double step_g = kLogWeightStep, step_p = kSlopeStep;
   for (int pass = 0; pass < config.max_iterations && step_g >= kLogWeightStep * kSmallestStepFraction; ++pass) {
     bool improved = false;

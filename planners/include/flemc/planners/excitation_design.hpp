@@ -8,7 +8,8 @@
 // the same files as any plan). For a design (per channel: a weight on the requested amplitude
 // and a spectral slope, amplitude ~ f^-slope) the largest scale <= 1 at which every plan limit
 // holds on the feasibility check (and every rotor speed inside the rotor range) is found by
-// bisection; a compass search over the designs
+// bisection; from the best of the flat spectrum and uniform slopes 1 and 2, a compass search
+// over the designs
 // maximises the information gain log det(I + P^1/2 F P^1/2) of identification_information.hpp
 // at that scale. The result is checked densely and shrunk until every limit holds.
 
