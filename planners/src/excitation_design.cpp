@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <limits>
+#include <sstream>
 #include <vector>
 
 #include "flemc/model/flat_map.hpp"
@@ -222,6 +224,13 @@ std::string limitingName(const DesignCheck& check) {
   return tightest->name;
 }
 
+/// A fraction as a percentage with three significant digits.
+std::string percent(double fraction) {
+  std::ostringstream out;
+  out << std::setprecision(3) << fraction * 100.0;
+  return out.str();
+}
+
 std::string violations(const DesignCheck& check) {
   std::string out = check.limits.violations();
   if (check.rotors.margin < -kFeasibilityRelTol) {
@@ -258,9 +267,9 @@ ExcitationDesign designExcitation(const PlanExcitationConfig& config, const Plan
         checkDesign(ev.scaled(dev, std::min(refused, 1.0)), vehicle, limits, config.rotor_margin,
                     kExcitationSearchSamplesPerKnot);
     throw ExcitationInfeasible(
-        "the limits leave " + std::to_string(best.scale * 100.0) +
+        "the limits leave " + percent(best.scale) +
         " % of the requested excitation amplitudes, below min_amplitude_fraction " +
-        std::to_string(config.min_amplitude_fraction * 100.0) + " % (limiting: " + limitingName(r) +
+        percent(config.min_amplitude_fraction) + " % (limiting: " + limitingName(r) +
         (r.feasible() ? std::string() : ": " + violations(r)) +
         "); raise the limits, lower max_frequency or the amplitudes, or lengthen the ramps");
   }
