@@ -1,6 +1,7 @@
 #include "flemc/control/pole_placement.hpp"
 
 #include <Eigen/LU>
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <numbers>
@@ -20,6 +21,20 @@ EmcPolynomial monicPolynomialFromRoots(std::span<const double> roots) {
   return c;
 }
 
+EmcPolynomial monicPolynomialFromRoots(std::span<const std::complex<double>> roots) {
+  const int n = static_cast<int>(roots.size());
+  assert(n <= kMaxEmcStates);
+  std::array<std::complex<double>, kMaxEmcStates + 1> c{};
+  c[0] = 1.0;
+  for (int k = 0; k < n; ++k) {
+    for (int j = k + 1; j >= 1; --j) c[j] = c[j - 1] - roots[k] * c[j];
+    c[0] = -roots[k] * c[0];
+  }
+  EmcPolynomial real(n + 1);
+  for (int k = 0; k <= n; ++k) real(k) = c[k].real();
+  return real;
+}
+
 EmcMatrix evaluatePolynomial(const EmcPolynomial& c, const EmcMatrix& M) {
   assert(M.rows() == M.cols());
   const int degree = static_cast<int>(c.size()) - 1;
@@ -31,10 +46,12 @@ EmcMatrix evaluatePolynomial(const EmcPolynomial& c, const EmcMatrix& M) {
   return result;
 }
 
-EmcRow placeStateFeedback(const EmcMatrix& A, const EmcVector& B,
-                          std::span<const double> eigenvalues) {
+namespace {
+
+EmcRow placeStateFeedbackPolynomial(const EmcMatrix& A, const EmcVector& B,
+                                    const EmcPolynomial& polynomial) {
   const int n = static_cast<int>(A.rows());
-  assert(A.cols() == n && B.size() == n && static_cast<int>(eigenvalues.size()) == n);
+  assert(A.cols() == n && B.size() == n && polynomial.size() == n + 1);
   EmcMatrix controllability(n, n);
   EmcVector column = B;
   for (int k = 0; k < n; ++k) {
@@ -47,7 +64,22 @@ EmcRow placeStateFeedback(const EmcMatrix& A, const EmcVector& B,
   EmcVector last = EmcVector::Zero(n);
   last(n - 1) = 1.0;
   const EmcVector selector = lu.transpose().solve(last);
-  return selector.transpose() * evaluatePolynomial(monicPolynomialFromRoots(eigenvalues), A);
+  return selector.transpose() * evaluatePolynomial(polynomial, A);
+}
+
+}  // namespace
+
+EmcRow placeStateFeedback(const EmcMatrix& A, const EmcVector& B,
+                          std::span<const double> eigenvalues) {
+  assert(static_cast<int>(eigenvalues.size()) == A.rows());
+  return placeStateFeedbackPolynomial(A, B, monicPolynomialFromRoots(eigenvalues));
+}
+
+EmcVector placeOutputInjection(const EmcMatrix& A, const EmcRow& C,
+                               const EmcPolynomial& polynomial) {
+  const EmcMatrix At = A.transpose();
+  const EmcVector Ct = C.transpose();
+  return placeStateFeedbackPolynomial(At, Ct, polynomial).transpose();
 }
 
 EmcVector placeOutputInjection(const EmcMatrix& A, const EmcRow& C,
