@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "flemc/config/disturbance_model.hpp"
 #include "flemc/schema/validator.hpp"
 #include "flemc/schema/writer.hpp"
 
@@ -11,6 +12,8 @@ Config loadConfigFile(const std::filesystem::path& file, const ConfigLoadOptions
   Config config;
   ConfigReader reader(options);
   reader.readFile(file, config);
+  loadControllerDisturbanceModel(config.controller, reader.locations(), "controller",
+                                 file.parent_path());
   return config;
 }
 
@@ -19,6 +22,9 @@ Config loadConfigString(std::string_view text, const std::string& name,
   Config config;
   ConfigReader reader(options);
   reader.readString(text, name, config);
+  loadControllerDisturbanceModel(
+      config.controller, reader.locations(), "controller",
+      options.base_dir.empty() ? std::filesystem::path(name).parent_path() : options.base_dir);
   return config;
 }
 

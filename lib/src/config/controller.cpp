@@ -1,5 +1,6 @@
 #include "flemc/config/controller.hpp"
 
+#include "flemc/config/disturbance_model.hpp"
 #include "flemc/schema/validator.hpp"
 #include "flemc/schema/writer.hpp"
 
@@ -10,6 +11,7 @@ ControllerConfig loadControllerFile(const std::filesystem::path& file,
   ControllerConfig config;
   ConfigReader reader(options);
   reader.readFile(file, config);
+  loadControllerDisturbanceModel(config, reader.locations(), "", file.parent_path());
   return config;
 }
 

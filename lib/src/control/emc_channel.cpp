@@ -1,11 +1,14 @@
 #include "flemc/control/emc_channel.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <numbers>
 
 #include "flemc/control/pole_placement.hpp"
+#include "flemc/control/riccati.hpp"
 
 namespace flemc {
 namespace {
@@ -33,11 +36,46 @@ EmcVector placeBlockGain(const EmcMatrix& A_b, const EmcMatrix& A_gap_minus_1,
   return A_gap_minus_1.triangularView<Eigen::UnitUpper>().solve(L_prime);
 }
 
+/// The same for poles given as complex roots (conjugate pairs) of the block at gap 1: the
+/// gap-step block gets them to the gap-th power.
+EmcVector placeBlockGainAtRoots(const EmcMatrix& A_b, const EmcMatrix& A_gap_minus_1,
+                                std::span<const std::complex<double>> roots, int gap) {
+  const int nb = static_cast<int>(A_b.rows());
+  const EmcMatrix A_gap = A_gap_minus_1 * A_b;
+  std::array<std::complex<double>, kMaxEmcStates> powered{};
+  for (int k = 0; k < nb; ++k) powered[k] = std::pow(roots[k], gap);
+  EmcRow c = EmcRow::Zero(nb);
+  c(0) = 1.0;
+  const EmcVector L_prime = placeOutputInjection(
+      A_gap, c,
+      monicPolynomialFromRoots(std::span<const std::complex<double>>(powered.data(), nb)));
+  return A_gap_minus_1.triangularView<Eigen::UnitUpper>().solve(L_prime);
+}
+
+/// Kalman gain of the block at samples every `gap` steps: the gap-step model A_b^gap with the
+/// process noise accumulated over the gap, Q_gap = sum_{k<gap} A_b^k Q A_b^kT; the gain is
+/// applied like a placed one (L = A_b^-(gap-1) L').
+EmcVector kalmanBlockGain(const EmcMatrix& A_b, const EmcMatrix& A_gap_minus_1,
+                          const EmcMatrix& Q_gap, double r, bool* converged) {
+  const int nb = static_cast<int>(A_b.rows());
+  EmcRow c = EmcRow::Zero(nb);
+  c(0) = 1.0;
+  // Scaled by r: the gain is unchanged, the Riccati solution is O(Q / r).
+  const RiccatiSolution s = solvePredictorRiccati(A_gap_minus_1 * A_b, c, Q_gap / r, 1.0);
+  if (converged != nullptr) *converged = s.converged;
+  return A_gap_minus_1.triangularView<Eigen::UnitUpper>().solve(s.L);
+}
+
+// A Kalman pole within this relative distance of the lag's own eigenvalue is the lag's mode,
+// which no measurement excites: the design keeps it (round-off of the eigen-solver is ~1e-12).
+constexpr double kLagPoleTolerance = 1e-6;
+
 }  // namespace
 
 EmcChannelDesign::EmcChannelDesign(const EmbeddedModelSpec& spec,
                                    std::span<const double> control_eigenvalues,
-                                   std::span<const double> predictor_eigenvalues)
+                                   std::span<const double> predictor_eigenvalues,
+                                   const std::optional<DisturbanceBlockNoise>& kalman)
     : model_(makeEmbeddedModel(spec)) {
   const int n = model_.chain_order;
   const int c = model_.controlledStates();
@@ -67,13 +105,63 @@ EmcChannelDesign::EmcChannelDesign(const EmbeddedModelSpec& spec,
     const EmcMatrix A_b = A_n.block(begin, begin, size, size);
     const auto poles =
         predictor_eigenvalues.subspan(static_cast<size_t>(begin), static_cast<size_t>(size));
+    const bool kalman_block = kalman.has_value() && j + 1 == p;
+    // Kalman block, in normalised coordinates: w_d on the block's last state (x~ = D x), the
+    // output scaled like the block's first state (y~ = d(begin) y).
+    EmcMatrix Q_step = EmcMatrix::Zero(size, size);
+    double r_n = 0.0;
+    if (kalman_block) {
+      assert(kalman->disturbance_variance > 0.0 && kalman->measurement_variance > 0.0);
+      Q_step(size - 1, size - 1) = kalman->disturbance_variance * d(N - 1) * d(N - 1);
+      r_n = kalman->measurement_variance * d(begin) * d(begin);
+      kalman_.used = true;
+      kalman_.begin = begin;
+      kalman_.size = size;
+      bool converged = false;
+      const EmcVector L_1 =
+          kalmanBlockGain(A_b, EmcMatrix::Identity(size, size), Q_step, r_n, &converged);
+      kalman_.riccati_converged = converged;
+      EmcRow c_b = EmcRow::Zero(size);
+      c_b(0) = 1.0;
+      const Eigen::EigenSolver<EmcMatrix> eig(A_b - L_1 * c_b, false);
+      const double lag_eigenvalue =
+          model_.lag_states > 0 ? std::exp(-spec.step_s / spec.actuator_time_constant_s) : 0.0;
+      const double r_min =
+          std::exp(-2.0 * std::numbers::pi * kalman->max_bandwidth_hz * spec.step_s);
+      const double r_max =
+          std::exp(-2.0 * std::numbers::pi * kalman->min_bandwidth_hz * spec.step_s);
+      for (int k = 0; k < size; ++k) {
+        const std::complex<double> lambda = eig.eigenvalues()(k);
+        kalman_.kalman_poles[k] = lambda;
+        kalman_.poles[k] = lambda;
+        const bool lag_pole = model_.lag_states > 0 && std::abs(lambda - lag_eigenvalue) <=
+                                                           kLagPoleTolerance * lag_eigenvalue;
+        const double modulus = std::abs(lambda);
+        if (lag_pole || (modulus >= r_min && modulus <= r_max)) continue;
+        const double clamped = std::clamp(modulus, r_min, r_max);
+        kalman_.poles[k] = modulus > 0.0 ? lambda * (clamped / modulus) : clamped;
+        ++kalman_.clamped_poles;
+      }
+      for (int k = 0; k < size; ++k) predictor_eigenvalues_[begin + k] = std::abs(kalman_.poles[k]);
+    }
+    const std::span<const std::complex<double>> kalman_roots(kalman_.poles.data(),
+                                                             static_cast<size_t>(size));
     EmcMatrix A_power = EmcMatrix::Identity(size, size);
+    EmcMatrix Q_gap = Q_step;  // noise accumulated over the gap
     for (int gap = 1; gap <= kMaxSampleGap; ++gap) {
-      const EmcVector L_block = placeBlockGain(A_b, A_power, poles, gap);
+      EmcVector L_block;
+      if (!kalman_block) {
+        L_block = placeBlockGain(A_b, A_power, poles, gap);
+      } else if (kalman_.clamped_poles > 0) {
+        L_block = placeBlockGainAtRoots(A_b, A_power, kalman_roots, gap);
+      } else {
+        L_block = kalmanBlockGain(A_b, A_power, Q_gap, r_n, nullptr);
+      }
       for (int i = 0; i < size; ++i) {
         L_by_gap_[gap - 1](begin + i, j) = L_block(i) * d(begin) / d(begin + i);
       }
       A_power = (A_power * A_b).eval();
+      Q_gap = (A_b * Q_gap * A_b.transpose()).eval() + Q_step;
     }
   }
   A_padded_.setZero();

@@ -3,9 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
+
+#include "flemc/control/pole_placement.hpp"
+#include "flemc/model/types.hpp"
 
 namespace flemc {
 namespace {
@@ -18,6 +22,11 @@ FlEmcOptions validated(const FlEmcOptions& options, double control_rate_hz) {
                                 std::to_string(control_rate_hz) + " Hz");
   }
   options.validate();
+  if (options.disturbance_model.file && !options.disturbance_model.identified.loaded()) {
+    throw std::invalid_argument("controller.fl_emc.disturbance_model.file: '" +
+                                *options.disturbance_model.file +
+                                "' was not read (configs read it when they are loaded)");
+  }
   const MeasurementLatency& l = options.measurement_latency;
   const std::pair<const char*, double> latencies[] = {{"position", l.position_s},
                                                        {"attitude", l.attitude_s},
@@ -49,7 +58,8 @@ std::array<double, kMaxEmcStates> withLagEigenvalue(std::array<double, kMaxEmcSt
 EmcChannelDesign makeGroup(const ChannelGroupOptions& group, int chain_order,
                            const MeasuredDerivatives& measured, DisturbanceOrder disturbance,
                            const std::array<int, kMaxChainOrder>& delay_by_derivative,
-                           double step_s, double rotor_time_constant_s) {
+                           double step_s, double rotor_time_constant_s,
+                           const std::optional<DisturbanceBlockNoise>& kalman) {
   EmbeddedModelSpec spec;
   spec.chain_order = chain_order;
   spec.disturbance_order = disturbance;
@@ -70,8 +80,85 @@ EmcChannelDesign makeGroup(const ChannelGroupOptions& group, int chain_order,
       group.predictor.eigenvalues(num_states - lag_states, step_s), num_states - lag_states,
       chain_order, lag, lag_eigenvalue);
   return EmcChannelDesign(spec, std::span(control.data(), chain_order + lag_states),
-                          std::span(predictor.data(), num_states));
+                          std::span(predictor.data(), num_states), kalman);
 }
+
+/// The variance of the samples of the group's highest measured derivative (the output that
+/// corrects the disturbance block): position r; acceleration R f_B + g_W (accelerometer noise,
+/// and the attitude error tilting gravity, g sigma_att); jerk R [w_y f_z, -w_x f_z, chi] (gyro
+/// noise times the specific force, about g in flight); heading psi; heading rate b_psi w_B (gyro,
+/// near level).
+double lastOutputVariance(ChannelGroup group, int derivative, const SensorNoiseStatement& n) {
+  const auto sq = [](double x) { return x * x; };
+  if (group == ChannelGroup::kYaw) {
+    return derivative == 0 ? sq(n.attitude_rad) : sq(n.gyro_rad_s);
+  }
+  switch (derivative) {
+    case 0:
+      return sq(n.position_m);
+    case 2:
+      return sq(n.accelerometer_m_s2) + sq(kGravity * n.attitude_rad);
+    default:
+      return sq(kGravity * n.gyro_rad_s);
+  }
+}
+
+/// Indices into kIdentifiedDisturbanceChannels of the channels behind a group.
+struct GroupChannels {
+  std::array<int, 2> index{};
+  int count = 0;
+};
+GroupChannels identifiedChannelsOf(ChannelGroup group) {
+  switch (group) {
+    case ChannelGroup::kHorizontal:
+      return {{0, 1}, 2};  // specific_force_x, _y: x and y share one design
+    case ChannelGroup::kVertical:
+      return {{2, 0}, 1};  // specific_force_z
+    case ChannelGroup::kYaw:
+      return {{5, 0}, 1};  // angular_acceleration_z
+  }
+  return {};
+}
+
+}  // namespace
+
+GroupDisturbanceDesign groupDisturbanceDesign(const FlEmcOptions& options, ChannelGroup group,
+                                              double step_s) {
+  GroupDisturbanceDesign out;
+  out.order = options.disturbanceOrder();
+  const DisturbanceModelOptions& model = options.disturbance_model;
+  if (!model.identified.loaded()) return out;
+  const GroupChannels channels = identifiedChannelsOf(group);
+  // x and y share one design: the larger intensity (the faster filter), the higher order.
+  const IdentifiedDisturbanceChannel* chosen = nullptr;
+  int order = 1;
+  for (int k = 0; k < channels.count; ++k) {
+    const IdentifiedDisturbanceChannel& c = model.identified.channel(channels.index[k]);
+    if (c.white()) continue;
+    order = std::max(order, c.emc_disturbance_order);
+    if (chosen == nullptr || c.intensity > chosen->intensity) {
+      chosen = &c;
+      out.channel = channels.index[k];
+    }
+  }
+  if (chosen == nullptr) return out;  // white: the bandwidth design, documented
+  out.order = static_cast<DisturbanceOrder>(order);
+  const MeasuredDerivatives measured = group == ChannelGroup::kYaw
+                                           ? measuredDerivatives(options.yaw_measurements)
+                                           : measuredDerivatives(options.position_measurements);
+  DisturbanceBlockNoise noise;
+  // The embedded model's w_d per control step: the identified driving intensity over one step
+  // (a Gauss-Markov process's one-step variance s^2 (1 - a^2) is q T to first order in T/tau).
+  noise.disturbance_variance = chosen->intensity * step_s;
+  noise.measurement_variance =
+      lastOutputVariance(group, measured.index[measured.count - 1], model.sensor_noise);
+  noise.min_bandwidth_hz = model.min_bandwidth_hz;
+  noise.max_bandwidth_hz = model.max_bandwidth_hz;
+  out.kalman = noise;
+  return out;
+}
+
+namespace {
 
 int steps(double latency_s, double step_s) {
   return static_cast<int>(std::lround(latency_s / step_s));
@@ -155,18 +242,60 @@ FlEmcDesign::FlEmcDesign(const FlEmcOptions& options, double control_rate_hz,
       step_s_(1.0 / control_rate_hz),
       rotor_time_constant_s_(designRotorTimeConstant(options_, vehicle_rotor_time_constant_s)),
       delays_(latencyDelays(options_.measurement_latency, step_s_)),
-      groups_{makeGroup(options_.horizontal, kMaxChainOrder,
-                        measuredDerivatives(options_.position_measurements),
-                        options_.disturbanceOrder(), delays_.position, step_s_,
-                        rotor_time_constant_s_),
-              makeGroup(options_.vertical, kMaxChainOrder,
-                        measuredDerivatives(options_.position_measurements),
-                        options_.disturbanceOrder(), delays_.position, step_s_,
-                        rotor_time_constant_s_),
-              makeGroup(options_.yaw, kYawChainOrder,
-                        measuredDerivatives(options_.yaw_measurements),
-                        options_.disturbanceOrder(), delays_.yaw, step_s_,
-                        rotor_time_constant_s_)} {}
+      groups_{makeDesignGroup(ChannelGroup::kHorizontal), makeDesignGroup(ChannelGroup::kVertical),
+              makeDesignGroup(ChannelGroup::kYaw)} {}
+
+EmcChannelDesign FlEmcDesign::makeDesignGroup(ChannelGroup g) const {
+  const GroupDisturbanceDesign disturbance = groupDisturbanceDesign(options_, g, step_s_);
+  switch (g) {
+    case ChannelGroup::kHorizontal:
+    case ChannelGroup::kVertical:
+      return makeGroup(g == ChannelGroup::kHorizontal ? options_.horizontal : options_.vertical,
+                       kMaxChainOrder, measuredDerivatives(options_.position_measurements),
+                       disturbance.order, delays_.position, step_s_, rotor_time_constant_s_,
+                       disturbance.kalman);
+    case ChannelGroup::kYaw:
+      break;
+  }
+  return makeGroup(options_.yaw, kYawChainOrder, measuredDerivatives(options_.yaw_measurements),
+                   disturbance.order, delays_.yaw, step_s_, rotor_time_constant_s_,
+                   disturbance.kalman);
+}
+
+std::string describeDisturbanceDesign(const FlEmcDesign& design) {
+  const DisturbanceModelOptions& model = design.options().disturbance_model;
+  std::ostringstream out;
+  if (!model.identified.loaded()) {
+    out << "predictor gains: pole placement from bandwidths (no disturbance_model)\n";
+    return out.str();
+  }
+  out << "disturbance model: " << model.identified.source << "\n";
+  for (int g = 0; g < kNumChannelGroups; ++g) {
+    const auto group = static_cast<ChannelGroup>(g);
+    const GroupDisturbanceDesign d = groupDisturbanceDesign(design.options(), group,
+                                                            design.step_s());
+    const KalmanBlockReport& k = design.group(group).kalmanBlock();
+    out << "  " << describe(group) << ": order " << stateCount(d.order);
+    if (!k.used) {
+      out << ", predictor from bandwidths (identified channel white)\n";
+      continue;
+    }
+    out << " from " << kIdentifiedDisturbanceChannels[d.channel]
+        << ", Kalman predictor gain of states " << k.begin << ".." << k.begin + k.size - 1
+        << " (q = " << model.identified.channel(d.channel).intensity
+        << ", measurement variance " << d.kalman->measurement_variance << "), poles [Hz]:";
+    for (int i = 0; i < k.size; ++i) {
+      out << " " << bandwidthFromEigenvalue(std::abs(k.poles[i]), design.step_s());
+    }
+    if (k.clamped_poles > 0) {
+      out << "; " << k.clamped_poles << " Kalman pole(s) outside [" << model.min_bandwidth_hz
+          << ", " << model.max_bandwidth_hz << "] Hz moved onto the band";
+    }
+    if (!k.riccati_converged) out << "; the Riccati iteration did not settle";
+    out << "\n";
+  }
+  return out.str();
+}
 
 double checkFlEmcGroupStability(const FlEmcDesign& design, const FlEmcLoopConditions& conditions,
                                 ChannelGroup group) {

@@ -56,11 +56,29 @@ void FlEmcOptions::check(const CheckContext& c) const {
       {yaw.control, "yaw.control.complementary_eigenvalues", 2},
       {yaw.predictor, "yaw.predictor.complementary_eigenvalues", 2 + m},
   };
+  checkDisturbanceModel(c);
   for (const Loop& loop : loops) {
     const auto size = static_cast<int>(loop.poles.complementary_eigenvalues.size());
     c.require(size == 0 || size == loop.count, loop.key,
               "must have " + std::to_string(loop.count) + " entries (one per pole), got " +
                   std::to_string(size));
+  }
+}
+
+void FlEmcOptions::checkDisturbanceModel(const CheckContext& c) const {
+  const DisturbanceModelOptions& d = disturbance_model;
+  c.require(d.min_bandwidth_hz < d.max_bandwidth_hz, "disturbance_model.max_bandwidth",
+            "must be above disturbance_model.min_bandwidth (" +
+                std::to_string(d.min_bandwidth_hz) + " Hz)");
+  if (!d.file) return;
+  const std::pair<const PoleSet&, const char*> predictors[] = {
+      {horizontal.predictor, "horizontal.predictor.complementary_eigenvalues"},
+      {vertical.predictor, "vertical.predictor.complementary_eigenvalues"},
+      {yaw.predictor, "yaw.predictor.complementary_eigenvalues"}};
+  for (const auto& [poles, key] : predictors) {
+    c.require(poles.complementary_eigenvalues.empty(), key,
+              "cannot be given with disturbance_model.file (the identified model sets the "
+              "disturbance order, so the number of predictor poles); give bandwidths");
   }
 }
 

@@ -34,6 +34,8 @@
 
 #include <algorithm>
 #include <array>
+#include <complex>
+#include <optional>
 #include <span>
 
 #include "flemc/control/emc_model.hpp"
@@ -48,6 +50,33 @@ using EmcFixedVector = Eigen::Matrix<double, kMaxEmcStates, 1>;
 using EmcFixedMatrix = Eigen::Matrix<double, kMaxEmcStates, kMaxEmcStates>;
 using EmcFixedGain = Eigen::Matrix<double, kMaxEmcStates, kMaxEmcOutputs>;
 
+/// A steady-state Kalman design of the block that holds the disturbance states (the last
+/// output's block) in place of its listed eigenvalues (riccati.hpp). The process noise drives
+/// the last disturbance state (d for a random walk, its rate for a random drift), as the embedded
+/// model's w_d; the measurement noise is that of the last output's samples. The resulting poles
+/// are kept in a band: a pole whose bandwidth -ln|lambda| / (2 pi T) falls outside
+/// [min_bandwidth_hz, max_bandwidth_hz] is moved radially onto the nearer edge and the block is
+/// placed at the moved poles (the actuator lag's own pole is left where the Kalman design puts
+/// it, its own eigenvalue: the lag state is driven by the known command only).
+struct DisturbanceBlockNoise {
+  double disturbance_variance = 0.0;  ///< var(w_d) per control step [d's unit^2]
+  double measurement_variance = 0.0;  ///< of the last output's samples [its unit^2]
+  double min_bandwidth_hz = 0.0;
+  double max_bandwidth_hz = 0.0;
+};
+
+/// What a Kalman block design did (EmcChannelDesign::kalmanBlock()).
+struct KalmanBlockReport {
+  bool used = false;
+  int begin = 0;  ///< first state of the block
+  int size = 0;   ///< states in the block
+  /// Poles of the block's prediction error (samples every step), after any clamping.
+  std::array<std::complex<double>, kMaxEmcStates> poles{};
+  std::array<std::complex<double>, kMaxEmcStates> kalman_poles{};  ///< before clamping
+  int clamped_poles = 0;
+  bool riccati_converged = false;
+};
+
 class EmcChannelDesign {
  public:
   /// control_eigenvalues: model().controlledStates() values (the chain's, then the lag state's);
@@ -55,8 +84,12 @@ class EmcChannelDesign {
   /// lag state, disturbance). All real, |lambda| < 1 is not
   /// required here (the stability check reports it); callers validate user input first (asserted
   /// sizes and spec consistency).
+  /// With `kalman`, the last output's block is a Kalman design (DisturbanceBlockNoise) and its
+  /// entries of predictor_eigenvalues are not used (predictorEigenvalues() then holds the moduli
+  /// of the block's poles there). Its variances must be positive (asserted).
   EmcChannelDesign(const EmbeddedModelSpec& spec, std::span<const double> control_eigenvalues,
-                   std::span<const double> predictor_eigenvalues);
+                   std::span<const double> predictor_eigenvalues,
+                   const std::optional<DisturbanceBlockNoise>& kalman = std::nullopt);
 
   const EmbeddedModel& model() const { return model_; }
   /// K (1 x controlled states) in physical units: v [unit/s^n] = -K (x_c - x_ref) (with the lag
@@ -81,6 +114,7 @@ class EmcChannelDesign {
   std::span<const double> predictorEigenvalues() const {
     return {predictor_eigenvalues_.data(), static_cast<size_t>(model_.num_states)};
   }
+  const KalmanBlockReport& kalmanBlock() const { return kalman_; }
 
  private:
   EmbeddedModel model_;
@@ -90,6 +124,7 @@ class EmcChannelDesign {
   EmcFixedVector B_padded_;
   std::array<double, kMaxEmcStates> control_eigenvalues_{};
   std::array<double, kMaxEmcStates> predictor_eigenvalues_{};
+  KalmanBlockReport kalman_;
 };
 
 /// Which outputs have a fresh sample this step.

@@ -5,6 +5,8 @@
 // mismatch; a simulation scenario's: sim/loop_conditions.hpp).
 
 #include <array>
+#include <optional>
+#include <string>
 
 #include "flemc/control/emc_channel.hpp"
 #include "flemc/control/emc_stability.hpp"
@@ -58,6 +60,20 @@ double designRotorTimeConstant(const FlEmcOptions& options, double vehicle_rotor
 FlEmcOptions resolvedFlEmcOptions(const FlEmcOptions& options,
                                   double vehicle_rotor_time_constant_s);
 
+/// What the identified disturbance model (options.disturbance_model) makes of one group: its
+/// disturbance order and, for a non-white identified channel, the Kalman design of the block that
+/// holds the disturbance (emc_channel.hpp, DisturbanceBlockNoise). Horizontal takes
+/// specific_force_x and _y (x and y share one design: the larger intensity, the higher order),
+/// vertical specific_force_z, yaw angular_acceleration_z. Without a model, or for a white
+/// channel: options.disturbance_order and the bandwidth placement.
+struct GroupDisturbanceDesign {
+  DisturbanceOrder order = DisturbanceOrder::kRandomWalk;
+  std::optional<DisturbanceBlockNoise> kalman;
+  int channel = -1;  ///< index into kIdentifiedDisturbanceChannels, -1 without a Kalman design
+};
+GroupDisturbanceDesign groupDisturbanceDesign(const FlEmcOptions& options, ChannelGroup group,
+                                              double step_s);
+
 class FlEmcDesign {
  public:
   /// Resolves the options (resolvedFlEmcOptions: options() holds the bandwidths used), validates
@@ -79,12 +95,18 @@ class FlEmcDesign {
   double rotorTimeConstant() const { return rotor_time_constant_s_; }
 
  private:
+  EmcChannelDesign makeDesignGroup(ChannelGroup g) const;
+
   FlEmcOptions options_;
   double step_s_;
   double rotor_time_constant_s_;
   OutputDelays delays_;
   std::array<EmcChannelDesign, kNumChannelGroups> groups_;
 };
+
+/// Which predictor gains came from where: one line per group (order, source channel, Kalman
+/// poles [Hz], clamping), or one line saying there is no disturbance model.
+std::string describeDisturbanceDesign(const FlEmcDesign& design);
 
 /// What the linear pre-check assumes about the loop, per sensor and per group.
 struct FlEmcLoopConditions {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "flemc/control/emc_model.hpp"
+#include "flemc/control/identified_disturbance.hpp"
 #include "flemc/control/mixer.hpp"
 #include "flemc/schema/fields.hpp"
 #include "flemc/schema/rules.hpp"
@@ -118,6 +119,61 @@ struct MeasurementLatency {
   bool operator==(const MeasurementLatency&) const = default;
 };
 
+/// The noise of the controller's sensors, as the user states it (1 sigma; the controller never
+/// reads the simulated truth's sensor settings). Only a Kalman design uses it.
+struct SensorNoiseStatement {
+  double position_m = 0.002;         ///< per world axis [m]
+  double attitude_rad = 0.002;       ///< per body axis [rad]
+  double gyro_rad_s = 0.005;         ///< per body axis [rad/s]
+  double accelerometer_m_s2 = 0.05;  ///< per body axis [m/s^2]
+
+  template <class V>
+  void visit(V& v) {
+    v.field("position", position_m, "position sensor noise per world axis [m]", Positive{});
+    v.field("attitude", attitude_rad, "attitude sensor noise per body axis [rad]", Positive{});
+    v.field("gyro", gyro_rad_s, "gyro noise per body axis [rad/s]", Positive{});
+    v.field("accelerometer", accelerometer_m_s2, "accelerometer noise per body axis [m/s^2]",
+            Positive{});
+  }
+  bool operator==(const SensorNoiseStatement&) const = default;
+};
+
+/// Band the predictor poles of a Kalman design are kept in [Hz]: the range the tuner searches
+/// for predictor bandwidths (optim/tune, 0.3 to 40 Hz), the designs the robustness grid and the
+/// linear pre-check have seen.
+inline constexpr double kDefaultKalmanMinBandwidth_hz = 0.3;
+inline constexpr double kDefaultKalmanMaxBandwidth_hz = 40.0;
+
+/// The identified disturbance model the design takes (docs/controllers.md, "Identified
+/// disturbance model"): per channel group the disturbance order and a steady-state Kalman gain of
+/// the block that holds the disturbance, from the identified intensity and the sensor noise.
+struct DisturbanceModelOptions {
+  /// identification.yaml from `flemc identify`, relative to the config file; unset: none.
+  std::optional<std::string> file;
+  SensorNoiseStatement sensor_noise;
+  double min_bandwidth_hz = kDefaultKalmanMinBandwidth_hz;
+  double max_bandwidth_hz = kDefaultKalmanMaxBandwidth_hz;
+  /// The file's content, filled in when the config is loaded (not a key).
+  IdentifiedDisturbance identified;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("file", file,
+            "identification.yaml from `flemc identify` (relative to the config file): its "
+            "disturbance section sets each group's disturbance order and Kalman predictor gain",
+            NonEmpty{});
+    v.field("sensor_noise", sensor_noise,
+            "your sensors' noise, the measurement noise of the Kalman design (1 sigma)");
+    v.field("min_bandwidth", min_bandwidth_hz,
+            "slowest Kalman predictor pole allowed [Hz]; slower ones are moved to it",
+            Positive{});
+    v.field("max_bandwidth", max_bandwidth_hz,
+            "fastest Kalman predictor pole allowed [Hz]; faster ones are moved to it",
+            Positive{});
+  }
+  bool operator==(const DisturbanceModelOptions&) const = default;
+};
+
 /// Defaults: the rotor lag is in the embedded models (the vehicle's, see rotor_time_constant_s),
 /// and the x/y/z control bandwidths are derived from it (unset: derivedControlBandwidth, 0.8 Hz
 /// for rotors faster than 50 ms, slower for slower rotors); predictor 5 Hz for x/y/z, 2 and
@@ -129,6 +185,7 @@ struct FlEmcOptions {
   ChannelGroupOptions vertical{PoleSet{std::nullopt, 1.0, {}}, PoleSet{5.0, 1.0, {}}};
   ChannelGroupOptions yaw{PoleSet{2.0, 1.0, {}}, PoleSet{6.0, 1.0, {}}};
   int disturbance_order = 1;  ///< 1: random walk, 2: random drift
+  DisturbanceModelOptions disturbance_model;
   bool cancel_known_terms = true;
   PositionMeasurementSet position_measurements = PositionMeasurementSet::kPositionAcceleration;
   YawMeasurementSet yaw_measurements = YawMeasurementSet::kAngleRate;
@@ -152,7 +209,11 @@ struct FlEmcOptions {
     v.field("vertical", vertical, "z position channel (chain of 4)");
     v.field("yaw", yaw, "heading channel (chain of 2)");
     v.field("disturbance_order", disturbance_order,
-            "disturbance model: 1 = random walk, 2 = random drift", InRange{1.0, 2.0});
+            "disturbance model: 1 = random walk, 2 = random drift (a group with an identified "
+            "non-white disturbance_model takes the model's)",
+            InRange{1.0, 2.0});
+    v.field("disturbance_model", disturbance_model,
+            "identified disturbance model: disturbance orders and Kalman predictor gains");
     v.field("cancel_known_terms", cancel_known_terms,
             "cancel h_r, h_psi computed from the measurements (false: left to the disturbance "
             "estimate)");
@@ -178,8 +239,10 @@ struct FlEmcOptions {
     return static_cast<DisturbanceOrder>(disturbance_order);
   }
 
-  /// Cross-field rules: explicit eigenvalue lists have the size of their loop.
+  /// Cross-field rules: explicit eigenvalue lists have the size of their loop; with a
+  /// disturbance model no explicit predictor list, and min_bandwidth < max_bandwidth.
   void check(const CheckContext& c) const;
+  void checkDisturbanceModel(const CheckContext& c) const;
   /// All rules; throws ConfigError naming the key under `path`.
   void validate(const std::string& path = "controller.fl_emc") const;
 
