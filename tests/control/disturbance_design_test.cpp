@@ -50,7 +50,12 @@ EmbeddedModelSpec positionSpec(bool lag) {
 }
 
 DisturbanceBlockNoise noise(double q_per_step, double r) {
-  return DisturbanceBlockNoise{q_per_step, r, 0.3, 40.0};
+  DisturbanceBlockNoise n;
+  n.disturbance_variance = q_per_step;
+  n.measurement_variance = r;
+  n.min_bandwidth_hz = 0.3;
+  n.max_bandwidth_hz = 40.0;
+  return n;
 }
 
 std::array<double, kMaxEmcStates> uniform(double bandwidth_hz) {
@@ -68,17 +73,28 @@ TEST(KalmanBlock, GainEqualsTheKalmanGainOfThePhysicalBlock) {
     const int c = kMaxChainOrder + (lag ? 1 : 0);
     const double q = 0.15 * kStep_s;  // the demo's specific-force intensity over one step
     const double r = 0.05 * 0.05;
+    // Noise on d and, as a specific force does, on the acceleration (chain derivative 2).
+    DisturbanceBlockNoise n = noise(q, r);
+    const double q_acceleration = 3.0 * q;
+    n.extra_noise_derivative = 2;
+    n.extra_noise_variance = q_acceleration;
+    // A band wide enough for the Kalman poles to stay put (under the 100 Hz Nyquist rate).
+    n.min_bandwidth_hz = 0.01;
+    n.max_bandwidth_hz = 95.0;
     const EmcChannelDesign design(spec, std::span(control.data(), c),
-                                  std::span(predictor.data(), N), noise(q, r));
+                                  std::span(predictor.data(), N), n);
     const EmcChannelDesign placed(spec, std::span(control.data(), c),
                                   std::span(predictor.data(), N));
     ASSERT_TRUE(design.kalmanBlock().used);
+    ASSERT_EQ(design.kalmanBlock().clamped_poles, 0);
+    ASSERT_TRUE(design.kalmanBlock().riccati_converged);
     const int begin = design.kalmanBlock().begin;
     ASSERT_EQ(begin, 2);  // the accelerometer's block: a, s, (q), d
     const int size = N - begin;
     const EmcMatrix A_b = design.model().A.block(begin, begin, size, size);
     EmcMatrix Q = EmcMatrix::Zero(size, size);
     Q(size - 1, size - 1) = q;
+    Q(0, 0) = q_acceleration;
     const EmcVector expected = referenceKalmanGain(A_b, Q, r);
     const EmcGainMatrix L = design.predictorGain(1);
     for (int i = 0; i < size; ++i) {
@@ -177,7 +193,14 @@ TEST(FlEmcDisturbanceModel, GroupsTakeTheirChannelsAndAWhiteOneKeepsTheDefault) 
   EXPECT_EQ(h.channel, 0);
   EXPECT_EQ(h.order, DisturbanceOrder::kRandomDrift);
   ASSERT_TRUE(h.kalman.has_value());
-  EXPECT_DOUBLE_EQ(h.kalman->disturbance_variance, 0.15 * kStep_s);
+  // The identified intensity over one step on the acceleration; d's noise from the 5 Hz
+  // predictor bandwidth through k = 4 - 2 + 2 integrators to the measured acceleration.
+  EXPECT_EQ(h.kalman->extra_noise_derivative, 2);
+  EXPECT_DOUBLE_EQ(h.kalman->extra_noise_variance, 0.15 * kStep_s);
+  EXPECT_NEAR(h.kalman->disturbance_variance,
+              std::pow(2.0 * std::numbers::pi * 5.0, 8) * h.kalman->measurement_variance *
+                  kStep_s * kStep_s,
+              1e-12 * h.kalman->disturbance_variance);
   // Accelerometer noise and gravity tilted by the attitude noise.
   const SensorNoiseStatement& s = options.disturbance_model.sensor_noise;
   EXPECT_DOUBLE_EQ(h.kalman->measurement_variance,
@@ -208,6 +231,30 @@ TEST(FlEmcDisturbanceModel, GroupsTakeTheirChannelsAndAWhiteOneKeepsTheDefault) 
   EXPECT_NE(summary.find("yaw: order 1 from angular_acceleration_z, Kalman"), std::string::npos)
       << summary;
   EXPECT_NE(describeDisturbanceDesign(standard).find("no disturbance_model"), std::string::npos);
+}
+
+TEST(FlEmcDisturbanceModel, WithoutIdentifiedNoiseTheKalmanPolesSitAtThePredictorBandwidth) {
+  // The embedded d's noise is set for a Butterworth radius of 2 pi f_p (continuous relation);
+  // with a negligible identified intensity the discrete Kalman poles must show it. At
+  // 2 pi f_p T = 0.16 the discrete poles agree with it to 1e-4 (measured); 1 % allows for a
+  // discretisation effect without hiding a wrong exponent (which is off by a factor > 2).
+  constexpr double kButterworthTolerance = 0.01;
+  FlEmcOptions options;
+  options.disturbance_model.file = "identification.yaml";
+  options.disturbance_model.identified = demoModel();
+  options.disturbance_model.identified.channels[0].intensity = 1e-12;
+  options.disturbance_model.identified.channels[1].kind = IdentifiedDisturbanceKind::kWhite;
+  const FlEmcDesign design(options, 1.0 / kStep_s, kLag_s);
+  const KalmanBlockReport& k = design.group(ChannelGroup::kHorizontal).kalmanBlock();
+  ASSERT_TRUE(k.used);
+  EXPECT_EQ(k.clamped_poles, 0);
+  const double lag_eigenvalue = std::exp(-kStep_s / kLag_s);
+  for (int i = 0; i < k.size; ++i) {
+    if (std::abs(k.poles[i] - lag_eigenvalue) < 1e-6) continue;
+    // |s| of the pole's continuous counterpart ln(lambda) / T, against 2 pi f_p.
+    const double radius_hz = std::abs(std::log(k.poles[i])) / (2.0 * std::numbers::pi * kStep_s);
+    EXPECT_NEAR(radius_hz, 5.0, kButterworthTolerance * 5.0) << i;
+  }
 }
 
 TEST(FlEmcDisturbanceModel, AFileThatWasNotReadIsRefused) {

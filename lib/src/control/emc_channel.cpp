@@ -113,6 +113,12 @@ EmcChannelDesign::EmcChannelDesign(const EmbeddedModelSpec& spec,
     if (kalman_block) {
       assert(kalman->disturbance_variance > 0.0 && kalman->measurement_variance > 0.0);
       Q_step(size - 1, size - 1) = kalman->disturbance_variance * d(N - 1) * d(N - 1);
+      const int extra = kalman->extra_noise_derivative < n ? kalman->extra_noise_derivative
+                                                           : model_.disturbanceIndex();
+      if (kalman->extra_noise_derivative >= 0 && extra >= begin && extra < N) {
+        Q_step(extra - begin, extra - begin) +=
+            kalman->extra_noise_variance * d(extra) * d(extra);
+      }
       r_n = kalman->measurement_variance * d(begin) * d(begin);
       kalman_.used = true;
       kalman_.begin = begin;

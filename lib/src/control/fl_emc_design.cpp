@@ -15,6 +15,9 @@ namespace flemc {
 namespace {
 
 constexpr int kYawChainOrder = 2;
+// Where an identified specific force (position chains) or angular acceleration (the yaw
+// chain's input) acts: chain derivative 2.
+constexpr int kAccelerationDerivative = 2;
 
 FlEmcOptions validated(const FlEmcOptions& options, double control_rate_hz) {
   if (!(control_rate_hz > 0.0) || !std::isfinite(control_rate_hz)) {
@@ -147,11 +150,30 @@ GroupDisturbanceDesign groupDisturbanceDesign(const FlEmcOptions& options, Chann
                                            ? measuredDerivatives(options.yaw_measurements)
                                            : measuredDerivatives(options.position_measurements);
   DisturbanceBlockNoise noise;
-  // The embedded model's w_d per control step: the identified driving intensity over one step
-  // (a Gauss-Markov process's one-step variance s^2 (1 - a^2) is q T to first order in T/tau).
-  noise.disturbance_variance = chosen->intensity * step_s;
-  noise.measurement_variance =
-      lastOutputVariance(group, measured.index[measured.count - 1], model.sensor_noise);
+  const int last_output = measured.index[measured.count - 1];
+  noise.measurement_variance = lastOutputVariance(group, last_output, model.sensor_noise);
+  // The identified driving noise over one control step (a Gauss-Markov process's one-step
+  // variance s^2 (1 - a^2) is q T to first order in T / tau) acts where the identified quantity
+  // does: a specific force on the acceleration (chain derivative 2) of a position chain, an
+  // angular acceleration on the yaw chain's input, i.e. on its disturbance d.
+  const double identified_variance = chosen->intensity * step_s;
+  const bool yaw = group == ChannelGroup::kYaw;
+  const int chain_order = yaw ? kYawChainOrder : kMaxChainOrder;
+  noise.extra_noise_derivative = kAccelerationDerivative;  // yaw: its chain order, so d
+  noise.extra_noise_variance = identified_variance;
+  // The embedded disturbance d proper (for a position chain the input-level error the residual
+  // of the specific force does not show) keeps the group's predictor bandwidth f_p: a noise
+  // through k integrators to the measured output (k = chain order - last measured derivative +
+  // disturbance order) seen with measurement noise r puts the Kalman poles on a Butterworth
+  // pattern of radius (q_c / r_c)^(1/2k) rad/s (q_c, r_c the continuous intensities: q_c = var
+  // per step / T, r_c = r T), so q_c = (2 pi f_p)^(2k) r T gives radius 2 pi f_p.
+  const int k = chain_order - last_output + stateCount(out.order);
+  const PoleSet& predictor = yaw ? options.yaw.predictor
+                                 : (group == ChannelGroup::kHorizontal ? options.horizontal.predictor
+                                                                       : options.vertical.predictor);
+  const double omega_p = 2.0 * std::numbers::pi * predictor.bandwidth_hz.value_or(0.0);
+  noise.disturbance_variance =
+      std::pow(omega_p, 2 * k) * noise.measurement_variance * step_s * step_s;
   noise.min_bandwidth_hz = model.min_bandwidth_hz;
   noise.max_bandwidth_hz = model.max_bandwidth_hz;
   out.kalman = noise;

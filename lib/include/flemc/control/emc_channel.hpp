@@ -51,15 +51,21 @@ using EmcFixedMatrix = Eigen::Matrix<double, kMaxEmcStates, kMaxEmcStates>;
 using EmcFixedGain = Eigen::Matrix<double, kMaxEmcStates, kMaxEmcOutputs>;
 
 /// A steady-state Kalman design of the block that holds the disturbance states (the last
-/// output's block) in place of its listed eigenvalues (riccati.hpp). The process noise drives
-/// the last disturbance state (d for a random walk, its rate for a random drift), as the embedded
-/// model's w_d; the measurement noise is that of the last output's samples. The resulting poles
+/// output's block) in place of its listed eigenvalues (riccati.hpp). Process noise drives the
+/// last disturbance state (d for a random walk, its rate for a random drift), as the embedded
+/// model's w_d, and optionally one more state of the block (where an identified disturbance acts,
+/// e.g. the acceleration of a position chain); the measurement noise is that of the last output's
+/// samples. The resulting poles
 /// are kept in a band: a pole whose bandwidth -ln|lambda| / (2 pi T) falls outside
 /// [min_bandwidth_hz, max_bandwidth_hz] is moved radially onto the nearer edge and the block is
 /// placed at the moved poles (the actuator lag's own pole is left where the Kalman design puts
 /// it, its own eigenvalue: the lag state is driven by the known command only).
 struct DisturbanceBlockNoise {
   double disturbance_variance = 0.0;  ///< var(w_d) per control step [d's unit^2]
+  /// Chain derivative the other noise acts on (the chain order: the chain's input, i.e. the
+  /// disturbance d); -1 none, or a derivative outside the block: none.
+  int extra_noise_derivative = -1;
+  double extra_noise_variance = 0.0;  ///< its variance per control step [that state's unit^2]
   double measurement_variance = 0.0;  ///< of the last output's samples [its unit^2]
   double min_bandwidth_hz = 0.0;
   double max_bandwidth_hz = 0.0;
