@@ -305,7 +305,8 @@ std::string describeDisturbanceDesign(const FlEmcDesign& design) {
     out << " from " << kIdentifiedDisturbanceChannels[d.channel]
         << ", Kalman predictor gain of states " << k.begin << ".." << k.begin + k.size - 1
         << " (q = " << model.identified.channel(d.channel).intensity
-        << ", measurement variance " << d.kalman->measurement_variance << "), poles [Hz]:";
+        << ", measurement variance " << d.kalman->measurement_variance
+        << "), pole decay rates -ln|lambda| / (2 pi T) [Hz]:";
     for (int i = 0; i < k.size; ++i) {
       out << " " << bandwidthFromEigenvalue(std::abs(k.poles[i]), design.step_s());
     }
