@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "flemc/config/vehicle.hpp"
+#include "flemc/model/types.hpp"
 #include "flemc/logs/output_folder.hpp"
 
 #include "support/command_test_fixture.hpp"
@@ -76,6 +77,45 @@ TEST_F(IdentifyCommand, WritesVehicleIdentificationAndResiduals) {
   // Nor staging folders or the lock beside it.
   for (const auto& entry : fs::directory_iterator(out.parent_path()))
     EXPECT_FALSE(entry.path().filename().string().starts_with(".out.")) << entry.path();
+}
+
+// A PWM log gives thrust as a function of the command: vehicle.yaml states it as a thrust curve
+// that flies in `flemc simulate`: FL-EMC and INDI hold a hover with an initial offset. (SE(3)'s
+// default gains do not hold the identified 83 ms rotor lag, with the curve or with the preset's
+// k_f alike, so it is not asked to here.)
+TEST_F(IdentifyCommand, APwmLogGivesAThrustCurveVehicleThatFlies) {
+  std::string err;
+  ASSERT_EQ(run(crazyflieConfig(kCrazyflieLog), err), 0) << err;
+  const fs::path vehicle_file = dir_ / "out" / "vehicle.yaml";
+  const std::string text = slurp(vehicle_file);
+  EXPECT_NE(text.find("\nthrust_curve:"), std::string::npos) << text;
+  EXPECT_EQ(text.find("\nthrust_coefficient:"), std::string::npos) << text;
+  const Vehicle v = loadVehicleFile(vehicle_file);
+  ASSERT_TRUE(v.thrust_curve.has_value());
+  // The identified curve lifts the vehicle inside the flown commands: the hover thrust per
+  // rotor lies between the curve's values at its lowest command and at full command.
+  const double hover_per_rotor_N = v.mass_kg * kGravity / kNumRotors;
+  EXPECT_GT(v.thrust_curve->thrustN(1.0), hover_per_rotor_N);
+  EXPECT_LT(v.thrust_curve->thrustN(v.thrust_curve->command_min), hover_per_rotor_N);
+
+  const fs::path sim_config = write("fly.yaml", "vehicle: '" + vehicle_file.string() + R"('
+simulation:
+  controllers: [fl_emc, indi]
+  hover: {position: [0, 0, 1], duration: 4}
+  scenarios:
+    - name: offset
+      initial_error: {position: [0.1, 0, -0.05]}
+)");
+  const fs::path sim_out = dir_ / "sim";
+  const RunResult r = CommandTest::run("simulate '" + sim_config.string() + "' -o '" + sim_out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const YAML::Node metrics = YAML::LoadFile((sim_out / "metrics.yaml").string());
+  for (const std::string controller : {"fl_emc", "indi"}) {
+    const YAML::Node m = metrics["scenarios"]["offset"][controller];
+    EXPECT_FALSE(m["diverged"].as<bool>()) << controller;
+    // Started 0.112 m off: a loop that holds brings the RMS over 4 s below the initial error.
+    EXPECT_LT(m["rms_position_error_m"].as<double>(), 0.1) << controller;
+  }
 }
 
 TEST_F(IdentifyCommand, MissingColumnNamesFileAndColumn) {

@@ -217,6 +217,101 @@ TEST(VehicleSection, PresetOverrides) {
   EXPECT_EQ(rotors.vehicle.rotors[1].position_B, Vec3(0.0, 0.17, 0.0));
 }
 
+// A vehicle known by its commands: the curve's thrust at full command is the top of the speed
+// box, the lowest command its bottom, and the yaw drag follows as a ratio.
+TEST(VehicleThrustCurve, FullDefinitionGivesTheEquivalentRotorModel) {
+  const Config c = load(R"(vehicle:
+  name: pwm quad
+  mass: 1.0
+  inertia: [0.01, 0.01, 0.018]
+  layout: x
+  arm_length: 0.2
+  thrust_curve: {coefficients: [0.1, 1.0, 6.0, 0.5], command_min: 0.1}
+  moment_constant: 0.016
+  rotor_speed_max: 1000
+  motor_time_constant_up: 0.03
+  motor_time_constant_down: 0.03
+)");
+  const Vehicle& v = c.vehicle;
+  ASSERT_TRUE(v.thrust_curve.has_value());
+  const double full_N = 0.1 + 1.0 + 6.0 + 0.5;
+  const double low_N = 0.1 + 1.0 * 0.1 + 6.0 * 0.01 + 0.5 * 0.001;
+  // One division and one square root apart from the closed forms: rounding only.
+  constexpr double kRoundingRel = 1e-14;
+  EXPECT_NEAR(v.thrust_coefficient, full_N / 1.0e6, kRoundingRel * v.thrust_coefficient);
+  EXPECT_NEAR(v.rotor_speed_min_rad_s, 1000.0 * std::sqrt(low_N / full_N), 1e-10);
+  EXPECT_EQ(v.rotor_speed_max_rad_s, 1000.0);
+  EXPECT_DOUBLE_EQ(v.drag_torque_coefficient, 0.016 * v.thrust_coefficient);
+  EXPECT_NEAR(v.zetaMax(), 4.0 * full_N / v.mass_kg, kRoundingRel * v.zetaMax());
+  EXPECT_NEAR(v.zetaMin(), 4.0 * low_N / v.mass_kg, 1e-12);
+
+  // Written back as given, and read back bit for bit.
+  TempFolder dir;
+  const std::string yaml = vehicleToYaml(v);
+  EXPECT_NE(yaml.find("\nthrust_curve:"), std::string::npos) << yaml;
+  EXPECT_EQ(yaml.find("\nthrust_coefficient:"), std::string::npos) << yaml;
+  EXPECT_EQ(loadVehicleFile(dir.write("pwm.yaml", yaml), sourceTreeOptions()), v);
+
+  // A copy whose k_f no longer is the curve's (a scaled truth) is written as k_f.
+  Vehicle scaled = v;
+  scaled.thrust_coefficient *= 1.1;
+  const std::string scaled_yaml = vehicleToYaml(scaled);
+  EXPECT_EQ(scaled_yaml.find("\nthrust_curve:"), std::string::npos) << scaled_yaml;
+  Vehicle expected = scaled;
+  expected.thrust_curve.reset();
+  EXPECT_EQ(loadVehicleFile(dir.write("scaled.yaml", scaled_yaml), sourceTreeOptions()), expected);
+}
+
+TEST(VehicleThrustCurve, OnAPresetItReplacesTheSpeedModelAndKeepsTheTorquePerThrust) {
+  const Vehicle cf = preset("crazyflie");
+  const Config c = load(
+      "vehicle: {preset: crazyflie, thrust_curve: {coefficients: [0, 0.02, 0.13, 0], "
+      "command_min: 0.05}}\n");
+  const Vehicle& v = c.vehicle;
+  ASSERT_TRUE(v.thrust_curve.has_value());
+  EXPECT_EQ(v.rotor_speed_max_rad_s, cf.rotor_speed_max_rad_s);
+  EXPECT_NEAR(v.thrust_coefficient * v.rotor_speed_max_rad_s * v.rotor_speed_max_rad_s, 0.15,
+              1e-15);
+  // The preset's k_m / k_f carries over: torque per thrust is the propeller's.
+  EXPECT_NEAR(v.drag_torque_coefficient / v.thrust_coefficient,
+              cf.drag_torque_coefficient / cf.thrust_coefficient,
+              1e-12 * cf.drag_torque_coefficient / cf.thrust_coefficient);
+  EXPECT_EQ(v.motor_time_constant_up_s, cf.motor_time_constant_up_s);
+  EXPECT_GT(v.rotor_speed_min_rad_s, 0.0);
+  // And a thrust_coefficient override on a curve vehicle file drops the curve.
+  TempFolder dir;
+  dir.write("pwm_cf.yaml", vehicleToYaml(v));
+  const Config back =
+      loadConfigString("vehicle: {preset: pwm_cf.yaml, thrust_coefficient: 3e-8}\n",
+                       (dir.path() / "c.yaml").string(), sourceTreeOptions());
+  EXPECT_FALSE(back.vehicle.thrust_curve.has_value());
+  EXPECT_EQ(back.vehicle.thrust_coefficient, 3e-8);
+}
+
+TEST(VehicleThrustCurve, EachBadCurveIsRefusedNamingTheKey) {
+  const std::string base = "vehicle:\n  preset: crazyflie\n  thrust_curve:\n";
+  expectError(base + "    coefficients: [0, 0.1, 0.1]\n", "vehicle.thrust_curve.coefficients", 4,
+              "exactly 4 entries");
+  expectError(base + "    coefficients: [0, 0.3, -0.2, 0]\n", "vehicle.thrust_curve.coefficients",
+              4, "must rise with the command");
+  expectError(base + "    coefficients: [-0.01, 0.0, 0.15, 0]\n    command_min: 0.1\n",
+              "vehicle.thrust_curve.coefficients", 4, "cannot pull down");
+  expectError(base + "    coefficients: [0, 0, 0, 0]\n", "vehicle.thrust_curve.coefficients", 4,
+              "at full command is 0 N");
+  expectError(base + "    coefficients: [0, 0, 0.15, 0]\n    command_min: 1\n",
+              "vehicle.thrust_curve.command_min", 5, "below the full command");
+  // Too weak to lift 27 g: 4 x 0.05 N.
+  // A rule between the curve and other keys names the curve's mapping (line 4).
+  expectError(base + "    coefficients: [0, 0, 0.05, 0]\n", "vehicle.thrust_curve", 4,
+              "cannot lift itself");
+  expectError(base + "    coefficients: [0, 0, 0.15, 0]\n  thrust_coefficient: 3e-8\n",
+              "vehicle.thrust_curve", 4, "not both");
+  expectError(base + "    coefficients: [0, 0, 0.15, 0]\n  rotor_speed_min: 100\n",
+              "vehicle.rotor_speed_min", 5, "command_min");
+  expectError(base + "    coefficients: [0, 0, 0.15, 0]\n  drag_torque_coefficient: 7e-10\n",
+              "vehicle.drag_torque_coefficient", 5, "moment_constant");
+}
+
 TEST(VehicleSection, PresetLookupBesideTheConfigThenInTheDataFolder) {
   TempFolder dir;
   dir.write("mine.yaml", "preset: hummingbird\nname: mine\n");
@@ -300,7 +395,7 @@ TEST(VehicleSection, EachClassOfBadInput) {
   drag_torque_coefficient: 2e-7
   rotor_speed_max: 1000
 )",
-              "vehicle.thrust_coefficient", 2, "missing required key");
+              "vehicle", 2, "missing rotor thrust: give thrust_coefficient");
   expectError("vehicle:\n  preset: iris\n  rotors:\n    - {position: [0.1, 0, 0]}\n",
               "vehicle.rotors[0].spin", 4, "missing required key 'spin'");
   // reversed min / max

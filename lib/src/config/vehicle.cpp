@@ -42,9 +42,16 @@ std::array<Rotor, kNumRotors> rotorsOf(const VehicleSpec& s) {
   return makeRotorLayout(*s.layout, *s.arm_length_m);
 }
 
+/// k_f: given, or the thrust curve's equivalent one.
+double thrustCoefficientOf(const VehicleSpec& s) {
+  if (s.thrust_curve)
+    return equivalentRotorModel(s.thrust_curve->toCurve(), s.rotor_speed_max_rad_s).thrust_coefficient;
+  return *s.thrust_coefficient;
+}
+
 double dragTorqueOf(const VehicleSpec& s) {
   return s.drag_torque_coefficient ? *s.drag_torque_coefficient
-                                   : *s.moment_constant_m * s.thrust_coefficient;
+                                   : *s.moment_constant_m * thrustCoefficientOf(s);
 }
 
 /// A derived figure for a message (not to be read back): 6 significant digits.
@@ -79,19 +86,23 @@ std::optional<std::pair<RotorLayout, double>> matchLayout(const std::array<Rotor
   return std::nullopt;
 }
 
-/// The moment constant k_m / k_f with the fewest digits that reproduces k_m exactly, when it
-/// reads shorter than k_m itself.
-std::optional<double> shortMomentConstant(double k_f, double k_m) {
+/// The moment constant k_m / k_f with the fewest digits that reproduces k_m exactly, if any.
+std::optional<double> exactMomentConstant(double k_f, double k_m) {
   constexpr int kMaxDigits = std::numeric_limits<double>::max_digits10;
   const double ratio = k_m / k_f;
   for (int digits = 1; digits <= kMaxDigits; ++digits) {
     char text[64];
     std::snprintf(text, sizeof(text), "%.*g", digits, ratio);
     const double candidate = std::strtod(text, nullptr);
-    if (candidate * k_f != k_m) continue;
-    if (formatConfigNumber(candidate).size() < formatConfigNumber(k_m).size()) return candidate;
-    return std::nullopt;
+    if (candidate * k_f == k_m) return candidate;
   }
+  return std::nullopt;
+}
+
+/// exactMomentConstant when it reads shorter than k_m itself.
+std::optional<double> shortMomentConstant(double k_f, double k_m) {
+  const auto ratio = exactMomentConstant(k_f, k_m);
+  if (ratio && formatConfigNumber(*ratio).size() < formatConfigNumber(k_m).size()) return ratio;
   return std::nullopt;
 }
 
@@ -107,6 +118,32 @@ Vec3 principalMoments(const Mat3& m) {
 bool allFinite(const Vec3& v) { return v.allFinite(); }
 
 }  // namespace
+
+ThrustCurve ThrustCurveSpec::toCurve() const {
+  ThrustCurve curve;
+  std::copy(coefficients_N.begin(), coefficients_N.end(), curve.coefficients_N.begin());
+  curve.command_min = command_min;
+  return curve;
+}
+
+void ThrustCurveSpec::check(const CheckContext& c) const {
+  c.require(command_min < 1.0, "command_min",
+            "command_min " + formatConfigNumber(command_min) + " must be below the full command 1");
+  const ThrustCurve curve = toCurve();
+  const double full = curve.thrustN(1.0);
+  const double lowest = curve.thrustN(command_min);
+  c.require(std::isfinite(full) && full > 0.0, "coefficients",
+            "the thrust at full command is " + approx(full) + " N: it must be positive");
+  c.require(lowest >= 0.0, {"coefficients", "command_min"},
+            "the thrust at command_min " + formatConfigNumber(command_min) + " is " +
+                approx(lowest) + " N: a rotor cannot pull down");
+  // A slope that only touches zero (a pure quadratic at u = 0) still rises: the slope is a
+  // quadratic, so >= 0 over the range with T(1) > T(command_min) leaves isolated zeros only.
+  const double slope = curve.leastSlopeN();
+  c.require(slope >= 0.0 && full > lowest, {"coefficients", "command_min"},
+            "the thrust must rise with the command over [command_min, 1]; its least slope there "
+            "is " + approx(slope) + " N per unit command");
+}
 
 void VehicleSpec::check(const CheckContext& c) const {
   // Geometry: exactly one of layout + arm_length, or rotors.
@@ -124,6 +161,19 @@ void VehicleSpec::check(const CheckContext& c) const {
             "missing yaw drag: give drag_torque_coefficient [N m/(rad/s)^2] or moment_constant [m]");
   c.require(!(drag_torque_coefficient && moment_constant_m), "moment_constant",
             "give either drag_torque_coefficient or moment_constant, not both");
+  // Rotor thrust: exactly one of k_f or a thrust curve of the command.
+  c.require(thrust_coefficient || thrust_curve, "",
+            "missing rotor thrust: give thrust_coefficient [N/(rad/s)^2] or thrust_curve");
+  c.require(!(thrust_coefficient && thrust_curve), "thrust_curve",
+            "give either thrust_coefficient or thrust_curve, not both");
+  if (thrust_curve) {
+    // A curve's speeds are equivalent speeds: k_m in their units would mean nothing to its user.
+    c.require(!drag_torque_coefficient, "drag_torque_coefficient",
+              "with thrust_curve give the yaw drag as moment_constant (k_m / k_f [m])");
+    c.require(rotor_speed_min_rad_s == 0.0, "rotor_speed_min",
+              "with thrust_curve the lowest speed comes from thrust_curve.command_min");
+  }
+  const std::string_view thrust_key = thrust_curve ? "thrust_curve" : "thrust_coefficient";
 
   c.require(rotor_speed_max_rad_s > rotor_speed_min_rad_s, {"rotor_speed_max", "rotor_speed_min"},
             "rotor_speed_max (" + formatConfigNumber(rotor_speed_max_rad_s) +
@@ -163,16 +213,16 @@ void VehicleSpec::check(const CheckContext& c) const {
   }
 
   const double hover = v.hoverRotorSpeed();
-  c.require(std::isfinite(hover), {"mass", "thrust_coefficient"},
+  c.require(std::isfinite(hover), {"mass", thrust_key},
             "hover rotor speed is " + approx(hover) + " rad/s (mass " + formatConfigNumber(mass_kg) +
-                " kg, thrust_coefficient " + formatConfigNumber(thrust_coefficient) +
+                " kg, thrust_coefficient " + formatConfigNumber(v.thrust_coefficient) +
                 "): not a physical vehicle");
-  c.require(hover < rotor_speed_max_rad_s, {"rotor_speed_max", "mass", "thrust_coefficient"},
+  c.require(hover < rotor_speed_max_rad_s, {"rotor_speed_max", "mass", thrust_key},
             "hovering needs " + approx(hover) + " rad/s per rotor (mass " +
                 formatConfigNumber(mass_kg) + " kg, thrust_coefficient " +
-                formatConfigNumber(thrust_coefficient) + "), above rotor_speed_max " +
+                formatConfigNumber(v.thrust_coefficient) + "), above rotor_speed_max " +
                 formatConfigNumber(rotor_speed_max_rad_s) + ": the vehicle cannot lift itself");
-  c.require(hover > rotor_speed_min_rad_s, {"rotor_speed_min", "mass", "thrust_coefficient"},
+  c.require(hover > rotor_speed_min_rad_s, {"rotor_speed_min", "mass", thrust_key},
             "hovering needs " + approx(hover) + " rad/s per rotor, below rotor_speed_min " +
                 formatConfigNumber(rotor_speed_min_rad_s) + ": the vehicle cannot descend");
   // The limits every command derives from the rotors must be numbers: an infinite thrust or
@@ -180,7 +230,7 @@ void VehicleSpec::check(const CheckContext& c) const {
   const double zeta_min = v.zetaMin();
   const double zeta_max = v.zetaMax();
   c.require(std::isfinite(zeta_max) && std::isfinite(zeta_min),
-            {"rotor_speed_max", "mass", "thrust_coefficient"},
+            {"rotor_speed_max", "mass", thrust_key},
             "the collective thrust per mass ranges over [" + approx(zeta_min) + ", " +
                 approx(zeta_max) + "] m/s^2 (thrust_coefficient x rotor_speed^2 / mass): not "
                 "finite, not a physical vehicle");
@@ -204,6 +254,19 @@ void VehicleSpec::afterOverride(const ConfigKeySet& given) {
   const bool gave_moment = given.contains("moment_constant");
   if (gave_km && !gave_moment) moment_constant_m.reset();
   if (gave_moment && !gave_km) drag_torque_coefficient.reset();
+  const bool gave_kf = given.contains("thrust_coefficient");
+  const bool gave_curve = given.contains("thrust_curve");
+  if (gave_kf && !gave_curve) thrust_curve.reset();
+  if (gave_curve && !gave_kf && thrust_coefficient) {
+    // The curve replaces the preset's whole speed-based thrust model: k_f, the lowest speed and
+    // an absolute k_m, kept as its ratio to k_f (the propeller's torque per thrust still holds).
+    if (drag_torque_coefficient && !gave_km) {
+      moment_constant_m = *drag_torque_coefficient / *thrust_coefficient;
+      drag_torque_coefficient.reset();
+    }
+    thrust_coefficient.reset();
+    if (!given.contains("rotor_speed_min")) rotor_speed_min_rad_s = 0.0;
+  }
 }
 
 Vehicle VehicleSpec::toVehicle() const {
@@ -212,9 +275,14 @@ Vehicle VehicleSpec::toVehicle() const {
   v.mass_kg = mass_kg;
   v.inertia_kgm2 = inertia_kgm2;
   v.rotors = rotorsOf(*this);
-  v.thrust_coefficient = thrust_coefficient;
+  v.thrust_coefficient = thrustCoefficientOf(*this);
   v.drag_torque_coefficient = dragTorqueOf(*this);
   v.rotor_speed_min_rad_s = rotor_speed_min_rad_s;
+  if (thrust_curve) {
+    v.thrust_curve = thrust_curve->toCurve();
+    v.rotor_speed_min_rad_s =
+        equivalentRotorModel(*v.thrust_curve, rotor_speed_max_rad_s).rotor_speed_min_rad_s;
+  }
   v.rotor_speed_max_rad_s = rotor_speed_max_rad_s;
   v.motor_time_constant_up_s = motor_time_constant_up_s;
   v.motor_time_constant_down_s = motor_time_constant_down_s;
@@ -234,15 +302,35 @@ VehicleSpec VehicleSpec::fromVehicle(const Vehicle& v) {
     s.rotors.emplace();
     for (const auto& r : v.rotors) s.rotors->push_back({r.position_B, r.spin});
   }
-  s.thrust_coefficient = v.thrust_coefficient;
-  // A preset written with moment_constant reads back with it (when that gives k_m exactly).
-  if (const auto mc = shortMomentConstant(v.thrust_coefficient, v.drag_torque_coefficient)) {
-    s.moment_constant_m = *mc;
-  } else {
-    s.drag_torque_coefficient = v.drag_torque_coefficient;
-  }
   s.rotor_speed_min_rad_s = v.rotor_speed_min_rad_s;
   s.rotor_speed_max_rad_s = v.rotor_speed_max_rad_s;
+  // A vehicle given by a thrust curve reads back with it while the curve still is its rotor
+  // model (a scaled truth copy's k_f is no longer the curve's) and k_m is an exact ratio.
+  const auto curve_moment_constant =
+      v.thrust_curve ? exactMomentConstant(v.thrust_coefficient, v.drag_torque_coefficient)
+                     : std::nullopt;
+  if (curve_moment_constant) {
+    const EquivalentRotorModel eq = equivalentRotorModel(*v.thrust_curve, v.rotor_speed_max_rad_s);
+    if (eq.thrust_coefficient == v.thrust_coefficient &&
+        eq.rotor_speed_min_rad_s == v.rotor_speed_min_rad_s) {
+      s.thrust_curve.emplace();
+      s.thrust_curve->coefficients_N.assign(v.thrust_curve->coefficients_N.begin(),
+                                            v.thrust_curve->coefficients_N.end());
+      s.thrust_curve->command_min = v.thrust_curve->command_min;
+      s.moment_constant_m = *curve_moment_constant;
+      s.rotor_speed_min_rad_s = 0.0;
+    }
+  }
+  if (!s.thrust_curve) {
+    s.thrust_coefficient = v.thrust_coefficient;
+    // A preset written with moment_constant reads back with it (when that gives k_m exactly).
+    if (const auto moment_constant =
+            shortMomentConstant(v.thrust_coefficient, v.drag_torque_coefficient)) {
+      s.moment_constant_m = *moment_constant;
+    } else {
+      s.drag_torque_coefficient = v.drag_torque_coefficient;
+    }
+  }
   s.motor_time_constant_up_s = v.motor_time_constant_up_s;
   s.motor_time_constant_down_s = v.motor_time_constant_down_s;
   s.rotor_drag_per_s = v.rotor_drag_per_s;

@@ -77,6 +77,90 @@ ParameterVerdict judgeEstimate(const std::string& key, const ParameterEstimate& 
   return v;
 }
 
+/// The per-rotor thrust polynomial of the normalised command [N] from `command_min` on: the fit's
+/// per-mass coefficients times the mass (at the log's reference battery voltage, no inflow).
+ThrustCurve thrustCurveOf(const TranslationalFitResult& t, double mass_kg, double command_min) {
+  ThrustCurve curve;
+  curve.command_min = command_min;
+  for (int k = 0; k < kThrustCurveTerms; ++k) {
+    const auto idx = static_cast<std::size_t>(kThrustC0 + k);
+    curve.coefficients_N[static_cast<std::size_t>(k)] = t.fitted[idx] ? t.theta[idx] * mass_kg : 0.0;
+  }
+  return curve;
+}
+
+/// Step of the downward scan for where a curve stops being a rotor's [-]: below the resolution
+/// of any command flemc reads as normalised (PWM 1 us is 1e-3, a 16-bit duty 1.5e-5).
+constexpr double kCommandScanStep = 1e-6;
+
+/// Where the identified curve starts: the fitted polynomial extended down from the least
+/// command flown for as long as it stays a rotor's curve (thrust not negative, not falling as
+/// the command rises), at most to 0. Stopping at the least command flown would make the lowest
+/// flown thrust a hard floor (on the Crazyflie log, half the hover thrust) that the real
+/// vehicle does not have; extending it further would use a polynomial where it turns down.
+double lowestCommand(const TranslationalFitResult& t, double mass_kg, double lowest_flown) {
+  const ThrustCurve curve = thrustCurveOf(t, mass_kg, 0.0);
+  const double flown = std::clamp(lowest_flown, 0.0, std::nextafter(1.0, 0.0));
+  double u = flown;
+  while (u > 0.0) {
+    const double below = std::max(0.0, u - kCommandScanStep);
+    if (!(curve.thrustN(below) >= 0.0 && curve.slopeN(below) >= 0.0)) break;
+    u = below;
+  }
+  return u;
+}
+
+/// The thrust curve of a command log, judged as one value: its thrust at full command [N].
+/// The terms of a polynomial share one curve between them (a linear and a quadratic term are
+/// strongly correlated over a hover-centred log), so each term's own uncertainty says little;
+/// the thrust at full command carries their correlation. A curve that does not rise over the
+/// flown commands, or pulls down at the lowest, is no rotor.
+ParameterVerdict judgeThrustCurve(const IdentifiedParameters& in, const AcceptanceOptions& o) {
+  const TranslationalFitResult& t = *in.translational;
+  const ThrustCurve curve =
+      thrustCurveOf(t, in.mass_kg, lowestCommand(t, in.mass_kg, in.lowest_airborne_command));
+  const auto& ps = t.uncertainty.parameters;
+  const Eigen::MatrixXd& rho = t.uncertainty.correlation;
+  bool identifiable = false;
+  bool any_fitted = false;
+  std::string note;
+  double variance = 0.0;
+  double variance_naive = 0.0;
+  for (int i = 0; i < kThrustCurveTerms; ++i) {
+    const auto a = static_cast<std::size_t>(kThrustC0 + i);
+    if (!t.fitted[a]) continue;
+    if (!any_fitted) identifiable = true;
+    any_fitted = true;
+    const bool usable = ps[a].identifiable || (ps[a].correlated && std::isfinite(ps[a].std_dev));
+    if (!usable) {
+      identifiable = false;
+      note = ps[a].name + ": " + ps[a].note;
+    }
+    for (int j = 0; j < kThrustCurveTerms; ++j) {
+      const auto b = static_cast<std::size_t>(kThrustC0 + j);
+      if (!t.fitted[b]) continue;
+      const bool have_rho = rho.rows() > static_cast<Eigen::Index>(std::max(a, b));
+      const double r = a == b ? 1.0 : (have_rho ? rho(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) : 0.0);
+      variance += r * ps[a].honestStdDev() * ps[b].honestStdDev();
+      variance_naive += r * ps[a].std_dev * ps[b].std_dev;
+    }
+  }
+  if (!any_fitted) note = "no thrust term fitted";
+  const double scale = in.mass_kg;
+  ParameterVerdict verdict = judge("thrust_curve", curve.thrustN(1.0), std::sqrt(std::max(0.0, variance)) * scale,
+                                   identifiable, note, 0.0, kInf, false, o);
+  verdict.std_dev_naive = std::sqrt(std::max(0.0, variance_naive)) * scale;
+  if (verdict.accepted && !(curve.thrustN(curve.command_min) >= 0.0 && curve.leastSlopeN() >= 0.0 &&
+                            curve.thrustN(1.0) > curve.thrustN(curve.command_min))) {
+    verdict.accepted = false;
+    verdict.reason = "the fitted thrust does not rise with the command over [" +
+                     figure(curve.command_min) + ", 1] (least slope " + figure(curve.leastSlopeN()) +
+                     " N) or is negative at the lowest flown command (" +
+                     figure(curve.thrustN(curve.command_min)) + " N): no rotor has this curve";
+  }
+  return verdict;
+}
+
 /// The principal-moment triangle J_i <= J_j + J_k of a diagonal inertia, and positivity.
 bool physicalInertia(const Vec3& J) {
   for (int a = 0; a < 3; ++a) {
@@ -191,6 +275,16 @@ AssembledVehicle assembleVehicle(const IdentifiedParameters& in, const Acceptanc
     const double scale = in.mass_kg / (t.constants.input_scale * t.constants.input_scale);
     if (keep(judgeEstimate("thrust_coefficient", t.uncertainty.parameters[kThrustC2], scale, 0.0, kInf, false, o))) {
       v.thrust_coefficient = t.thrustCoefficientPerMass() * in.mass_kg;
+      v.thrust_curve.reset();  // measured speeds replace a prior's curve
+      kf_identified = true;
+    }
+  }
+  if (!kf_identified && !in.rotor_speed_input) {
+    if (keep(judgeThrustCurve(in, o))) {
+      v.thrust_curve = thrustCurveOf(t, in.mass_kg, lowestCommand(t, in.mass_kg, in.lowest_airborne_command));
+      const EquivalentRotorModel eq = equivalentRotorModel(*v.thrust_curve, v.rotor_speed_max_rad_s);
+      v.thrust_coefficient = eq.thrust_coefficient;
+      v.rotor_speed_min_rad_s = eq.rotor_speed_min_rad_s;
       kf_identified = true;
     }
   }

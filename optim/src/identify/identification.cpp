@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -61,6 +62,16 @@ std::string figure(double v) {
   char text[32];
   std::snprintf(text, sizeof(text), "%.3g", v);
   return text;
+}
+
+/// The least rotor input over the airborne samples, normalised by `input_scale` (0 without any).
+double lowestAirborneInput(const IdentificationData& d, double input_scale) {
+  if (!d.has.rotor_input) return 0.0;
+  double lowest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    if (d.airborne[i]) lowest = std::min(lowest, d.rotor_input[i].minCoeff() / input_scale);
+  }
+  return std::isfinite(lowest) ? lowest : 0.0;
 }
 
 std::string num(double v) {
@@ -398,6 +409,7 @@ IdentificationSummary runIdentification(const IdentifyConfig& c, const Vehicle& 
   ip.prior = &prior;
   ip.mass_kg = s.mass_kg;
   ip.rotor_speed_input = s.log.data.rotor_input_kind == RotorInputKind::kRotorSpeed;
+  ip.lowest_airborne_command = lowestAirborneInput(s.log.data, s.translational.constants.input_scale);
   ip.translational = &s.translational;
   ip.motor_tau_min_s = to.motor_tau_min_s;
   ip.motor_tau_max_s = to.motor_tau_max_s;
@@ -608,7 +620,16 @@ std::string identifiedVehicleYaml(const IdentificationSummary& s) {
     column += k.size() + 1;
   }
   h << "\n";
-  if (s.log.data.rotor_input_kind != RotorInputKind::kRotorSpeed) {
+  if (s.log.data.rotor_input_kind != RotorInputKind::kRotorSpeed && s.vehicle.thrust_curve) {
+    h << "The log has motor commands, not rotor speeds: the rotor thrust is the identified\n"
+         "thrust_curve of the normalised command";
+    if (s.translational.fitted[kBatteryGain])
+      h << " at the log's reference battery voltage " << figure(s.translational.constants.battery_ref_V) << " V";
+    h << ",\nfitted on commands from "
+      << figure(lowestAirborneInput(s.log.data, s.translational.constants.input_scale))
+      << " up (below and above that it is the fitted polynomial extended);\n"
+         "flemc works in the equivalent rotor speeds it defines (rotor_speed_max at full command).\n";
+  } else if (s.log.data.rotor_input_kind != RotorInputKind::kRotorSpeed) {
     h << "The log has motor commands, not rotor speeds: thrust_coefficient is the prior's; the\n"
          "identified command -> thrust map is in identification.yaml.\n";
   }

@@ -6,8 +6,10 @@
 //   vehicle: {preset: iris, mass: 1.6}      # a preset with some keys overridden
 //   vehicle: {name: ..., mass: ..., ...}    # a full definition (keys of VehicleSpec below)
 // Geometry is either `layout` (x | plus) + `arm_length`, or an explicit `rotors` list; the yaw
-// drag is either `drag_torque_coefficient` (k_m) or `moment_constant` (k_m / k_f). An override
-// of one alternative on top of a preset replaces the preset's other alternative.
+// drag is either `drag_torque_coefficient` (k_m) or `moment_constant` (k_m / k_f); the rotor
+// thrust is either `thrust_coefficient` (k_f, rotor speeds known) or a `thrust_curve` of the
+// normalised command (model/thrust_curve.hpp; yaw drag then as moment_constant). An override of
+// one alternative on top of a preset replaces the preset's other alternative.
 
 #include <filesystem>
 #include <optional>
@@ -46,6 +48,25 @@ struct RotorSpec {
   }
 };
 
+/// Rotor thrust of the normalised command, for vehicles known by their commands (PWM, throttle).
+struct ThrustCurveSpec {
+  std::vector<double> coefficients_N;
+  double command_min = 0.0;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("coefficients", coefficients_N,
+            "[c0, c1, c2, c3]: thrust of one rotor [N] = c0 + c1 u + c2 u^2 + c3 u^3 at the "
+            "normalised command u (0..1)",
+            ExactSize{kThrustCurveTerms}, Required{});
+    v.field("command_min", command_min, "lowest command in flight [-], below 1", NonNegative{});
+  }
+  /// The curve lifts at full command, is not negative at command_min and rises over
+  /// [command_min, 1].
+  void check(const CheckContext& c) const;
+  ThrustCurve toCurve() const;
+};
+
 /// The schema of a vehicle section / file. Member initialisers are what an absent optional key
 /// means; keys marked Required have no meaningful default (a preset supplies them, or the user).
 struct VehicleSpec {
@@ -57,7 +78,8 @@ struct VehicleSpec {
   std::optional<RotorLayout> layout;
   std::optional<double> arm_length_m;
   std::optional<std::vector<RotorSpec>> rotors;
-  double thrust_coefficient = 0.0;
+  std::optional<double> thrust_coefficient;
+  std::optional<ThrustCurveSpec> thrust_curve;
   std::optional<double> drag_torque_coefficient;
   std::optional<double> moment_constant_m;
   double rotor_speed_min_rad_s = 0.0;
@@ -79,16 +101,23 @@ struct VehicleSpec {
     v.field("rotors", rotors,
             "explicit rotors in motor order (or give layout + arm_length)", ExactSize{kNumRotors});
     v.field("thrust_coefficient", thrust_coefficient,
-            "k_f: rotor thrust = k_f Omega^2 [N/(rad/s)^2]", Positive{}, Required{});
+            "k_f: rotor thrust = k_f Omega^2 [N/(rad/s)^2] (or give thrust_curve)", Positive{});
+    v.field("thrust_curve", thrust_curve,
+            "rotor thrust of the normalised command, when rotor speeds are not known (instead of "
+            "thrust_coefficient and rotor_speed_min; needs moment_constant): flemc then works in "
+            "equivalent rotor speeds, rotor_speed_max at full command");
     v.field("drag_torque_coefficient", drag_torque_coefficient,
             "k_m: rotor drag torque = k_m Omega^2 [N m/(rad/s)^2] (or give moment_constant)",
             Positive{});
     v.field("moment_constant", moment_constant_m,
             "k_m / k_f [m] (or give drag_torque_coefficient)", Positive{});
-    v.field("rotor_speed_min", rotor_speed_min_rad_s, "lowest rotor speed in flight [rad/s]",
+    v.field("rotor_speed_min", rotor_speed_min_rad_s,
+            "lowest rotor speed in flight [rad/s] (with thrust_curve: from its command_min)",
             NonNegative{});
-    v.field("rotor_speed_max", rotor_speed_max_rad_s, "highest rotor speed [rad/s]", Positive{},
-            Required{});
+    v.field("rotor_speed_max", rotor_speed_max_rad_s,
+            "highest rotor speed [rad/s] (with thrust_curve: the equivalent speed at full "
+            "command)",
+            Positive{}, Required{});
     v.field("motor_time_constant_up", motor_time_constant_up_s,
             "first-order rotor speed lag when speeding up [s]; 0 = instantaneous", NonNegative{});
     v.field("motor_time_constant_down", motor_time_constant_down_s,
@@ -99,7 +128,8 @@ struct VehicleSpec {
             DissipativeMatrix{});
   }
 
-  /// Cross-field rules: one geometry, one yaw-drag key, min < max speed, a physical inertia,
+  /// Cross-field rules: one geometry, one yaw-drag key, one thrust key (a curve with
+  /// moment_constant and no rotor_speed_min), min < max speed, a physical inertia,
   /// rotors not coincident, an invertible allocation matrix, hover inside the speed range.
   void check(const CheckContext& c) const;
   /// After overrides on a preset: drop the preset's alternatives the override replaced.

@@ -3,8 +3,10 @@
 // Immutable data; derived quantities (hover speed, thrust range, torque limits) are computed.
 
 #include <array>
+#include <optional>
 #include <string>
 
+#include "flemc/model/thrust_curve.hpp"
 #include "flemc/model/types.hpp"
 
 namespace flemc {
@@ -43,6 +45,10 @@ struct Vehicle {
   double motor_time_constant_up_s = 0.0125;      ///< first-order lag when speeding up [s]
   double motor_time_constant_down_s = 0.025;     ///< first-order lag when slowing down [s]
   Mat3 rotor_drag_per_s = Mat3::Zero();          ///< D: drag accel = -R D R^T v_rel [1/s]
+  /// The command-to-thrust curve the rotor model stands for, when the vehicle was given by one
+  /// (model/thrust_curve.hpp): thrust_coefficient and the speed range are then its equivalent
+  /// rotor model, and speeds are equivalent speeds. Kept so the vehicle is written back as given.
+  std::optional<ThrustCurve> thrust_curve;
 
   /// Allocation matrix M: [thrust_N, tau_B(3)] = M * [Omega_1^2 .. Omega_4^2].
   Mat4 allocationMatrix() const;

@@ -85,6 +85,10 @@ struct IdentifiedParameters {
   const Vehicle* prior = nullptr;
   double mass_kg = 0.0;                 ///< torque and force scale (the prior's mass)
   bool rotor_speed_input = true;        ///< rotor speeds (k_f identifiable) or commands
+  /// Commands: the least normalised rotor input flown airborne [-]. The identified thrust curve
+  /// extends below it only as far as it stays a rotor's (no data there; a polynomial may turn
+  /// down).
+  double lowest_airborne_command = 0.0;
   const TranslationalFitResult* translational = nullptr;
   double motor_tau_min_s = 0.0;         ///< the translational lag search range [s]
   double motor_tau_max_s = 0.0;
