@@ -296,6 +296,44 @@ std::vector<Vec4> laggedNormalised(const Prepared& p, double tau) {
   return x;
 }
 
+/// One multiple-shooting window [begin, end) with its lag warm-up start; `has_next` when the
+/// next window starts at `end` (a continuity defect ties them).
+struct ShootingWindow {
+  std::size_t warm, begin, end;
+  bool has_next;
+};
+
+/// The log's airborne segments cut into windows of about o.window_s.
+std::vector<ShootingWindow> shootingWindows(const Prepared& p, const std::vector<double>& t,
+                                            const TranslationalFitOptions& o) {
+  std::vector<std::array<std::size_t, 2>> windows;
+  for (const auto& s : p.segments) {
+    std::size_t b = s[0];
+    while (b + 1 < s[1]) {
+      std::size_t e = b;
+      const double t_end = t[b] + o.window_s;
+      while (e < s[1] && t[e] < t_end) ++e;
+      if (s[1] - e < 2) e = s[1];  // do not leave a one-sample tail
+      windows.push_back({b, e});
+      b = e;
+    }
+  }
+  std::vector<ShootingWindow> out;
+  for (std::size_t w = 0; w < windows.size(); ++w) {
+    const std::size_t b = windows[w][0], e = windows[w][1];
+    const bool has_next = w + 1 < windows.size() && windows[w + 1][0] == e;
+    std::size_t warm = b;
+    // Warm up inside the same segment only.
+    std::size_t seg_begin = b;
+    for (const auto& s : p.segments) {
+      if (b >= s[0] && b < s[1]) seg_begin = s[0];
+    }
+    while (warm > seg_begin && t[b] - t[warm - 1] <= o.lag_warmup_s) --warm;
+    out.push_back({warm, b, e, has_next});
+  }
+  return out;
+}
+
 struct EquationErrorOutcome {
   double cost = 0.0;
   int iterations = 0;
@@ -330,6 +368,39 @@ EquationErrorOutcome solveEquationError(const Prepared& p, double tau, double* t
   ceres::Solve(so, &problem, &summary);
   return {summary.final_cost, static_cast<int>(summary.iterations.size()), summary.BriefReport()};
 }
+
+constexpr int kNumPerFlight = static_cast<int>(kPerFlightTranslationParams.size());
+
+/// The full parameter vector of one flight: the shared block with the flight's own entries.
+template <class T>
+std::array<T, kNumTranslationParams> flightTheta(const T* shared, const T* flight) {
+  std::array<T, kNumTranslationParams> th;
+  for (int i = 0; i < kNumTranslationParams; ++i) th[static_cast<std::size_t>(i)] = shared[i];
+  for (int j = 0; j < kNumPerFlight; ++j) {
+    th[static_cast<std::size_t>(kPerFlightTranslationParams[static_cast<std::size_t>(j)])] = flight[j];
+  }
+  return th;
+}
+
+/// A window of one flight in a joint fit: the flight's parameters from two blocks.
+struct FlightWindowResidual {
+  WindowResidual window;
+  template <class T>
+  bool operator()(const T* shared, const T* flight, const T* v_begin, const T* next, T* r) const {
+    const auto th = flightTheta(shared, flight);
+    return window(th.data(), v_begin, next, r);
+  }
+};
+
+/// An equation-error sample of one flight in a joint fit.
+struct FlightSpecificForceResidual {
+  SpecificForceResidual sample;
+  template <class T>
+  bool operator()(const T* shared, const T* flight, T* r) const {
+    const auto th = flightTheta(shared, flight);
+    return sample(th.data(), r);
+  }
+};
 
 }  // namespace
 
@@ -503,43 +574,25 @@ TranslationalFitResult fitTranslational(const IdentificationData& data,
   problem.AddParameterBlock(th.data(), kNumTranslationParams);
   std::vector<std::array<double, 3>> v0;
   std::array<double, 3> unused_next{0.0, 0.0, 0.0};  // continuity target of a last window
-  std::vector<std::array<std::size_t, 2>> windows;
   const bool output_error = o.output_error && vel;
   if (output_error) {
-    for (const auto& s : p.segments) {
-      std::size_t b = s[0];
-      while (b + 1 < s[1]) {
-        std::size_t e = b;
-        const double t_end = data.t_s[b] + o.window_s;
-        while (e < s[1] && data.t_s[e] < t_end) ++e;
-        if (s[1] - e < 2) e = s[1];  // do not leave a one-sample tail
-        windows.push_back({b, e});
-        b = e;
-      }
-    }
+    const std::vector<ShootingWindow> windows = shootingWindows(p, data.t_s, o);
     v0.resize(windows.size());
     problem.AddParameterBlock(unused_next.data(), 3);
     problem.SetParameterBlockConstant(unused_next.data());
     for (std::size_t w = 0; w < windows.size(); ++w) {
-      const Vec3& v = p.v[windows[w][0]];
+      const Vec3& v = p.v[windows[w].begin];
       v0[w] = {v.x(), v.y(), v.z()};
     }
     for (std::size_t w = 0; w < windows.size(); ++w) {
-      const std::size_t b = windows[w][0], e = windows[w][1];
-      const bool has_next = w + 1 < windows.size() && windows[w + 1][0] == e;
-      std::size_t warm = b;
-      // Warm up inside the same segment only.
-      std::size_t seg_begin = b;
-      for (const auto& s : p.segments) {
-        if (b >= s[0] && b < s[1]) seg_begin = s[0];
-      }
-      while (warm > seg_begin && data.t_s[b] - data.t_s[warm - 1] <= o.lag_warmup_s) --warm;
-      auto* functor = new WindowResidual{&p, warm, b, e, has_next, p.c.lag_in_thrust_path && th[kMotorTau] > 0.0,
+      const ShootingWindow& sw = windows[w];
+      auto* functor = new WindowResidual{&p, sw.warm, sw.begin, sw.end, sw.has_next,
+                                         p.c.lag_in_thrust_path && th[kMotorTau] > 0.0,
                                          1.0 / o.velocity_noise_mps, 1.0 / o.specific_force_noise_mps2,
                                          1.0 / o.continuity_noise_mps};
       auto* cost = new ceres::AutoDiffCostFunction<WindowResidual, ceres::DYNAMIC, kNumTranslationParams, 3, 3>(
           functor, functor->numResiduals());
-      double* next = has_next ? v0[w + 1].data() : unused_next.data();
+      double* next = sw.has_next ? v0[w + 1].data() : unused_next.data();
       problem.AddResidualBlock(cost, nullptr, th.data(), v0[w].data(), next);
     }
     res.windows = static_cast<int>(windows.size());
@@ -663,6 +716,208 @@ TranslationalFitResult hoverBaseline(const IdentificationData& fit_data, Specifi
   base.theta[kThrustC0] = n > 0 ? sum / static_cast<double>(4 * n) : kGravity / 4.0;
   base.constants.lag_in_thrust_path = false;
   return base;
+}
+
+JointTranslationalFitResult fitTranslationalJoint(const std::vector<const IdentificationData*>& logs,
+                                                  const TranslationalFitOptions& o,
+                                                  const std::vector<TranslationalFitResult>* single) {
+  o.validate();
+  if (logs.empty()) throw std::invalid_argument("identify: a joint fit needs at least one log");
+  if (single != nullptr && single->size() != logs.size()) {
+    throw std::invalid_argument("identify: a joint fit needs one single-log fit per log");
+  }
+  JointTranslationalFitResult out;
+  if (single != nullptr) {
+    out.single = *single;
+  } else {
+    for (const IdentificationData* d : logs) out.single.push_back(fitTranslational(*d, o));
+  }
+  const TranslationalFitResult& first = out.single.front();
+  const bool commands = logs.front()->rotor_input_kind == RotorInputKind::kNormalisedCommand;
+  bool battery = true;
+  for (std::size_t l = 0; l < logs.size(); ++l) {
+    const bool same_kind = (logs[l]->rotor_input_kind == RotorInputKind::kNormalisedCommand) == commands;
+    if (!same_kind || out.single[l].source != first.source) {
+      throw std::invalid_argument("identify: log " + std::to_string(l + 1) +
+                                  " has another rotor-input kind or specific-force frame than log 1; "
+                                  "a joint fit needs the same signals in every log");
+    }
+    battery = battery && logs[l]->has.battery;
+  }
+  // Common constants: pooled airborne means of the rotor input and of the battery voltage.
+  TranslationModelConstants c = first.constants;
+  double input_sum = 0.0, volt_sum = 0.0;
+  std::size_t count = 0;
+  for (const IdentificationData* d : logs) {
+    for (std::size_t i = 0; i < d->size(); ++i) {
+      if (!d->airborne[i]) continue;
+      input_sum += d->rotor_input[i].mean();
+      if (battery) volt_sum += d->battery_V[i];
+      ++count;
+    }
+  }
+  c.input_scale = commands ? 1.0 : std::max(input_sum / static_cast<double>(count), 1e-9);
+  if (battery) c.battery_ref_V = volt_sum / static_cast<double>(count);
+
+  // Which entries are free: shared ones where any single fit freed them, per flight as each
+  // single fit did (the flight's own signals decide, e.g. battery voltage).
+  std::array<bool, kNumTranslationParams> shared_free{};
+  bool tau_searched = false;
+  for (const auto& r : out.single) {
+    for (int i = 0; i < kNumTranslationParams; ++i) shared_free[static_cast<std::size_t>(i)] = shared_free[static_cast<std::size_t>(i)] || r.fitted[static_cast<std::size_t>(i)];
+    tau_searched = tau_searched || r.motor_tau_searched;
+  }
+  for (int j : kPerFlightTranslationParams) shared_free[static_cast<std::size_t>(j)] = false;
+  const bool output_error = first.output_error_used;
+
+  // Start: shared values the mean of the single fits (thrust coefficients re-normalised to the
+  // common input scale: c_k multiplies (input / scale)^k), per-flight values each fit's own.
+  std::array<double, kNumTranslationParams> th{};
+  for (const auto& r : out.single) {
+    const double ratio = c.input_scale / r.constants.input_scale;
+    for (int i = 0; i < kNumTranslationParams; ++i) {
+      const double scale = i <= kThrustC3 ? std::pow(ratio, i - kThrustC0) : 1.0;
+      th[static_cast<std::size_t>(i)] += r.theta[static_cast<std::size_t>(i)] * scale / static_cast<double>(logs.size());
+    }
+  }
+  std::vector<std::array<double, kNumPerFlight>> flight(logs.size());
+  std::vector<std::array<bool, kNumPerFlight>> flight_free(logs.size());
+  for (std::size_t l = 0; l < logs.size(); ++l) {
+    for (int j = 0; j < kNumPerFlight; ++j) {
+      const auto k = static_cast<std::size_t>(kPerFlightTranslationParams[static_cast<std::size_t>(j)]);
+      flight[l][static_cast<std::size_t>(j)] = out.single[l].theta[k];
+      flight_free[l][static_cast<std::size_t>(j)] = out.single[l].fitted[k];
+    }
+  }
+
+  std::vector<Prepared> prepared;
+  prepared.reserve(logs.size());
+  for (const IdentificationData* d : logs) {
+    prepared.push_back(prepare(*d, c, first.source, o.specific_force_axes));
+    prepared.back().loss = o.loss;
+    prepared.back().knee = o.loss_scale;
+  }
+  ceres::Problem problem;
+  problem.AddParameterBlock(th.data(), kNumTranslationParams);
+  for (auto& f : flight) problem.AddParameterBlock(f.data(), kNumPerFlight);
+  std::vector<std::vector<std::array<double, 3>>> v0(logs.size());
+  std::array<double, 3> unused_next{0.0, 0.0, 0.0};
+  int windows = 0;
+  if (output_error) {
+    problem.AddParameterBlock(unused_next.data(), 3);
+    problem.SetParameterBlockConstant(unused_next.data());
+  }
+  for (std::size_t l = 0; l < logs.size(); ++l) {
+    const Prepared& p = prepared[l];
+    if (output_error) {
+      const std::vector<ShootingWindow> ws = shootingWindows(p, logs[l]->t_s, o);
+      v0[l].resize(ws.size());
+      for (std::size_t w = 0; w < ws.size(); ++w) {
+        const Vec3& v = p.v[ws[w].begin];
+        v0[l][w] = {v.x(), v.y(), v.z()};
+      }
+      for (std::size_t w = 0; w < ws.size(); ++w) {
+        const ShootingWindow& sw = ws[w];
+        auto* functor = new FlightWindowResidual{
+            WindowResidual{&p, sw.warm, sw.begin, sw.end, sw.has_next, p.c.lag_in_thrust_path && th[kMotorTau] > 0.0,
+                           1.0 / o.velocity_noise_mps, 1.0 / o.specific_force_noise_mps2,
+                           1.0 / o.continuity_noise_mps}};
+        auto* cost = new ceres::AutoDiffCostFunction<FlightWindowResidual, ceres::DYNAMIC, kNumTranslationParams,
+                                                     kNumPerFlight, 3, 3>(functor, functor->window.numResiduals());
+        double* next = sw.has_next ? v0[l][w + 1].data() : unused_next.data();
+        problem.AddResidualBlock(cost, nullptr, th.data(), flight[l].data(), v0[l][w].data(), next);
+      }
+      windows += static_cast<int>(ws.size());
+    } else {
+      const std::vector<Vec4> x = laggedNormalised(p, p.c.lag_in_thrust_path ? th[kMotorTau] : 0.0);
+      for (const auto& seg : p.segments) {
+        for (std::size_t i = seg[0]; i < seg[1]; ++i) {
+          auto* cost = new ceres::AutoDiffCostFunction<FlightSpecificForceResidual, 3, kNumTranslationParams,
+                                                       kNumPerFlight>(new FlightSpecificForceResidual{
+              SpecificForceResidual{&p, i, x[i], 1.0 / o.specific_force_noise_mps2}});
+          problem.AddResidualBlock(cost, nullptr, th.data(), flight[l].data());
+        }
+      }
+    }
+  }
+  if (!output_error) shared_free[kMotorTau] = false;  // searched per log; no joint search
+  setSubset(problem, th.data(), shared_free);
+  applyBounds(problem, th.data(), shared_free, o);
+  for (std::size_t l = 0; l < logs.size(); ++l) {
+    std::vector<int> constant;
+    for (int j = 0; j < kNumPerFlight; ++j) {
+      if (!flight_free[l][static_cast<std::size_t>(j)]) constant.push_back(j);
+    }
+    if (static_cast<int>(constant.size()) == kNumPerFlight) {
+      problem.SetParameterBlockConstant(flight[l].data());
+    } else if (!constant.empty()) {
+      problem.SetManifold(flight[l].data(), new ceres::SubsetManifold(kNumPerFlight, constant));
+    }
+    // The bounds of the single fit, entry by entry.
+    std::array<double, kNumTranslationParams> probe_theta{};
+    ceres::Problem probe;
+    probe.AddParameterBlock(probe_theta.data(), kNumTranslationParams);
+    std::array<bool, kNumTranslationParams> all{};
+    all.fill(true);
+    applyBounds(probe, probe_theta.data(), all, o);
+    for (int j = 0; j < kNumPerFlight; ++j) {
+      if (!flight_free[l][static_cast<std::size_t>(j)]) continue;
+      const int k = kPerFlightTranslationParams[static_cast<std::size_t>(j)];
+      problem.SetParameterLowerBound(flight[l].data(), j, probe.GetParameterLowerBound(probe_theta.data(), k));
+      problem.SetParameterUpperBound(flight[l].data(), j, probe.GetParameterUpperBound(probe_theta.data(), k));
+    }
+  }
+  ceres::Solver::Options sopt = solverOptions(o.max_iterations);
+  sopt.linear_solver_type = output_error ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::DENSE_QR;
+  ceres::Solver::Summary summary;
+  ceres::Solve(sopt, &problem, &summary);
+
+  TranslationalFitResult& shared = out.shared;
+  shared.constants = c;
+  shared.source = first.source;
+  shared.axes = o.specific_force_axes;
+  shared.output_error_used = output_error;
+  shared.output_error_cost = summary.final_cost;
+  shared.output_error_iterations = static_cast<int>(summary.iterations.size());
+  shared.converged = summary.termination_type == ceres::CONVERGENCE;
+  shared.windows = windows;
+  shared.motor_tau_searched = tau_searched && !output_error;
+  shared.ceres_report = std::string("joint ") + (output_error ? "output error: " : "equation error: ") + summary.BriefReport();
+  if (!summary.IsSolutionUsable()) shared.warnings.push_back("Ceres: " + summary.message);
+  shared.fitted = shared_free;
+  std::vector<std::string> names(kNames.begin(), kNames.end());
+  std::vector<bool> fixed(kNumTranslationParams);
+  for (int i = 0; i < kNumTranslationParams; ++i) fixed[static_cast<std::size_t>(i)] = !shared_free[static_cast<std::size_t>(i)];
+  // Shared block: the per-flight blocks are marginalised.
+  shared.uncertainty = analyseUncertainty(problem, th.data(), names, fixed, o.uncertainty);
+  shared.theta = flightTheta(th.data(), flight.front().data());
+  for (std::size_t l = 0; l < logs.size(); ++l) {
+    TranslationalFitResult r = shared;
+    r.theta = flightTheta(th.data(), flight[l].data());
+    r.fitted.fill(false);
+    std::vector<std::string> flight_names;
+    std::vector<bool> flight_fixed;
+    for (int j = 0; j < kNumPerFlight; ++j) {
+      const auto k = static_cast<std::size_t>(kPerFlightTranslationParams[static_cast<std::size_t>(j)]);
+      r.fitted[k] = flight_free[l][static_cast<std::size_t>(j)];
+      flight_names.push_back(kNames[k]);
+      flight_fixed.push_back(!flight_free[l][static_cast<std::size_t>(j)]);
+    }
+    if (std::all_of(flight_fixed.begin(), flight_fixed.end(), [](bool b) { return b; })) {
+      for (int j = 0; j < kNumPerFlight; ++j) {
+        ParameterEstimate e;
+        e.name = flight_names[static_cast<std::size_t>(j)];
+        e.value = flight[l][static_cast<std::size_t>(j)];
+        e.fixed = true;
+        r.uncertainty.parameters.push_back(e);
+      }
+    } else {
+      r.uncertainty = analyseUncertainty(problem, flight[l].data(), flight_names, flight_fixed, o.uncertainty);
+    }
+    r.warnings = out.single[l].warnings;
+    out.flights.push_back(std::move(r));
+  }
+  return out;
 }
 
 }  // namespace flemc

@@ -81,6 +81,35 @@ struct TranslationalFitResult {
   double thrustCoefficientPerMass() const;
 };
 
+/// Entries of the parameter layout that each flight of a joint fit has on its own: battery
+/// gain, accelerometer bias and wind change from flight to flight; the others are the vehicle's.
+inline constexpr std::array<int, 7> kPerFlightTranslationParams{kBatteryGain, kAccelBiasX, kAccelBiasY,
+                                                               kAccelBiasZ,  kWindX,      kWindY,
+                                                               kWindZ};
+
+/// A joint fit of several logs of one vehicle.
+struct JointTranslationalFitResult {
+  /// The vehicle's parameters: `theta` holds them (per-flight entries at flight 1's values) and
+  /// `uncertainty` their standard deviations, with the per-flight entries marked fixed.
+  TranslationalFitResult shared;
+  /// Per flight: the full parameter vector (shared values and the flight's own terms); its
+  /// `uncertainty` covers only the per-flight entries (the others are marked fixed).
+  std::vector<TranslationalFitResult> flights;
+  /// Each log fitted on its own with the same options (the joint fit starts from them).
+  std::vector<TranslationalFitResult> single;
+};
+
+/// Fits `logs` (each as fitTranslational expects, all with the same rotor-input kind and
+/// specific-force frame) jointly: shared thrust map, axial loss, drag and motor lag; per flight
+/// the entries of kPerFlightTranslationParams that `options` fits. The rotor input is normalised
+/// by the pooled airborne mean and the battery gain referred to the pooled mean voltage, so the
+/// shared thrust map means the same in every flight. Residual blocks are added flight after
+/// flight, each in time order. `single`, when given, holds fitTranslational of each log with
+/// the same options (else they are computed).
+JointTranslationalFitResult fitTranslationalJoint(const std::vector<const IdentificationData*>& logs,
+                                                  const TranslationalFitOptions& options,
+                                                  const std::vector<TranslationalFitResult>* single = nullptr);
+
 /// Lag-filtered normalised rotor inputs x_i (exact first-order response to a piecewise-linear
 /// input); tau <= 0 returns the inputs unfiltered. Restarted at every airborne segment start.
 std::vector<Vec4> laggedInputs(const IdentificationData& data, double input_scale, double tau_s);
