@@ -1,6 +1,7 @@
 // flemc identify CONFIG [--log FILE] -o DIR: identify the vehicle from the log named by --log or
 // by the config's `identify.log`; writes DIR/vehicle.yaml, DIR/identification.yaml and
-// DIR/residuals.csv.
+// DIR/residuals.csv. With `identify.logs: [...]` each log is identified on its own into
+// DIR/flight_<n>/ and DIR/flights.yaml holds the flight-to-flight spread of every parameter.
 // The logic is flemc::runIdentification() in optim/; this file parses options and prints.
 #include <cmath>
 #include <cstdio>
@@ -8,13 +9,17 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cli.hpp"
 #include "commands.hpp"
 #include "figures/figures.hpp"
 #include "figures/plot_option.hpp"
 #include "flemc/config/config.hpp"
+#include "flemc/identify/flight_spread.hpp"
 #include "flemc/identify/identification.hpp"
+#include "flemc/identify/joint_identification.hpp"
+#include "flemc/logs/atomic_file.hpp"
 #include "flemc/logs/csv_table.hpp"
 #include "flemc/logs/output_folder.hpp"
 
@@ -85,6 +90,59 @@ void printSummary(const IdentificationSummary& s, const std::string& dir) {
   }
 }
 
+void printJoint(const JointIdentification& j, const std::string& dir) {
+  std::printf("identify: joint fit of %zu flights (shared vehicle, per-flight wind, bias, battery gain)\n",
+              j.sources.size());
+  for (const auto& p : j.fit.shared.uncertainty.parameters) {
+    if (p.fixed) continue;
+    std::printf("  %-28s %12.6g +- %.3g (correlated residuals: %.3g)%s\n", p.name.c_str(), p.value, p.std_dev,
+                p.std_dev_hac, p.identifiable ? "" : " (not identifiable)");
+  }
+  const char* ax = "xyz";
+  for (std::size_t l = 0; l < j.fit.flights.size(); ++l) {
+    std::printf("  flight %zu: %s\n", l + 1, j.sources[l].c_str());
+    for (const auto& p : j.fit.flights[l].uncertainty.parameters) {
+      if (p.fixed) continue;
+      std::printf("    %-26s %12.6g +- %.3g (correlated residuals: %.3g)\n", p.name.c_str(), p.value, p.std_dev,
+                  p.std_dev_hac);
+    }
+    for (int a = 0; a < 3; ++a) {
+      const auto ia = static_cast<std::size_t>(a);
+      if (!j.fit.flights[l].axes[ia]) continue;
+      std::printf("    held-out specific force %c: rmse %.4g m/s^2 (hover baseline %.4g)\n", ax[a],
+                  j.validation[l].model[ia].rmse, j.validation[l].baseline[ia].rmse);
+    }
+  }
+  for (const auto& r : j.refusals) std::printf("  refused: %s\n", r.c_str());
+  std::printf("  wrote %s/{%sidentification.yaml, flights.yaml}\n", dir.c_str(), j.accepted() ? "vehicle.yaml, " : "");
+}
+
+void printSpread(const char* title, const std::vector<ParameterSpread>& spread) {
+  if (spread.empty()) return;
+  std::printf("  %s: flight-to-flight spread / median single-flight sigma (robust)\n", title);
+  for (const auto& p : spread) {
+    std::printf("    %-28s mean %12.6g  spread %10.3g  sigma %10.3g  ratio %8.3g  (%zu flights)\n",
+                p.name.c_str(), p.mean, p.spread, p.median_honest_std_dev, p.spreadOverStdDev(), p.flights);
+  }
+}
+
+/// Exceptions of one log's run as the command's exit codes, naming the log.
+template <class Fail>
+IdentificationSummary runOne(const IdentifyConfig& config, const Vehicle& prior, const std::filesystem::path& base,
+                             const std::string& name, Fail&& fail) {
+  try {
+    return runIdentification(config, prior, base);
+  } catch (const IdentificationRefused& e) {  // too little airborne time, inputs too slow
+    throw fail(kExitRuntimeFailure, name + e.what());
+  } catch (const InputError& e) {  // bad log content or a column the map names is missing
+    throw fail(kExitUsageError, name + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw fail(kExitUsageError, name + e.what());
+  } catch (const std::exception& e) {
+    throw fail(kExitRuntimeFailure, name + e.what());
+  }
+}
+
 }  // namespace
 
 void registerIdentifyCommand(CLI::App& app) {
@@ -103,11 +161,13 @@ void registerIdentifyCommand(CLI::App& app) {
     if (!args->log.empty()) {
       // Absolute, so that runIdentification does not resolve it against the config's folder.
       config.identify.log = std::filesystem::absolute(args->log).string();
+      config.identify.logs.reset();  // --log names the one log to identify
     }
-    if (config.identify.log.empty()) {
+    const bool several = config.identify.logs.has_value();
+    if (config.identify.log.empty() && !several) {
       throw CommandError(kExitUsageError,
                          "identify: " + args->config +
-                             ": no flight log: set identify.log in the config or pass --log FILE");
+                             ": no flight log: set identify.log (or identify.logs) in the config or pass --log FILE");
     }
     const std::filesystem::path base = std::filesystem::path(args->config).parent_path();
     const bool had_result = std::filesystem::exists(args->out_dir);
@@ -120,18 +180,55 @@ void registerIdentifyCommand(CLI::App& app) {
       if (had_result || wrote) out.publish();
       return CommandError(code, "identify: " + message);
     };
-    IdentificationSummary summary;
-    try {
-      summary = runIdentification(config.identify, config.vehicle, base);
-    } catch (const IdentificationRefused& e) {  // too little airborne time, inputs too slow
-      throw fail(kExitRuntimeFailure, e.what());
-    } catch (const InputError& e) {  // bad log content or a column the map names is missing
-      throw fail(kExitUsageError, e.what());
-    } catch (const std::invalid_argument& e) {
-      throw fail(kExitUsageError, e.what());
-    } catch (const std::exception& e) {
-      throw fail(kExitRuntimeFailure, e.what());
+    if (several) {
+      // Each log on its own, then the spread; a log that cannot be read stops the run, a fit
+      // that is refused is reported and the others go on.
+      const std::vector<std::string>& logs = *config.identify.logs;
+      std::vector<IdentificationSummary> summaries;
+      std::vector<FlightOutcome> flights;
+      for (std::size_t i = 0; i < logs.size(); ++i) {
+        IdentifyConfig one = config.identify;
+        one.logs.reset();
+        one.log = logs[i];
+        summaries.push_back(runOne(one, config.vehicle, base, "identify.logs[" + std::to_string(i) + "]: ", fail));
+        const std::string folder = "flight_" + std::to_string(i + 1);
+        writeIdentificationOutputs(summaries.back(), out.staging() / folder);
+        wrote = true;
+        printSummary(summaries.back(), args->out_dir + "/" + folder);
+        flights.push_back({summaries.back().log.source, folder, summaries.back().accepted()});
+      }
+      std::vector<const UncertaintySummary*> translational, rotational;
+      for (const auto& s : summaries) {
+        translational.push_back(&s.translational.uncertainty);
+        rotational.push_back(s.has_rotational ? &s.rotational.uncertainty : nullptr);
+      }
+      const auto t_spread = flightToFlightSpread(translational);
+      const auto r_spread = flightToFlightSpread(rotational);
+      writeFileAtomically(out.staging() / "flights.yaml", flightsYaml(flights, t_spread, r_spread));
+      std::printf("identify: %zu flights, each fitted on its own\n", logs.size());
+      printSpread("translational", t_spread);
+      printSpread("rotational", r_spread);
+      JointIdentification joint;
+      try {
+        joint = identifyJointly(config.identify, config.vehicle, summaries);
+      } catch (const std::invalid_argument& e) {
+        throw fail(kExitUsageError, std::string("identify.logs: ") + e.what());
+      } catch (const std::exception& e) {
+        throw fail(kExitRuntimeFailure, std::string("joint fit: ") + e.what());
+      }
+      writeFileAtomically(out.staging() / "identification.yaml", jointIdentificationYaml(joint));
+      if (joint.accepted()) writeFileAtomically(out.staging() / "vehicle.yaml", jointVehicleYaml(joint));
+      printJoint(joint, args->out_dir);
+      if (!joint.accepted()) {
+        std::string why;
+        for (const auto& r : joint.refusals) why += (why.empty() ? "" : "; ") + r;
+        throw fail(kExitRuntimeFailure, "no joint vehicle.yaml written: " + why);
+      }
+      out.publish();
+      return;
     }
+    const IdentificationSummary summary =
+        runOne(config.identify, config.vehicle, base, std::string(), fail);
     writeIdentificationOutputs(summary, out.staging());
     wrote = true;
     printSummary(summary, args->out_dir);

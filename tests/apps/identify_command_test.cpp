@@ -300,5 +300,81 @@ TEST_P(IdentifyPx4Log, IsRefusedWithAClearMessage) {
 INSTANTIATE_TEST_SUITE_P(RealLogs, IdentifyPx4Log,
                          ::testing::Values("cubeorange-mc-hop.ulg", "f450-hop.ulg"));
 
+/// The Crazyflie config with `identify.logs` (a YAML flow list) instead of `identify.log`.
+std::string crazyflieConfigWithLogs(const std::string& logs) {
+  std::string text = crazyflieConfigWithoutLog();
+  const auto at = text.find("identify:\n");
+  return text.insert(at + std::string("identify:\n").size(), "  logs: " + logs + "\n");
+}
+
+TEST_F(IdentifyCommand, LogsFitsEachFlightAndReportsTheSpread) {
+  // The same flight twice: two full results and a spread of exactly zero (the fit is
+  // deterministic), with the single-flight sigma beside it.
+  std::string err;
+  const std::string log = "'" + kCrazyflieLog + "'";
+  ASSERT_EQ(run(crazyflieConfigWithLogs("[" + log + ", " + log + "]"), err), 0) << err;
+  const fs::path out = dir_ / "out";
+  for (const char* f : {"flight_1", "flight_2"}) {
+    EXPECT_TRUE(fs::exists(out / f / "vehicle.yaml")) << f;
+    EXPECT_TRUE(fs::exists(out / f / "identification.yaml")) << f;
+  }
+  const YAML::Node y = YAML::LoadFile((out / "flights.yaml").string());
+  ASSERT_EQ(y["flights"].size(), 2u);
+  EXPECT_EQ(y["flights"][1]["folder"].as<std::string>(), "flight_2");
+  const YAML::Node gain = y["translational"]["battery_gain_per_V"];
+  ASSERT_TRUE(gain) << slurp(out / "flights.yaml");
+  EXPECT_EQ(gain["flights"].as<int>(), 2);
+  EXPECT_EQ(gain["spread"].as<double>(), 0.0);
+  EXPECT_GT(gain["median_std_dev"].as<double>(), 0.0);
+  // The joint fit: a vehicle, the shared drag, each flight's own battery gain - the same
+  // in both flights (the same data), the shared sigma smaller than one flight's.
+  const Vehicle v = loadVehicleFile(out / "vehicle.yaml");
+  EXPECT_GT(v.mass_kg, 0.0);
+  const YAML::Node joint = YAML::LoadFile((out / "identification.yaml").string());
+  EXPECT_TRUE(joint["result"]["accepted"].as<bool>());
+  const YAML::Node drag = joint["shared"]["parameters"]["drag_z_per_s"];
+  ASSERT_TRUE(drag) << slurp(out / "identification.yaml");
+  const YAML::Node single = YAML::LoadFile((out / "flight_1" / "identification.yaml").string());
+  const double single_sigma = single["translational"]["parameters"]["drag_z_per_s"]["std_dev"].as<double>();
+  EXPECT_LT(drag["std_dev"].as<double>(), single_sigma);
+  ASSERT_EQ(joint["flights"].size(), 2u);
+  EXPECT_DOUBLE_EQ(joint["flights"][0]["own"]["battery_gain_per_V"]["value"].as<double>(),
+                   joint["flights"][1]["own"]["battery_gain_per_V"]["value"].as<double>());
+}
+
+TEST_F(IdentifyCommand, LogAndLogsTogetherIsAConfigError) {
+  std::string err;
+  std::string text = crazyflieConfig(kCrazyflieLog);
+  text.insert(text.find("identify:\n") + std::string("identify:\n").size(), "  logs: ['" + kCrazyflieLog + "']\n");
+  EXPECT_EQ(run(text, err), 2) << err;
+  EXPECT_NE(err.find("identify.logs"), std::string::npos) << err;
+  EXPECT_NE(err.find("exclusive"), std::string::npos) << err;
+}
+
+TEST_F(IdentifyCommand, EmptyLogsIsAConfigError) {
+  std::string err;
+  EXPECT_EQ(run(crazyflieConfigWithLogs("[]"), err), 2) << err;
+  EXPECT_NE(err.find("identify.logs"), std::string::npos) << err;
+  EXPECT_NE(err.find("at least one log"), std::string::npos) << err;
+}
+
+TEST_F(IdentifyCommand, MissingFileInLogsIsNamed) {
+  std::string err;
+  const std::string absent = (dir_ / "absent_hop.csv").string();
+  EXPECT_EQ(run(crazyflieConfigWithLogs("['" + kCrazyflieLog + "', '" + absent + "']"), err), 2) << err;
+  EXPECT_NE(err.find("identify.logs[1]"), std::string::npos) << err;
+  EXPECT_NE(err.find("absent_hop.csv"), std::string::npos) << err;
+}
+
+TEST_F(IdentifyCommand, LogOptionReplacesLogs) {
+  std::string err;
+  ASSERT_EQ(run(crazyflieConfigWithLogs("['" + (dir_ / "absent_hop.csv").string() + "']"), err,
+                "--log '" + kCrazyflieLog + "'"),
+            0)
+      << err;
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "vehicle.yaml"));
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "flights.yaml"));
+}
+
 }  // namespace
 }  // namespace flemc

@@ -300,6 +300,8 @@ IdentificationSummary runIdentification(const IdentifyConfig& c, const Vehicle& 
     split = splitForValidation(s.log.data, so);
   }
   s.fit_samples = split.fit.airborneCount();
+  s.fit_data = split.fit;
+  s.validation_data = split.validation;
   s.validation_samples = split.validation.airborneCount();
   if (s.validation_samples == 0) s.warnings.push_back("no airborne validation samples: validation metrics are empty");
 

@@ -136,6 +136,8 @@ struct ValidationConfig {
 
 struct IdentifyConfig {
   std::string log;
+  /// Several logs of one vehicle, each fitted on its own (exclusive with `log`).
+  std::optional<std::vector<std::string>> logs;
   LogFormat format = LogFormat::kAuto;
   std::optional<ColumnMapConfig> columns;
   AirborneConfig airborne;
@@ -169,6 +171,10 @@ struct IdentifyConfig {
     v.field("log", log,
             "flight log to identify from (relative to the config file); may be left out when "
             "`flemc identify --log FILE` names it");
+    v.field("logs", logs,
+            "several flight logs of one vehicle (relative to the config file), instead of `log`: "
+            "each is fitted on its own and the flight-to-flight spread of every parameter is "
+            "reported beside its single-log standard deviation");
     v.field("format", format, "auto: .ulg is ULog, a CSV with `columns` a foreign CSV, else canonical");
     v.field("columns", columns, "column map of a foreign CSV");
     v.field("airborne", airborne, "airborne selection when the log has no land detector");
@@ -213,6 +219,8 @@ struct IdentifyConfig {
       return !s.empty() && s.find_first_not_of("xyz") == std::string::npos;
     };
     c.require(subset(drag_axes) || drag_axes.empty(), "drag_axes", "must be a subset of xyz");
+    c.require(!logs || !logs->empty(), "logs", "must name at least one log");
+    c.require(!logs || log.empty(), "logs", "is exclusive with `log`: name one log or a list");
     c.require(subset(residual_axes), "residual_axes", "must be a non-empty subset of xyz");
     c.require(motor_time_constant_range_s.size() == 2 &&
                   motor_time_constant_range_s[1] > motor_time_constant_range_s[0],

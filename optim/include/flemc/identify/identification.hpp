@@ -46,6 +46,10 @@ struct IdentificationSummary {
   std::size_t airborne_samples = 0;
   std::size_t fit_samples = 0;
   std::size_t validation_samples = 0;
+  /// The log as split: the part the fits used and the held-out part (a joint fit of several
+  /// logs fits and validates on them).
+  IdentificationData fit_data;
+  IdentificationData validation_data;
   double mass_kg = 0.0;
   TranslationalFitResult translational;
   bool has_motor_lag = false;   ///< commanded and measured rotor speeds gave tau up/down
