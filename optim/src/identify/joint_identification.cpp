@@ -127,8 +127,9 @@ std::string jointIdentificationYaml(const JointIdentification& j) {
   for (const auto& r : j.refusals) y << "    - " << quoted(r) << "\n";
   y << "  vehicle:\n";
   for (const auto& v : j.verdicts) {
-    y << "    " << v.key << ": {value: " << num(v.value) << ", std_dev: " << num(v.std_dev)
-      << ", std_dev_naive: " << num(v.std_dev_naive) << ", accepted: " << (v.accepted ? "true" : "false");
+    auto sigma = [](double x) { return std::isfinite(x) ? num(x) : std::string("null"); };
+    y << "    " << v.key << ": {value: " << num(v.value) << ", std_dev: " << sigma(v.std_dev)
+      << ", std_dev_naive: " << sigma(v.std_dev_naive) << ", accepted: " << (v.accepted ? "true" : "false");
     if (!v.accepted) y << ", reason: " << quoted(v.reason);
     y << "}\n";
   }

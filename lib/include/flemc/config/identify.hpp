@@ -136,7 +136,7 @@ struct ValidationConfig {
 
 struct IdentifyConfig {
   std::string log;
-  /// Several logs of one vehicle, each fitted on its own (exclusive with `log`).
+  /// Several logs of one vehicle, fitted jointly and each on its own (exclusive with `log`).
   std::optional<std::vector<std::string>> logs;
   LogFormat format = LogFormat::kAuto;
   std::optional<ColumnMapConfig> columns;
@@ -173,8 +173,8 @@ struct IdentifyConfig {
             "`flemc identify --log FILE` names it");
     v.field("logs", logs,
             "several flight logs of one vehicle (relative to the config file), instead of `log`: "
-            "each is fitted on its own and the flight-to-flight spread of every parameter is "
-            "reported beside its single-log standard deviation");
+            "fitted jointly (shared vehicle, each flight its own wind, accelerometer bias and "
+            "battery gain) and each on its own, with the flight-to-flight spread");
     v.field("format", format, "auto: .ulg is ULog, a CSV with `columns` a foreign CSV, else canonical");
     v.field("columns", columns, "column map of a foreign CSV");
     v.field("airborne", airborne, "airborne selection when the log has no land detector");
