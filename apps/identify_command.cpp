@@ -91,7 +91,7 @@ void printSummary(const IdentificationSummary& s, const std::string& dir) {
 }
 
 void printJoint(const JointIdentification& j, const std::string& dir) {
-  std::printf("identify: joint fit of %zu flights (shared vehicle, per-flight wind, bias, battery gain)\n",
+  std::printf("identify: joint fit of %zu flights (shared vehicle; per flight wind, bias, battery gain, thrust scale)\n",
               j.sources.size());
   for (const auto& p : j.fit.shared.uncertainty.parameters) {
     if (p.fixed) continue;

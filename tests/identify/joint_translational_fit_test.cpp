@@ -1,5 +1,5 @@
 // Joint translational fit of several flights of one vehicle: shared thrust map, drag and lag,
-// per-flight wind, accelerometer bias and battery gain.
+// per-flight wind, accelerometer bias, battery gain and thrust scale (flight 3: 5 % less).
 #include <gtest/gtest.h>
 
 #include <array>
@@ -33,6 +33,7 @@ struct FlightTerms {
   double wind_x, wind_y;              // [m/s]
   double bias_x, bias_y, bias_z;      // [m/s^2]
   double battery_gain;                // [1/V]
+  double thrust_scale = 1.0;          // thrust map relative to flight 1's
 };
 
 test::SyntheticTruth flightTruth(const FlightTerms& f, unsigned seed) {
@@ -43,6 +44,7 @@ test::SyntheticTruth flightTruth(const FlightTerms& f, unsigned seed) {
   t.theta[kAccelBiasY] = f.bias_y;
   t.theta[kAccelBiasZ] = f.bias_z;
   t.theta[kBatteryGain] = f.battery_gain;
+  for (int k = kThrustC0; k <= kThrustC3; ++k) t.theta[static_cast<std::size_t>(k)] *= f.thrust_scale;
   t.constants.battery_ref_V = kBatteryRefV;
   t.seed = seed;
   t.command_amplitude = kWideCommandAmplitude;
@@ -82,7 +84,7 @@ TEST(JointTranslationalFit, SharedVehicleAndEachFlightsOwnWindBiasAndBattery) {
   const std::array<FlightTerms, 3> terms{{
       {2.0, -1.0, 0.05, -0.03, 0.08, 0.05},
       {-1.5, 0.5, -0.10, 0.06, 0.20, 0.12},
-      {0.5, 2.5, 0.15, 0.00, -0.05, 0.02},
+      {0.5, 2.5, 0.15, 0.00, -0.05, 0.02, 0.95},
   }};
   std::vector<test::SyntheticTruth> truths;
   std::vector<IdentificationData> data;
@@ -114,12 +116,18 @@ TEST(JointTranslationalFit, SharedVehicleAndEachFlightsOwnWindBiasAndBattery) {
   for (std::size_t f = 0; f < terms.size(); ++f) {
     for (const auto& p : r.flights[f].uncertainty.parameters) {
       if (p.fixed) continue;  // wind_z: not fitted without vertical drag
+      ASSERT_TRUE(p.identifiable) << p.name << " flight " << f << " " << p.note;
+      if (p.name == kThrustScaleName) {
+        EXPECT_NEAR(p.value, terms[f].thrust_scale, kSigmaBound * p.honestStdDev()) << "flight " << f;
+        std::printf("flight %zu %-22s true %8.4f joint %8.4f +- %.4f\n", f + 1, p.name.c_str(),
+                    terms[f].thrust_scale, p.value, p.honestStdDev());
+        continue;
+      }
       int index = -1;
       for (int k = 0; k < kNumTranslationParams; ++k) {
         if (translationParamName(k) == p.name) index = k;
       }
       ASSERT_GE(index, 0) << p.name;
-      ASSERT_TRUE(p.identifiable) << p.name << " flight " << f << " " << p.note;
       EXPECT_NEAR(p.value, truths[f].theta[static_cast<std::size_t>(index)], kSigmaBound * p.honestStdDev())
           << p.name << " flight " << f;
       std::printf("flight %zu %-22s true %8.4f joint %8.4f +- %.4f single %8.4f\n", f + 1, p.name.c_str(),
@@ -142,8 +150,16 @@ TEST(JointTranslationalFit, SharedVehicleAndEachFlightsOwnWindBiasAndBattery) {
     return fit;
   };
   const double joint_error = modelError(held_data, withHeldTerms(r.shared), true_model);
+  // Against the single fits of the flights with the held-out flight's thrust map (flight 3's
+  // own fit describes a 5 % weaker vehicle).
   double single_error = 0.0;
-  for (const auto& s : r.single) single_error += modelError(held_data, withHeldTerms(s), true_model) / 3.0;
+  int same_map = 0;
+  for (std::size_t f = 0; f < terms.size(); ++f) {
+    if (terms[f].thrust_scale != 1.0) continue;
+    single_error += modelError(held_data, withHeldTerms(r.single[f]), true_model);
+    ++same_map;
+  }
+  single_error /= same_map;
   std::printf("held-out flight model error: joint %.5f, single-flight mean %.5f m/s^2\n", joint_error, single_error);
   EXPECT_LT(joint_error, single_error);
   for (int i : {kDragX, kDragY}) {

@@ -119,8 +119,8 @@ JointIdentification identifyJointly(const IdentifyConfig& c, const Vehicle& prio
 std::string jointIdentificationYaml(const JointIdentification& j) {
   std::ostringstream y;
   y << "# flemc identify, joint fit of several logs of one vehicle: the vehicle's parameters are\n"
-    << "# shared, each flight has its own wind, accelerometer bias and battery gain. Each flight\n"
-    << "# fitted on its own is in its folder; flights.yaml holds the flight-to-flight spread.\n";
+    << "# shared, each flight has its own wind, accelerometer bias, battery gain and thrust scale.\n"
+    << "# Each flight fitted on its own is in its folder; flights.yaml holds the spread.\n";
   y << "result:\n  accepted: " << (j.accepted() ? "true" : "false") << "\n  refusals:";
   if (j.refusals.empty()) y << " []";
   y << "\n";

@@ -370,8 +370,14 @@ EquationErrorOutcome solveEquationError(const Prepared& p, double tau, double* t
 }
 
 constexpr int kNumPerFlight = static_cast<int>(kPerFlightTranslationParams.size());
+/// A flight's block: its entries of the layout, then its thrust scale (kThrustScaleName).
+constexpr int kThrustScaleEntry = kNumPerFlight;
+constexpr int kFlightBlock = kNumPerFlight + 1;
+/// A flight's thrust differs from flight 1's by less than this factor (a physical bound).
+constexpr double kMaxFlightThrustScale = 2.0;
 
-/// The full parameter vector of one flight: the shared block with the flight's own entries.
+/// The full parameter vector of one flight: the shared block with the flight's own entries,
+/// the thrust map scaled by the flight's thrust scale.
 template <class T>
 std::array<T, kNumTranslationParams> flightTheta(const T* shared, const T* flight) {
   std::array<T, kNumTranslationParams> th;
@@ -379,6 +385,7 @@ std::array<T, kNumTranslationParams> flightTheta(const T* shared, const T* fligh
   for (int j = 0; j < kNumPerFlight; ++j) {
     th[static_cast<std::size_t>(kPerFlightTranslationParams[static_cast<std::size_t>(j)])] = flight[j];
   }
+  for (int k = kThrustC0; k <= kThrustC3; ++k) th[static_cast<std::size_t>(k)] *= flight[kThrustScaleEntry];
   return th;
 }
 
@@ -780,9 +787,12 @@ JointTranslationalFitResult fitTranslationalJoint(const std::vector<const Identi
       th[static_cast<std::size_t>(i)] += r.theta[static_cast<std::size_t>(i)] * scale / static_cast<double>(logs.size());
     }
   }
-  std::vector<std::array<double, kNumPerFlight>> flight(logs.size());
-  std::vector<std::array<bool, kNumPerFlight>> flight_free(logs.size());
+  std::vector<std::array<double, kFlightBlock>> flight(logs.size());
+  std::vector<std::array<bool, kFlightBlock>> flight_free(logs.size());
   for (std::size_t l = 0; l < logs.size(); ++l) {
+    // Thrust relative to flight 1 where the battery is fitted (flight 1 fixes the map's scale).
+    flight[l][kThrustScaleEntry] = 1.0;
+    flight_free[l][kThrustScaleEntry] = l > 0 && o.battery_scaling && out.single[l].fitted[kBatteryGain];
     for (int j = 0; j < kNumPerFlight; ++j) {
       const auto k = static_cast<std::size_t>(kPerFlightTranslationParams[static_cast<std::size_t>(j)]);
       flight[l][static_cast<std::size_t>(j)] = out.single[l].theta[k];
@@ -799,7 +809,7 @@ JointTranslationalFitResult fitTranslationalJoint(const std::vector<const Identi
   }
   ceres::Problem problem;
   problem.AddParameterBlock(th.data(), kNumTranslationParams);
-  for (auto& f : flight) problem.AddParameterBlock(f.data(), kNumPerFlight);
+  for (auto& f : flight) problem.AddParameterBlock(f.data(), kFlightBlock);
   std::vector<std::vector<std::array<double, 3>>> v0(logs.size());
   std::array<double, 3> unused_next{0.0, 0.0, 0.0};
   int windows = 0;
@@ -823,7 +833,7 @@ JointTranslationalFitResult fitTranslationalJoint(const std::vector<const Identi
                            1.0 / o.velocity_noise_mps, 1.0 / o.specific_force_noise_mps2,
                            1.0 / o.continuity_noise_mps}};
         auto* cost = new ceres::AutoDiffCostFunction<FlightWindowResidual, ceres::DYNAMIC, kNumTranslationParams,
-                                                     kNumPerFlight, 3, 3>(functor, functor->window.numResiduals());
+                                                     kFlightBlock, 3, 3>(functor, functor->window.numResiduals());
         double* next = sw.has_next ? v0[l][w + 1].data() : unused_next.data();
         problem.AddResidualBlock(cost, nullptr, th.data(), flight[l].data(), v0[l][w].data(), next);
       }
@@ -833,7 +843,7 @@ JointTranslationalFitResult fitTranslationalJoint(const std::vector<const Identi
       for (const auto& seg : p.segments) {
         for (std::size_t i = seg[0]; i < seg[1]; ++i) {
           auto* cost = new ceres::AutoDiffCostFunction<FlightSpecificForceResidual, 3, kNumTranslationParams,
-                                                       kNumPerFlight>(new FlightSpecificForceResidual{
+                                                       kFlightBlock>(new FlightSpecificForceResidual{
               SpecificForceResidual{&p, i, x[i], 1.0 / o.specific_force_noise_mps2}});
           problem.AddResidualBlock(cost, nullptr, th.data(), flight[l].data());
         }
@@ -845,13 +855,17 @@ JointTranslationalFitResult fitTranslationalJoint(const std::vector<const Identi
   applyBounds(problem, th.data(), shared_free, o);
   for (std::size_t l = 0; l < logs.size(); ++l) {
     std::vector<int> constant;
-    for (int j = 0; j < kNumPerFlight; ++j) {
+    for (int j = 0; j < kFlightBlock; ++j) {
       if (!flight_free[l][static_cast<std::size_t>(j)]) constant.push_back(j);
     }
-    if (static_cast<int>(constant.size()) == kNumPerFlight) {
+    if (static_cast<int>(constant.size()) == kFlightBlock) {
       problem.SetParameterBlockConstant(flight[l].data());
     } else if (!constant.empty()) {
-      problem.SetManifold(flight[l].data(), new ceres::SubsetManifold(kNumPerFlight, constant));
+      problem.SetManifold(flight[l].data(), new ceres::SubsetManifold(kFlightBlock, constant));
+    }
+    if (flight_free[l][kThrustScaleEntry]) {
+      problem.SetParameterLowerBound(flight[l].data(), kThrustScaleEntry, 1.0 / kMaxFlightThrustScale);
+      problem.SetParameterUpperBound(flight[l].data(), kThrustScaleEntry, kMaxFlightThrustScale);
     }
     // The bounds of the single fit, entry by entry.
     std::array<double, kNumTranslationParams> probe_theta{};
@@ -903,8 +917,10 @@ JointTranslationalFitResult fitTranslationalJoint(const std::vector<const Identi
       flight_names.push_back(kNames[k]);
       flight_fixed.push_back(!flight_free[l][static_cast<std::size_t>(j)]);
     }
+    flight_names.emplace_back(kThrustScaleName);
+    flight_fixed.push_back(!flight_free[l][kThrustScaleEntry]);
     if (std::all_of(flight_fixed.begin(), flight_fixed.end(), [](bool b) { return b; })) {
-      for (int j = 0; j < kNumPerFlight; ++j) {
+      for (int j = 0; j < kFlightBlock; ++j) {
         ParameterEstimate e;
         e.name = flight_names[static_cast<std::size_t>(j)];
         e.value = flight[l][static_cast<std::size_t>(j)];

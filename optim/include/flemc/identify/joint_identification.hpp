@@ -1,8 +1,9 @@
 #pragma once
 // Several logs of one vehicle identified together: the translational fit shares the vehicle's
-// parameters across the flights and gives each flight its own wind, accelerometer bias and
-// battery gain (fitTranslationalJoint); each flight's held-out part is checked against its own
-// hover baseline, and the vehicle is assembled from the joint fit by the usual acceptance.
+// parameters across the flights and gives each flight its own wind, accelerometer bias,
+// battery gain and thrust scale (fitTranslationalJoint); each flight's held-out part is
+// checked against its own hover baseline, and the vehicle is assembled from the joint fit by
+// the usual acceptance.
 
 #include <array>
 #include <string>

@@ -87,13 +87,18 @@ inline constexpr std::array<int, 7> kPerFlightTranslationParams{kBatteryGain, kA
                                                                kAccelBiasZ,  kWindX,      kWindY,
                                                                kWindZ};
 
+/// Besides those, each flight after the first has a thrust scale where the battery gain is
+/// fitted: its thrust map is the shared one times this (flight 1's is 1).
+inline constexpr const char* kThrustScaleName = "thrust_scale";
+
 /// A joint fit of several logs of one vehicle.
 struct JointTranslationalFitResult {
   /// The vehicle's parameters: `theta` holds them (per-flight entries at flight 1's values) and
   /// `uncertainty` their standard deviations, with the per-flight entries marked fixed.
   TranslationalFitResult shared;
-  /// Per flight: the full parameter vector (shared values and the flight's own terms); its
-  /// `uncertainty` covers only the per-flight entries (the others are marked fixed).
+  /// Per flight: the full parameter vector (shared values, the thrust map times the flight's
+  /// thrust scale, and the flight's own terms); its `uncertainty` covers only the flight's own
+  /// entries and its thrust scale (named kThrustScaleName).
   std::vector<TranslationalFitResult> flights;
   /// Each log fitted on its own with the same options (the joint fit starts from them).
   std::vector<TranslationalFitResult> single;
@@ -101,7 +106,7 @@ struct JointTranslationalFitResult {
 
 /// Fits `logs` (each as fitTranslational expects, all with the same rotor-input kind and
 /// specific-force frame) jointly: shared thrust map, axial loss, drag and motor lag; per flight
-/// the entries of kPerFlightTranslationParams that `options` fits. The rotor input is normalised
+/// the entries of kPerFlightTranslationParams that `options` fits and the thrust scale. The rotor input is normalised
 /// by the pooled airborne mean and the battery gain referred to the pooled mean voltage, so the
 /// shared thrust map means the same in every flight. Residual blocks are added flight after
 /// flight, each in time order. `single`, when given, holds fitTranslational of each log with
