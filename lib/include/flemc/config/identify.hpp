@@ -173,8 +173,8 @@ struct IdentifyConfig {
             "`flemc identify --log FILE` names it");
     v.field("logs", logs,
             "several flight logs of one vehicle (relative to the config file), instead of `log`: "
-            "fitted jointly (shared vehicle, each flight its own wind, accelerometer bias and "
-            "battery gain) and each on its own, with the flight-to-flight spread");
+            "fitted jointly (shared vehicle; each flight its own wind, accelerometer bias, "
+            "battery gain and thrust scale) and each on its own, with the flight-to-flight spread");
     v.field("format", format, "auto: .ulg is ULog, a CSV with `columns` a foreign CSV, else canonical");
     v.field("columns", columns, "column map of a foreign CSV");
     v.field("airborne", airborne, "airborne selection when the log has no land detector");
