@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "flemc/identify/translational_fit.hpp"
@@ -166,6 +167,41 @@ TEST(JointTranslationalFit, SharedVehicleAndEachFlightsOwnWindBiasAndBattery) {
     double single_sigma = 0.0;
     for (const auto& s : r.single) single_sigma += s.uncertainty.parameters[static_cast<std::size_t>(i)].std_dev / 3.0;
     EXPECT_LT(r.shared.uncertainty.parameters[static_cast<std::size_t>(i)].std_dev, single_sigma);
+  }
+}
+
+// The multiple-shooting output error with the motor lag fitted: each flight's windows carry
+// the shared block and the flight's own.
+TEST(JointTranslationalFit, OutputErrorSharesTheLagAndDrag) {
+  const std::array<FlightTerms, 2> terms{{
+      {2.0, -1.0, 0.05, -0.03, 0.08, 0.05},
+      {-1.5, 0.5, -0.10, 0.06, 0.20, 0.12},
+  }};
+  std::vector<IdentificationData> data;
+  std::vector<test::SyntheticTruth> truths;
+  for (std::size_t f = 0; f < terms.size(); ++f) {
+    truths.push_back(flightTruth(terms[f], static_cast<unsigned>(f + 11)));
+    data.push_back(test::generateFlight(truths.back()));
+  }
+  TranslationalFitOptions o = options(truths.front());
+  o.output_error = true;
+  o.motor_lag = true;
+  const JointTranslationalFitResult r = fitTranslationalJoint({&data[0], &data[1]}, o);
+  EXPECT_TRUE(r.shared.output_error_used);
+  const auto& truth = truths.front().theta;
+  for (int i : {kDragX, kDragY, kMotorTau}) {
+    const auto& p = r.shared.uncertainty.parameters[static_cast<std::size_t>(i)];
+    ASSERT_TRUE(p.identifiable) << p.name;
+    EXPECT_NEAR(p.value, truth[static_cast<std::size_t>(i)], kSigmaBound * p.honestStdDev()) << p.name;
+  }
+  EXPECT_NEAR(r.shared.theta[kDragX], truth[kDragX], kRelTolDrag * truth[kDragX]);
+  for (std::size_t f = 0; f < terms.size(); ++f) {
+    for (int i : {kWindX, kWindY, kBatteryGain}) {
+      const ParameterEstimate* p = r.flights[f].uncertainty.find(std::string(translationParamName(i)));
+      ASSERT_NE(p, nullptr);
+      EXPECT_NEAR(p->value, truths[f].theta[static_cast<std::size_t>(i)], kSigmaBound * p->honestStdDev())
+          << p->name << " flight " << f;
+    }
   }
 }
 
