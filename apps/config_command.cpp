@@ -63,10 +63,17 @@ std::string marginsSummary(const Config& config) {
   try {
     const FlEmcDesign design(config.controller.fl_emc, scenario.controller_rate_hz,
                              vehicleRotorTimeConstant(config.vehicle));
-    return "#   fl_emc " +
-           marginsLine(flEmcMargins(design, nominalAnalysisConditions(scenario, config.vehicle)),
-                       nullptr) +
-           "  (flemc analyze: the whole analysis)\n";
+    std::string out =
+        "#   fl_emc " +
+        marginsLine(flEmcMargins(design, nominalAnalysisConditions(scenario, config.vehicle)),
+                    nullptr) +
+        "  (flemc analyze: the whole analysis)\n";
+    // With an identified disturbance model: where the predictor gains came from.
+    if (config.controller.fl_emc.disturbance_model.identified.loaded()) {
+      std::istringstream lines(describeDisturbanceDesign(design));
+      for (std::string line; std::getline(lines, line);) out += "#   fl_emc " + line + "\n";
+    }
+    return out;
   } catch (const std::invalid_argument& e) {
     throw CommandError(kExitUsageError, std::string("controller.fl_emc: ") + e.what());
   }

@@ -112,6 +112,36 @@ TEST_F(Cli, CheckPrintsTheResolvedVehicleAndDerivedFigures) {
   }
 }
 
+// With an identified disturbance model the check says where each group's predictor gains came
+// from: a coloured channel gives a Kalman block, a white one the bandwidth design.
+TEST_F(Cli, CheckSaysWhereThePredictorGainsCameFrom) {
+  const std::string white =
+      "{model: white, sigma: 0.0, correlation_time_s: 0.0, intensity: 0.0, white_noise_sigma: "
+      "0.05, emc_disturbance_order: 1}\n";
+  write("identification.yaml",
+        "disturbance:\n"
+        "  specific_force_x: {model: gauss_markov, sigma: 0.034, correlation_time_s: 0.0156, "
+        "intensity: 0.1499, white_noise_sigma: 0.0488, emc_disturbance_order: 1}\n"
+        "  specific_force_y: " + white + "  specific_force_z: " + white +
+        "  angular_acceleration_x: " + white + "  angular_acceleration_y: " + white +
+        "  angular_acceleration_z: " + white);
+  const std::string base = "vehicle: hummingbird\nsimulation: {hover: {position: [0, 0, 1], duration: 1}}\n";
+  const RunResult with_model = run(
+      "config --check '" +
+      write("model.yaml", base + "controller:\n  fl_emc:\n    disturbance_model: {file: identification.yaml}\n")
+          .string() +
+      "'");
+  ASSERT_EQ(with_model.exit_code, 0) << with_model.err;
+  for (const std::string line : {"#   fl_emc disturbance model: ", "#   fl_emc   horizontal: order",
+                                 "from specific_force_x, Kalman predictor gain",
+                                 "predictor from bandwidths (identified channel white)"}) {
+    EXPECT_NE(with_model.out.find(line), std::string::npos) << line << " missing in:\n" << with_model.out;
+  }
+  const RunResult without = run("config --check '" + write("plain.yaml", base).string() + "'");
+  ASSERT_EQ(without.exit_code, 0) << without.err;
+  EXPECT_EQ(without.out.find("#   fl_emc disturbance model:"), std::string::npos) << without.out;
+}
+
 TEST_F(Cli, BadConfigExitsWithTwoAndNamesKeyFileAndLine) {
   const fs::path file = write("bad.yaml", "vehicle:\n  preset: iris\n  mass: -1\n");
   const RunResult r = run("config --check '" + file.string() + "'");
