@@ -56,7 +56,15 @@ py::dict identify(const PyConfig& c, const std::optional<fs::path>& log,
                   const py::object& progress) {
   Config config = c.config;
   // Absolute, so that runIdentification does not resolve it against the config's folder.
-  if (log) config.identify.log = fs::absolute(*log).string();
+  if (log) {
+    config.identify.log = fs::absolute(*log).string();
+    config.identify.logs.reset();  // one log given, as `flemc identify --log` does
+  }
+  if (config.identify.logs) {
+    throw std::invalid_argument(
+        "identify: identify.logs (a joint fit of several flights) runs in `flemc identify`, not "
+        "from Python yet: pass one of them as log=PATH");
+  }
   if (config.identify.log.empty()) {
     throw std::invalid_argument(
         "identify: no flight log: set identify.log in the config or pass log=PATH");

@@ -64,3 +64,13 @@ def test_errors(demo_config_path, tmp_path):
     bad.write_text("t,px\n0,1\n1,2\n")
     with pytest.raises(flemc.LogError, match="py"):
         flemc.identify(config, log=bad)
+
+
+def test_several_logs_are_refused_with_the_way_out(tmp_path, flight_log):
+    config_file = tmp_path / "two.yaml"
+    config_file.write_text(f"vehicle: hummingbird\nidentify:\n  logs: ['{flight_log}', '{flight_log}']\n")
+    config = flemc.load_config(config_file)
+    with pytest.raises(ValueError, match="identify.logs"):
+        flemc.identify(config)
+    # One of them given as log= replaces the list, as `flemc identify --log` does.
+    assert flemc.identify(config, log=flight_log)["source"] == str(flight_log)
