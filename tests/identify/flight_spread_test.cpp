@@ -89,16 +89,8 @@ TEST(FlightSpread, PerFlightTermsSpreadBeyondTheirSigmaSharedOnesDoNot) {
     truth.theta[kAccelBiasZ] = flight[f][3];
     truth.seed = static_cast<unsigned>(f + 1);
     truth.command_amplitude = kWideCommandAmplitude;
-    truth.theta[kDragZ] = 0.0;  // not fitted (below): no unmodelled vertical drag
-    TranslationalFitOptions o;
-    o.thrust_terms = {false, true, true, false};
-    o.wind = true;
-    o.drag = {true, true, false};  // vertical wind needs vertical drag; keep the horizontal case
-    o.specific_force_noise_mps2 = truth.accel_noise_mps2;
-    o.velocity_noise_mps = truth.velocity_noise_mps;
-    o.output_error = false;
-    o.motor_lag = false;
-    o.motor_tau_initial_s = truth.theta[kMotorTau];
+    truth.theta[kDragZ] = 0.0;  // not fitted (windFitOptions): no unmodelled vertical drag
+    const TranslationalFitOptions o = test::windFitOptions(truth);
     fits.push_back(fitTranslational(test::generateFlight(truth), o));
     truths.push_back(truth.theta);
   }

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "flemc/identify/identification_data.hpp"
+#include "flemc/identify/translational_fit.hpp"
 #include "flemc/identify/translational_model.hpp"
 
 namespace flemc::test {
@@ -101,6 +102,22 @@ inline IdentificationData generateFlight(const SyntheticTruth& truth) {
     }
   }
   return d;
+}
+
+/// The equation-error fit of a synthetic flight with constant wind: thrust c1 and c2, wind,
+/// horizontal drag (vertical wind needs vertical drag: the horizontal case is kept), noise as
+/// generated, the lag held at the truth's.
+inline TranslationalFitOptions windFitOptions(const SyntheticTruth& truth) {
+  TranslationalFitOptions o;
+  o.thrust_terms = {false, true, true, false};
+  o.wind = true;
+  o.drag = {true, true, false};
+  o.specific_force_noise_mps2 = truth.accel_noise_mps2;
+  o.velocity_noise_mps = truth.velocity_noise_mps;
+  o.output_error = false;
+  o.motor_lag = false;
+  o.motor_tau_initial_s = truth.theta[kMotorTau];
+  return o;
 }
 
 }  // namespace flemc::test

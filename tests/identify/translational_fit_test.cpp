@@ -114,15 +114,7 @@ TEST(TranslationalFit, ConstantWindSeparatedFromBiasByHeadingChanges) {
   truth.theta[kWindX] = 2.0;
   truth.theta[kWindY] = -1.0;
   const IdentificationData data = test::generateFlight(truth);
-  TranslationalFitOptions o;
-  o.thrust_terms = {false, true, true, false};
-  o.wind = true;
-  o.drag = {true, true, false};  // vertical wind needs vertical drag; keep the horizontal case
-  o.specific_force_noise_mps2 = truth.accel_noise_mps2;
-  o.velocity_noise_mps = truth.velocity_noise_mps;
-  o.output_error = false;
-  o.motor_lag = false;
-  o.motor_tau_initial_s = truth.theta[kMotorTau];
+  const TranslationalFitOptions o = test::windFitOptions(truth);
   const TranslationalFitResult r = fitTranslational(data, o);
   for (int i : {kWindX, kWindY}) {
     const auto& p = r.uncertainty.parameters[static_cast<std::size_t>(i)];
