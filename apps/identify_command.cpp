@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@
 #include "flemc/identify/joint_identification.hpp"
 #include "flemc/logs/atomic_file.hpp"
 #include "flemc/logs/csv_table.hpp"
+#include "flemc/logs/input_file.hpp"
 #include "flemc/logs/output_folder.hpp"
 
 namespace flemc::cli {
@@ -184,6 +186,14 @@ void registerIdentifyCommand(CLI::App& app) {
       // Each log on its own, then the spread; a log that cannot be read stops the run, a fit
       // that is refused is reported and the others go on.
       const std::vector<std::string>& logs = *config.identify.logs;
+      // Every log is there before the first fit: a missing one must not leave the others' results.
+      for (std::size_t i = 0; i < logs.size(); ++i) {
+        const std::filesystem::path path(logs[i]);
+        const auto problem = inputFileProblem(path.is_absolute() ? path : base / path,
+                                              std::numeric_limits<std::size_t>::max(), "flight log");
+        if (problem)
+          throw fail(kExitUsageError, "identify.logs[" + std::to_string(i) + "]: " + logs[i] + ": " + *problem);
+      }
       std::vector<IdentificationSummary> summaries;
       std::vector<FlightOutcome> flights;
       for (std::size_t i = 0; i < logs.size(); ++i) {

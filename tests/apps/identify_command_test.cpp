@@ -404,6 +404,8 @@ TEST_F(IdentifyCommand, MissingFileInLogsIsNamed) {
   EXPECT_EQ(run(crazyflieConfigWithLogs("['" + kCrazyflieLog + "', '" + absent + "']"), err), 2) << err;
   EXPECT_NE(err.find("identify.logs[1]"), std::string::npos) << err;
   EXPECT_NE(err.find("absent_hop.csv"), std::string::npos) << err;
+  // Found before the first log is fitted: no output folder with the first flight's result.
+  EXPECT_FALSE(fs::exists(dir_ / "out")) << err;
 }
 
 TEST_F(IdentifyCommand, LogOptionReplacesLogs) {
