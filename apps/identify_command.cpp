@@ -196,17 +196,24 @@ void registerIdentifyCommand(CLI::App& app) {
       }
       std::vector<IdentificationSummary> summaries;
       std::vector<FlightOutcome> flights;
+      // A log that cannot be identified stops the run without the earlier flights' results: the
+      // folder must not hold a partial set of flights as if it were the whole.
+      auto failFlight = [&](ExitCode code, const std::string& message) {
+        for (std::size_t k = 1; k <= summaries.size(); ++k)
+          std::filesystem::remove_all(out.staging() / ("flight_" + std::to_string(k)));
+        return fail(code, message);
+      };
       for (std::size_t i = 0; i < logs.size(); ++i) {
         IdentifyConfig one = config.identify;
         one.logs.reset();
         one.log = logs[i];
-        summaries.push_back(runOne(one, config.vehicle, base, "identify.logs[" + std::to_string(i) + "]: ", fail));
+        summaries.push_back(runOne(one, config.vehicle, base, "identify.logs[" + std::to_string(i) + "]: ", failFlight));
         const std::string folder = "flight_" + std::to_string(i + 1);
         writeIdentificationOutputs(summaries.back(), out.staging() / folder);
-        wrote = true;
         printSummary(summaries.back(), args->out_dir + "/" + folder);
         flights.push_back({summaries.back().log.source, folder, summaries.back().accepted()});
       }
+      wrote = true;
       std::vector<const UncertaintySummary*> translational, rotational;
       for (const auto& s : summaries) {
         translational.push_back(&s.translational.uncertainty);

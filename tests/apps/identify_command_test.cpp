@@ -408,6 +408,15 @@ TEST_F(IdentifyCommand, MissingFileInLogsIsNamed) {
   EXPECT_FALSE(fs::exists(dir_ / "out")) << err;
 }
 
+TEST_F(IdentifyCommand, AnUnreadableLaterLogLeavesNoFlightsResult) {
+  std::string err;
+  const fs::path bad = write("bad_hop.csv", "t_s,stateEstimate.x\n0,1\n");
+  EXPECT_EQ(run(crazyflieConfigWithLogs("['" + kCrazyflieLog + "', '" + bad.string() + "']"), err), 2) << err;
+  EXPECT_NE(err.find("identify.logs[1]"), std::string::npos) << err;
+  // The first flight was fitted, but the run stopped: it is not published as a result.
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "flight_1")) << err;
+}
+
 TEST_F(IdentifyCommand, LogOptionReplacesLogs) {
   std::string err;
   ASSERT_EQ(run(crazyflieConfigWithLogs("['" + (dir_ / "absent_hop.csv").string() + "']"), err,
