@@ -133,7 +133,7 @@ void ThrustCurveSpec::check(const CheckContext& c) const {
   const double full = curve.thrustN(1.0);
   const double lowest = curve.thrustN(command_min);
   c.require(std::isfinite(full) && full > 0.0, "coefficients",
-            "the thrust at full command is " + approx(full) + " N: it must be positive");
+            "the thrust at full command is " + approx(full) + " N: it must be finite and positive");
   c.require(lowest >= 0.0, {"coefficients", "command_min"},
             "the thrust at command_min " + formatConfigNumber(command_min) + " is " +
                 approx(lowest) + " N: a rotor cannot pull down");
