@@ -2,8 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <chrono>
+#include <cerrno>
 #include <csignal>
+#include <cstring>
+#include <pthread.h>
 #include <sstream>
+#include <thread>
 
 #include "flemc/tune/interrupt.hpp"
 
@@ -87,6 +94,40 @@ TEST(TuneInterrupt, SignalRaisesTheFlagInsteadOfKilling) {
     std::raise(SIGINT);
     EXPECT_TRUE(ScopedInterruptHandler::flag().load());
   }
+}
+
+// A signal that only raises the flag must not make the call in progress fail: a Ctrl-C during a
+// checkpoint's file copy once ended the tune with "Interrupted system call" instead of a clean
+// interrupted summary.
+TEST(ScopedInterruptHandler, RestartsTheSystemCallTheSignalInterrupts) {
+  ScopedInterruptHandler handler;
+  for (const int signal_number : {SIGINT, SIGTERM}) {
+    struct sigaction installed {};
+    ASSERT_EQ(sigaction(signal_number, nullptr, &installed), 0);
+    EXPECT_NE(installed.sa_flags & SA_RESTART, 0) << "signal " << signal_number;
+  }
+  // And in effect: a read blocked on a pipe survives the signal and returns the byte written
+  // after it (without SA_RESTART it returns -1 with EINTR).
+  int pipe_ends[2];
+  ASSERT_EQ(::pipe(pipe_ends), 0);
+  const pthread_t reader = pthread_self();
+  std::thread signaller([&] {
+    constexpr auto kLetTheReadBlock = std::chrono::milliseconds(100);
+    std::this_thread::sleep_for(kLetTheReadBlock);
+    pthread_kill(reader, SIGINT);
+    std::this_thread::sleep_for(kLetTheReadBlock);
+    const char byte = 'x';
+    EXPECT_EQ(::write(pipe_ends[1], &byte, 1), 1);
+  });
+  char received = 0;
+  const ssize_t got = ::read(pipe_ends[0], &received, 1);
+  const int read_errno = errno;
+  signaller.join();
+  ::close(pipe_ends[0]);
+  ::close(pipe_ends[1]);
+  EXPECT_EQ(got, 1) << "read failed: " << std::strerror(read_errno);
+  EXPECT_EQ(received, 'x');
+  EXPECT_TRUE(ScopedInterruptHandler::flag().load());
 }
 
 }  // namespace

@@ -36,7 +36,9 @@ ScopedInterruptHandler::ScopedInterruptHandler() {
   struct sigaction action {};
   action.sa_handler = &onSignal;
   sigemptyset(&action.sa_mask);
-  action.sa_flags = 0;
+  // SA_RESTART: the signal only raises the flag, so whatever the run was doing when it came
+  // (copying a checkpoint, writing history) must carry on and not fail with EINTR.
+  action.sa_flags = SA_RESTART;
   sigaction(SIGINT, &action, &g_previous_int);
   sigaction(SIGTERM, &action, &g_previous_term);
 }
