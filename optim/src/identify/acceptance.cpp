@@ -9,9 +9,13 @@
 
 #include "flemc/config/vehicle.hpp"
 #include "flemc/schema/rules.hpp"
+#include "report_text.hpp"
 
 namespace flemc {
 namespace {
+
+using identify_text::exactNumber;
+using identify_text::figure;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -22,15 +26,6 @@ constexpr double kInputChangeRelTolerance = 1e-9;
 constexpr double kMaxDragPerS = 5.0;
 /// A principal moment may exceed the sum of the other two by this share (rounding) [-].
 constexpr double kInertiaTriangleRelTolerance = 1e-9;
-
-std::string num(double v) { return std::isfinite(v) ? formatConfigNumber(v) : std::string("nan"); }
-
-/// A measured figure for a message: 3 significant digits.
-std::string figure(double v) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.3g", v);
-  return text;
-}
 
 /// Median sample step over the airborne intervals [s].
 double medianAirborneStep(const IdentificationData& d) {
@@ -55,9 +50,9 @@ ParameterVerdict judge(const std::string& key, double value, double std_dev, boo
     v.reason = note.empty() ? "not identifiable from this log" : note;
   } else if (bounds_are_fit_bounds && std::isfinite(upper) &&
              std::min(value - lower, upper - value) <= o.bound_margin * (upper - lower)) {
-    v.reason = "at its fit bound (" + num(lower) + " or " + num(upper) + "): not an estimate";
+    v.reason = "at its fit bound (" + exactNumber(lower) + " or " + exactNumber(upper) + "): not an estimate";
   } else if (!(value > lower) || !(value < upper)) {
-    v.reason = "outside its physical range (" + num(lower) + ", " + num(upper) + ")";
+    v.reason = "outside its physical range (" + exactNumber(lower) + ", " + exactNumber(upper) + ")";
   } else if (std::isfinite(std_dev) && std_dev > o.max_relative_std_dev * std::abs(value)) {
     v.reason = "standard deviation " + figure(std_dev) + " exceeds " + figure(o.max_relative_std_dev) +
                " x the value";
@@ -366,7 +361,8 @@ AssembledVehicle assembleVehicle(const IdentifiedParameters& in, const Acceptanc
       for (auto& verdict : out.verdicts) {
         if (verdict.key.starts_with("inertia_") && verdict.accepted) {
           verdict.accepted = false;
-          verdict.reason = "the identified moments [" + num(J[0]) + ", " + num(J[1]) + ", " + num(J[2]) +
+          verdict.reason = "the identified moments [" + exactNumber(J[0]) + ", " +
+                           exactNumber(J[1]) + ", " + exactNumber(J[2]) +
                            "] kg m^2 break J_i <= J_j + J_k";
         }
       }

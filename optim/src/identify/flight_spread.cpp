@@ -6,9 +6,12 @@
 #include <sstream>
 
 #include "flemc/schema/rules.hpp"
+#include "report_text.hpp"
 
 namespace flemc {
 namespace {
+
+using identify_text::yamlNumber;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -21,8 +24,6 @@ double median(std::vector<double> v) {
   const double lower = *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid));
   return 0.5 * (lower + upper);
 }
-
-std::string num(double v) { return std::isfinite(v) ? formatConfigNumber(v) : std::string(".nan"); }
 
 }  // namespace
 
@@ -77,11 +78,11 @@ std::string flightSpreadYaml(const std::vector<ParameterSpread>& spread, const s
   if (spread.empty()) y << indent << "{}\n";
   for (const ParameterSpread& s : spread) {
     y << indent << s.name << ": {values: [";
-    for (std::size_t i = 0; i < s.values.size(); ++i) y << (i ? ", " : "") << num(s.values[i]);
-    y << "], flights: " << s.flights << ", mean: " << num(s.mean) << ", spread: " << num(s.spread)
-      << ", median_std_dev: " << num(s.median_std_dev)
-      << ", median_std_dev_robust: " << num(s.median_honest_std_dev)
-      << ", spread_over_std_dev: " << num(s.spreadOverStdDev()) << "}\n";
+    for (std::size_t i = 0; i < s.values.size(); ++i) y << (i ? ", " : "") << yamlNumber(s.values[i]);
+    y << "], flights: " << s.flights << ", mean: " << yamlNumber(s.mean) << ", spread: " << yamlNumber(s.spread)
+      << ", median_std_dev: " << yamlNumber(s.median_std_dev)
+      << ", median_std_dev_robust: " << yamlNumber(s.median_honest_std_dev)
+      << ", spread_over_std_dev: " << yamlNumber(s.spreadOverStdDev()) << "}\n";
   }
   return y.str();
 }

@@ -16,9 +16,14 @@
 #include "flemc/logs/flight_log_csv.hpp"
 #include "flemc/logs/ulog_flight_log.hpp"
 #include "flemc/schema/rules.hpp"
+#include "report_text.hpp"
 
 namespace flemc {
 namespace {
+
+using identify_text::yamlNumber;
+using identify_text::figure;
+using identify_text::quoted;
 
 /// Sample step assumed for the open-loop horizon when the log has no median step [s].
 constexpr double kFallbackStepS = 0.01;
@@ -57,13 +62,6 @@ SignalMap signalFrom(const std::optional<SignalColumnsConfig>& c, const std::str
   return s;
 }
 
-/// A measured figure for a message: 3 significant digits.
-std::string figure(double v) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.3g", v);
-  return text;
-}
-
 /// The least rotor input over the airborne samples, normalised by `input_scale` (0 without any).
 double lowestAirborneInput(const IdentificationData& d, double input_scale) {
   if (!d.has.rotor_input) return 0.0;
@@ -72,11 +70,6 @@ double lowestAirborneInput(const IdentificationData& d, double input_scale) {
     if (d.airborne[i]) lowest = std::min(lowest, d.rotor_input[i].minCoeff() / input_scale);
   }
   return std::isfinite(lowest) ? lowest : 0.0;
-}
-
-std::string num(double v) {
-  if (!std::isfinite(v)) return ".nan";
-  return formatConfigNumber(v);
 }
 
 /// One log's rows of residuals.csv: its data, flags and per-sample columns.
@@ -133,25 +126,16 @@ void buildResiduals(IdentificationSummary& s, const std::vector<ResidualRows>& l
 
 void writeParameters(std::ostringstream& y, const UncertaintySummary& u, const std::string& indent) {
   for (const auto& p : u.parameters) {
-    y << indent << p.name << ": {value: " << num(p.value);
+    y << indent << p.name << ": {value: " << yamlNumber(p.value);
     if (p.fixed) {
       y << ", fitted: false}\n";
       continue;
     }
-    y << ", std_dev: " << (p.identifiable ? num(p.std_dev) : std::string("null"));
-    if (std::isfinite(p.std_dev_hac)) y << ", std_dev_correlated: " << num(p.std_dev_hac);
+    y << ", std_dev: " << (p.identifiable ? yamlNumber(p.std_dev) : std::string("null"));
+    if (std::isfinite(p.std_dev_hac)) y << ", std_dev_correlated: " << yamlNumber(p.std_dev_hac);
     if (!p.identifiable) y << ", identifiable: false";
     y << "}\n";
   }
-}
-
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c == '\n' ? ' ' : c;
-  }
-  return out + "\"";
 }
 
 }  // namespace
@@ -496,12 +480,12 @@ std::string identificationYaml(const IdentificationSummary& s) {
   y << "  dropped_non_finite: " << s.log.quality.dropped_non_finite << "\n";
   y << "  dropped_duplicate_time: " << s.log.quality.dropped_duplicate_time << "\n";
   y << "  dropped_non_monotonic: " << s.log.quality.dropped_non_monotonic << "\n";
-  y << "  gaps: " << s.log.quality.gaps << "\n  median_step_s: " << num(s.log.quality.median_step_s) << "\n";
+  y << "  gaps: " << s.log.quality.gaps << "\n  median_step_s: " << yamlNumber(s.log.quality.median_step_s) << "\n";
   y << "  airborne_samples: " << s.airborne_samples << "\n  fit_samples: " << s.fit_samples
     << "\n  validation_samples: " << s.validation_samples << "\n";
   y << "  rotor_input: " << (s.log.data.rotor_input_kind == RotorInputKind::kRotorSpeed ? "rotor_speed" : "command") << "\n";
-  y << "  airborne_s: " << num(s.rates.airborne_s) << "\n  sample_rate_hz: " << num(s.rates.sample_rate_hz)
-    << "\n  input_rate_hz: " << num(s.rates.input_rate_hz) << "  # rotor-input updates per airborne second\n";
+  y << "  airborne_s: " << yamlNumber(s.rates.airborne_s) << "\n  sample_rate_hz: " << yamlNumber(s.rates.sample_rate_hz)
+    << "\n  input_rate_hz: " << yamlNumber(s.rates.input_rate_hz) << "  # rotor-input updates per airborne second\n";
   y << "result:\n  accepted: " << (s.accepted() ? "true" : "false")
     << "  # false: no vehicle.yaml was written, for the reasons below\n  refusals:";
   if (s.refusals.empty()) y << " []";
@@ -509,9 +493,9 @@ std::string identificationYaml(const IdentificationSummary& s) {
   for (const auto& r : s.refusals) y << "    - " << quoted(r) << "\n";
   y << "  vehicle:  # every identified vehicle value: used, or rejected (the prior's kept) and why\n";
   for (const auto& v : s.verdicts) {
-    y << "    " << v.key << ": {value: " << num(v.value) << ", std_dev: "
-      << (std::isfinite(v.std_dev) ? num(v.std_dev) : std::string("null")) << ", std_dev_naive: "
-      << (std::isfinite(v.std_dev_naive) ? num(v.std_dev_naive) : std::string("null")) << ", accepted: "
+    y << "    " << v.key << ": {value: " << yamlNumber(v.value) << ", std_dev: "
+      << (std::isfinite(v.std_dev) ? yamlNumber(v.std_dev) : std::string("null")) << ", std_dev_naive: "
+      << (std::isfinite(v.std_dev_naive) ? yamlNumber(v.std_dev_naive) : std::string("null")) << ", accepted: "
       << (v.accepted ? "true" : "false");
     if (!v.accepted) y << ", reason: " << quoted(v.reason);
     y << "}\n";
@@ -521,19 +505,19 @@ std::string identificationYaml(const IdentificationSummary& s) {
   y << "]\n";
   const auto& t = s.translational;
   y << "translational:\n  specific_force_frame: " << (t.source == SpecificForceSource::kWorld ? "world" : "body") << "\n";
-  y << "  input_scale: " << num(t.constants.input_scale) << "  # rotor input normaliser x = input / input_scale\n";
-  y << "  battery_reference_V: " << num(t.constants.battery_ref_V) << "\n";
-  y << "  mass_kg: " << num(s.mass_kg) << "  # from the prior vehicle\n";
+  y << "  input_scale: " << yamlNumber(t.constants.input_scale) << "  # rotor input normaliser x = input / input_scale\n";
+  y << "  battery_reference_V: " << yamlNumber(t.constants.battery_ref_V) << "\n";
+  y << "  mass_kg: " << yamlNumber(s.mass_kg) << "  # from the prior vehicle\n";
   if (s.log.data.rotor_input_kind == RotorInputKind::kRotorSpeed) {
-    y << "  thrust_coefficient_per_mass: " << num(t.thrustCoefficientPerMass()) << "  # k_f/m [N/(kg (rad/s)^2)]\n";
+    y << "  thrust_coefficient_per_mass: " << yamlNumber(t.thrustCoefficientPerMass()) << "  # k_f/m [N/(kg (rad/s)^2)]\n";
   }
   y << "  parameters:\n";
   writeParameters(y, t.uncertainty, "    ");
   if (t.motor_tau_searched) {
-    y << "  motor_time_constant_search_s: " << num(t.theta[kMotorTau])
+    y << "  motor_time_constant_search_s: " << yamlNumber(t.theta[kMotorTau])
       << "  # 1-D search of the equation error (no std_dev without output error)\n";
   }
-  y << "  residual_variance_factor: " << num(t.uncertainty.residual_variance_factor) << "\n";
+  y << "  residual_variance_factor: " << yamlNumber(t.uncertainty.residual_variance_factor) << "\n";
   y << "  correlated_residuals_bandwidth_blocks: " << t.uncertainty.hac_bandwidth_blocks
     << "  # Newey-West lag window of std_dev_correlated\n";
   y << "  windows: " << t.windows << "\n  output_error: " << (t.output_error_used ? "true" : "false") << "\n";
@@ -543,10 +527,10 @@ std::string identificationYaml(const IdentificationSummary& s) {
     const auto& r = s.rotational;
     y << "rotational:\n  parameters:\n";
     writeParameters(y, r.uncertainty, "    ");
-    y << "  gyro_bias_radps: [" << num(r.gyro_bias_radps.x()) << ", " << num(r.gyro_bias_radps.y()) << ", "
-      << num(r.gyro_bias_radps.z()) << "]\n";
-    y << "  gyro_bias_std_radps: [" << num(r.gyro_bias_std_radps.x()) << ", " << num(r.gyro_bias_std_radps.y())
-      << ", " << num(r.gyro_bias_std_radps.z()) << "]\n";
+    y << "  gyro_bias_radps: [" << yamlNumber(r.gyro_bias_radps.x()) << ", " << yamlNumber(r.gyro_bias_radps.y()) << ", "
+      << yamlNumber(r.gyro_bias_radps.z()) << "]\n";
+    y << "  gyro_bias_std_radps: [" << yamlNumber(r.gyro_bias_std_radps.x()) << ", " << yamlNumber(r.gyro_bias_std_radps.y())
+      << ", " << yamlNumber(r.gyro_bias_std_radps.z()) << "]\n";
     y << "  ceres: " << quoted(r.ceres_report) << "\n";
   }
   if (s.has_motor_lag) {
@@ -563,34 +547,34 @@ std::string identificationYaml(const IdentificationSummary& s) {
     if (!s.translational.axes[static_cast<std::size_t>(a)]) continue;
     const auto& m = s.validation.specific_force[static_cast<std::size_t>(a)];
     const auto& b = s.validation.specific_force_baseline[static_cast<std::size_t>(a)];
-    y << "    " << ax[a] << ": {rmse: " << num(m.rmse) << ", r2: " << num(m.r2)
-      << ", baseline_rmse: " << num(b.rmse) << ", baseline_r2: " << num(b.r2) << ", samples: " << m.samples << "}\n";
+    y << "    " << ax[a] << ": {rmse: " << yamlNumber(m.rmse) << ", r2: " << yamlNumber(m.r2)
+      << ", baseline_rmse: " << yamlNumber(b.rmse) << ", baseline_r2: " << yamlNumber(b.r2) << ", samples: " << m.samples << "}\n";
   }
   if (s.validation.has_angular_acceleration) {
     y << "  angular_acceleration:\n";
     for (int a = 0; a < 3; ++a) {
       const auto& m = s.validation.angular_acceleration[static_cast<std::size_t>(a)];
-      y << "    " << ax[a] << ": {rmse: " << num(m.rmse) << ", r2: " << num(m.r2) << ", samples: " << m.samples << "}\n";
+      y << "    " << ax[a] << ": {rmse: " << yamlNumber(m.rmse) << ", r2: " << yamlNumber(m.r2) << ", samples: " << m.samples << "}\n";
     }
   }
-  y << "  open_loop_velocity:\n    horizon_s: " << num(s.validation.open_loop_horizon_s)
+  y << "  open_loop_velocity:\n    horizon_s: " << yamlNumber(s.validation.open_loop_horizon_s)
     << "\n    steps: " << s.validation.open_loop_steps << "\n    runs: " << s.validation.open_loop_runs
-    << "\n    rmse_mps: " << num(s.validation.open_loop_velocity_rmse_mps)
-    << "\n    baseline_rmse_mps: " << num(s.validation.open_loop_velocity_rmse_baseline_mps) << "\n";
+    << "\n    rmse_mps: " << yamlNumber(s.validation.open_loop_velocity_rmse_mps)
+    << "\n    baseline_rmse_mps: " << yamlNumber(s.validation.open_loop_velocity_rmse_baseline_mps) << "\n";
   y << "disturbance:  # residual the model leaves, per channel (EMC embedded-model form)\n";
   for (const auto& d : s.disturbance) {
     y << "  " << d.channel << ": {model: " << disturbanceKindName(d.kind) << ", unit: " << quoted(d.unit)
-      << ", sigma: " << num(d.sigma) << ", correlation_time_s: " << num(d.correlation_time_s)
-      << ", intensity: " << num(d.intensity) << ", white_noise_sigma: " << num(d.white_noise_sigma)
-      << ", step_s: " << num(d.step_s) << ", discrete_pole: " << num(d.discrete_pole)
-      << ", discrete_noise_variance: " << num(d.discrete_noise_variance)
-      << ", increment_correlation: " << num(d.increment_correlation)
+      << ", sigma: " << yamlNumber(d.sigma) << ", correlation_time_s: " << yamlNumber(d.correlation_time_s)
+      << ", intensity: " << yamlNumber(d.intensity) << ", white_noise_sigma: " << yamlNumber(d.white_noise_sigma)
+      << ", step_s: " << yamlNumber(d.step_s) << ", discrete_pole: " << yamlNumber(d.discrete_pole)
+      << ", discrete_noise_variance: " << yamlNumber(d.discrete_noise_variance)
+      << ", increment_correlation: " << yamlNumber(d.increment_correlation)
       << ", emc_disturbance_order: " << d.emc_disturbance_order << "}\n";
   }
   y << "warnings:\n";
   if (s.warnings.empty()) y << "  []\n";
   for (const auto& w : s.warnings) y << "  - " << quoted(w) << "\n";
-  y << "wall_time_s: " << num(s.wall_time_s) << "\n";
+  y << "wall_time_s: " << yamlNumber(s.wall_time_s) << "\n";
   return y.str();
 }
 
@@ -600,7 +584,7 @@ std::string identifiedVehicleYaml(const IdentificationSummary& s) {
   h << "Identified and used (1 sigma, robust to correlated residuals; naive sigma in brackets):\n";
   for (const auto& v : s.verdicts) {
     if (!v.accepted) continue;
-    h << "  " << v.key << " = " << num(v.value)
+    h << "  " << v.key << " = " << yamlNumber(v.value)
       << (std::isfinite(v.std_dev) ? " +- " + figure(v.std_dev) + " (" + figure(v.std_dev_naive) + ")"
                                    : std::string(" (no standard deviation: 1-D search)"))
       << "\n";
@@ -610,7 +594,7 @@ std::string identifiedVehicleYaml(const IdentificationSummary& s) {
   if (rejected) {
     h << "Identified but not used:\n";
     for (const auto& v : s.verdicts) {
-      if (!v.accepted) h << "  " << v.key << " = " << num(v.value) << ": " << v.reason << "\n";
+      if (!v.accepted) h << "  " << v.key << " = " << yamlNumber(v.value) << ": " << v.reason << "\n";
     }
   }
   static constexpr std::string_view kFromPrior = "From the prior vehicle (not identified from this log):";

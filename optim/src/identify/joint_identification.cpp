@@ -8,33 +8,21 @@
 
 #include "flemc/config/vehicle.hpp"
 #include "flemc/schema/rules.hpp"
+#include "report_text.hpp"
 
 namespace flemc {
 namespace {
 
-std::string num(double v) { return std::isfinite(v) ? formatConfigNumber(v) : std::string(".nan"); }
-
-std::string figure(double v) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.3g", v);
-  return text;
-}
-
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c == '\n' ? ' ' : c;
-  }
-  return out + "\"";
-}
+using identify_text::yamlNumber;
+using identify_text::figure;
+using identify_text::quoted;
 
 void writeEstimates(std::ostringstream& y, const UncertaintySummary& u, const std::string& indent) {
   for (const auto& p : u.parameters) {
     if (p.fixed) continue;
-    y << indent << p.name << ": {value: " << num(p.value)
-      << ", std_dev: " << (p.identifiable ? num(p.std_dev) : std::string("null"));
-    if (std::isfinite(p.std_dev_hac)) y << ", std_dev_correlated: " << num(p.std_dev_hac);
+    y << indent << p.name << ": {value: " << yamlNumber(p.value)
+      << ", std_dev: " << (p.identifiable ? yamlNumber(p.std_dev) : std::string("null"));
+    if (std::isfinite(p.std_dev_hac)) y << ", std_dev_correlated: " << yamlNumber(p.std_dev_hac);
     if (!p.identifiable) y << ", identifiable: false";
     y << "}\n";
   }
@@ -127,8 +115,8 @@ std::string jointIdentificationYaml(const JointIdentification& j) {
   for (const auto& r : j.refusals) y << "    - " << quoted(r) << "\n";
   y << "  vehicle:\n";
   for (const auto& v : j.verdicts) {
-    auto sigma = [](double x) { return std::isfinite(x) ? num(x) : std::string("null"); };
-    y << "    " << v.key << ": {value: " << num(v.value) << ", std_dev: " << sigma(v.std_dev)
+    auto sigma = [](double x) { return std::isfinite(x) ? yamlNumber(x) : std::string("null"); };
+    y << "    " << v.key << ": {value: " << yamlNumber(v.value) << ", std_dev: " << sigma(v.std_dev)
       << ", std_dev_naive: " << sigma(v.std_dev_naive) << ", accepted: " << (v.accepted ? "true" : "false");
     if (!v.accepted) y << ", reason: " << quoted(v.reason);
     y << "}\n";
@@ -137,14 +125,14 @@ std::string jointIdentificationYaml(const JointIdentification& j) {
   for (std::size_t i = 0; i < j.from_prior.size(); ++i) y << (i ? ", " : "") << j.from_prior[i];
   y << "]\n";
   const TranslationalFitResult& s = j.fit.shared;
-  y << "shared:\n  input_scale: " << num(s.constants.input_scale) << "\n  battery_reference_V: "
-    << num(s.constants.battery_ref_V) << "\n  parameters:\n";
+  y << "shared:\n  input_scale: " << yamlNumber(s.constants.input_scale) << "\n  battery_reference_V: "
+    << yamlNumber(s.constants.battery_ref_V) << "\n  parameters:\n";
   writeEstimates(y, s.uncertainty, "    ");
   if (s.motor_tau_searched) {
-    y << "  motor_time_constant_s: " << num(s.theta[kMotorTau])
+    y << "  motor_time_constant_s: " << yamlNumber(s.theta[kMotorTau])
       << "  # mean of the flights' 1-D searches (held in the joint fit)\n";
   }
-  y << "  residual_variance_factor: " << num(s.uncertainty.residual_variance_factor) << "\n";
+  y << "  residual_variance_factor: " << yamlNumber(s.uncertainty.residual_variance_factor) << "\n";
   y << "  converged: " << (s.converged ? "true" : "false") << "\n  ceres: " << quoted(s.ceres_report) << "\n";
   y << "flights:\n";
   const char* ax = "xyz";
@@ -155,8 +143,8 @@ std::string jointIdentificationYaml(const JointIdentification& j) {
     for (int a = 0; a < 3; ++a) {
       const auto ia = static_cast<std::size_t>(a);
       if (!j.fit.flights[l].axes[ia]) continue;
-      y << "      " << ax[a] << ": {rmse: " << num(j.validation[l].model[ia].rmse)
-        << ", r2: " << num(j.validation[l].model[ia].r2) << ", baseline_rmse: " << num(j.validation[l].baseline[ia].rmse)
+      y << "      " << ax[a] << ": {rmse: " << yamlNumber(j.validation[l].model[ia].rmse)
+        << ", r2: " << yamlNumber(j.validation[l].model[ia].r2) << ", baseline_rmse: " << yamlNumber(j.validation[l].baseline[ia].rmse)
         << ", samples: " << j.validation[l].model[ia].samples << "}\n";
     }
   }
@@ -175,7 +163,7 @@ std::string jointVehicleYaml(const JointIdentification& j) {
   h << "Identified and used (1 sigma of the joint fit, robust; naive in brackets):\n";
   for (const auto& v : j.verdicts) {
     if (!v.accepted) continue;
-    h << "  " << v.key << " = " << num(v.value)
+    h << "  " << v.key << " = " << yamlNumber(v.value)
       << (std::isfinite(v.std_dev) ? " +- " + figure(v.std_dev) + " (" + figure(v.std_dev_naive) + ")"
                                    : std::string(" (no standard deviation: 1-D search)"))
       << "\n";
