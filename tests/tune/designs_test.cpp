@@ -175,6 +175,43 @@ TEST(TuneDesigns, IndiOffersItsGainsAndTheFilter) {
   EXPECT_FALSE(design.linearSpectralRadius(values, hoverScenario()).has_value());
 }
 
+/// SE(3) and INDI offer the latencies they compensate, on request, under the same names,
+/// bounds and scale as FL-EMC, starting from the configured value.
+template <class Tunable, class Options>
+void expectStatedLatenciesOnRequest() {
+  const Config config = hummingbirdConfig();
+  Options options;
+  options.measurement_latency.attitude_s = 0.004;
+  const Tunable design(options, config.vehicle);
+  const FlEmcTunable fl_emc(FlEmcOptions{}, config.vehicle);
+  for (const char* name : {"measurement_latency.position", "measurement_latency.attitude"}) {
+    const TunableParameter& p = design.parameters()[indexOf(design, name)];
+    const TunableParameter& reference = fl_emc.parameters()[indexOf(fl_emc, name)];
+    EXPECT_FALSE(p.tuned_by_default) << name;
+    EXPECT_EQ(p.scale, ParameterScale::kLinear) << name;
+    EXPECT_EQ(p.lower, reference.lower) << name;
+    EXPECT_EQ(p.upper, reference.upper) << name;
+    EXPECT_EQ(p.lowest_allowed, 0.0) << name;
+  }
+  EXPECT_EQ(design.parameters()[indexOf(design, "measurement_latency.attitude")].value, 0.004);
+  auto values = valuesOf(design);
+  values[indexOf(design, "measurement_latency.position")] = 0.006;
+  const Options o = design.optionsWith(values);
+  EXPECT_EQ(o.measurement_latency.position_s, 0.006);
+  EXPECT_EQ(o.measurement_latency.attitude_s, 0.004);
+  EXPECT_EQ(o.kR_per_s2, options.kR_per_s2);
+  EXPECT_THROW(design.optionsWith(std::span<const double>(values).first(values.size() - 1)),
+               std::invalid_argument);
+}
+
+TEST(TuneDesigns, Se3OffersTheStatedLatenciesOnRequest) {
+  expectStatedLatenciesOnRequest<Se3Tunable, Se3Options>();
+}
+
+TEST(TuneDesigns, IndiOffersTheStatedLatenciesOnRequest) {
+  expectStatedLatenciesOnRequest<IndiTunable, IndiOptions>();
+}
+
 /// The sections of gains.yaml, read back with the config reader.
 struct GainsFile {
   FlEmcOptions fl_emc;

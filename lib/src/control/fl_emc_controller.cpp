@@ -8,6 +8,7 @@
 
 #include <Eigen/Geometry>
 
+#include "flemc/control/stated_latency.hpp"
 #include "flemc/model/normal_form.hpp"
 #include "flemc/model/normal_form_math.hpp"
 #include "flemc/model/rotations.hpp"
@@ -40,11 +41,8 @@ ExtendedInput decouple(const NormalFormTerms& nf, double zeta, const Vec4& w, bo
 /// rate). The heading with the sines and cosines of the three angles.
 HeadingTrigResult attitudeNow(const Mat3& R_WB_sample, const HeadingTrigResult& sample,
                               const Vec3& w_B, double age_s) {
-  const Vec3 rotation_B = w_B * age_s;
-  const double angle = rotation_B.norm();
-  if (!(angle > 0.0)) return sample;
-  const Mat3 R_now = R_WB_sample * Eigen::AngleAxisd(angle, rotation_B / angle).toRotationMatrix();
-  return headingTrigFromRotation(R_now);
+  if (!((w_B * age_s).norm() > 0.0)) return sample;
+  return headingTrigFromRotation(attitudeAfter(R_WB_sample, w_B, age_s));
 }
 
 /// Quaternions shorter than this are not attitudes (a sensor glitch), not normalised.

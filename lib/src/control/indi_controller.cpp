@@ -57,6 +57,7 @@ void IndiOptions::validate(double control_rate_hz, const std::string& path) cons
   };
   belowNyquist("filter_cutoff", filter_cutoff_hz);
   belowNyquist("disturbance_feed_forward", disturbance_feed_forward_hz);
+  measurement_latency.validate(control_rate_hz, path + ".measurement_latency");
 }
 
 IndiController::IndiController(const IndiOptions& options, const Vehicle& vehicle,
@@ -73,7 +74,8 @@ IndiController::IndiController(const IndiOptions& options, const Vehicle& vehicl
                                                      kButterworthDamping, 1.0 / control_rate_hz)
                        : LowPassCoefficients{}),
       rotors_(vehicle, 1.0 / control_rate_hz, options.rotor_model),
-      estimator_(options.estimator_bandwidth_hz, 1.0 / control_rate_hz) {}
+      estimator_(options.estimator_bandwidth_hz, 1.0 / control_rate_hz,
+                 latencySteps(options.measurement_latency.position_s, 1.0 / control_rate_hz)) {}
 
 void IndiController::reset(const FlatReference& reference) {
   const FlatOutputs y = reference.sample(0.0);
@@ -121,6 +123,10 @@ RotorSpeeds IndiController::update(const Measurements& m, const FlatReference& r
     seeded_ = true;
   }
 
+  // The attitude now, from the sample its stated latency old.
+  const Mat3 R_WB =
+      attitudeAfter(held_.R_WB, held_.gyro_B, options_.measurement_latency.attitude_s);
+
   // The rotors now, and what they produce; the filters see measurements and actuators alike.
   if (stepped_) rotors_.advance(last_command_);
   if (options_.measured_rotor_speeds && m.has_rotor_speed && m.rotor_speed_rad_s.allFinite()) {
@@ -129,9 +135,9 @@ RotorSpeeds IndiController::update(const Measurements& m, const FlatReference& r
   const Vec4 wrench = allocation_ * rotors_.speeds().cwiseAbs2();
   const Vec3 torque_B = wrench.tail<3>();
   const Vec3 specific_force_W =
-      held_.have_accel ? Vec3(held_.R_WB * held_.accel_B) : Vec3(commanded_acc_W_ - gravityW());
+      held_.have_accel ? Vec3(R_WB * held_.accel_B) : Vec3(commanded_acc_W_ - gravityW());
   specific_force_W_.update(filter_, specific_force_W);
-  thrust_vector_W_.update(filter_, wrench[0] / vehicle_.mass_kg * held_.R_WB.col(2));
+  thrust_vector_W_.update(filter_, wrench[0] / vehicle_.mass_kg * R_WB.col(2));
   gyro_B_filter_.update(filter_, held_.gyro_B);
   torque_B_.update(filter_, 0.5 * (torque_B + last_torque_B_));
   last_torque_B_ = torque_B;
@@ -175,7 +181,7 @@ RotorSpeeds IndiController::update(const Measurements& m, const FlatReference& r
   a_c_W_ =
       y.a_W + options_.kx_per_s2 * (y.r_W - p_hat_W) + options_.kv_per_s * (y.v_W - v_hat_W);
   t_c_W_ = a_c_W_ - gravityW() - disturbance_W_;
-  const double thrust_N = std::clamp(vehicle_.mass_kg * t_c_W_.dot(held_.R_WB.col(2)) /
+  const double thrust_N = std::clamp(vehicle_.mass_kg * t_c_W_.dot(R_WB.col(2)) /
                                          thrust_effectiveness_,
                                      options_.min_thrust_to_weight * vehicle_.mass_kg * kGravity,
                                      options_.max_thrust_fraction * mixer_.thrustMax_N());
@@ -186,7 +192,7 @@ RotorSpeeds IndiController::update(const Measurements& m, const FlatReference& r
                                            ff_valid ? ff.trig.c_psi : std::cos(y.psi));
 
   // Inner loop: commanded angular acceleration, then the incremental torque.
-  const Mat3 R_e = held_.R_WB.transpose() * R_d;
+  const Mat3 R_e = R_WB.transpose() * R_d;
   Quat q_e(R_e);
   if (q_e.w() < 0.0) q_e.coeffs() = -q_e.coeffs();
   e_R_ = 2.0 * q_e.vec();
@@ -204,7 +210,7 @@ RotorSpeeds IndiController::update(const Measurements& m, const FlatReference& r
     telemetry_.outside_domain = true;
     return last_command_;
   }
-  commanded_acc_W_ = mix.thrust_N / vehicle_.mass_kg * held_.R_WB.col(2) + gravityW();
+  commanded_acc_W_ = mix.thrust_N / vehicle_.mass_kg * R_WB.col(2) + gravityW();
   estimator_.predict(held_.have_accel ? Vec3(specific_force_W + gravityW()) : commanded_acc_W_,
                      m.p_W, fresh_position);
 

@@ -22,7 +22,7 @@ Se3Options validated(const Se3Options& options, double control_rate_hz) {
     throw std::invalid_argument("SE(3) controller: controller rate must be positive, got " +
                                 std::to_string(control_rate_hz) + " Hz");
   }
-  options.validate();
+  options.validate(control_rate_hz);
   return options;
 }
 
@@ -32,6 +32,11 @@ Vec3 vee(const Mat3& S) { return Vec3(S(2, 1), S(0, 2), S(1, 0)); }
 
 void Se3Options::validate(const std::string& path) const { validateConfigStruct(*this, path); }
 
+void Se3Options::validate(double control_rate_hz, const std::string& path) const {
+  validate(path);
+  measurement_latency.validate(control_rate_hz, path + ".measurement_latency");
+}
+
 Se3Controller::Se3Controller(const Se3Options& options, const Vehicle& vehicle,
                              double control_rate_hz)
     : options_(validated(options, control_rate_hz)),
@@ -39,7 +44,8 @@ Se3Controller::Se3Controller(const Se3Options& options, const Vehicle& vehicle,
       step_s_(1.0 / control_rate_hz),
       flat_map_(vehicle.mass_kg, vehicle.inertia_kgm2),
       mixer_(vehicle, MixerPriority::kThrustFirst),
-      estimator_(options.estimator_bandwidth_hz, 1.0 / control_rate_hz) {}
+      estimator_(options.estimator_bandwidth_hz, 1.0 / control_rate_hz,
+                 latencySteps(options.measurement_latency.position_s, 1.0 / control_rate_hz)) {}
 
 void Se3Controller::reset(const FlatReference& reference) {
   const FlatOutputs y = reference.sample(0.0);
@@ -72,6 +78,9 @@ RotorSpeeds Se3Controller::update(const Measurements& m, const FlatReference& re
   }
   p_hat_W_ = estimator_.position();
   v_hat_W_ = estimator_.velocity();
+  // The attitude now, from the sample its stated latency old.
+  const Mat3 R_WB =
+      attitudeAfter(held_.R_WB, held_.gyro_B, options_.measurement_latency.attitude_s);
 
   // Flatness feed-forward at the reference (heading, body rate, angular acceleration).
   const FlatMapResult ff = flat_map_.evaluate(y);
@@ -94,7 +103,7 @@ RotorSpeeds Se3Controller::update(const Measurements& m, const FlatReference& re
   }
   const Vec3 A_W =
       -options_.kx_per_s2 * e_x - options_.kv_per_s * e_v - integral_acc + y.a_W - gravityW();
-  const double thrust_N = std::clamp(vehicle_.mass_kg * A_W.dot(held_.R_WB.col(2)),
+  const double thrust_N = std::clamp(vehicle_.mass_kg * A_W.dot(R_WB.col(2)),
                                      options_.min_thrust_to_weight * vehicle_.mass_kg * kGravity,
                                      options_.max_thrust_fraction * mixer_.thrustMax_N());
   const double A_norm = A_W.norm();
@@ -122,7 +131,7 @@ RotorSpeeds Se3Controller::update(const Measurements& m, const FlatReference& re
   }
 
   // Rotational law.
-  const Mat3 R_t_R_d = held_.R_WB.transpose() * R_d;
+  const Mat3 R_t_R_d = R_WB.transpose() * R_d;
   e_R_ = 0.5 * vee(R_t_R_d.transpose() - R_t_R_d);
   const Vec3 w_d_in_B = R_t_R_d * w_d_B;
   const Vec3 e_w = held_.gyro_B - w_d_in_B;
@@ -136,11 +145,11 @@ RotorSpeeds Se3Controller::update(const Measurements& m, const FlatReference& re
     telemetry_.outside_domain = true;
     return last_command_;
   }
-  commanded_acc_W_ = mix.thrust_N / vehicle_.mass_kg * held_.R_WB.col(2) + gravityW();
+  commanded_acc_W_ = mix.thrust_N / vehicle_.mass_kg * R_WB.col(2) + gravityW();
 
   const bool accelerometer =
       options_.estimator_input == AccelerationSource::kAccelerometer && held_.have_accel;
-  const Vec3 a_in_W = accelerometer ? Vec3(held_.R_WB * held_.accel_B + gravityW()) : commanded_acc_W_;
+  const Vec3 a_in_W = accelerometer ? Vec3(R_WB * held_.accel_B + gravityW()) : commanded_acc_W_;
   estimator_.predict(a_in_W, m.p_W, fresh_position);
 
   last_command_ = mix.rotor_speeds_rad_s;

@@ -9,12 +9,13 @@ constexpr int kChainOrder = 2;  ///< p, v
 /// The predictor's control law is not used; its poles are placed anyway (any stable set).
 constexpr double kUnusedControlEigenvalue = 0.5;
 
-EmcChannelDesign design(double bandwidth_hz, double step_s) {
+EmcChannelDesign design(double bandwidth_hz, double step_s, int position_delay_steps) {
   EmbeddedModelSpec spec;
   spec.chain_order = kChainOrder;
   spec.disturbance_order = DisturbanceOrder::kRandomWalk;
   spec.measured = MeasuredDerivatives::of(std::array{0});
   spec.step_s = step_s;
+  spec.delay_steps[0] = position_delay_steps;
   const std::array<double, kChainOrder> control{kUnusedControlEigenvalue,
                                                 kUnusedControlEigenvalue};
   const double lambda = eigenvalueFromBandwidth(bandwidth_hz, step_s);
@@ -24,8 +25,9 @@ EmcChannelDesign design(double bandwidth_hz, double step_s) {
 
 }  // namespace
 
-VelocityEstimator::VelocityEstimator(double bandwidth_hz, double step_s)
-    : design_(design(bandwidth_hz, step_s)) {}
+VelocityEstimator::VelocityEstimator(double bandwidth_hz, double step_s,
+                                     int position_delay_steps)
+    : design_(design(bandwidth_hz, step_s, position_delay_steps)) {}
 
 void VelocityEstimator::reset(const Vec3& p_W, const Vec3& v_W) {
   for (int axis = 0; axis < 3; ++axis) {

@@ -6,6 +6,7 @@
 #include "flemc/control/fl_emc_controller.hpp"
 #include "flemc/control/fl_emc_design.hpp"
 #include "flemc/sim/loop_conditions.hpp"
+#include "flemc/tune/stated_latency_parameters.hpp"
 
 namespace flemc {
 
@@ -45,20 +46,6 @@ constexpr std::array<LoopRef, 2> kLoops{
 constexpr std::size_t kValuesPerLoop = 2;
 constexpr std::size_t kLoopValues = kGroups.size() * kLoops.size() * kValuesPerLoop;
 
-// Stated sensor latencies the design compensates (measurement_latency) [s], searched on request:
-// with an unstated latency drawn from a distribution, the best latency to state is near its
-// middle, not 0. Up to 20 ms, the largest latency of the analyze: default uncertainty set.
-constexpr double kStatedLatencyMaxS = 0.02;
-
-struct LatencyRef {
-  const char* name;
-  double MeasurementLatency::*latency;
-  const char* what;
-};
-constexpr std::array<LatencyRef, 2> kLatencies{
-    {{"measurement_latency.position", &MeasurementLatency::position_s, "position"},
-     {"measurement_latency.attitude", &MeasurementLatency::attitude_s, "attitude"}}};
-
 PoleSet& loopOf(FlEmcOptions& o, std::size_t group, std::size_t loop) {
   return (o.*(kGroups[group].group)).*(kLoops[loop].loop);
 }
@@ -87,14 +74,8 @@ FlEmcTunable::FlEmcTunable(const FlEmcOptions& options, const Vehicle& vehicle)
                              poles.spread, kSpreadMin, kSpreadMax, ParameterScale::kLog, false});
     }
   }
-  for (const LatencyRef& l : kLatencies) {
-    parameters_.push_back({l.name,
-                           std::string("stated ") + l.what +
-                               " sensor latency the predictors compensate (rounded to control "
-                               "steps) [s]",
-                           options_.measurement_latency.*(l.latency), 0.0, kStatedLatencyMaxS,
-                           ParameterScale::kLinear, false, 0.0});
-  }
+  appendStatedLatencyParameters(parameters_, options_.measurement_latency.position_s,
+                                options_.measurement_latency.attitude_s, "the predictors compensate");
 }
 
 void FlEmcTunable::checkTunable(const std::vector<std::string>& tuned) const {
@@ -128,9 +109,9 @@ FlEmcOptions FlEmcTunable::optionsWith(std::span<const double> values) const {
       poles.spread = values[i + 1];
     }
   }
-  for (std::size_t k = 0; k < kLatencies.size(); ++k) {
-    o.measurement_latency.*(kLatencies[k].latency) = values[kLoopValues + k];
-  }
+  const auto [position_s, attitude_s] = statedLatenciesFrom(values);
+  o.measurement_latency.position_s = position_s;
+  o.measurement_latency.attitude_s = attitude_s;
   return o;
 }
 

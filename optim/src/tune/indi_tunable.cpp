@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "flemc/tune/stated_latency_parameters.hpp"
+
 namespace flemc {
 
 namespace {
@@ -41,15 +43,21 @@ IndiTunable::IndiTunable(const IndiOptions& options, const Vehicle& vehicle)
     parameters_.push_back({g.name, g.description, options_.*(g.member), g.lower, g.upper,
                            ParameterScale::kLog, g.tuned_by_default});
   }
+  appendStatedLatencyParameters(parameters_, options_.measurement_latency.position_s,
+                                options_.measurement_latency.attitude_s,
+                                "the controller compensates");
 }
 
 IndiOptions IndiTunable::optionsWith(std::span<const double> values) const {
-  if (values.size() != kGains.size()) {
-    throw std::invalid_argument("indi: expected " + std::to_string(kGains.size()) +
+  if (values.size() != parameters_.size()) {
+    throw std::invalid_argument("indi: expected " + std::to_string(parameters_.size()) +
                                 " values, got " + std::to_string(values.size()));
   }
   IndiOptions o = options_;
   for (std::size_t i = 0; i < kGains.size(); ++i) o.*(kGains[i].member) = values[i];
+  const auto [position_s, attitude_s] = statedLatenciesFrom(values);
+  o.measurement_latency.position_s = position_s;
+  o.measurement_latency.attitude_s = attitude_s;
   return o;
 }
 

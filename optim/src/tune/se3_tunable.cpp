@@ -2,6 +2,9 @@
 
 #include <array>
 #include <stdexcept>
+#include <string>
+
+#include "flemc/tune/stated_latency_parameters.hpp"
 
 namespace flemc {
 
@@ -39,15 +42,21 @@ Se3Tunable::Se3Tunable(const Se3Options& options, const Vehicle& vehicle)
     parameters_.push_back({g.name, g.description, options_.*(g.member), g.lower, g.upper,
                            ParameterScale::kLog, g.tuned_by_default});
   }
+  appendStatedLatencyParameters(parameters_, options_.measurement_latency.position_s,
+                                options_.measurement_latency.attitude_s,
+                                "the controller compensates");
 }
 
 Se3Options Se3Tunable::optionsWith(std::span<const double> values) const {
-  if (values.size() != kGains.size()) {
-    throw std::invalid_argument("se3: expected " + std::to_string(kGains.size()) + " values, got " +
+  if (values.size() != parameters_.size()) {
+    throw std::invalid_argument("se3: expected " + std::to_string(parameters_.size()) + " values, got " +
                                 std::to_string(values.size()));
   }
   Se3Options o = options_;
   for (std::size_t i = 0; i < kGains.size(); ++i) o.*(kGains[i].member) = values[i];
+  const auto [position_s, attitude_s] = statedLatenciesFrom(values);
+  o.measurement_latency.position_s = position_s;
+  o.measurement_latency.attitude_s = attitude_s;
   return o;
 }
 

@@ -47,6 +47,7 @@
 #include "flemc/control/low_pass_filter.hpp"
 #include "flemc/control/mixer.hpp"
 #include "flemc/control/rotor_speed_model.hpp"
+#include "flemc/control/stated_latency.hpp"
 #include "flemc/control/velocity_estimator.hpp"
 #include "flemc/model/flat_map.hpp"
 #include "flemc/model/vehicle.hpp"
@@ -86,6 +87,8 @@ struct IndiOptions {
   bool measured_rotor_speeds = false;
   double min_thrust_to_weight = 0.2;
   double max_thrust_fraction = 0.9;
+  /// The position and attitude latency the controller compensates (stated_latency.hpp).
+  StatedLatency measurement_latency;
 
   template <class V>
   void visit(V& v) {
@@ -117,10 +120,14 @@ struct IndiOptions {
             "lowest collective thrust, as a fraction of the weight", InRange{0.0, 1.0});
     v.field("max_thrust_fraction", max_thrust_fraction,
             "highest collective thrust, as a fraction of the rotors' maximum", InRange{0.1, 1.0});
+    v.field("measurement_latency", measurement_latency,
+            "sensor latency the controller compensates (the estimator runs in the past and "
+            "predicts forward; the attitude turns on by the body rate)");
   }
   /// Field rules; throws ConfigError naming the key under `path`.
   void validate(const std::string& path = "controller.indi") const;
-  /// Field rules and the filter below the Nyquist frequency of `control_rate_hz`.
+  /// Field rules, the filter below the Nyquist frequency of `control_rate_hz` and the
+  /// latencies within what the estimator compensates.
   void validate(double control_rate_hz, const std::string& path = "controller.indi") const;
 
   bool operator==(const IndiOptions&) const = default;

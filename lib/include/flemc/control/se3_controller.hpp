@@ -25,6 +25,7 @@
 
 #include "flemc/control/controller.hpp"
 #include "flemc/control/held_measurements.hpp"
+#include "flemc/control/stated_latency.hpp"
 #include "flemc/control/mixer.hpp"
 #include "flemc/control/velocity_estimator.hpp"
 #include "flemc/model/flat_map.hpp"
@@ -83,6 +84,8 @@ struct Se3Options {
   /// mixer keeps thrust before roll/pitch, so the headroom below f_max is roll/pitch authority.
   double min_thrust_to_weight = 0.2;
   double max_thrust_fraction = 0.9;
+  /// The position and attitude latency the controller compensates (stated_latency.hpp).
+  StatedLatency measurement_latency;
 
   template <class V>
   void visit(V& v) {
@@ -103,9 +106,14 @@ struct Se3Options {
             "lowest collective thrust, as a fraction of the weight", InRange{0.0, 1.0});
     v.field("max_thrust_fraction", max_thrust_fraction,
             "highest collective thrust, as a fraction of the rotors' maximum", InRange{0.1, 1.0});
+    v.field("measurement_latency", measurement_latency,
+            "sensor latency the controller compensates (the estimator runs in the past and "
+            "predicts forward; the attitude turns on by the body rate)");
   }
-  /// All rules; throws ConfigError naming the key under `path`.
+  /// Field rules; throws ConfigError naming the key under `path`.
   void validate(const std::string& path = "controller.se3") const;
+  /// Field rules and the latencies within what the estimator compensates at `control_rate_hz`.
+  void validate(double control_rate_hz, const std::string& path = "controller.se3") const;
 
   bool operator==(const Se3Options&) const = default;
 };

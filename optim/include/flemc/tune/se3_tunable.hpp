@@ -2,6 +2,8 @@
 // The SE(3) baseline as a tunable design, its gains named by their key under controller.se3:
 //   kx [1/s^2], kv [1/s], kR [1/s^2], kOmega [1/s], ki [1/s^3]   (searched by default)
 //   estimator_bandwidth [Hz]                                     (on request)
+//   measurement_latency.position, measurement_latency.attitude [s] (on request; the latencies
+//     the controller states and compensates, see stated_latency.hpp)
 // No linear pre-check: unstable gains show up as diverged runs (graded penalty).
 
 #include <memory>
