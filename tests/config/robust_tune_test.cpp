@@ -105,6 +105,16 @@ TEST(RobustTune, BadInputNamesTheKey) {
       load("  relative_to_initial: true\n  cost: {position: 0, yaw: 0, effort: 0}\n"),
       "tune.relative_to_initial", 3, "t.yaml", "no ratio exists");
   EXPECT_NO_THROW(load("  relative_to_initial: true\n  cost: {position: 0, yaw: 1}\n")());
+  // An allowed regression bounds the largest ratio: only with max of relative costs.
+  testing::expectConfigError(load("  allowed_regression: 0.05\n  aggregate: max\n"),
+                             "tune.allowed_regression", 3, "t.yaml", "relative_to_initial: true");
+  testing::expectConfigError(
+      load("  allowed_regression: 0.05\n  aggregate: cvar\n  relative_to_initial: true\n"),
+      "tune.allowed_regression", 3, "t.yaml", "aggregate: max");
+  testing::expectConfigError(load("  allowed_regression: -0.1\n"), "tune.allowed_regression", 3,
+                             "t.yaml", "");
+  EXPECT_NO_THROW(
+      load("  allowed_regression: 0.05\n  aggregate: max\n  relative_to_initial: true\n")());
 }
 
 }  // namespace

@@ -91,6 +91,22 @@ TEST(TuneCostEvaluator, AggregatesAndRejects) {
   EXPECT_THROW(aggregateCosts({2.0}, relative_max, initial), std::invalid_argument);
   const std::vector<double> zero_initial{1.0, 0.0};
   EXPECT_THROW(aggregateCosts({2.0, 1.0}, relative_max, zero_initial), std::invalid_argument);
+  // Max with an allowed regression: the mean ratio while the largest is within 1 + 0.1, plus
+  // kRegressionPenaltyPerUnit per unit beyond it. Ratios 0.5 and 1.05: within, mean 0.775.
+  // Ratios 0.5 and 1.3: 0.9 + 10 x 0.2. The initial design still scores exactly 1.
+  const CostAggregation bounded{CostAggregate::kMax, 0.2, 0.9, true, 0.1};
+  EXPECT_DOUBLE_EQ(aggregateCosts({0.5, 4.2}, bounded, initial), 0.775);
+  EXPECT_DOUBLE_EQ(aggregateCosts({0.5, 5.2}, bounded, initial),
+                   0.9 + kRegressionPenaltyPerUnit * 0.2);
+  EXPECT_EQ(aggregateCosts({3.0, 7.0}, bounded), 1.0);
+  // Continuous at the bound: just inside and just outside differ by the mean's change only.
+  const double inside = aggregateCosts({0.5, 4.4 - 1e-9}, bounded, initial);
+  const double outside = aggregateCosts({0.5, 4.4 + 1e-9}, bounded, initial);
+  constexpr double kNoJump = 1e-8;  // 11 x the 2.5e-10 change of the ratio: no step at the bound
+  EXPECT_NEAR(outside, inside, kNoJump);
+  // Without relative costs the bound means nothing: the plain max.
+  EXPECT_DOUBLE_EQ(aggregateCosts({2.0, 10.0}, {CostAggregate::kMax, 0.2, 0.9, false, 0.1}, initial),
+                   10.0);
   EXPECT_EQ(parseCostAggregate("max"), CostAggregate::kMax);
   EXPECT_THROW(parseCostAggregate("median"), std::invalid_argument);
 

@@ -98,6 +98,51 @@ TEST(TuneTuner, RelativeMaxAggregateIsWorseThanTheInitialDesignOnNoScenario) {
   EXPECT_GT(absolute.best_cost.scenario_costs[1], 10.0 * absolute.initial_cost.scenario_costs[1]);
 }
 
+/// Many scenarios that agree but one: every "easy" scenario wants log10 p = 1, the "stubborn" one
+/// is best at the start (log10 p = 0) and only slowly worse away from it. A strict max of ratios
+/// keeps the start (the stubborn scenario can only get worse); with 5 % allowed the tuner moves
+/// as far as the stubborn scenario allows and the mean ratio falls.
+class OneStubbornScenario : public CostEvaluator {
+ public:
+  static constexpr std::size_t kEasy = 9;
+  std::size_t scenarioCount() const override { return kEasy + 1; }
+  std::string scenarioName(std::size_t s) const override {
+    return s == kEasy ? "stubborn" : "easy_" + std::to_string(s);
+  }
+  double scenarioCost(const ParameterValues& p, std::size_t s) const override {
+    const double z = std::log10(p[0]);
+    constexpr double kFloor = 0.01;  // keeps every cost positive
+    return s == kEasy ? 1.0 + 0.1 * z * z : (z - 1.0) * (z - 1.0) + kFloor;
+  }
+};
+
+TEST(TuneTuner, AnAllowedRegressionTradesALittleOfTheWorstForTheMean) {
+  const OneStubbornScenario evaluator;
+  const auto space = test::logSpace(1);
+  const ParameterValues start{1.0};
+  auto options = baseOptions();
+  options.aggregate = {CostAggregate::kMax, 0.2, 0.9, true};
+  const auto strict = runTuner(evaluator, space, start, options, nullptr);
+  EXPECT_EQ(strict.best_cost.cost, 1.0);  // nothing is better on every scenario
+  constexpr double kAllowed = 0.05;
+  options.aggregate.allowed_regression = kAllowed;
+  const auto bounded = runTuner(evaluator, space, start, options, nullptr);
+  const std::vector<double>& initial = bounded.initial_cost.scenario_costs;
+  const std::vector<double>& best = bounded.best_cost.scenario_costs;
+  double largest = 0.0, mean = 0.0;
+  for (std::size_t s = 0; s < best.size(); ++s) {
+    largest = std::max(largest, best[s] / initial[s]);
+    mean += best[s] / initial[s] / static_cast<double>(best.size());
+  }
+  // The stubborn scenario ends at its bound (z = 0.707 gives 1.05), the easy ones far better.
+  constexpr double kOptimiserTolerance = 1e-3;
+  EXPECT_LE(largest, 1.0 + kAllowed + kOptimiserTolerance);
+  EXPECT_GT(largest, 1.0 + kAllowed - 0.01);
+  EXPECT_LT(mean, 0.3);
+  EXPECT_DOUBLE_EQ(bounded.best_cost.cost, mean + kRegressionPenaltyPerUnit *
+                                                      std::max(0.0, largest - 1.0 - kAllowed));
+}
+
 TEST(TuneTuner, EveryGlobalAlgorithmWithEitherPolishFindsTheQuadraticMinimum) {
   const AnalyticEvaluator evaluator(TestFunction::kQuadratic, {0.5, -1.0, 1.2}, 3);
   const auto space = test::logSpace(3);

@@ -59,6 +59,10 @@ void TuneConfig::check(const CheckContext& c) const {
             "relative_to_initial",
             "needs a positive cost.position, cost.yaw or cost.effort weight (with only "
             "saturation and divergence weighted a flight that holds costs 0: no ratio exists)");
+  c.require(allowed_regression == 0.0 || (aggregate == CostAggregate::kMax && relative_to_initial),
+            "allowed_regression",
+            "bounds the largest cost ratio to the initial design: it needs aggregate: max and "
+            "relative_to_initial: true");
   if (draws == 0) return;
   c.require(!training.empty(), "training", "robust tuning (draws > 0) needs a training scenario to draw on");
   for (std::size_t i = 0; i < validation.size(); ++i) {

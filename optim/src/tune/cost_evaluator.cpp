@@ -43,6 +43,13 @@ std::vector<double> relativeCosts(const std::vector<double>& scenario_costs,
   return ratios;
 }
 
+/// In index order: the same floating-point sum whatever produced the values.
+double meanOf(const std::vector<double>& costs) {
+  double sum = 0.0;
+  for (const double c : costs) sum += c;
+  return sum / static_cast<double>(costs.size());
+}
+
 }  // namespace
 
 double aggregateCosts(const std::vector<double>& given_costs, const CostAggregation& aggregate,
@@ -53,8 +60,12 @@ double aggregateCosts(const std::vector<double>& given_costs, const CostAggregat
                                          : std::vector<double>{};
   const std::vector<double>& scenario_costs = aggregate.relative_to_initial ? ratios : given_costs;
   switch (aggregate.kind) {
-    case CostAggregate::kMax:
-      return *std::max_element(scenario_costs.begin(), scenario_costs.end());
+    case CostAggregate::kMax: {
+      const double largest = *std::max_element(scenario_costs.begin(), scenario_costs.end());
+      if (!(aggregate.relative_to_initial && aggregate.allowed_regression > 0.0)) return largest;
+      const double excess = std::max(0.0, largest - (1.0 + aggregate.allowed_regression));
+      return meanOf(scenario_costs) + kRegressionPenaltyPerUnit * excess;
+    }
     case CostAggregate::kCvar:
       return worstShareMean(scenario_costs, aggregate.cvar_share);
     case CostAggregate::kQuantile: {
@@ -65,9 +76,7 @@ double aggregateCosts(const std::vector<double>& given_costs, const CostAggregat
     case CostAggregate::kMean:
       break;
   }
-  double sum = 0.0;
-  for (const double c : scenario_costs) sum += c;
-  return sum / static_cast<double>(scenario_costs.size());
+  return meanOf(scenario_costs);
 }
 
 CandidateCost evaluateCandidate(const CostEvaluator& evaluator, const ParameterValues& candidate,

@@ -196,6 +196,9 @@ std::string formatTuneSummaryYaml(const std::vector<ControllerTuneReport>& repor
     if (r.aggregate.relative_to_initial) {
       out << YAML::Key << "relative_to_initial" << YAML::Value << true;
     }
+    if (r.aggregate.allowed_regression > 0.0) {
+      emitNumber(out, "allowed_regression", r.aggregate.allowed_regression);
+    }
     emitStage(out, "global", toString(r.global_algorithm), s.global);
     emitStage(out, "local", toString(r.local_algorithm), s.local);
 

@@ -58,8 +58,19 @@ struct CostAggregation {
   /// the common random numbers) before the aggregate: the initial design then scores exactly 1
   /// under every aggregate, and a candidate below 1 under `max` is worse on no scenario.
   bool relative_to_initial = false;
+  /// With `max` of relative costs: the share a candidate may be worse than the initial design on
+  /// a scenario. 0: the largest ratio itself is the cost (worse on no scenario). Above 0: the cost
+  /// is the mean ratio while the largest stays within 1 + allowed_regression, and each unit of
+  /// the largest beyond it adds kRegressionPenaltyPerUnit (continuous, for the optimisers): the
+  /// tuner improves the typical scenario and bounds the worst, where a strict max can stop at
+  /// the initial design because one scenario cannot be improved.
+  double allowed_regression = 0.0;
   bool operator==(const CostAggregation&) const = default;
 };
+
+/// What each unit of the largest ratio beyond 1 + allowed_regression adds to the mean ratio:
+/// steep enough that 1 % beyond the bound costs more than a 5 % better mean.
+inline constexpr double kRegressionPenaltyPerUnit = 10.0;
 
 template <>
 struct EnumNames<GlobalAlgorithm> {
@@ -175,6 +186,7 @@ struct TuneConfig {
   double cvar_share = 0.2;
   double quantile_level = 0.9;
   bool relative_to_initial = false;  ///< aggregate cost ratios to the initial design's
+  double allowed_regression = 0.0;   ///< max of ratios: the share worse a scenario may get
   TuneCostConfig cost;
   TuneParameterSets parameters;
   std::vector<Scenario> training;
@@ -222,6 +234,12 @@ struct TuneConfig {
             "aggregate each scenario's cost divided by the initial design's on the same scenario "
             "(same draws): the initial design scores 1, the tuner minimises regressions against "
             "it (with max: no scenario worse) instead of absolute costs");
+    v.field("allowed_regression", allowed_regression,
+            "with aggregate max and relative_to_initial: how much worse than the initial design "
+            "a scenario may get (0.05: 5 %); above 0 the tuner minimises the mean ratio while the "
+            "largest stays within 1 + this (beyond it the excess is penalised); 0: the largest "
+            "ratio itself",
+            NonNegative{});
     v.field("cost", cost, "weights of the scenario cost");
     v.field("parameters", parameters, "the searched numbers and their bounds");
     v.field("training", training, "scenarios the cost is computed on");
@@ -251,7 +269,7 @@ struct TuneConfig {
   /// No controller twice; scenario names unique within training and within validation.
   void check(const CheckContext& c) const;
   CostAggregation aggregation() const {
-    return {aggregate, cvar_share, quantile_level, relative_to_initial};
+    return {aggregate, cvar_share, quantile_level, relative_to_initial, allowed_regression};
   }
   /// Draws per robust validation set (0 without robust tuning).
   int validationDraws() const { return draws == 0 ? 0 : (validation_draws > 0 ? validation_draws : draws); }

@@ -35,8 +35,10 @@
 // the last step of the rotors' torque, the interval whose rate change the gyro measured. Either
 // increment can be switched off (for comparisons): the outer loop then uses t_c = a_c - g_W,
 // the inner one tau = J alpha + w x J w (plain NDI).
-// p^, v^ come from velocity_estimator.hpp driven by the accelerometer. update() allocates
-// nothing. Telemetry's disturbance fields stay zero (INDI's estimate is a specific force, see
+// p^, v^ come from velocity_estimator.hpp driven by the accelerometer. A stated sensor latency
+// (measurement_latency) is compensated as in SE(3): the estimator runs in the past, R is the
+// attitude sample turned on by the body rate (stated_latency.hpp). update() allocates nothing.
+// Telemetry's disturbance fields stay zero (INDI's estimate is a specific force, see
 // disturbanceEstimate()).
 
 #include <string>

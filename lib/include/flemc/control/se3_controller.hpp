@@ -18,15 +18,17 @@
 // feed-forward: the flat map's body rate and angular acceleration (u_B - J^-1 (w x J w)) at the
 // reference. Velocity comes from a small predictor (velocity_estimator.hpp: chain p, v driven by
 // the accelerometer-derived or commanded acceleration, plus a random-walk bias, corrected by
-// position). update() allocates nothing.
+// position). A stated sensor latency (measurement_latency) is compensated: the predictor runs in
+// the past and R is the attitude sample turned on by the body rate (stated_latency.hpp); every
+// use of R above is that attitude. update() allocates nothing.
 
 #include <array>
 #include <string_view>
 
 #include "flemc/control/controller.hpp"
 #include "flemc/control/held_measurements.hpp"
-#include "flemc/control/stated_latency.hpp"
 #include "flemc/control/mixer.hpp"
+#include "flemc/control/stated_latency.hpp"
 #include "flemc/control/velocity_estimator.hpp"
 #include "flemc/model/flat_map.hpp"
 #include "flemc/model/vehicle.hpp"
