@@ -1,9 +1,10 @@
 # Robust tuning on the hummingbird: FL-EMC, SE(3) and INDI each tuned (300 evaluations) on 128 draws of what a user
-# of a roughly known vehicle meets (the same 128 for every candidate), scored by the largest ratio
-# of a draw's cost to the default gains' cost on that draw (relative_to_initial with max: the
-# tune may make no training draw worse), and validated on 128 independent draws and on 128
-# draws of the distribution widened x1.5. experiments/robust_tuning/run.sh runs it (and the other
-# presets' configs, which differ only in the vehicle line).
+# of a roughly known vehicle meets (the same 128 for every candidate), scored by their cost ratios
+# to the default gains' costs on the same draws: the mean ratio, as long as no training draw gets
+# more than 5 % worse (relative_to_initial, max, allowed_regression), and validated on 128
+# independent draws and on 128 draws of the distribution widened x1.5.
+# experiments/robust_tuning/run.sh runs it (and the other presets' configs, which differ only in
+# the vehicle line); run.sh --strict with allowed_regression 0.
 vehicle: hummingbird
 simulation:
   controllers: [fl_emc, se3, indi]
@@ -18,6 +19,9 @@ tune:
                                # the machine's speed
   aggregate: max
   relative_to_initial: true
+  allowed_regression: 0.05     # a draw may get 5 % worse than with the defaults; within that
+                               # the tuner lowers the mean ratio (a strict max stops wherever
+                               # one draw cannot improve)
   parameters:
     # FL-EMC: the default set (the six bandwidths, default bounds) and the latencies it states:
     # over the drawn unstated latency the best latency to state is not 0.
@@ -28,6 +32,24 @@ tune:
       - {name: vertical.predictor.bandwidth, lower: 0.3, upper: 40, scale: log}
       - {name: yaw.control.bandwidth, lower: 0.1, upper: 5, scale: log}
       - {name: yaw.predictor.bandwidth, lower: 0.3, upper: 40, scale: log}
+      - {name: measurement_latency.position, lower: 0, upper: 0.01, scale: linear}
+      - {name: measurement_latency.attitude, lower: 0, upper: 0.01, scale: linear}
+    # SE(3) and INDI: their default sets in their default bounds, and the latencies they state,
+    # as for FL-EMC.
+    se3:
+      - {name: kx, lower: 2, upper: 400, scale: log}
+      - {name: kv, lower: 0.5, upper: 60, scale: log}
+      - {name: kR, lower: 20, upper: 4000, scale: log}
+      - {name: kOmega, lower: 2, upper: 150, scale: log}
+      - {name: ki, lower: 0.1, upper: 200, scale: log}
+      - {name: measurement_latency.position, lower: 0, upper: 0.01, scale: linear}
+      - {name: measurement_latency.attitude, lower: 0, upper: 0.01, scale: linear}
+    indi:
+      - {name: kx, lower: 2, upper: 400, scale: log}
+      - {name: kv, lower: 0.5, upper: 60, scale: log}
+      - {name: kR, lower: 20, upper: 4000, scale: log}
+      - {name: kOmega, lower: 2, upper: 150, scale: log}
+      - {name: filter_cutoff, lower: 2, upper: 90, scale: log}
       - {name: measurement_latency.position, lower: 0, upper: 0.01, scale: linear}
       - {name: measurement_latency.attitude, lower: 0, upper: 0.01, scale: linear}
   training:
