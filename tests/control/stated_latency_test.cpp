@@ -137,14 +137,16 @@ struct LateSensorsRun {
   double stated_m;
 };
 
+/// position_rate_hz: 0 keeps the ideal scenario's (every control step), else slower samples.
 template <class Options, class ControllerType>
-LateSensorsRun flyLate(Options options) {
+LateSensorsRun flyLate(Options options, double position_rate_hz = 0.0) {
   constexpr double kDurationS = 8.0;
   constexpr double kPositionLatencyS = 0.010;
   constexpr double kAttitudeLatencyS = 0.006;
   const testing::SineReference reference = testing::gentleFigureEight(kDurationS);
   Scenario ideal = testing::idealScenario(kDurationS);
   ideal.metrics_start_s = 4.0;  // after the start transient
+  if (position_rate_hz > 0.0) ideal.sensors.position.rate_hz = position_rate_hz;
   Scenario late = ideal;
   late.sensors.position.latency_s = kPositionLatencyS;
   late.sensors.attitude.latency_s = kAttitudeLatencyS;
@@ -181,6 +183,20 @@ TEST(StatedLatencyClosedLoop, IndiStatingItsLatenciesRemovesMostOfTheirError) {
   const LateSensorsRun r = flyLate<IndiOptions, IndiController>(IndiOptions{});
   EXPECT_GT(r.unstated_m, 2.0 * r.no_latency_m);
   EXPECT_LT(r.stated_m - r.no_latency_m, kLeftOfTheLatencyError * (r.unstated_m - r.no_latency_m));
+}
+
+// A position sensor five times slower than the controller (100 Hz against 500 Hz), late by 10 ms:
+// the estimator corrects with each sample's gap gain on the delayed state (emc_channel.hpp), so
+// stating the latency still takes its error away.
+TEST(StatedLatencyClosedLoop, AStatedLatencyOfASlowPositionSensorIsCompensatedToo) {
+  constexpr double kSlowPositionRateHz = 100.0;
+  const LateSensorsRun se3 = flyLate<Se3Options, Se3Controller>(Se3Options{}, kSlowPositionRateHz);
+  EXPECT_LT(se3.stated_m - se3.no_latency_m,
+            kLeftOfTheLatencyError * (se3.unstated_m - se3.no_latency_m));
+  const LateSensorsRun indi =
+      flyLate<IndiOptions, IndiController>(IndiOptions{}, kSlowPositionRateHz);
+  EXPECT_LT(indi.stated_m - indi.no_latency_m,
+            kLeftOfTheLatencyError * (indi.unstated_m - indi.no_latency_m));
 }
 
 }  // namespace
