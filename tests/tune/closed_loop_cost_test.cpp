@@ -202,16 +202,21 @@ TEST(TuneClosedLoopCost, PreCheckRejectsWithoutSimulating) {
   const TunedParameters tuned(design, {});
   const HoverReference reference(Vec3(0.0, 0.0, 1.0), 0.0, 3.0);
   const ClosedLoopCostEvaluator evaluator(design, tuned, vehicle, reference, hoverScenarios(), {});
+  // Construction builds the design once at each bound of each searched number (one controller
+  // rate here), and flies nothing.
+  const std::size_t built_by_the_bound_check = 2 * tuned.space().size();
+  EXPECT_EQ(design.made(), built_by_the_bound_check);
   const auto rejected = evaluateCandidate(evaluator, {15.0, 0.8}, CostAggregation{}, nullptr);
   EXPECT_TRUE(rejected.rejected);
-  EXPECT_EQ(design.made(), 0u);
+  EXPECT_EQ(design.made(), built_by_the_bound_check);  // rejected: no controller made to fly
   EXPECT_DOUBLE_EQ(rejected.cost, unstableDesignCost(15.0 / PdDesign::kUnstableBandwidth, {}));
   // Validation flies what the check would reject: the cost is that of the flights.
   const ClosedLoopCostEvaluator flown(design, tuned, vehicle, reference, hoverScenarios(), {},
                                       LinearPreCheck::kFly);
+  const std::size_t before_flying = design.made();
   const auto measured = evaluateCandidate(flown, {15.0, 0.8}, CostAggregation{}, nullptr);
   EXPECT_FALSE(measured.rejected);
-  EXPECT_EQ(design.made(), hoverScenarios().size());
+  EXPECT_EQ(design.made() - before_flying, hoverScenarios().size());
   for (std::size_t i = 0; i < measured.scenario_costs.size(); ++i) {
     EXPECT_EQ(measured.scenario_costs[i], flown.scenarioCost({15.0, 0.8}, i)) << i;
   }

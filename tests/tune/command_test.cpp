@@ -289,6 +289,12 @@ TEST_F(TuneCommand, BadInputExitsWithTwoAndAClearMessage) {
        "unknown parameter 'yaw.bandwidth'"},
       {"  parameters:\n    fl_emc:\n      - {name: yaw.control.bandwidth, lower: 3, upper: 5}\n",
        "outside its bounds"},
+      // 100 ms is 50 control steps at 500 Hz, more than the predictors compensate: refused
+      // before the first evaluation, not when the search first gets there.
+      {"  parameters:\n    fl_emc:\n      - {name: measurement_latency.position, lower: 0, "
+       "upper: 0.1, scale: linear}\n",
+       "'measurement_latency.position' at its upper bound 0.1 builds no controller at scenario "
+       "'wind' (500 Hz)"},
   };
   for (const auto& c : cases) {
     const fs::path config = write("bad.yaml", tuneConfig("[fl_emc]", 10, c.extra));

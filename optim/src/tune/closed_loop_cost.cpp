@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "flemc/sim/scenario_reference.hpp"
 #include "flemc/tune/thread_pool.hpp"
@@ -40,6 +44,36 @@ ClosedLoopCostEvaluator::ClosedLoopCostEvaluator(
       pre_check_(pre_check) {
   if (scenarios_.empty()) throw std::invalid_argument("the scenario list is empty");
   for (const auto& s : scenarios_) s.validate();
+  checkEveryBoundBuilds();
+}
+
+void ClosedLoopCostEvaluator::checkEveryBoundBuilds() const {
+  const ParameterSpace& space = tuned_.space();
+  for (std::size_t i = 0; i < space.size(); ++i) {
+    const ParameterSpec& spec = space.spec(i);
+    for (const auto& [side, bound] : {std::pair{"lower", spec.lower}, {"upper", spec.upper}}) {
+      ParameterValues at = tuned_.initial();
+      at[i] = bound;
+      const std::vector<double> full = tuned_.fullValues(at);
+      std::vector<double> rates_built;
+      for (const Scenario& s : scenarios_) {
+        if (std::find(rates_built.begin(), rates_built.end(), s.controller_rate_hz) !=
+            rates_built.end()) {
+          continue;
+        }
+        rates_built.push_back(s.controller_rate_hz);
+        try {
+          (void)design_.make(full, s);
+        } catch (const std::exception& e) {
+          std::ostringstream m;
+          m << "tune.parameters." << design_.name() << ": '" << spec.name << "' at its " << side
+            << " bound " << bound << " builds no controller at scenario '" << s.name << "' ("
+            << s.controller_rate_hz << " Hz): " << e.what();
+          throw std::invalid_argument(m.str());
+        }
+      }
+    }
+  }
 }
 
 std::optional<double> ClosedLoopCostEvaluator::rejectionCost(const ParameterValues& c) const {

@@ -60,6 +60,12 @@ class ClosedLoopCostEvaluator final : public CostEvaluator {
   const std::vector<Scenario>& scenarios() const { return scenarios_; }
 
  private:
+  /// Every searched number at each of its bounds (the others at their start) builds the
+  /// controller at each scenario's rate: a bound the design refuses there (a latency beyond
+  /// what it compensates at that rate) is named before the first evaluation instead of stopping
+  /// the tune midway. Throws std::invalid_argument naming the parameter, bound and scenario.
+  void checkEveryBoundBuilds() const;
+
   const TunableController& design_;
   const TunedParameters& tuned_;
   Vehicle vehicle_;
