@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "flemc/control/pole_placement.hpp"
+#include "flemc/control/stated_latency.hpp"
 #include "flemc/model/types.hpp"
 
 namespace flemc {
@@ -182,10 +183,6 @@ GroupDisturbanceDesign groupDisturbanceDesign(const FlEmcOptions& options, Chann
 
 namespace {
 
-int steps(double latency_s, double step_s) {
-  return static_cast<int>(std::lround(latency_s / step_s));
-}
-
 OutputDelays latencyDelays(const MeasurementLatency& l, double step_s) {
   return outputDelaySteps(l.position_s, l.attitude_s, l.gyro_s, l.accelerometer_s, step_s);
 }
@@ -195,15 +192,15 @@ OutputDelays latencyDelays(const MeasurementLatency& l, double step_s) {
 OutputDelays outputDelaySteps(double position_latency_s, double attitude_latency_s,
                               double gyro_latency_s, double accelerometer_latency_s,
                               double step_s) {
-  const int attitude = steps(attitude_latency_s, step_s);
+  const int attitude = latencySteps(attitude_latency_s, step_s);
   OutputDelays d;
-  d.position = {steps(position_latency_s, step_s), 0,
-                std::max(attitude, steps(accelerometer_latency_s, step_s)),
-                std::max(attitude, steps(gyro_latency_s, step_s))};
-  d.yaw = {attitude, std::max(attitude, steps(gyro_latency_s, step_s)), 0, 0};
+  d.position = {latencySteps(position_latency_s, step_s), 0,
+                std::max(attitude, latencySteps(accelerometer_latency_s, step_s)),
+                std::max(attitude, latencySteps(gyro_latency_s, step_s))};
+  d.yaw = {attitude, std::max(attitude, latencySteps(gyro_latency_s, step_s)), 0, 0};
   d.attitude_sensor = attitude;
-  d.gyro_sensor = steps(gyro_latency_s, step_s);
-  d.accelerometer_sensor = steps(accelerometer_latency_s, step_s);
+  d.gyro_sensor = latencySteps(gyro_latency_s, step_s);
+  d.accelerometer_sensor = latencySteps(accelerometer_latency_s, step_s);
   return d;
 }
 
