@@ -137,6 +137,8 @@ void printOutcome(const TuneSession& s) {
 
   if (sum.replayed_evaluations > 0) std::cout << " (" << sum.replayed_evaluations << " replayed)";
   std::cout << ", " << shortNumber(sum.wall_time_s) << " s, " << toString(sum.stop_reason);
+  if (sum.strict_global.ran) std::cout << ", strict global " << sum.strict_global.nlopt_result_name;
+  if (sum.strict_local.ran) std::cout << ", strict local " << sum.strict_local.nlopt_result_name;
   if (sum.global.ran) std::cout << ", global " << sum.global.nlopt_result_name;
   if (sum.local.ran) std::cout << ", local " << sum.local.nlopt_result_name;
   std::cout << "\n";

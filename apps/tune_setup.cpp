@@ -14,6 +14,7 @@ TunerOptions tunerOptions(const TuneConfig& t) {
   o.local_xtol = t.local_xtol;
   o.seed = static_cast<unsigned long>(t.seed);
   o.aggregate = t.aggregation();
+  o.strict_share = t.strict_share;
   return o;
 }
 
@@ -62,6 +63,7 @@ void prepareTuneSession(TuneSession& s, const Config& config, const FlatReferenc
   s.report.global_algorithm = options.global_algorithm;
   s.report.local_algorithm = options.local_algorithm;
   s.report.aggregate = options.aggregate;
+  s.report.strict_share = options.strict_share;
   s.report.training_scenarios = scenarioNames(training);
   s.report.validation_scenarios = scenarioNames(validation);
 }

@@ -1,10 +1,11 @@
-# Robust tuning on the hummingbird: FL-EMC, SE(3) and INDI each tuned (300 evaluations) on 128 draws of what a user
+# Robust tuning on the hummingbird: FL-EMC, SE(3) and INDI each tuned (600 evaluations) on 128 draws of what a user
 # of a roughly known vehicle meets (the same 128 for every candidate), scored by their cost ratios
-# to the default gains' costs on the same draws: the mean ratio, as long as no training draw gets
-# more than 5 % worse (relative_to_initial, max, allowed_regression), and validated on 128
-# independent draws and on 128 draws of the distribution widened x1.5.
+# to the default gains' costs on the same draws (relative_to_initial, max): the first half with no
+# training draw worse (strict_share), the second half the mean ratio, from the best so far, as long
+# as no training draw gets more than 5 % worse (allowed_regression); validated on 128 independent
+# draws and on 128 draws of the distribution widened x1.5.
 # experiments/robust_tuning/run.sh runs it (and the other presets' configs, which differ only in
-# the vehicle line); run.sh --strict with allowed_regression 0.
+# the vehicle line); run.sh --strict with allowed_regression 0 (every evaluation strict).
 vehicle: hummingbird
 simulation:
   controllers: [fl_emc, se3, indi]
@@ -13,7 +14,7 @@ tune:
   controllers: [fl_emc, se3, indi]
   algorithm: GN_CRS2_LM
   local_algorithm: LN_BOBYQA
-  max_evaluations: 300
+  max_evaluations: 600
   max_wall_time: 1800          # s per controller: far above what the budget takes, so the
                                # evaluation budget ends every run and the gains never depend on
                                # the machine's speed
@@ -22,6 +23,9 @@ tune:
   allowed_regression: 0.05     # a draw may get 5 % worse than with the defaults; within that
                                # the tuner lowers the mean ratio (a strict max stops wherever
                                # one draw cannot improve)
+  strict_share: 0.5            # the first 300 evaluations strict: a random search of either
+                               # score alone finds the good region on some presets and misses it
+                               # on others; the strict phase's best then seeds the second
   parameters:
     # FL-EMC: the default set (the six bandwidths, default bounds) and the latencies it states:
     # over the drawn unstated latency the best latency to state is not 0.

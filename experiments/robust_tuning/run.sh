@@ -4,8 +4,8 @@
 # defaults, then compared with their defaults on 128 held-out draws and 128 draws of the widened
 # distribution.
 #   experiments/robust_tuning/run.sh [--strict] [OUT_DIR]   (default out/robust_tuning)
-# --strict: allowed_regression 0, i.e. the largest ratio itself is the cost (no draw may get
-# worse at all).
+# --strict: allowed_regression 0 and no strict_share, i.e. the largest ratio itself is the cost
+# of every evaluation (no draw may get worse at all).
 # Uses $FLEMC, else build/apps/flemc (build first: scripts/dev build). Writes OUT_DIR/<preset>/
 # (gains.yaml, summary.yaml, history_*.csv), OUT_DIR/<preset>.txt and OUT_DIR/tables.txt.
 set -euo pipefail
@@ -13,15 +13,18 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 flemc="${FLEMC:-$root/build/apps/flemc}"
 regression_line='  allowed_regression: 0.05'
+strict_share_line='  strict_share: 0.5'
 strict=0
 if [ "${1:-}" = "--strict" ]; then strict=1; shift; fi
 out="${1:-$root/out/robust_tuning}"
-grep -q "^$regression_line" "$here/hummingbird.yaml" || { echo "hummingbird.yaml: no '$regression_line'" >&2; exit 2; }
+for line in "$regression_line" "$strict_share_line"; do
+  grep -q "^$line" "$here/hummingbird.yaml" || { echo "hummingbird.yaml: no '$line'" >&2; exit 2; }
+done
 mkdir -p "$out/configs"
 : > "$out/tables.txt.tmp"
 for preset in crazyflie hummingbird iris; do
   strict_edit='s/^$/&/'  # none
-  [ "$strict" = 1 ] && strict_edit="s/^$regression_line.*/  allowed_regression: 0  # run.sh --strict/"
+  [ "$strict" = 1 ] && strict_edit="s/^$regression_line.*/  allowed_regression: 0  # run.sh --strict/;s/^$strict_share_line.*/  strict_share: 0  # run.sh --strict/"
   sed -e "s/^vehicle: hummingbird$/vehicle: $preset/" -e "$strict_edit" \
     "$here/hummingbird.yaml" > "$out/configs/$preset.yaml"
   start=$(date +%s.%N)

@@ -65,4 +65,31 @@ TEST_F(RobustTune, RelativeToInitialScoresTheDefaultsAtOne) {
   EXPECT_NE(summary.find("relative_to_initial: true"), std::string::npos) << summary;
 }
 
+TEST_F(RobustTune, AStrictShareRunsItsOwnStagesFirstAndSaysSo) {
+  std::string text = kConfig;
+  const std::string cvar = "  aggregate: cvar\n  cvar_share: 0.5\n";
+  text.replace(text.find(cvar), cvar.size(),
+               "  aggregate: max\n  relative_to_initial: true\n  allowed_regression: 0.05\n"
+               "  strict_share: 0.5\n");
+  const std::string budget = "  max_evaluations: 4\n";
+  text.replace(text.find(budget), budget.size(), "  max_evaluations: 12\n");
+  const fs::path config = write("t.yaml", text);
+  const fs::path out = dir_ / "out";
+  const RunResult r = run("tune '" + config.string() + "' -o '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find(", strict global "), std::string::npos) << r.out;
+  const std::string summary = slurp(out / "summary.yaml");
+  for (const char* key : {"strict_share: 0.5", "strict_global:", "strict_local:", "global:"}) {
+    EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
+  }
+  // The strict stages come first in the history, then the others.
+  const std::string history = slurp(out / "history.csv");
+  const auto strict = history.find(",strict_global,");
+  const auto after = history.find(",global,");
+  ASSERT_NE(strict, std::string::npos) << history.substr(0, 600);
+  ASSERT_NE(after, std::string::npos) << history.substr(0, 600);
+  EXPECT_LT(strict, after);
+  EXPECT_EQ(history.find(",strict_", after), std::string::npos);
+}
+
 }  // namespace

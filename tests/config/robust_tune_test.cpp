@@ -115,6 +115,15 @@ TEST(RobustTune, BadInputNamesTheKey) {
                              "t.yaml", "");
   EXPECT_NO_THROW(
       load("  allowed_regression: 0.05\n  aggregate: max\n  relative_to_initial: true\n")());
+  // A strict phase first: only with an allowed regression to follow it, and below the whole run.
+  const std::string bounded = "  allowed_regression: 0.05\n  aggregate: max\n  relative_to_initial: true\n";
+  testing::expectConfigError(load("  strict_share: 0.5\n"), "tune.strict_share", 3, "t.yaml",
+                             "needs allowed_regression above 0");
+  testing::expectConfigError(load("  strict_share: 1\n" + bounded), "tune.strict_share", 3,
+                             "t.yaml", "< 1");
+  testing::expectConfigError(load("  strict_share: -0.5\n" + bounded), "tune.strict_share", 3,
+                             "t.yaml", "");
+  EXPECT_NO_THROW(load("  strict_share: 0.5\n" + bounded)());
 }
 
 }  // namespace

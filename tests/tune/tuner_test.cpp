@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "flemc/tune/history.hpp"
@@ -141,6 +142,78 @@ TEST(TuneTuner, AnAllowedRegressionTradesALittleOfTheWorstForTheMean) {
   EXPECT_LT(mean, 0.3);
   EXPECT_DOUBLE_EQ(bounded.best_cost.cost, mean + kRegressionPenaltyPerUnit *
                                                       std::max(0.0, largest - 1.0 - kAllowed));
+}
+
+/// The score of an allowed regression, computed here from the ratios (not by the aggregate; the
+/// sums run in another order, so they agree to kSumRoundOff).
+constexpr double kSumRoundOff = 1e-12;
+double boundedMeanScore(const std::vector<double>& costs, const std::vector<double>& initial,
+                        double allowed) {
+  double largest = 0.0, mean = 0.0;
+  for (std::size_t s = 0; s < costs.size(); ++s) {
+    largest = std::max(largest, costs[s] / initial[s]);
+    mean += costs[s] / initial[s] / static_cast<double>(costs.size());
+  }
+  return mean + kRegressionPenaltyPerUnit * std::max(0.0, largest - 1.0 - allowed);
+}
+
+double largestRatio(const std::vector<double>& costs, const std::vector<double>& initial) {
+  double largest = 0.0;
+  for (std::size_t s = 0; s < costs.size(); ++s) largest = std::max(largest, costs[s] / initial[s]);
+  return largest;
+}
+
+TEST(TuneTuner, AStrictPhaseScoresByTheLargestRatioThenTheRestSearchFromTheBestOfAll) {
+  const OneStubbornScenario evaluator;
+  const auto space = test::logSpace(1);
+  auto options = baseOptions();
+  constexpr double kAllowed = 0.05;
+  options.aggregate = {CostAggregate::kMax, 0.2, 0.9, true, kAllowed};
+  options.strict_share = 0.5;
+  const auto s = runTuner(evaluator, space, ParameterValues{1.0}, options, nullptr);
+  const std::vector<double>& initial = s.history.front().cost.scenario_costs;
+  ASSERT_TRUE(s.strict_global.ran);
+  ASSERT_TRUE(s.global.ran);
+  // The stages in order: initial, the strict phase (within its share), then the rest.
+  const std::size_t strict_budget = std::llround(0.5 * (options.max_evaluations - 1));
+  std::size_t strict_evaluations = 0;
+  double best_score = std::numeric_limits<double>::infinity();
+  std::size_t best_evaluation = 0;
+  bool after_strict = false;
+  for (const EvaluationRecord& r : s.history) {
+    const double score = boundedMeanScore(r.cost.scenario_costs, initial, kAllowed);
+    const bool strict = r.stage == TuneStage::kStrictGlobal || r.stage == TuneStage::kStrictLocal;
+    if (strict) {
+      ASSERT_FALSE(after_strict) << "a strict evaluation after the strict phase: " << r.evaluation;
+      ++strict_evaluations;
+      EXPECT_DOUBLE_EQ(r.cost.cost, largestRatio(r.cost.scenario_costs, initial)) << r.evaluation;
+    } else if (r.stage != TuneStage::kInitial) {
+      if (!after_strict) {
+        // The phase after it starts from the best of every earlier evaluation by its score.
+        EXPECT_NEAR(r.best_cost, std::min(best_score, score), kSumRoundOff) << r.evaluation;
+      }
+      after_strict = true;
+      EXPECT_NEAR(r.cost.cost, score, kSumRoundOff) << r.evaluation;
+    }
+    if (score < best_score) {
+      best_score = score;
+      best_evaluation = r.evaluation;
+    }
+  }
+  EXPECT_GT(strict_evaluations, 0U);
+  EXPECT_LE(strict_evaluations, strict_budget);
+  EXPECT_LE(s.evaluations, options.max_evaluations);
+  EXPECT_NEAR(s.best_cost.cost, best_score, kSumRoundOff);
+  EXPECT_NEAR(boundedMeanScore(s.history[s.best_evaluation].cost.scenario_costs, initial, kAllowed),
+              boundedMeanScore(s.history[best_evaluation].cost.scenario_costs, initial, kAllowed),
+              kSumRoundOff);
+  // The strict phase keeps the start (the stubborn scenario can only get worse); the rest moves
+  // to the stubborn scenario's bound, as a run without the strict phase does.
+  constexpr double kOptimiserTolerance = 1e-3;
+  const double largest = largestRatio(s.best_cost.scenario_costs, initial);
+  EXPECT_LE(largest, 1.0 + kAllowed + kOptimiserTolerance);
+  EXPECT_GT(largest, 1.0 + kAllowed - 0.01);
+  EXPECT_LT(s.best_cost.cost, 0.3);
 }
 
 TEST(TuneTuner, EveryGlobalAlgorithmWithEitherPolishFindsTheQuadraticMinimum) {
@@ -296,6 +369,14 @@ TEST(TuneTuner, ResumeAfterInterruptRetracesTheSameRun) {
   }
 }
 
+TEST(TuneTuner, ResumeRetracesARunWithAStrictPhase) {
+  auto options = baseOptions();
+  options.aggregate = {CostAggregate::kMax, 0.2, 0.9, true, 0.05};
+  options.strict_share = 0.5;
+  expectResumeEquivalence(options, 30);  // in the strict phase
+  expectResumeEquivalence(options, 90);  // in the phase after it
+}
+
 TEST(TuneTuner, ResumeWithAChangedConfigIsRefused) {
   const AnalyticEvaluator evaluator(TestFunction::kRosenbrock, {0.6, -0.4}, 2);
   const auto space = test::logSpace(2);
@@ -353,6 +434,15 @@ TEST(TuneTuner, BadInputIsRefusedWithAClearMessage) {
   o = baseOptions();
   o.local_initial_step = 0.9;
   expectRule(o, "local_initial_step");
+  o = baseOptions();
+  o.aggregate = {CostAggregate::kMax, 0.2, 0.9, true, 0.05};
+  o.strict_share = 1.0;
+  expectRule(o, "strict_share must be in [0, 1)");
+  o.strict_share = -0.1;
+  expectRule(o, "strict_share must be in [0, 1)");
+  o.strict_share = 0.5;
+  o.aggregate.allowed_regression = 0.0;
+  expectRule(o, "strict_share needs an allowed_regression");
 
   EXPECT_THROW(runTuner(evaluator, space, {500.0, 1.0}, baseOptions(), nullptr),
                std::invalid_argument);

@@ -63,6 +63,8 @@ void TuneConfig::check(const CheckContext& c) const {
             "allowed_regression",
             "bounds the largest cost ratio to the initial design: it needs aggregate: max and "
             "relative_to_initial: true");
+  c.require(strict_share == 0.0 || allowed_regression > 0.0, "strict_share",
+            "needs allowed_regression above 0 (without it every evaluation is strict already)");
   if (draws == 0) return;
   c.require(!training.empty(), "training", "robust tuning (draws > 0) needs a training scenario to draw on");
   for (std::size_t i = 0; i < validation.size(); ++i) {

@@ -15,12 +15,21 @@ std::string_view toString(TuneStage stage) {
       return "global";
     case TuneStage::kLocal:
       return "local";
+    case TuneStage::kStrictGlobal:
+      return "strict_global";
+    case TuneStage::kStrictLocal:
+      return "strict_local";
   }
   return "?";
 }
 
+bool isGlobalStage(TuneStage stage) {
+  return stage == TuneStage::kGlobal || stage == TuneStage::kStrictGlobal;
+}
+
 TuneStage parseTuneStage(std::string_view word) {
-  for (const auto s : {TuneStage::kInitial, TuneStage::kGlobal, TuneStage::kLocal}) {
+  for (const auto s : {TuneStage::kInitial, TuneStage::kGlobal, TuneStage::kLocal,
+                       TuneStage::kStrictGlobal, TuneStage::kStrictLocal}) {
     if (toString(s) == word) return s;
   }
   throw std::invalid_argument("unknown stage '" + std::string(word) + "'");

@@ -199,6 +199,11 @@ std::string formatTuneSummaryYaml(const std::vector<ControllerTuneReport>& repor
     if (r.aggregate.allowed_regression > 0.0) {
       emitNumber(out, "allowed_regression", r.aggregate.allowed_regression);
     }
+    if (r.strict_share > 0.0) {
+      emitNumber(out, "strict_share", r.strict_share);
+      emitStage(out, "strict_global", toString(r.global_algorithm), s.strict_global);
+      emitStage(out, "strict_local", toString(r.local_algorithm), s.strict_local);
+    }
     emitStage(out, "global", toString(r.global_algorithm), s.global);
     emitStage(out, "local", toString(r.local_algorithm), s.local);
 

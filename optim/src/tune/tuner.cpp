@@ -68,7 +68,9 @@ class TuneRun {
         group_(group),
         hooks_(hooks),
         resume_(resume),
-        start_(Clock::now()) {}
+        start_(Clock::now()),
+        aggregate_(options.aggregate),
+        seed_(options.seed) {}
 
   TuneSummary run(const ParameterValues& initial);
 
@@ -85,6 +87,12 @@ class TuneRun {
   double elapsed() const { return resume_.previous_wall_time_s + sessionElapsed(); }
   StageOutcome runStage(nlopt_algorithm algorithm, TuneStage stage, std::size_t budget,
                         std::vector<double>& unit);
+  /// A global stage from `unit`, then a local one from the best point, together `budget`
+  /// evaluations (the global stage gets global_fraction of them when both run).
+  void runPhase(std::size_t budget, std::vector<double>& unit, TuneStage global_stage,
+                TuneStage local_stage, StageOutcome& global, StageOutcome& local);
+  /// Scores every evaluation so far by aggregate_ and makes the best of them the best.
+  void rescoreHistory();
 
   const CostEvaluator& evaluator_;
   const ParameterSpace& space_;
@@ -95,8 +103,12 @@ class TuneRun {
   const TuneResume& resume_;
   Clock::time_point start_;
 
+  /// The current phase's score (the strict phase's, then options_.aggregate) and NLopt seed.
+  CostAggregation aggregate_;
+  unsigned long seed_;
   TuneSummary summary_;
   std::vector<double> best_unit_;
+  std::vector<std::vector<double>> units_;  ///< per evaluation: its unit coordinates
   TuneStage stage_ = TuneStage::kInitial;
   nlopt_opt current_ = nullptr;
   std::size_t stage_evaluations_ = 0;
@@ -160,10 +172,10 @@ bool TuneRun::evaluate(const std::vector<double>& unit, double& cost_out,
     const std::span<const double> initial_costs =
         summary_.history.empty() ? std::span<const double>{}
                                  : std::span<const double>(summary_.history.front().cost.scenario_costs);
-    record.cost = evaluateCandidate(evaluator_, record.parameters, options_.aggregate, pool_,
-                                    &group_, initial_costs);
+    record.cost = evaluateCandidate(evaluator_, record.parameters, aggregate_, pool_, &group_,
+                                    initial_costs);
     const double previous_best = summary_.history.empty() ? std::numeric_limits<double>::infinity()
-                                                          : summary_.history.back().best_cost;
+                                                          : summary_.best_cost.cost;
     record.best_cost = std::min(previous_best, record.cost.cost);
   }
   // Strictly lower only: ties keep the earlier candidate (deterministic).
@@ -174,6 +186,7 @@ bool TuneRun::evaluate(const std::vector<double>& unit, double& cost_out,
     best_unit_ = unit;
   }
   summary_.history.push_back(record);
+  units_.push_back(unit);
   ++stage_evaluations_;
   if (hooks_.on_evaluation && group_.isRoot()) {
     TuneProgress p;
@@ -225,7 +238,7 @@ StageOutcome TuneRun::runStage(nlopt_algorithm algorithm, TuneStage stage, std::
   nlopt_set_upper_bounds(opt.get(), upper.data());
   nlopt_set_min_objective(opt.get(), &TuneRun::objective, this);
   nlopt_set_maxeval(opt.get(), static_cast<int>(budget));
-  if (stage == TuneStage::kGlobal) {
+  if (isGlobalStage(stage)) {
     if (options_.population > 0) nlopt_set_population(opt.get(), options_.population);
   } else {
     const std::vector<double> step(n, options_.local_initial_step);
@@ -237,7 +250,7 @@ StageOutcome TuneRun::runStage(nlopt_algorithm algorithm, TuneStage stage, std::
   stage_budget_ = budget;
   over_budget_requests_ = 0;
   current_ = opt.get();
-  nlopt_srand(options_.seed);
+  nlopt_srand(seed_);
   double minimum = 0.0;
   const nlopt_result result = nlopt_optimize(opt.get(), unit.data(), &minimum);
   current_ = nullptr;
@@ -271,24 +284,21 @@ TuneSummary TuneRun::run(const ParameterValues& initial) {
   }
   summary_.initial_cost = summary_.history.front().cost;
 
-  const bool has_global = options_.global_algorithm != GlobalAlgorithm::kNone;
-  const bool has_local = options_.local_algorithm != LocalAlgorithm::kNone;
   const std::size_t after_initial = options_.max_evaluations - 1;
-  std::size_t global_budget = 0;
-  if (has_global) {
-    global_budget = has_local ? static_cast<std::size_t>(std::llround(
-                                    options_.global_fraction * static_cast<double>(after_initial)))
-                              : after_initial;
-    global_budget = std::min(global_budget, after_initial);
-    summary_.global =
-        runStage(toNlopt(options_.global_algorithm), TuneStage::kGlobal, global_budget, unit);
-  }
-  if (has_local) {
+  if (options_.strict_share > 0.0) {
+    aggregate_.allowed_regression = 0.0;
+    const auto strict_budget = static_cast<std::size_t>(
+        std::llround(options_.strict_share * static_cast<double>(after_initial)));
+    runPhase(strict_budget, unit, TuneStage::kStrictGlobal, TuneStage::kStrictLocal,
+             summary_.strict_global, summary_.strict_local);
+    aggregate_ = options_.aggregate;
+    seed_ = options_.seed + 1;
+    rescoreHistory();
     unit = best_unit_;
-    const std::size_t used = summary_.history.size();
-    const std::size_t left = options_.max_evaluations > used ? options_.max_evaluations - used : 0;
-    summary_.local = runStage(toNlopt(options_.local_algorithm), TuneStage::kLocal, left, unit);
   }
+  const std::size_t used = summary_.history.size();
+  runPhase(options_.max_evaluations > used ? options_.max_evaluations - used : 0, unit,
+           TuneStage::kGlobal, TuneStage::kLocal, summary_.global, summary_.local);
   if (!stopped_ && summary_.history.size() >= options_.max_evaluations) {
     summary_.stop_reason = TuneStopReason::kEvaluationBudget;
   }
@@ -296,6 +306,43 @@ TuneSummary TuneRun::run(const ParameterValues& initial) {
   summary_.session_wall_time_s = sessionElapsed();
   summary_.wall_time_s = elapsed();
   return std::move(summary_);
+}
+
+void TuneRun::runPhase(std::size_t budget, std::vector<double>& unit, TuneStage global_stage,
+                       TuneStage local_stage, StageOutcome& global, StageOutcome& local) {
+  const bool has_global = options_.global_algorithm != GlobalAlgorithm::kNone;
+  const bool has_local = options_.local_algorithm != LocalAlgorithm::kNone;
+  const std::size_t end = summary_.history.size() + budget;
+  if (has_global) {
+    const std::size_t global_budget =
+        has_local ? std::min(budget, static_cast<std::size_t>(std::llround(
+                                         options_.global_fraction * static_cast<double>(budget))))
+                  : budget;
+    global = runStage(toNlopt(options_.global_algorithm), global_stage, global_budget, unit);
+  }
+  if (has_local) {
+    unit = best_unit_;
+    const std::size_t used = summary_.history.size();
+    local = runStage(toNlopt(options_.local_algorithm), local_stage, end > used ? end - used : 0, unit);
+  }
+}
+
+void TuneRun::rescoreHistory() {
+  const auto& history = summary_.history;
+  if (history.empty()) return;
+  const std::span<const double> initial_costs(history.front().cost.scenario_costs);
+  for (std::size_t i = 0; i < history.size(); ++i) {
+    CandidateCost scored = history[i].cost;
+    scored.cost = aggregateCosts(scored.scenario_costs, aggregate_,
+                                 i == 0 ? std::span<const double>{} : initial_costs);
+    // Strictly lower only: ties keep the earlier candidate (deterministic).
+    if (i == 0 || scored.cost < summary_.best_cost.cost) {
+      summary_.best_cost = std::move(scored);
+      summary_.best_parameters = history[i].parameters;
+      summary_.best_evaluation = history[i].evaluation;
+      best_unit_ = units_[i];
+    }
+  }
 }
 
 }  // namespace
@@ -345,6 +392,10 @@ void TunerOptions::validate() const {
     fail("local_initial_step must be in (0, 0.5] (unit coordinates)");
   }
   if (!(local_xtol > 0.0) || !std::isfinite(local_xtol)) fail("local_xtol must be positive");
+  if (!(strict_share >= 0.0 && strict_share < 1.0)) fail("strict_share must be in [0, 1)");
+  if (strict_share > 0.0 && !(aggregate.allowed_regression > 0.0)) {
+    fail("strict_share needs an allowed_regression above 0 (without one every phase is strict)");
+  }
 }
 
 TuneSummary runTuner(const CostEvaluator& evaluator, const ParameterSpace& space,

@@ -187,6 +187,7 @@ struct TuneConfig {
   double quantile_level = 0.9;
   bool relative_to_initial = false;  ///< aggregate cost ratios to the initial design's
   double allowed_regression = 0.0;   ///< max of ratios: the share worse a scenario may get
+  double strict_share = 0.0;  ///< with allowed_regression: the evaluations searched strictly first
   TuneCostConfig cost;
   TuneParameterSets parameters;
   std::vector<Scenario> training;
@@ -240,6 +241,13 @@ struct TuneConfig {
             "largest stays within 1 + this (beyond it the excess is penalised); 0: the largest "
             "ratio itself",
             NonNegative{});
+    v.field("strict_share", strict_share,
+            "with allowed_regression above 0: the share of the evaluations searched first with no "
+            "scenario allowed worse (a strict phase, global then local stage); the rest then "
+            "search, within allowed_regression, from the best candidate so far by that score, "
+            "with a fresh population (seed + 1), so one unlucky random path does not decide the "
+            "result; 0: no strict phase",
+            NonNegative{}, Below{1.0});
     v.field("cost", cost, "weights of the scenario cost");
     v.field("parameters", parameters, "the searched numbers and their bounds");
     v.field("training", training, "scenarios the cost is computed on");

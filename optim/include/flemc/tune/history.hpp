@@ -14,18 +14,24 @@
 
 namespace flemc {
 
-/// Which part of the run made an evaluation.
-enum class TuneStage { kInitial, kGlobal, kLocal };
+/// Which part of the run made an evaluation. The strict stages are the global and local search
+/// of the strict phase (TunerOptions::strict_share), scored by the largest ratio itself.
+enum class TuneStage { kInitial, kGlobal, kLocal, kStrictGlobal, kStrictLocal };
 std::string_view toString(TuneStage stage);
-/// "initial", "global" or "local"; throws std::invalid_argument otherwise.
+/// True for the global stages (strict or not).
+bool isGlobalStage(TuneStage stage);
+/// "initial", "global", "local", "strict_global" or "strict_local"; throws
+/// std::invalid_argument otherwise.
 TuneStage parseTuneStage(std::string_view word);
 
 struct EvaluationRecord {
   std::size_t evaluation = 0;  ///< 0-based, in the order the optimiser asked
   TuneStage stage = TuneStage::kInitial;
   ParameterValues parameters;  ///< physical values
-  CandidateCost cost;
-  double best_cost = 0.0;  ///< lowest aggregate cost up to and including this evaluation
+  CandidateCost cost;  ///< cost.cost: the aggregate of the stage that asked for it
+  /// Lowest aggregate cost up to and including this evaluation; after a strict phase, every
+  /// earlier evaluation counts at the score of the phase after it.
+  double best_cost = 0.0;
 };
 
 /// The CSV header for a space and scenario list.

@@ -49,6 +49,7 @@ struct ControllerTuneReport {
   GlobalAlgorithm global_algorithm = GlobalAlgorithm::kCrs2Lm;
   LocalAlgorithm local_algorithm = LocalAlgorithm::kBobyqa;
   CostAggregation aggregate;
+  double strict_share = 0.0;  ///< TunerOptions::strict_share of the run
   TuneSummary summary;
   std::vector<std::string> training_scenarios;
   std::vector<std::string> validation_scenarios;

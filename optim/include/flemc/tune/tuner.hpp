@@ -57,6 +57,13 @@ struct TunerOptions {
   /// Seed of NLopt's random generator (set before each stage).
   unsigned long seed = 1;
   CostAggregation aggregate;
+  /// With aggregate.allowed_regression > 0: the share of the evaluations after the initial one
+  /// spent first on a strict phase (its own global and local stage, scored by the largest ratio
+  /// itself: no scenario worse). Then every evaluation so far is scored by `aggregate` and the
+  /// rest of the budget searches from the best of them (NLopt seeded with seed + 1, a fresh
+  /// population). The result is then at least as good, by `aggregate`, as the strict phase's
+  /// and the search does not hinge on one random path. 0: no strict phase. In [0, 1).
+  double strict_share = 0.0;
   /// Throws std::invalid_argument naming the broken rule.
   void validate() const;
 };
@@ -110,6 +117,8 @@ struct TuneSummary {
   std::size_t replayed_evaluations = 0;
   StageOutcome global;
   StageOutcome local;
+  StageOutcome strict_global;  ///< the strict phase's stages (ran only with strict_share > 0)
+  StageOutcome strict_local;
   TuneStopReason stop_reason = TuneStopReason::kConverged;
   double wall_time_s = 0.0;  ///< whole run, earlier sessions included
   double session_wall_time_s = 0.0;
