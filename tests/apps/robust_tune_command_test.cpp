@@ -32,6 +32,17 @@ tune:
   validation_draws: 2
 )";
 
+/// kConfig with its cvar aggregate lines replaced by `aggregate` and its budget by `evaluations`.
+std::string withAggregate(const std::string& aggregate, int evaluations = 4) {
+  std::string text = kConfig;
+  const std::string cvar = "  aggregate: cvar\n  cvar_share: 0.5\n";
+  text.replace(text.find(cvar), cvar.size(), aggregate);
+  const std::string budget = "  max_evaluations: 4\n";
+  text.replace(text.find(budget), budget.size(),
+               "  max_evaluations: " + std::to_string(evaluations) + "\n");
+  return text;
+}
+
 TEST_F(RobustTune, ReportsTheHeldOutAndShiftedDraws) {
   const fs::path config = write("t.yaml", kConfig);
   const fs::path out = dir_ / "out";
@@ -51,10 +62,8 @@ TEST_F(RobustTune, ReportsTheHeldOutAndShiftedDraws) {
 }
 
 TEST_F(RobustTune, RelativeToInitialScoresTheDefaultsAtOne) {
-  std::string text = kConfig;
-  const std::string cvar = "  aggregate: cvar\n  cvar_share: 0.5\n";
-  text.replace(text.find(cvar), cvar.size(), "  aggregate: max\n  relative_to_initial: true\n");
-  const fs::path config = write("t.yaml", text);
+  const fs::path config =
+      write("t.yaml", withAggregate("  aggregate: max\n  relative_to_initial: true\n"));
   const fs::path out = dir_ / "out";
   const RunResult r = run("tune '" + config.string() + "' -o '" + out.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
@@ -66,14 +75,10 @@ TEST_F(RobustTune, RelativeToInitialScoresTheDefaultsAtOne) {
 }
 
 TEST_F(RobustTune, AStrictShareRunsItsOwnStagesFirstAndSaysSo) {
-  std::string text = kConfig;
-  const std::string cvar = "  aggregate: cvar\n  cvar_share: 0.5\n";
-  text.replace(text.find(cvar), cvar.size(),
-               "  aggregate: max\n  relative_to_initial: true\n  allowed_regression: 0.05\n"
-               "  strict_share: 0.5\n");
-  const std::string budget = "  max_evaluations: 4\n";
-  text.replace(text.find(budget), budget.size(), "  max_evaluations: 12\n");
-  const fs::path config = write("t.yaml", text);
+  const fs::path config = write(
+      "t.yaml", withAggregate("  aggregate: max\n  relative_to_initial: true\n"
+                              "  allowed_regression: 0.05\n  strict_share: 0.5\n",
+                              12));
   const fs::path out = dir_ / "out";
   const RunResult r = run("tune '" + config.string() + "' -o '" + out.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;

@@ -93,6 +93,10 @@ class TuneRun {
                 TuneStage local_stage, StageOutcome& global, StageOutcome& local);
   /// Scores every evaluation so far by aggregate_ and makes the best of them the best.
   void rescoreHistory();
+  /// Makes (cost, parameters, evaluation, unit) the best when it is the first or strictly
+  /// lower (ties keep the earlier candidate: deterministic).
+  void takeIfBest(const CandidateCost& cost, const ParameterValues& parameters,
+                  std::size_t evaluation, const std::vector<double>& unit, bool first);
 
   const CostEvaluator& evaluator_;
   const ParameterSpace& space_;
@@ -178,13 +182,7 @@ bool TuneRun::evaluate(const std::vector<double>& unit, double& cost_out,
                                                           : summary_.best_cost.cost;
     record.best_cost = std::min(previous_best, record.cost.cost);
   }
-  // Strictly lower only: ties keep the earlier candidate (deterministic).
-  if (summary_.history.empty() || record.cost.cost < summary_.best_cost.cost) {
-    summary_.best_cost = record.cost;
-    summary_.best_parameters = record.parameters;
-    summary_.best_evaluation = record.evaluation;
-    best_unit_ = unit;
-  }
+  takeIfBest(record.cost, record.parameters, record.evaluation, unit, summary_.history.empty());
   summary_.history.push_back(record);
   units_.push_back(unit);
   ++stage_evaluations_;
@@ -335,14 +333,17 @@ void TuneRun::rescoreHistory() {
     CandidateCost scored = history[i].cost;
     scored.cost = aggregateCosts(scored.scenario_costs, aggregate_,
                                  i == 0 ? std::span<const double>{} : initial_costs);
-    // Strictly lower only: ties keep the earlier candidate (deterministic).
-    if (i == 0 || scored.cost < summary_.best_cost.cost) {
-      summary_.best_cost = std::move(scored);
-      summary_.best_parameters = history[i].parameters;
-      summary_.best_evaluation = history[i].evaluation;
-      best_unit_ = units_[i];
-    }
+    takeIfBest(scored, history[i].parameters, history[i].evaluation, units_[i], i == 0);
   }
+}
+
+void TuneRun::takeIfBest(const CandidateCost& cost, const ParameterValues& parameters,
+                         std::size_t evaluation, const std::vector<double>& unit, bool first) {
+  if (!first && !(cost.cost < summary_.best_cost.cost)) return;
+  summary_.best_cost = cost;
+  summary_.best_parameters = parameters;
+  summary_.best_evaluation = evaluation;
+  best_unit_ = unit;
 }
 
 }  // namespace
