@@ -32,7 +32,9 @@ TEST(IndependentFlight, WrenchMatchesTheVehicleAllocationMatrix) {
 
 /// Relative errors and |error| / sigma of one identification against the truth.
 struct Scorecard {
-  double worst_sigma = 0.0;
+  double worst_sigma = 0.0;      ///< over every value but the motor lag
+  double worst_lag_sigma = 0.0;  ///< over tau up and down
+  Vec3 gyro_bias_radps = Vec3::Zero(), gyro_bias_std_radps = Vec3::Zero();
   double kf_pct = 0.0, drag_pct = 0.0, wind_pct = 0.0, inertia_pct = 0.0, lag_pct = 0.0;
   int command_holds_per_step = -1;  ///< the command shape the motor-lag fit chose
 };
@@ -67,13 +69,19 @@ Scorecard identifyIndependent(const test::IndependentFlight& truth, const std::s
               s.motor_lag.command_holds_per_step, s.wall_time_s);
   Scorecard card;
   card.command_holds_per_step = s.motor_lag.command_holds_per_step;
+  card.gyro_bias_radps = s.rotational.gyro_bias_radps;
+  card.gyro_bias_std_radps = s.rotational.gyro_bias_std_radps;
+  std::printf("  [%s] gyro bias [%.3g, %.3g, %.3g] +- [%.2g, %.2g, %.2g] rad/s (the truth has none)\n", tag.c_str(),
+              card.gyro_bias_radps.x(), card.gyro_bias_radps.y(), card.gyro_bias_radps.z(), card.gyro_bias_std_radps.x(),
+              card.gyro_bias_std_radps.y(), card.gyro_bias_std_radps.z());
   EXPECT_NE(identificationYaml(s).find("command_holds_per_step: " + std::to_string(card.command_holds_per_step)),
             std::string::npos);
   auto check = [&](const char* name, double est, double tru, double sigma, double scale, double& worst_pct) {
     const double pct = 100.0 * std::abs(est - tru) / scale;
     worst_pct = std::max(worst_pct, pct);
     const double z = std::abs(est - tru) / sigma;
-    card.worst_sigma = std::max(card.worst_sigma, z);
+    double& worst_sigma = &worst_pct == &card.lag_pct ? card.worst_lag_sigma : card.worst_sigma;
+    worst_sigma = std::max(worst_sigma, z);
     std::printf("  [%s] %-9s est %.7g true %.7g  err %+.3f %%  sigma %.3g  |err|/sigma %.2f\n", tag.c_str(), name, est,
                 tru, 100.0 * (est - tru) / scale, sigma, z);
   };
@@ -106,11 +114,13 @@ struct Case {
   int command_rate_hz;
   int log_rate_hz;
   bool noise;
-  /// False where the log cannot carry what the model needs: a 1 kHz controller reacts to the
-  /// state between the 200 Hz rows, so its commands there are not the straight line between the
-  /// logged ones; the errors stay inside the targets (J_zz +0.2 %, tau_up -0.09 %) but at 4-5
-  /// sigma of 60 s of data.
-  bool sigma_checked = true;
+  /// False where the log cannot carry what the lag fit needs: a 1 kHz controller changes its
+  /// command four times between two 200 Hz rows, and in this excitation the commands sit on a
+  /// rotor-speed limit in a third of the samples, so the switches off and onto a limit fall
+  /// between the rows where no command shape can place them. The lag's error stays inside its
+  /// target (tau_up -0.09 %) but at 4 sigma of 60 s of data. The inertia is checked here too.
+  bool lag_sigma_checked = true;
+  double rotor_speed_noise_rad_s = 1.0;
 };
 
 // The targets: k_f/m 1 %, drag and wind 3 %, each inertia 3 %, motor lag 5 %, every error inside
@@ -122,6 +132,10 @@ constexpr double kInertiaTargetPct = 3.0;
 constexpr double kLagTargetPct = 5.0;
 constexpr double kSigmaTarget = 3.0;
 constexpr double kNoiseFreeFraction = 0.1;
+/// Largest gyro bias [rad/s] a noise-free log may show (the truth has none): a fiftieth of the
+/// gyro noise of the noisy logs. Summing the rates instead of preintegrating them on SO(3)
+/// read 0.012-0.028 rad/s of yaw bias off these chirps.
+constexpr double kNoiseFreeGyroBiasRadps = 1e-4;
 
 class IndependentIdentification : public ::testing::TestWithParam<Case> {};
 
@@ -130,12 +144,14 @@ TEST_P(IndependentIdentification, MeetsTheAccuracyTargets) {
   truth.command_rate_hz = GetParam().command_rate_hz;
   truth.log_rate_hz = GetParam().log_rate_hz;
   truth.noise = GetParam().noise;
+  truth.rotor_speed_noise_rad_s = GetParam().rotor_speed_noise_rad_s;
   const std::string tag = std::to_string(truth.command_rate_hz) + "Hz-cmd-" + std::to_string(truth.log_rate_hz) +
-                          "Hz-log" + (truth.noise ? "" : "-clean");
+                          "Hz-log" + (truth.noise ? "" : "-clean") +
+                          (truth.rotor_speed_noise_rad_s != 1.0 ? "-rpm-noise" : "");
   const Scorecard c = identifyIndependent(truth, tag);
   std::printf("  [%s] largest errors: k_f/m %.3f %%, drag %.3f %%, wind %.3f %%, inertia %.3f %%, lag %.3f %%; "
-              "worst %.2f sigma\n",
-              tag.c_str(), c.kf_pct, c.drag_pct, c.wind_pct, c.inertia_pct, c.lag_pct, c.worst_sigma);
+              "worst %.2f sigma, the lag's %.2f sigma\n",
+              tag.c_str(), c.kf_pct, c.drag_pct, c.wind_pct, c.inertia_pct, c.lag_pct, c.worst_sigma, c.worst_lag_sigma);
   // Commands n times faster than the log are held in n pieces per log step.
   EXPECT_EQ(c.command_holds_per_step, std::max(1, truth.command_rate_hz / truth.log_rate_hz));
   const double f = truth.noise ? 1.0 : kNoiseFreeFraction;
@@ -144,21 +160,30 @@ TEST_P(IndependentIdentification, MeetsTheAccuracyTargets) {
   EXPECT_LE(c.wind_pct, f * kDragWindTargetPct);
   EXPECT_LE(c.inertia_pct, f * kInertiaTargetPct);
   EXPECT_LE(c.lag_pct, f * kLagTargetPct);
-  if (truth.noise && GetParam().sigma_checked) {
+  if (truth.noise) {
     EXPECT_LE(c.worst_sigma, kSigmaTarget);
+    if (GetParam().lag_sigma_checked) {
+      EXPECT_LE(c.worst_lag_sigma, kSigmaTarget);
+    }
+    for (int a = 0; a < 3; ++a) EXPECT_LE(std::abs(c.gyro_bias_radps[a]), kSigmaTarget * c.gyro_bias_std_radps[a]);
+  } else {
+    EXPECT_LE(c.gyro_bias_radps.cwiseAbs().maxCoeff(), kNoiseFreeGyroBiasRadps);
   }
 }
 
 // 100 Hz commands logged at 200 Hz (each command on two rows), 400 Hz and 1 kHz commands
 // logged at 200 Hz (the log misses the commands between its rows), 200 Hz commands logged at
-// 100 Hz; 60 s each.
+// 100 Hz, with and without noise; and rotor speeds measured five times noisier (the regressor
+// noise the smoother must keep out of the inertia); 60 s each.
 INSTANTIATE_TEST_SUITE_P(CommandAndLogRates, IndependentIdentification,
                          ::testing::Values(Case{100, 200, true}, Case{100, 200, false}, Case{400, 200, true},
-                                           Case{400, 200, false}, Case{1000, 200, true, false}, Case{200, 100, true}),
+                                           Case{400, 200, false}, Case{1000, 200, true, false}, Case{200, 100, true},
+                                           Case{200, 100, false}, Case{100, 200, true, true, 5.0}),
                          [](const auto& info) {
                            return "commands" + std::to_string(info.param.command_rate_hz) + "HzLog" +
                                   std::to_string(info.param.log_rate_hz) + "Hz" +
-                                  (info.param.noise ? "Noisy" : "NoiseFree");
+                                  (info.param.noise ? "Noisy" : "NoiseFree") +
+                                  (info.param.rotor_speed_noise_rad_s != 1.0 ? "NoisyRotorSpeeds" : "");
                          });
 
 }  // namespace

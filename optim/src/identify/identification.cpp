@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "flemc/config/vehicle.hpp"
+#include "flemc/identify/rotor_speed_smoother.hpp"
 #include "flemc/logs/atomic_file.hpp"
 #include "flemc/logs/csv_table.hpp"
 #include "flemc/logs/flight_log_csv.hpp"
@@ -359,11 +360,12 @@ IdentificationSummary runIdentification(const IdentifyConfig& c, const Vehicle& 
     ro.max_iterations = c.max_iterations;
     if (s.has_motor_lag) ro.rotor_lag = s.motor_lag;
     try {
-      // Noise-free rotor speeds (simulated from the commands with the fitted lag) as torque
-      // regressors where available: noise in a regressor would bias the inertia up.
+      // Rotor speeds as torque regressors: the measured ones smoothed with the fitted lag and
+      // the logged commands (rotor_speed_smoother.hpp), where a lag was fitted.
+      if (s.has_motor_lag) s.rotor_speed_noise = estimateRotorSpeedNoise(split.fit, s.motor_lag);
       auto regressors = [&](const IdentificationData& d) {
         IdentificationData out = d;
-        if (s.has_motor_lag) out.rotor_input = simulateRotorSpeeds(d, s.motor_lag);
+        if (s.has_motor_lag) out.rotor_input = smoothRotorSpeeds(d, s.motor_lag, s.rotor_speed_noise);
         return out;
       };
       s.rotational = fitRotational(regressors(split.fit), s.translational, prior, s.mass_kg, ro);
@@ -539,6 +541,11 @@ std::string identificationYaml(const IdentificationSummary& s) {
     y << "  # the command between two logged samples, as the fit found it: held in this many\n"
       << "  # pieces per sample step (1: a controller at the log rate), 0: linear\n"
       << "  command_holds_per_step: " << s.motor_lag.command_holds_per_step << "\n";
+    y << "  # one-step prediction errors of the lag: the speed sensor's noise, and what the lag\n"
+      << "  # model misses per log step (the command between samples); the torque regressors\n"
+      << "  # are the speeds smoothed with these\n"
+      << "  rotor_speed_noise_rad_s: " << yamlNumber(std::sqrt(s.rotor_speed_noise.measurement_var)) << "\n"
+      << "  lag_model_error_rad_s: " << yamlNumber(std::sqrt(s.rotor_speed_noise.process_var)) << "\n";
     y << "  ceres: " << quoted(s.motor_lag.ceres_report) << "\n";
   }
   const char* ax = "xyz";

@@ -164,6 +164,14 @@ double laggedRotorSpeed(double speed0, double command0, double command1, double 
   return lagStep(speed0, command0, command1, h, s, lag.tau_up_s, lag.tau_down_s, lag.command_holds_per_step);
 }
 
+LaggedStep laggedRotorStep(double speed0, double command0, double command1, double h,
+                           const MotorLagFitResult& lag) {
+  using Dual = ceres::Jet<double, 1>;
+  const Dual end = lagStep(Dual(speed0, 0), command0, command1, h, h, Dual(lag.tau_up_s), Dual(lag.tau_down_s),
+                           lag.command_holds_per_step);
+  return {end.a, end.v[0]};
+}
+
 std::vector<Vec4> simulateRotorSpeeds(const IdentificationData& d, const MotorLagFitResult& lag) {
   std::vector<Vec4> out = d.rotor_input;
   if (!d.has.rotor_command) return out;

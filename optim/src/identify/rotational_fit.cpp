@@ -1,5 +1,7 @@
 #include "flemc/identify/rotational_fit.hpp"
 
+#include "flemc/identify/gyro_bias.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -47,18 +49,20 @@ std::vector<Vec4> rotorThrusts(const IdentificationData& d, const TranslationalF
   return out;
 }
 
+/// Three-point Gauss-Legendre on [0, 1]: exact for polynomials of degree 5.
+constexpr std::array<double, 3> kNodes{0.5 - 0.5 * 0.7745966692414834, 0.5,
+                                       0.5 + 0.5 * 0.7745966692414834};  // sqrt(3/5)
+constexpr std::array<double, 3> kWeights{5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
+
 /// Per-rotor thrust [N] averaged over [t_k, t_k+1] for every k < n - 1: the rotor speed starts
 /// at the sample's speed and follows the command in the motor-lag fit's shape with the fitted
-/// up/down lag, as simulateRotorSpeeds() integrates it; three-point Gauss-Legendre in time on
-/// each held piece of the command (a whole step when linear), where the speed is smooth (exact
-/// for the thrust of a polynomial of degree 5 in t; the kinks sit on the piece boundaries).
-/// Battery and airspeed at t_k.
+/// up/down lag, plus a linear share of what that misses at the next sample's speed (so the
+/// path meets both); three-point Gauss-Legendre in time on each held piece of the command (a
+/// whole step when linear), where the speed is smooth (exact for the thrust of a polynomial of
+/// degree 5 in t; the kinks sit on the piece boundaries). Battery and airspeed at t_k.
 std::vector<Vec4> intervalMeanRotorThrusts(const IdentificationData& d,
                                            const TranslationalFitResult& t, double mass_kg,
                                            const MotorLagFitResult& lag) {
-  static const std::array<double, 3> kNodes{0.5 - 0.5 * 0.7745966692414834, 0.5,
-                                            0.5 + 0.5 * 0.7745966692414834};  // sqrt(3/5)
-  static const std::array<double, 3> kWeights{5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};
   const int pieces = std::max(lag.command_holds_per_step, 1);
   std::vector<Vec4> out(d.size() > 0 ? d.size() - 1 : 0, Vec4::Zero());
   for (std::size_t k = 0; k + 1 < d.size(); ++k) {
@@ -66,17 +70,31 @@ std::vector<Vec4> intervalMeanRotorThrusts(const IdentificationData& d,
     const ThrustMap map = thrustMapAt(d, k, t, mass_kg);
     for (int r = 0; r < 4; ++r) {
       double mean = 0.0;
+      // The lag from speed k misses speed k+1 by what the command shape got wrong: spread the
+      // miss linearly over the step, so the path meets both (smoothed) speeds.
+      const double end_miss =
+          d.rotor_input[k + 1][r] - laggedRotorStep(d.rotor_input[k][r], d.rotor_command[k][r], d.rotor_command[k + 1][r], h, lag).speed;
       for (int j = 0; j < pieces; ++j) {
         for (std::size_t q = 0; q < kNodes.size(); ++q) {
           const double s = (j + kNodes[q]) * h / pieces;
           const double speed = laggedRotorSpeed(d.rotor_input[k][r], d.rotor_command[k][r],
-                                                d.rotor_command[k + 1][r], h, s, lag);
+                                                d.rotor_command[k + 1][r], h, s, lag) + end_miss * s / h;
           mean += kWeights[q] / pieces * map(speed / t.constants.input_scale);  // normalised input
         }
       }
       out[k][r] = mean;
     }
   }
+  return out;
+}
+
+/// Body rate [rad/s] (bias removed) at the Gauss nodes of [t_k, t_k+1], along the cubic of
+/// bodyRateBetween. The gyroscopic term w x (J w) averaged over an interval from its two ends
+/// (the trapezoid) is off by h^2/12 of its second derivative: at a 100 Hz log of 5 Hz attitude
+/// chirps that moved J_zz by a tenth of a percent.
+std::array<Vec3, 3> ratesAtNodes(const IdentificationData& d, std::size_t k, const Vec3& bias) {
+  std::array<Vec3, 3> out;
+  for (std::size_t q = 0; q < kNodes.size(); ++q) out[q] = bodyRateBetween(d, k, kNodes[q]) - bias;
   return out;
 }
 
@@ -125,16 +143,19 @@ struct AngularAccelerationResidual {
 /// interval-mean torque, the gyroscopic term by the trapezoid rule.
 struct IntervalResidual {
   const Geometry* g;
-  Vec3 w0, w1, dw_mean;
+  std::array<Vec3, 3> w_nodes;  ///< body rate at the interval's Gauss nodes
+  Vec3 dw_mean;
   Vec4 thrust_mean;
   double inv_sigma;
   template <class T>
   bool operator()(const T* theta, T* r) const {
     const Eigen::Matrix<T, 3, 1> J(theta[kInertiaX], theta[kInertiaY], theta[kInertiaZ]);
     const Eigen::Matrix<T, 3, 1> tau = bodyTorque(*g, thrust_mean, theta[kMomentConstant]);
-    const Eigen::Matrix<T, 3, 1> gyro =
-        T(0.5) * (w0.cast<T>().cross(J.cwiseProduct(w0.cast<T>())) +
-                  w1.cast<T>().cross(J.cwiseProduct(w1.cast<T>())));
+    Eigen::Matrix<T, 3, 1> gyro = Eigen::Matrix<T, 3, 1>::Zero();
+    for (std::size_t q = 0; q < kNodes.size(); ++q) {
+      const Eigen::Matrix<T, 3, 1> w = w_nodes[q].cast<T>();
+      gyro += T(kWeights[q]) * w.cross(J.cwiseProduct(w));
+    }
     for (int a = 0; a < 3; ++a) r[a] = ((tau[a] - gyro[a]) / J[a] - dw_mean[a]) * inv_sigma;
     return true;
   }
@@ -175,39 +196,11 @@ RotationalFitResult fitRotational(const IdentificationData& data, const Translat
   const std::vector<Vec4> T = rotorThrusts(data, thrust, mass_kg);
   const std::vector<Vec3> dw = angularAcceleration(data);
 
-  // Gyro bias from attitude increments: log(R_k^T R_k+N) = sum (w - b) h to first order.
   if (o.gyro_bias && data.has.attitude) {
-    Vec3 sum = Vec3::Zero();
-    double time = 0.0;
-    std::vector<Vec3> per_window;
-    const auto segments = airborneSegments(data, 3);
-    for (const auto& s : segments) {
-      std::size_t b = s[0];
-      while (b + 1 < s[1]) {
-        std::size_t e = b;
-        Vec3 integral = Vec3::Zero();
-        while (e + 1 < s[1] && data.t_s[e] - data.t_s[b] < o.gyro_bias_window_s) {
-          integral += 0.5 * (data.w_B[e] + data.w_B[e + 1]) * (data.t_s[e + 1] - data.t_s[e]);
-          ++e;
-        }
-        const double span = data.t_s[e] - data.t_s[b];
-        if (span <= 0.0) break;
-        const Eigen::AngleAxisd delta(data.q_WB[b].conjugate() * data.q_WB[e]);
-        const Vec3 measured = delta.angle() * delta.axis();
-        sum += integral - measured;
-        time += span;
-        per_window.push_back((integral - measured) / span);
-        b = e;
-      }
-    }
-    if (time > 0.0 && per_window.size() > 2) {
-      res.gyro_bias_radps = sum / time;
-      Vec3 var = Vec3::Zero();
-      for (const Vec3& w : per_window) var += (w - res.gyro_bias_radps).cwiseAbs2();
-      const double n = static_cast<double>(per_window.size());
-      res.gyro_bias_std_radps = (var / (n - 1.0) / n).cwiseSqrt();
-      res.gyro_bias_fitted = true;
-    }
+    const GyroBiasEstimate b = estimateGyroBias(data, o.gyro_bias_window_s);
+    res.gyro_bias_fitted = b.fitted;
+    res.gyro_bias_radps = b.bias_radps;
+    res.gyro_bias_std_radps = b.std_radps;
   }
 
   auto& th = res.theta;
@@ -234,8 +227,7 @@ RotationalFitResult fitRotational(const IdentificationData& data, const Translat
       if (!data.airborne[k] || !data.airborne[k + 1]) continue;
       const double h = data.t_s[k + 1] - data.t_s[k];
       auto* cost = new ceres::AutoDiffCostFunction<IntervalResidual, 3, kNumRotationParams>(
-          new IntervalResidual{&g, data.w_B[k] - res.gyro_bias_radps,
-                               data.w_B[k + 1] - res.gyro_bias_radps,
+          new IntervalResidual{&g, ratesAtNodes(data, k, res.gyro_bias_radps),
                                (data.w_B[k + 1] - data.w_B[k]) / h, T_mean[k], inv_sigma});
       problem.AddResidualBlock(cost, new ceres::HuberLoss(3.0), th.data());
       ++count;

@@ -17,6 +17,7 @@
 #include "flemc/identify/disturbance_model.hpp"
 #include "flemc/identify/identification_data.hpp"
 #include "flemc/identify/motor_lag_fit.hpp"
+#include "flemc/identify/rotor_speed_smoother.hpp"
 #include "flemc/identify/rotational_fit.hpp"
 #include "flemc/identify/translational_fit.hpp"
 #include "flemc/identify/validation.hpp"
@@ -54,6 +55,9 @@ struct IdentificationSummary {
   TranslationalFitResult translational;
   bool has_motor_lag = false;   ///< commanded and measured rotor speeds gave tau up/down
   MotorLagFitResult motor_lag;
+  /// Rotor-speed measurement noise and the lag model's one-step error, from the fit log's
+  /// one-step prediction errors: what the torque regressors' smoother weighs.
+  RotorSpeedNoise rotor_speed_noise;
   bool has_rotational = false;
   RotationalFitResult rotational;
   ValidationMetrics validation;

@@ -63,6 +63,15 @@ namespace flemc {
 double laggedRotorSpeed(double speed0, double command0, double command1, double h, double s,
                         const MotorLagFitResult& lag);
 
+/// The speed at the end of a whole step (laggedRotorSpeed at s = h) and its derivative with
+/// respect to speed0 (the decay over the step, with the up/down choices the value makes).
+struct LaggedStep {
+  double speed = 0.0;
+  double slope = 0.0;
+};
+LaggedStep laggedRotorStep(double speed0, double command0, double command1, double h,
+                           const MotorLagFitResult& lag);
+
 /// Rotor speeds simulated from the commands with the fitted lag (restarted from the measured
 /// speed at every airborne segment start): a noise-free stand-in for the measured speeds where
 /// they serve as regressors (measurement noise in a regressor biases a least-squares fit).

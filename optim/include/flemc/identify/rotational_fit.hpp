@@ -7,11 +7,12 @@
 // With commanded rotor speeds and a fitted motor lag, the equation error is taken over each
 // sample interval instead: the gyro increment (w_k+1 - w_k) / h against the torque averaged over
 // the interval, the rotor speeds following the command (in the shape the motor-lag fit chose:
-// held, held in pieces, or linear) with the lag inside it. A central
+// held, held in pieces, or linear) with the lag inside it and meeting the next sample's speed;
+// the gyroscopic term at three Gauss nodes of a cubic through the neighbouring rates. A central
 // difference averages the angular acceleration over two samples while the torque at the sample
 // does not: on a 200 Hz log of a fast attitude loop that bias puts J ~0.4 % high, many sigmas.
-// The gyro bias comes from attitude increments (integrated gyro vs measured attitude), a linear
-// fit.
+// The gyro bias comes from attitude increments, the gyro preintegrated on SO(3) against the
+// logged attitude (gyro_bias.hpp).
 // When the torque scale is unknown (no mass), J is identified per unit mass (J/m, m^2).
 
 #include <array>
