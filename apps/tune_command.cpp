@@ -142,6 +142,22 @@ void printOutcome(const TuneSession& s) {
   if (sum.global.ran) std::cout << ", global " << sum.global.nlopt_result_name;
   if (sum.local.ran) std::cout << ", local " << sum.local.nlopt_result_name;
   std::cout << "\n";
+  if (r.gate) {
+    const SafetyGateOutcome& g = *r.gate;
+    const GateCheck& tuned = g.checks.front();
+    std::cout << "  safety gate (" << g.draws << " fresh draws, " << g.initial_diverged
+              << " the initial design loses): the tuned design diverges on " << tuned.diverged
+              << " and is above " << shortNumber(g.max_ratio) << " x on " << tuned.above_ratio
+              << " of the others; ";
+    if (g.step == 1.0) {
+      std::cout << "kept\n";
+    } else if (g.step > 0.0) {
+      std::cout << "kept " << shortNumber(g.step) << " of the way from the initial design (mean ratio "
+                << shortNumber(g.checks.back().mean_ratio) << ")\n";
+    } else {
+      std::cout << "no step toward it passes: the initial design is kept\n";
+    }
+  }
   if (r.validation_metrics.empty()) return;
   for (const ValidationSetSummary& v :
        summarizeValidationSets(r.validation_metrics, r.aggregate.cvar_share)) {
@@ -309,6 +325,7 @@ void runTune(const TuneCliOptions& cli) {
               " are the best so far, not the outcome of the budget. Raise tune.max_wall_time "
               "and continue with: flemc tune " + cli.config_file + " --resume " + out_dir.string());
     }
+    gateTuneSession(s, &pool);
     validateTuneSession(s, options, &pool, &ranks);
     s.finished = true;
     if (!root) continue;

@@ -58,6 +58,14 @@ void prepareTuneSession(TuneSession& s, const Config& config, const FlatReferenc
                                                        LinearPreCheck::kFly);
     });
   }
+  const std::vector<Scenario> gate = gateScenarios(tune);
+  if (!gate.empty()) {
+    s.gate = asUsageError("tune.gate_draws: ", [&] {
+      return std::make_unique<ClosedLoopCostEvaluator>(*s.design, *s.tuned, config.vehicle, reference,
+                                                       gate, tune.cost, LinearPreCheck::kFly);
+    });
+    s.gate_options.max_ratio = tune.gate_max_ratio;
+  }
   s.report.controller = s.name;
   s.report.space = s.tuned->space();
   s.report.global_algorithm = options.global_algorithm;
@@ -68,18 +76,24 @@ void prepareTuneSession(TuneSession& s, const Config& config, const FlatReferenc
   s.report.validation_scenarios = scenarioNames(validation);
 }
 
+void gateTuneSession(TuneSession& s, ThreadPool* pool) {
+  if (!s.gate) return;
+  s.report.gate = runSafetyGate(*s.gate, s.tuned->space(), s.tuned->initial(),
+                                s.report.summary.best_parameters, s.gate_options, pool);
+}
+
 void validateTuneSession(TuneSession& s, const TunerOptions& options, ThreadPool* pool,
                          ProcessGroup* ranks) {
   if (!s.validation) return;
   s.report.validation_initial =
       evaluateCandidate(*s.validation, s.tuned->initial(), options.aggregate, pool, ranks);
   s.report.validation_tuned =
-      evaluateCandidate(*s.validation, s.report.summary.best_parameters, options.aggregate, pool,
+      evaluateCandidate(*s.validation, s.report.keptParameters(), options.aggregate, pool,
                         ranks, s.report.validation_initial->scenario_costs);
   // The per-scenario metrics are for the report, which only rank 0 writes.
   if (ranks != nullptr && !ranks->isRoot()) return;
   const auto before = s.validation->simulateAll(s.tuned->initial(), pool);
-  const auto after = s.validation->simulateAll(s.report.summary.best_parameters, pool);
+  const auto after = s.validation->simulateAll(s.report.keptParameters(), pool);
   for (std::size_t i = 0; i < before.size(); ++i) {
     s.report.validation_metrics.push_back(
         {s.report.validation_scenarios[i], before[i].metrics, after[i].metrics});
@@ -90,7 +104,7 @@ TuneOutcome tuneOutcome(const std::vector<TuneSession>& sessions) {
   TuneOutcome out;
   for (const auto& s : sessions) {
     if (!s.started || s.report.summary.evaluations == 0) continue;
-    out.designs.push_back({s.kind, s.tuned->fullValues(s.report.summary.best_parameters)});
+    out.designs.push_back({s.kind, s.tuned->fullValues(s.report.keptParameters())});
     out.reports.push_back(s.report);
   }
   return out;

@@ -28,6 +28,8 @@ struct TuneSession {
   std::unique_ptr<TunedParameters> tuned;
   std::unique_ptr<ClosedLoopCostEvaluator> training;
   std::unique_ptr<ClosedLoopCostEvaluator> validation;  ///< null without validation scenarios
+  std::unique_ptr<ClosedLoopCostEvaluator> gate;        ///< null without tune.gate_draws
+  SafetyGateOptions gate_options;
   std::filesystem::path history_path;                   ///< set by `flemc tune`
   ControllerTuneReport report;  ///< filled as the run proceeds
   bool started = false;
@@ -58,7 +60,12 @@ std::vector<TuneSession> makeTuneSessions(const Config& config);
 void prepareTuneSession(TuneSession& session, const Config& config, const FlatReference& reference,
                         const TunerOptions& options);
 
-/// After the run: the initial and tuned designs' cost and metrics on the validation scenarios
+/// After the run, before validating: the safety gate (nothing without tune.gate_draws) sets
+/// report.gate, whose design is then validated and written. Every rank runs it whole (it
+/// simulates on the local pool), so all agree on the design.
+void gateTuneSession(TuneSession& session, ThreadPool* pool);
+
+/// After the run: the initial and kept designs' cost and metrics on the validation scenarios
 /// (nothing without them). Collective over `ranks` (may be null: this process alone); the
 /// per-scenario metrics are filled on rank 0 only.
 void validateTuneSession(TuneSession& session, const TunerOptions& options, ThreadPool* pool,

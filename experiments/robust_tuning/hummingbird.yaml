@@ -78,5 +78,9 @@ tune:
     initial_position_error: {distribution: uniform, lower: 0.0, upper: 0.05}
   draws: 128
   validation_draws: 128
+  gate_draws: 2048             # after the search: wherever the defaults hold on 2048 fresh draws,
+                               # the tuned design must hold and stay within 1.2x their RMS, else
+                               # it moves back toward the defaults (failures rarer than 1 in 128
+                               # the training draws cannot show)
   draw_seed: 7
   shift_widening: 1.5

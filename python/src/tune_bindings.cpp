@@ -53,6 +53,9 @@ py::dict controllerDict(const cli::TuneSession& s) {
   d["stop_reason"] = std::string(toString(sum.stop_reason));
   d["initial_parameters"] = namedValues(s.tuned->space(), sum.initial_parameters);
   d["tuned_parameters"] = namedValues(s.tuned->space(), sum.best_parameters);
+  // What gains_yaml holds: the safety gate's design, else the search's best.
+  d["kept_parameters"] = namedValues(s.tuned->space(), s.report.keptParameters());
+  d["gate_step"] = valueOrNone(s.report.gate.has_value(), s.report.gate ? s.report.gate->step : 0.0);
   const auto& initial = s.report.validation_initial;
   const auto& tuned = s.report.validation_tuned;
   d["validation_initial_cost"] = valueOrNone(initial.has_value(), initial ? initial->cost : 0.0);
@@ -93,6 +96,7 @@ py::dict tune(const PyConfig& c, std::optional<int> max_evaluations, std::option
     withoutGil([&] {
       s.report.summary =
           runTuner(*s.training, s.tuned->space(), s.tuned->initial(), options, &pool, hooks);
+      cli::gateTuneSession(s, &pool);
       cli::validateTuneSession(s, options, &pool);
     });
     s.finished = true;
@@ -125,7 +129,10 @@ void bindTune(py::module_& m) {
         "flemc.simulate(config, gains=...) flies it), 'summary_yaml': summary.yaml's text, "
         "'controllers': {name: {initial_cost, tuned_cost, evaluations, wall_time_s [s], "
         "stop_reason, initial_parameters, tuned_parameters (name -> value, each in its own "
-        "unit: see `flemc tune --list-parameters`), validation_initial_cost, "
+        "unit: see `flemc tune --list-parameters`), kept_parameters (the design gains_yaml "
+        "holds: the safety gate's with tune.gate_draws, else tuned_parameters), gate_step "
+        "(the share of the way from the initial design the gate kept; None without a gate), "
+        "validation_initial_cost, "
         "validation_tuned_cost (None without validation scenarios), history (arrays per "
         "evaluation: stage, each parameter, cost, best_cost, rejected)}}}.");
 }

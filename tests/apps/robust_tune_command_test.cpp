@@ -97,4 +97,23 @@ TEST_F(RobustTune, AStrictShareRunsItsOwnStagesFirstAndSaysSo) {
   EXPECT_EQ(history.find(",strict_", after), std::string::npos);
 }
 
+TEST_F(RobustTune, ASafetyGateChecksTheTunedDesignAndSaysSo) {
+  const fs::path config = write("t.yaml", kConfig + "  gate_draws: 6\n  gate_max_ratio: 1.5\n");
+  const fs::path out = dir_ / "out";
+  const RunResult r = run("tune '" + config.string() + "' -o '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("safety gate (6 fresh draws, "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("above 1.5 x on "), std::string::npos) << r.out;
+  const std::string summary = slurp(out / "summary.yaml");
+  for (const char* key : {"safety_gate:", "draws: 6", "max_ratio: 1.5", "checks:", "step_kept:", "kept:"}) {
+    EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
+  }
+  // Without the key there is no gate, and nothing about one.
+  const fs::path plain = write("p.yaml", kConfig);
+  const RunResult p = run("tune '" + plain.string() + "' -o '" + (dir_ / "plain").string() + "'");
+  ASSERT_EQ(p.exit_code, 0) << p.err << p.out;
+  EXPECT_EQ(p.out.find("safety gate"), std::string::npos) << p.out;
+  EXPECT_EQ(slurp(dir_ / "plain" / "summary.yaml").find("safety_gate"), std::string::npos);
+}
+
 }  // namespace

@@ -124,6 +124,31 @@ TEST(RobustTune, BadInputNamesTheKey) {
   testing::expectConfigError(load("  strict_share: -0.5\n" + bounded), "tune.strict_share", 3,
                              "t.yaml", "");
   EXPECT_NO_THROW(load("  strict_share: 0.5\n" + bounded)());
+  // The safety gate draws from the robust distribution: only with draws.
+  testing::expectConfigError(load("  gate_draws: 100\n"), "tune.gate_draws", 3, "t.yaml", "needs draws above 0");
+  testing::expectConfigError(load("  gate_draws: -1\n"), "tune.gate_draws", 3, "t.yaml", "");
+  testing::expectConfigError(load("  draws: 4\n  training: [{name: a}]\n  gate_max_ratio: 0.9\n"),
+                             "tune.gate_max_ratio", 5, "t.yaml", "");
+  testing::expectConfigError(load("  gate_max_ratio: .nan\n"), "tune.gate_max_ratio", 3, "t.yaml", "");
+  EXPECT_NO_THROW(load("  draws: 4\n  training: [{name: a}]\n  gate_draws: 100\n  gate_max_ratio: 1.5\n")());
+}
+
+TEST(RobustTune, GateDrawsAreAStreamOfTheirOwn) {
+  const Config c = loadConfigString(
+      "vehicle: hummingbird\ntune:\n  training: [{name: a}]\n  draws: 3\n  validation_draws: 3\n"
+      "  gate_draws: 5\n  uncertainty: {mass_scale: {distribution: uniform, lower: 0.8, upper: 1.2}}\n",
+      "t.yaml");
+  const std::vector<Scenario> gate = gateScenarios(c.tune);
+  ASSERT_EQ(gate.size(), 5u);
+  EXPECT_EQ(gate[4].name, "gate_4");
+  const std::vector<Scenario> training = trainingScenarios(c.tune), held_out = validationScenarios(c.tune);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_NE(gate[k].mismatch.mass_scale, training[k].mismatch.mass_scale) << k;
+    EXPECT_NE(gate[k].mismatch.mass_scale, held_out[k].mismatch.mass_scale) << k;
+  }
+  Config none = c;
+  none.tune.gate_draws = 0;
+  EXPECT_TRUE(gateScenarios(none.tune).empty());
 }
 
 }  // namespace

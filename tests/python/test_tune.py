@@ -97,3 +97,36 @@ def test_errors(small_config_path):
         flemc.tune(config, max_evaluations=1)
     with pytest.raises(ValueError, match="training"):
         flemc.tune(flemc.load_config_string("vehicle: hummingbird\n"))
+
+
+GATED_CONFIG = """vehicle: hummingbird
+simulation:
+  hover: {position: [0, 0, 1], duration: 2}
+tune:
+  controllers: [se3]
+  max_evaluations: 4
+  training: [{name: base}]
+  uncertainty:
+    mass_scale: {distribution: uniform, lower: 0.9, upper: 1.1}
+    wind_speed: {distribution: uniform, lower: 0, upper: 3}
+  draws: 3
+  gate_draws: 6
+"""
+
+
+def test_a_safety_gate_gives_the_kept_design_as_the_cli_does(tmp_path, run_cli):
+    path = tmp_path / "gated.yaml"
+    path.write_text(GATED_CONFIG)
+    result = flemc.tune(flemc.load_config(path))
+    se3 = result["controllers"]["se3"]
+    assert 0.0 <= se3["gate_step"] <= 1.0
+    if se3["gate_step"] == 1.0:
+        assert se3["kept_parameters"] == se3["tuned_parameters"]
+    assert "safety_gate" in result["summary_yaml"]
+    out = tmp_path / "cli"
+    run_cli("tune", path, "-o", out)
+    assert result["gains_yaml"] == (out / "gains.yaml").read_text()
+    # Without a gate there is no step, and the kept design is the search's best.
+    plain = flemc.tune(flemc.load_config_string(GATED_CONFIG.replace("  gate_draws: 6\n", "")))
+    assert plain["controllers"]["se3"]["gate_step"] is None
+    assert plain["controllers"]["se3"]["kept_parameters"] == plain["controllers"]["se3"]["tuned_parameters"]

@@ -2,11 +2,13 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "sim/test_controller.hpp"
 #include "flemc/sim/hover_reference.hpp"
 #include "flemc/tune/closed_loop_cost.hpp"
+#include "flemc/tune/safety_gate.hpp"
 #include "flemc/tune/thread_pool.hpp"
 #include "flemc/tune/tuner.hpp"
 #include "tune/test_functions.hpp"
@@ -247,6 +249,118 @@ TEST(TuneClosedLoopCost, TuningAPoorDesignHalvesTheCostAndHoldsOnHeldOutScenario
   const double after =
       evaluateCandidate(validation, s.best_parameters, CostAggregation{}, &pool).cost;
   EXPECT_LE(after, 0.6 * before);
+}
+
+/// The gate's verdict on one design, recomputed from the flights themselves.
+GateCheck judgedByHand(const ClosedLoopCostEvaluator& gate, const ParameterValues& initial,
+                       const ParameterValues& candidate, double max_ratio) {
+  GateCheck c;
+  double sum = 0.0;
+  int both = 0;
+  for (std::size_t i = 0; i < gate.scenarioCount(); ++i) {
+    const SimulationMetrics a = gate.simulate(initial, i).metrics, b = gate.simulate(candidate, i).metrics;
+    if (a.diverged) continue;
+    if (b.diverged) {
+      ++c.diverged;
+      continue;
+    }
+    const double q = b.rms_position_error_m / a.rms_position_error_m;
+    c.above_ratio += q > max_ratio ? 1 : 0;
+    c.worst_ratio = std::max(c.worst_ratio, q);
+    sum += q;
+    ++both;
+  }
+  c.mean_ratio = both > 0 ? sum / both : 0.0;
+  return c;
+}
+
+/// Gate draws: the hovers, and each again 0.4 m off with a tight divergence bound, which a
+/// slow loop breaks in the stronger winds.
+std::vector<Scenario> gateScenarios() {
+  std::vector<Scenario> list = hoverScenarios();
+  for (int i = 0; i < 3; ++i) {
+    Scenario s = list[static_cast<std::size_t>(i)];
+    s.name = "tight_" + std::to_string(i);
+    s.initial_error.position_W_m = Vec3(0.4, 0.0, 0.0);
+    s.divergence_position_error_m = 0.6;
+    list.push_back(s);
+  }
+  return list;
+}
+
+TEST(TuneSafetyGate, AWorseTunedDesignMovesBackToTheFirstStepThatPasses) {
+  const Vehicle vehicle = hummingbird();
+  const PdDesign design(vehicle);
+  const TunedParameters tuned(design, {});
+  const HoverReference reference(Vec3(0.0, 0.0, 1.0), 0.0, 3.0);
+  const ClosedLoopCostEvaluator gate(design, tuned, vehicle, reference, gateScenarios(), {}, LinearPreCheck::kFly);
+  const ParameterValues initial{3.0, 0.8}, sloppy{0.6, 0.15};
+  ThreadPool pool(2);
+  // The default steps all fail here (the initial design is kept); finer ones find a passing
+  // design close to the initial one.
+  SafetyGateOptions fine;
+  fine.steps = {1.0, 0.5, 0.05};
+  for (const SafetyGateOptions& options : {SafetyGateOptions{}, fine}) {
+    const SafetyGateOutcome g = runSafetyGate(gate, tuned.space(), initial, sloppy, options, &pool);
+    EXPECT_EQ(g.draws, gateScenarios().size());
+    EXPECT_EQ(g.initial_diverged, 0u);
+    ASSERT_GE(g.checks.size(), 2u);
+    // The sloppy design breaks the gate; every step's counts are those of its own flights.
+    EXPECT_FALSE(g.checks.front().passed());
+    EXPECT_GT(g.checks.front().diverged, 0u);
+    const std::vector<double> u0 = tuned.space().toUnit(initial), u1 = tuned.space().toUnit(sloppy);
+    for (const GateCheck& c : g.checks) {
+      std::printf("  step %.2f: diverged %zu, above %.1f x %zu, mean ratio %.3f, worst %.3f\n", c.step,
+                  c.diverged, options.max_ratio, c.above_ratio, c.mean_ratio, c.worst_ratio);
+      std::vector<double> u(u0.size());
+      for (std::size_t i = 0; i < u.size(); ++i) u[i] = u0[i] + c.step * (u1[i] - u0[i]);
+      const ParameterValues x = c.step == 1.0 ? sloppy : tuned.space().fromUnit(u);
+      const GateCheck by_hand = judgedByHand(gate, initial, x, options.max_ratio);
+      EXPECT_EQ(c.diverged, by_hand.diverged) << c.step;
+      EXPECT_EQ(c.above_ratio, by_hand.above_ratio) << c.step;
+      EXPECT_DOUBLE_EQ(c.worst_ratio, by_hand.worst_ratio) << c.step;
+      EXPECT_DOUBLE_EQ(c.mean_ratio, by_hand.mean_ratio) << c.step;
+      if (c.step == g.step) {
+        EXPECT_EQ(g.parameters, x);
+      }
+    }
+    // Kept: the first passing step, or the initial design when none passes.
+    for (std::size_t i = 0; i + 1 < g.checks.size(); ++i) EXPECT_FALSE(g.checks[i].passed());
+    if (options.steps == fine.steps) {
+      EXPECT_EQ(g.step, 0.05);
+      EXPECT_TRUE(g.checks.back().passed());
+    } else {
+      EXPECT_EQ(g.step, 0.0);
+      EXPECT_EQ(g.checks.size(), options.steps.size());
+      EXPECT_EQ(g.parameters, initial);
+    }
+  }
+}
+
+TEST(TuneSafetyGate, ABetterTunedDesignIsKeptAsItIs) {
+  const Vehicle vehicle = hummingbird();
+  const PdDesign design(vehicle, 1.0, 0.3);
+  const TunedParameters tuned(design, {});
+  const HoverReference reference(Vec3(0.0, 0.0, 1.0), 0.0, 3.0);
+  const ClosedLoopCostEvaluator gate(design, tuned, vehicle, reference, hoverScenarios(), {}, LinearPreCheck::kFly);
+  const ParameterValues initial{1.0, 0.3}, better{3.0, 0.8};
+  const SafetyGateOutcome g = runSafetyGate(gate, tuned.space(), initial, better, SafetyGateOptions{}, nullptr);
+  ASSERT_EQ(g.checks.size(), 1u);
+  EXPECT_TRUE(g.checks.front().passed());
+  EXPECT_LT(g.checks.front().worst_ratio, 1.0);
+  EXPECT_EQ(g.step, 1.0);
+  EXPECT_EQ(g.parameters, better);
+}
+
+TEST(TuneSafetyGate, BadOptionsAreRefused) {
+  SafetyGateOptions o;
+  o.max_ratio = 0.9;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o = SafetyGateOptions{};
+  o.steps = {0.5, 0.75};
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o.steps = {1.5};
+  EXPECT_THROW(o.validate(), std::invalid_argument);
 }
 
 }  // namespace

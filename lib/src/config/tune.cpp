@@ -65,6 +65,9 @@ void TuneConfig::check(const CheckContext& c) const {
             "relative_to_initial: true");
   c.require(strict_share == 0.0 || allowed_regression > 0.0, "strict_share",
             "needs allowed_regression above 0 (without it every evaluation is strict already)");
+  c.require(gate_draws == 0 || draws > 0, "gate_draws",
+            "the safety gate draws from the uncertainty distribution of robust tuning: it needs "
+            "draws above 0");
   if (draws == 0) return;
   c.require(!training.empty(), "training", "robust tuning (draws > 0) needs a training scenario to draw on");
   for (std::size_t i = 0; i < validation.size(); ++i) {
@@ -77,8 +80,8 @@ void TuneConfig::check(const CheckContext& c) const {
 
 namespace {
 
-/// Seeds of the three sets of draws, apart from each other.
-enum class DrawSet : std::uint64_t { kTraining = 0, kHeldOut = 1, kShifted = 2 };
+/// Seeds of the four sets of draws, apart from each other.
+enum class DrawSet : std::uint64_t { kTraining = 0, kHeldOut = 1, kShifted = 2, kGate = 3 };
 
 std::vector<Scenario> drawSet(const ScenarioDistribution& distribution,
                               const std::vector<Scenario>& bases, std::uint64_t seed, DrawSet set,
@@ -116,6 +119,12 @@ std::vector<Scenario> validationScenarios(const TuneConfig& tune) {
       out.push_back(std::move(s));
   }
   return out;
+}
+
+std::vector<Scenario> gateScenarios(const TuneConfig& tune) {
+  if (tune.gate_draws == 0 || tune.training.empty()) return {};
+  return drawSet(tune.uncertainty, tune.training, tune.draw_seed, DrawSet::kGate, tune.gate_draws,
+                 kGateDrawPrefix);
 }
 
 }  // namespace flemc

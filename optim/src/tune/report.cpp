@@ -121,6 +121,29 @@ void emitValidationSets(YAML::Emitter& out, const std::vector<ValidationSetSumma
   out << YAML::EndMap;
 }
 
+void emitSafetyGate(YAML::Emitter& out, const ParameterSpace& space, const SafetyGateOutcome& g) {
+  out << YAML::Key << "safety_gate" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "draws" << YAML::Value << g.draws;
+  emitNumber(out, "max_ratio", g.max_ratio);
+  out << YAML::Key << "initial_diverged" << YAML::Value << g.initial_diverged;
+  out << YAML::Key << "checks" << YAML::Value << YAML::BeginSeq;
+  for (const GateCheck& c : g.checks) {
+    out << YAML::Flow << YAML::BeginMap;
+    emitNumber(out, "step", c.step);
+    out << YAML::Key << "diverged" << YAML::Value << c.diverged;
+    out << YAML::Key << "above_ratio" << YAML::Value << c.above_ratio;
+    emitNumber(out, "mean_ratio", c.mean_ratio);
+    emitNumber(out, "worst_ratio", c.worst_ratio);
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+  emitNumber(out, "step_kept", g.step);
+  out << YAML::Key << "kept" << YAML::Value << YAML::BeginMap;
+  emitParameters(out, space, g.parameters);
+  out << YAML::EndMap;
+  out << YAML::EndMap;
+}
+
 std::string_view setOf(const std::string& name) {
   if (name.rfind(kHeldOutDrawPrefix, 0) == 0) return "heldout";
   if (name.rfind(kShiftedDrawPrefix, 0) == 0) return "shifted";
@@ -226,6 +249,7 @@ std::string formatTuneSummaryYaml(const std::vector<ControllerTuneReport>& repor
     }
     out << YAML::EndMap;
 
+    if (r.gate) emitSafetyGate(out, r.space, *r.gate);
     emitScenarioCosts(out, "training", r.training_scenarios, s.initial_cost, s.best_cost);
     if (has_validation) {
       emitScenarioCosts(out, "validation", r.validation_scenarios, *r.validation_initial,

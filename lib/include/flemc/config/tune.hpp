@@ -197,6 +197,8 @@ struct TuneConfig {
   int validation_draws = 0;     ///< per validation set; 0: as many as `draws`
   std::uint64_t draw_seed = 1;  ///< the draws' campaign seed (training, held out, shifted)
   double shift_widening = 1.5;  ///< the shifted validation set widens every range by this
+  int gate_draws = 0;           ///< safety gate: fresh draws the tuned design is checked on; 0: none
+  double gate_max_ratio = 1.2;  ///< safety gate: largest tuned / initial RMS on a draw both hold
   double progress_period_s = 10.0;  ///< between two progress lines when not on a terminal [s]
   int checkpoint_every = 10;        ///< history.csv and gains.yaml are rewritten this often
 
@@ -269,6 +271,16 @@ struct TuneConfig {
             "the shifted validation set: every range of uncertainty widened about its centre by "
             "this factor (1 = no shifted set)",
             AtLeast{1.0});
+    v.field("gate_draws", gate_draws,
+            "robust tuning: after the search, fly the initial and the tuned design on this many "
+            "fresh draws of uncertainty; where the initial design holds, the tuned one must hold "
+            "and keep its RMS position error within gate_max_ratio of it, else the design moves "
+            "back toward the initial one (3/4, 1/2, 1/4 of the way, then the initial design) to "
+            "the first that passes, and that one is written; 0 = no gate",
+            InRange{0.0, kMaxTuneDraws});
+    v.field("gate_max_ratio", gate_max_ratio,
+            "the safety gate's largest tuned / initial RMS position error on a draw both hold",
+            AtLeast{1.0});
     v.field("progress_period", progress_period_s,
             "seconds between progress lines when stdout is not a terminal", Positive{});
     v.field("checkpoint_every", checkpoint_every,
@@ -287,6 +299,7 @@ struct TuneConfig {
 inline constexpr std::string_view kTrainingDrawPrefix = "draw_";
 inline constexpr std::string_view kHeldOutDrawPrefix = "heldout_";
 inline constexpr std::string_view kShiftedDrawPrefix = "shifted_";
+inline constexpr std::string_view kGateDrawPrefix = "gate_";
 
 /// The scenarios the cost is trained on: `training` as written, or with draws > 0 the draws
 /// draw_0 .. of `uncertainty`, draw k on top of training[k mod n].
@@ -296,5 +309,8 @@ std::vector<Scenario> trainingScenarios(const TuneConfig& tune);
 /// shifted_0 .. (the distribution widened), each on top of the validation scenarios in turn
 /// (the training ones when there are none).
 std::vector<Scenario> validationScenarios(const TuneConfig& tune);
+/// The safety gate's draws gate_0 .. (gate_draws of them, a stream of their own) of
+/// `uncertainty`, on top of the training scenarios in turn; empty without gate_draws.
+std::vector<Scenario> gateScenarios(const TuneConfig& tune);
 
 }  // namespace flemc

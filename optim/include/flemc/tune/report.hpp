@@ -11,6 +11,7 @@
 #include "flemc/sim/closed_loop.hpp"
 #include "flemc/tune/cost_evaluator.hpp"
 #include "flemc/tune/parameter_space.hpp"
+#include "flemc/tune/safety_gate.hpp"
 #include "flemc/tune/tuner.hpp"
 
 namespace flemc {
@@ -57,6 +58,11 @@ struct ControllerTuneReport {
       validation_initial;  ///< absent when there are no validation scenarios
   std::optional<CandidateCost> validation_tuned;
   std::vector<ScenarioComparison> validation_metrics;  ///< empty when not computed
+  /// The safety gate's verdict (absent without tune.gate_draws). Its parameters are the design
+  /// written to gains.yaml and validated.
+  std::optional<SafetyGateOutcome> gate;
+  /// The design written: the gate's, else the search's best.
+  const ParameterValues& keptParameters() const { return gate ? gate->parameters : summary.best_parameters; }
 };
 
 /// Run states written into summary.yaml.
