@@ -5,6 +5,8 @@
 
 #include <Eigen/Dense>
 
+#include "flemc/model/rotations.hpp"
+
 namespace flemc {
 namespace {
 
@@ -15,12 +17,6 @@ constexpr double kSmallAngleRad = 1e-6;
 /// Gauss-Newton passes: the bias enters the preintegration nonlinearly only through b h
 /// (micro-radians per sample), so the second pass changes the estimate by round-off.
 constexpr int kPasses = 2;
-
-Mat3 skew(const Vec3& v) {
-  Mat3 s;
-  s << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return s;
-}
 
 Vec3 rotationVector(const Mat3& R) {
   const Eigen::AngleAxisd aa(R);
