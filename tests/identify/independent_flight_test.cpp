@@ -30,6 +30,26 @@ TEST(IndependentFlight, WrenchMatchesTheVehicleAllocationMatrix) {
   EXPECT_LT((got - expected).norm(), 1e-12 * expected.norm());
 }
 
+// What makes the 1 kHz case hard for the lag fit (docs/identification.md): the excitation
+// drives the rotor commands onto their speed limits in about a third of the samples, so a
+// controller faster than the log switches onto and off a limit between rows.
+TEST(IndependentFlight, TheExcitationHoldsACommandOnARotorLimitInAboutAThirdOfTheSamples) {
+  test::IndependentFlight s;
+  s.command_rate_hz = 1000;
+  s.noise = false;
+  const IdentificationData d = test::generateIndependentFlight(s);
+  std::size_t on_limit = 0;
+  for (const Vec4& c : d.rotor_command) {
+    for (int i = 0; i < kNumRotors; ++i) {
+      on_limit += (c[i] <= s.vehicle.rotor_speed_min_rad_s || c[i] >= s.vehicle.rotor_speed_max_rad_s) ? 1 : 0;
+    }
+  }
+  const double share = static_cast<double>(on_limit) / (kNumRotors * static_cast<double>(d.size()));
+  std::printf("  commands on a rotor-speed limit: %.1f %% of %zu\n", 100.0 * share, kNumRotors * d.size());
+  EXPECT_GT(share, 0.25);
+  EXPECT_LT(share, 0.45);
+}
+
 /// Relative errors and |error| / sigma of one identification against the truth.
 struct Scorecard {
   double worst_sigma = 0.0;      ///< over every value but the motor lag
