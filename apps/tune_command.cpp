@@ -325,7 +325,7 @@ void runTune(const TuneCliOptions& cli) {
               " are the best so far, not the outcome of the budget. Raise tune.max_wall_time "
               "and continue with: flemc tune " + cli.config_file + " --resume " + out_dir.string());
     }
-    gateTuneSession(s, &pool);
+    gateTuneSession(s, &pool, &ranks);
     validateTuneSession(s, options, &pool, &ranks);
     s.finished = true;
     if (!root) continue;

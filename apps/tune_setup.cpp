@@ -76,10 +76,10 @@ void prepareTuneSession(TuneSession& s, const Config& config, const FlatReferenc
   s.report.validation_scenarios = scenarioNames(validation);
 }
 
-void gateTuneSession(TuneSession& s, ThreadPool* pool) {
+void gateTuneSession(TuneSession& s, ThreadPool* pool, ProcessGroup* ranks) {
   if (!s.gate) return;
   s.report.gate = runSafetyGate(*s.gate, s.tuned->space(), s.tuned->initial(),
-                                s.report.summary.best_parameters, s.gate_options, pool);
+                                s.report.summary.best_parameters, s.gate_options, pool, ranks);
 }
 
 void validateTuneSession(TuneSession& s, const TunerOptions& options, ThreadPool* pool,

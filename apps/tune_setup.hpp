@@ -61,9 +61,10 @@ void prepareTuneSession(TuneSession& session, const Config& config, const FlatRe
                         const TunerOptions& options);
 
 /// After the run, before validating: the safety gate (nothing without tune.gate_draws) sets
-/// report.gate, whose design is then validated and written. Every rank runs it whole (it
-/// simulates on the local pool), so all agree on the design.
-void gateTuneSession(TuneSession& session, ThreadPool* pool);
+/// report.gate, whose design is then validated and written. Collective over `ranks` (may be
+/// null: this process alone): each rank flies its block of the draws, all judge every draw, so
+/// all agree on the design.
+void gateTuneSession(TuneSession& session, ThreadPool* pool, ProcessGroup* ranks);
 
 /// After the run: the initial and kept designs' cost and metrics on the validation scenarios
 /// (nothing without them). Collective over `ranks` (may be null: this process alone); the

@@ -96,7 +96,7 @@ py::dict tune(const PyConfig& c, std::optional<int> max_evaluations, std::option
     withoutGil([&] {
       s.report.summary =
           runTuner(*s.training, s.tuned->space(), s.tuned->initial(), options, &pool, hooks);
-      cli::gateTuneSession(s, &pool);
+      cli::gateTuneSession(s, &pool, nullptr);
       cli::validateTuneSession(s, options, &pool);
     });
     s.finished = true;

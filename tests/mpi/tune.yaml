@@ -1,5 +1,6 @@
 # tests/mpi: a robust tune small enough for seconds: 5 training draws (uneven over 2 and 3
-# ranks), 4 validation draws, 2 threads per rank.
+# ranks), 4 validation draws, a safety gate of 7 draws (split over the ranks too), 2 threads
+# per rank.
 vehicle: hummingbird
 simulation:
   hover: {position: [0, 0, 1], duration: 2}
@@ -16,3 +17,4 @@ tune:
     wind_speed: {distribution: uniform, lower: 0, upper: 3}
   draws: 5
   validation_draws: 2
+  gate_draws: 7

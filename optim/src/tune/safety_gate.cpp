@@ -1,24 +1,53 @@
 #include "flemc/tune/safety_gate.hpp"
 
 #include <algorithm>
+#include <span>
 #include <stdexcept>
+
+#include "flemc/tune/process_group.hpp"
+#include "flemc/tune/thread_pool.hpp"
 
 namespace flemc {
 namespace {
 
-GateCheck judge(double step, const std::vector<SimulationResult>& initial,
-                const std::vector<SimulationResult>& candidate, double max_ratio) {
+/// What the gate keeps of one flight: all it judges, and trivially copyable, so the ranks can
+/// exchange it.
+struct GateFlight {
+  double rms_position_error_m = 0.0;
+  bool diverged = false;
+};
+
+/// One design on every draw: this rank's block on its pool, then every rank's blocks.
+std::vector<GateFlight> flyGate(const ClosedLoopCostEvaluator& gate,
+                                const ParameterValues& design, ThreadPool* pool,
+                                ProcessGroup& group) {
+  return group.computeIndexed<GateFlight>(
+      gate.scenarioCount(), [&](IndexRange range, std::span<GateFlight> out) {
+        const auto job = [&](std::size_t k) {
+          const SimulationMetrics m = gate.simulate(design, range.begin + k).metrics;
+          out[k] = {m.rms_position_error_m, m.diverged};
+        };
+        if (pool != nullptr) {
+          pool->parallelFor(range.size(), job);
+        } else {
+          for (std::size_t k = 0; k < range.size(); ++k) job(k);
+        }
+      });
+}
+
+GateCheck judge(double step, const std::vector<GateFlight>& initial,
+                const std::vector<GateFlight>& candidate, double max_ratio) {
   GateCheck check;
   check.step = step;
   double sum = 0.0;
   std::size_t both = 0;
   for (std::size_t i = 0; i < initial.size(); ++i) {
-    if (initial[i].metrics.diverged) continue;
-    if (candidate[i].metrics.diverged) {
+    if (initial[i].diverged) continue;
+    if (candidate[i].diverged) {
       ++check.diverged;
       continue;
     }
-    const double ratio = candidate[i].metrics.rms_position_error_m / initial[i].metrics.rms_position_error_m;
+    const double ratio = candidate[i].rms_position_error_m / initial[i].rms_position_error_m;
     sum += ratio;
     ++both;
     check.worst_ratio = std::max(check.worst_ratio, ratio);
@@ -40,18 +69,20 @@ void SafetyGateOptions::validate() const {
 
 SafetyGateOutcome runSafetyGate(const ClosedLoopCostEvaluator& gate, const ParameterSpace& space,
                                 const ParameterValues& initial, const ParameterValues& tuned,
-                                const SafetyGateOptions& options, ThreadPool* pool) {
+                                const SafetyGateOptions& options, ThreadPool* pool,
+                                ProcessGroup* group) {
   options.validate();
+  ProcessGroup& ranks = group != nullptr ? *group : ProcessGroup::serial();
   SafetyGateOutcome out;
   out.draws = gate.scenarioCount();
   out.max_ratio = options.max_ratio;
-  const std::vector<SimulationResult> base = gate.simulateAll(initial, pool);
-  for (const SimulationResult& r : base) {
+  const std::vector<GateFlight> base = flyGate(gate, initial, pool, ranks);
+  for (const GateFlight& r : base) {
     // A zero RMS cannot be beaten by a ratio; it only happens in a run that never moved.
-    if (!r.metrics.diverged && !(r.metrics.rms_position_error_m > 0.0)) {
+    if (!r.diverged && !(r.rms_position_error_m > 0.0)) {
       throw std::invalid_argument("safety gate: the initial design has zero RMS position error on a draw");
     }
-    out.initial_diverged += r.metrics.diverged ? 1 : 0;
+    out.initial_diverged += r.diverged ? 1 : 0;
   }
   const std::vector<double> u0 = space.toUnit(initial), u1 = space.toUnit(tuned);
   for (double step : options.steps) {
@@ -61,7 +92,7 @@ SafetyGateOutcome runSafetyGate(const ClosedLoopCostEvaluator& gate, const Param
       for (std::size_t i = 0; i < u.size(); ++i) u[i] = u0[i] + step * (u1[i] - u0[i]);
       candidate = space.fromUnit(u);
     }
-    out.checks.push_back(judge(step, base, gate.simulateAll(candidate, pool), options.max_ratio));
+    out.checks.push_back(judge(step, base, flyGate(gate, candidate, pool, ranks), options.max_ratio));
     if (out.checks.back().passed()) {
       out.step = step;
       out.parameters = std::move(candidate);

@@ -16,6 +16,7 @@
 
 namespace flemc {
 
+class ProcessGroup;
 class ThreadPool;
 
 struct SafetyGateOptions {
@@ -49,9 +50,13 @@ struct SafetyGateOutcome {
 
 /// Flies the initial design and then each step's design on every scenario of `gate` (which
 /// should fly every candidate: LinearPreCheck::kFly), on the pool (serially when null).
-/// Deterministic: the same draws for every design, and steps tried in a fixed order.
+/// Deterministic: the same draws for every design, and steps tried in a fixed order. With a
+/// distributed group (collective: every rank calls it with the same designs) each rank flies
+/// its block of the draws and every rank judges all of them, in draw order: the outcome is the
+/// same for any rank count.
 SafetyGateOutcome runSafetyGate(const ClosedLoopCostEvaluator& gate, const ParameterSpace& space,
                                 const ParameterValues& initial, const ParameterValues& tuned,
-                                const SafetyGateOptions& options, ThreadPool* pool);
+                                const SafetyGateOptions& options, ThreadPool* pool,
+                                ProcessGroup* group = nullptr);
 
 }  // namespace flemc
