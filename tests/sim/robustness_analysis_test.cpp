@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -138,7 +139,7 @@ TEST(RobustnessAnalysis, GainMarginAgreesWithASimulatedThrustCoefficientError) {
   EXPECT_GT(errorGrowth(0.0, crossing * (1.0 + kSimulationAgreement)), 1.0);
 }
 
-TEST(RobustnessAnalysis, UncertaintyGridCountsEveryPointAndFindsTheWorst) {
+TEST(RobustnessAnalysis, UncertaintyGridCountsEveryPointPerGroupAndFindsTheWorst) {
   const Vehicle v;
   const Scenario s = quietScenario(1.0);
   const FlEmcDesign design(FlEmcOptions{}, s.controller_rate_hz, vehicleRotorTimeConstant(v));
@@ -147,6 +148,37 @@ TEST(RobustnessAnalysis, UncertaintyGridCountsEveryPointAndFindsTheWorst) {
   set.points = 3;
   const UncertaintyResult r = checkUncertaintySet(design, nominal, set);
   EXPECT_EQ(r.points, 243);  // 3^5
+  // The unstable points per group, independently: each point of the same grid (ends and
+  // middle of every axis), each group alone.
+  std::array<int, kNumChannelGroups> expected{};
+  int expected_any = 0;
+  const auto axisValues = [&](UncertaintyAxis axis) {
+    const UncertainRange& range = set.range(axis);
+    return std::array<double, 3>{range.lower, 0.5 * (range.lower + range.upper), range.upper};
+  };
+  for (double m : axisValues(UncertaintyAxis::kMassScale))
+    for (double j : axisValues(UncertaintyAxis::kInertiaScale))
+      for (double lag : axisValues(UncertaintyAxis::kRotorLagScale))
+        for (double late : axisValues(UncertaintyAxis::kUnstatedLatency))
+          for (double kf : axisValues(UncertaintyAxis::kThrustCoefficientScale)) {
+            const FlEmcLoopConditions c = conditionsAt(nominal, {m, j, lag, late, kf});
+            bool any = false;
+            for (int g = 0; g < kNumChannelGroups; ++g) {
+              if (checkFlEmcGroupStability(design, c, static_cast<ChannelGroup>(g)) >= 1.0) {
+                ++expected[g];
+                any = true;
+              }
+            }
+            expected_any += any ? 1 : 0;
+          }
+  EXPECT_EQ(r.unstable_points, expected_any);
+  for (int g = 0; g < kNumChannelGroups; ++g) {
+    EXPECT_EQ(r.unstable_points_per_group[g], expected[g]) << "group " << g;
+  }
+  // The default design breaks on this set (long lag and 20 ms of latency with a light or
+  // low-inertia truth) in the position groups and in yaw, so the counts are not all zero.
+  EXPECT_GT(r.unstable_points_per_group[static_cast<int>(ChannelGroup::kHorizontal)], 0);
+  EXPECT_GT(r.unstable_points_per_group[static_cast<int>(ChannelGroup::kYaw)], 0);
   // The worst point's own check gives the reported radius.
   EXPECT_DOUBLE_EQ(checkFlEmcStability(design, conditionsAt(nominal, r.worst_point))
                        .worst_spectral_radius,

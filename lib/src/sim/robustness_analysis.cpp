@@ -149,6 +149,9 @@ UncertaintyResult checkUncertaintySet(const FlEmcDesign& design,
     const FlEmcStability s = checkFlEmcStability(design, conditionsAt(nominal, u));
     ++result.points;
     if (!s.stable()) ++result.unstable_points;
+    for (int g = 0; g < kNumChannelGroups; ++g) {
+      if (s.spectral_radius[g] >= 1.0) ++result.unstable_points_per_group[g];
+    }
     if (s.worst_spectral_radius > result.worst_spectral_radius) {
       result.worst_spectral_radius = s.worst_spectral_radius;
       result.worst_group = s.worst_group;

@@ -56,6 +56,16 @@ std::string pointText(const UncertaintyPoint& u) {
   return out;
 }
 
+/// "horizontal 12, vertical 0, yaw 3": which loops the unstable points break.
+std::string perGroupText(const std::array<int, kNumChannelGroups>& counts) {
+  std::string out;
+  for (int g = 0; g < kNumChannelGroups; ++g) {
+    if (g) out += ", ";
+    out += std::string(describe(static_cast<ChannelGroup>(g))) + " " + std::to_string(counts[g]);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string robustnessYaml(const RobustnessReport& r) {
@@ -82,6 +92,11 @@ std::string robustnessYaml(const RobustnessReport& r) {
   out += "  stable: " + std::string(u.stable() ? "true" : "false") + "\n";
   out += "  points: " + std::to_string(u.points) + "\n";
   out += "  unstable_points: " + std::to_string(u.unstable_points) + "\n";
+  out += "  unstable_points_per_group:\n";
+  for (int g = 0; g < kNumChannelGroups; ++g) {
+    out += "    " + std::string(describe(static_cast<ChannelGroup>(g))) + ": " +
+           std::to_string(u.unstable_points_per_group[g]) + "\n";
+  }
   out += "  worst_spectral_radius: " + yamlNumber(u.worst_spectral_radius) + "\n";
   out += "  worst_group: " + std::string(describe(u.worst_group)) + "\n";
   out += "  worst_point:\n";
@@ -143,7 +158,8 @@ std::string robustnessTable(const RobustnessReport& r) {
   const UncertaintyResult& u = r.uncertainty;
   out += "uncertainty set (" + std::to_string(u.points) + " points): " +
          (u.stable() ? std::string("stable everywhere")
-                     : std::to_string(u.unstable_points) + " points unstable") +
+                     : std::to_string(u.unstable_points) + " points unstable (" +
+                           perGroupText(u.unstable_points_per_group) + ")") +
          "; worst radius " + fixed(u.worst_spectral_radius, 6) + " (" + describe(u.worst_group) +
          ") at " + pointText(u.worst_point) + "\n";
   return out;

@@ -61,6 +61,8 @@ struct UncertaintyResult {
   ChannelGroup worst_group = ChannelGroup::kHorizontal;
   UncertaintyPoint worst_point = nominalUncertaintyPoint();
   int unstable_points = 0;
+  /// Points where that group's loop is unstable (a point can count in several groups).
+  std::array<int, kNumChannelGroups> unstable_points_per_group{};
   int points = 0;
   bool stable() const { return worst_spectral_radius < 1.0; }
 };
