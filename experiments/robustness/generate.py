@@ -12,7 +12,11 @@ With --held-out it writes a second grid whose every axis value, seed, figure-eig
 differ from the first (mass and inertia x0.78 .. x1.22, lag x0.75 / x1.5, wind 3 / 8 m/s, latency
 5 / 15 ms): the check that a default chosen while looking at the first grid holds beside it.
 
-    generate.py [--held-out] OUT_DIR PLAN_TRAJECTORY_DIR
+With --metrics-start S every scenario's metrics count from S seconds on (`metrics_start`): the
+error once the start transient (the wind, the mass error and the latency all present at t = 0)
+has passed; the divergence check still covers the whole run.
+
+    generate.py [--held-out] [--metrics-start S] OUT_DIR PLAN_TRAJECTORY_DIR
 PLAN_TRAJECTORY_DIR/<preset>/trajectory.yaml: where run.sh writes `flemc plan OUT_DIR/plan_<preset>.yaml`.
 """
 import json
@@ -74,7 +78,7 @@ def axes(held_out):
     return MASS_INERTIA_SCALES, LAG_SCALES, WIND_SPEEDS_M_S, UNSTATED_LATENCIES_S, 0
 
 
-def scenarios(held_out):
+def scenarios(held_out, metrics_start_s=0.0):
     masses, lags, winds, latencies, seed = axes(held_out)
     for mass in masses:
         for lag in lags:
@@ -91,6 +95,8 @@ def scenarios(held_out):
                         "sensors": sensors,
                         "seed": seed,
                     }
+                    if metrics_start_s > 0.0:
+                        entry["metrics_start"] = metrics_start_s
                     if wind > 0.0:
                         entry["wind"] = {
                             "mean": [wind, 0.0, 0.0],
@@ -108,9 +114,9 @@ def plan(held_out):
     return dict(PLAN, waypoints=HELD_OUT["waypoints"], yaw=HELD_OUT["yaw"])
 
 
-def config(preset, reference, plan_dir, held_out):
+def config(preset, reference, plan_dir, held_out, metrics_start_s):
     simulation = {"controllers": ["fl_emc", "se3", "indi"], "write_logs": False,
-                  "scenarios": list(scenarios(held_out))}
+                  "scenarios": list(scenarios(held_out, metrics_start_s))}
     if reference == "hover":
         simulation["hover"] = HELD_OUT["hover"] if held_out else HOVER
     elif reference == "figure_eight":
@@ -129,20 +135,38 @@ def write(path, document):
     os.replace(path + ".tmp", path)
 
 
+def usage(message):
+    """A usage error: the message and the synopsis on stderr, exit 2."""
+    print("generate.py: " + message + "\n" + __doc__, file=sys.stderr)
+    sys.exit(2)
+
+
 def main():
     args = sys.argv[1:]
     held_out = bool(args) and args[0] == "--held-out"
     if held_out:
         args = args[1:]
+    metrics_start_s = 0.0
+    if args and args[0] == "--metrics-start":
+        try:
+            metrics_start_s = float(args[1])
+        except (IndexError, ValueError):
+            usage("--metrics-start needs a number of seconds")
+        shortest_s = min(HOVER["duration"], FIGURE_EIGHT["duration"], HELD_OUT["hover"]["duration"],
+                         HELD_OUT["figure_eight"]["duration"])
+        if not 0.0 <= metrics_start_s < shortest_s:
+            usage("--metrics-start must be in [0, %g) s (the runs last %g s), got %s"
+                  % (shortest_s, shortest_s, args[1]))
+        args = args[2:]
     if len(args) != 2:
-        sys.exit(__doc__)
+        usage("expected OUT_DIR and PLAN_TRAJECTORY_DIR")
     out_dir, plan_dir = args
     os.makedirs(out_dir, exist_ok=True)
     for preset in PRESETS:
         write(os.path.join(out_dir, "plan_%s.yaml" % preset), {"vehicle": preset, "plan": plan(held_out)})
         for reference in REFERENCES:
             write(os.path.join(out_dir, "%s_%s.yaml" % (preset, reference)),
-                  config(preset, reference, plan_dir, held_out))
+                  config(preset, reference, plan_dir, held_out, metrics_start_s))
 
 
 if __name__ == "__main__":

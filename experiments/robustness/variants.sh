@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # FL-EMC design variants (variants/*.yaml, controller keys) against the defaults: `flemc analyze`
 # on each preset (margins and the uncertainty set's unstable points per group) and the
-# robustness grid (run.sh with the variant as GAINS_FILE; the summary's first rows).
+# robustness grid (run.sh with the variant as GAINS_FILE; the summary's rows per preset against
+# SE(3) and against INDI).
 #   experiments/robustness/variants.sh [OUT_DIR]     (default out/robustness_variants)
-# Uses $FLEMC, else build/apps/flemc. About 25 s per variant on the 2-core machine.
+# Uses $FLEMC, else build/apps/flemc. About 25 s per variant (six in all) on the 2-core machine.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
@@ -23,5 +24,8 @@ for variant in defaults "$here"/variants/*.yaml; do
   gains=()
   [ "$variant" = defaults ] || gains=("$variant")
   FLEMC="$flemc" "$here/run.sh" "$out/grid_$name" "${gains[@]}" > "$out/grid_$name.log"
+  echo "FL-EMC / SE(3):"
   grep -m 4 -E '^\| (all|crazyflie|hummingbird|iris) \|' "$out/grid_$name/summary.md"
+  echo "FL-EMC / INDI:"
+  grep -A 5 'FL-EMC holds | INDI holds' "$out/grid_$name/summary.md" | tail -n 4
 done
