@@ -25,6 +25,16 @@ TEST(TuneThreadPool, RunsEveryIndexExactlyOnce) {
   }
 }
 
+TEST(TuneThreadPool, WithoutAPoolEveryIndexRunsInOrderOnTheCaller) {
+  std::vector<std::size_t> order;
+  parallelForOrSerial(nullptr, 7, [&](std::size_t i) { order.push_back(i); });
+  EXPECT_EQ(order, (std::vector<std::size_t>{0, 1, 2, 3, 4, 5, 6}));
+  ThreadPool pool(3);
+  std::vector<std::atomic<int>> hits(11);
+  parallelForOrSerial(&pool, hits.size(), [&](std::size_t i) { hits[i].fetch_add(1); });
+  for (std::size_t i = 0; i < hits.size(); ++i) EXPECT_EQ(hits[i].load(), 1) << i;
+}
+
 TEST(TuneThreadPool, RethrowsTheLowestIndexExceptionAfterAllRan) {
   for (const std::size_t threads : {1u, 3u}) {
     ThreadPool pool(threads);

@@ -102,12 +102,7 @@ SimulationResult ClosedLoopCostEvaluator::simulate(const ParameterValues& c,
 std::vector<SimulationResult> ClosedLoopCostEvaluator::simulateAll(const ParameterValues& c,
                                                                    ThreadPool* pool) const {
   std::vector<SimulationResult> results(scenarios_.size());
-  const auto job = [&](std::size_t i) { results[i] = simulate(c, i); };
-  if (pool != nullptr) {
-    pool->parallelFor(results.size(), job);
-  } else {
-    for (std::size_t i = 0; i < results.size(); ++i) job(i);
-  }
+  parallelForOrSerial(pool, results.size(), [&](std::size_t i) { results[i] = simulate(c, i); });
   return results;
 }
 

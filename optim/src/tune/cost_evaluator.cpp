@@ -96,14 +96,9 @@ CandidateCost evaluateCandidate(const CostEvaluator& evaluator, const ParameterV
     ProcessGroup& ranks = group != nullptr ? *group : ProcessGroup::serial();
     out.scenario_costs = ranks.computeIndexed<double>(
         n, [&](IndexRange mine, std::span<double> costs) {
-          const auto job = [&](std::size_t k) {
+          parallelForOrSerial(pool, mine.size(), [&](std::size_t k) {
             costs[k] = evaluator.scenarioCost(candidate, mine.begin + k);
-          };
-          if (pool != nullptr) {
-            pool->parallelFor(mine.size(), job);
-          } else {
-            for (std::size_t k = 0; k < mine.size(); ++k) job(k);
-          }
+          });
         });
     for (std::size_t i = 0; i < n; ++i) {
       if (!std::isfinite(out.scenario_costs[i])) {

@@ -23,15 +23,10 @@ std::vector<GateFlight> flyGate(const ClosedLoopCostEvaluator& gate,
                                 ProcessGroup& group) {
   return group.computeIndexed<GateFlight>(
       gate.scenarioCount(), [&](IndexRange range, std::span<GateFlight> out) {
-        const auto job = [&](std::size_t k) {
+        parallelForOrSerial(pool, range.size(), [&](std::size_t k) {
           const SimulationMetrics m = gate.simulate(design, range.begin + k).metrics;
           out[k] = {m.rms_position_error_m, m.diverged};
-        };
-        if (pool != nullptr) {
-          pool->parallelFor(range.size(), job);
-        } else {
-          for (std::size_t k = 0; k < range.size(); ++k) job(k);
-        }
+        });
       });
 }
 

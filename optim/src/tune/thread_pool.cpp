@@ -102,4 +102,13 @@ void ThreadPool::parallelFor(std::size_t n, const std::function<void(std::size_t
   }
 }
 
+void parallelForOrSerial(ThreadPool* pool, std::size_t n,
+                         const std::function<void(std::size_t)>& task) {
+  if (pool != nullptr) {
+    pool->parallelFor(n, task);
+    return;
+  }
+  for (std::size_t i = 0; i < n; ++i) task(i);
+}
+
 }  // namespace flemc

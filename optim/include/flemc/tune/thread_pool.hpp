@@ -52,4 +52,9 @@ class ThreadPool {
   std::vector<std::exception_ptr> errors_;
 };
 
+/// task(i) for every i in [0, n): on the pool, or in order on the calling thread when pool is
+/// null (callers that may run without threads).
+void parallelForOrSerial(ThreadPool* pool, std::size_t n,
+                         const std::function<void(std::size_t)>& task);
+
 }  // namespace flemc
