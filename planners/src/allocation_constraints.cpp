@@ -104,20 +104,23 @@ Eigen::Matrix<double, Dim, 1> hornerDerivative(const double* c, int ncoef, int q
   return v;
 }
 
-/// Coefficient sensitivities dc_j/dT_l (Dim x 2k per (j, l)) of one minimum-derivative solve.
+/// Coefficient sensitivities dc_j/dT_l (Dim x 2k per (j, l)) of one minimum-derivative solve, for
+/// |j - l| <= band: out holds, per segment j, `stride` blocks for l = max(0, j - band) onwards.
 template <int Dim>
 void coefficientSensitivities(const MinDerivativeProblem<Dim>& problem,
                               const MinDerivativeSolution<Dim>& solution, MinDerivativeWorkspace& ws,
-                              Eigen::Matrix<double, Dim, Eigen::Dynamic>& sens, std::vector<double>& out) {
+                              int band, int stride, Eigen::Matrix<double, Dim, Eigen::Dynamic>& sens,
+                              std::vector<double>& out) {
   const int n = problem.numSegments();
   const int k = problem.order;
   const int block = Dim * 2 * k;
-  out.resize(static_cast<std::size_t>(n) * n * block);
+  out.resize(static_cast<std::size_t>(n) * stride * block);
   Eigen::Matrix<double, Dim, Eigen::Dynamic> end(Dim, k);
   for (int l = 0; l < n; ++l) {
-    minDerivativeDurationSensitivity(problem, solution, ws, l, sens);
-    for (int j = 0; j < n; ++j) {
-      end = sens.middleCols(static_cast<Eigen::Index>(j + 1) * k, k);
+    int first = 0;  // waypoint of sens's first column block
+    minDerivativeDurationSensitivityWindow(problem, solution, ws, l, band, sens, first);
+    for (int j = std::max(0, l - band); j <= std::min(n - 1, l + band); ++j) {
+      end = sens.middleCols(static_cast<Eigen::Index>(j + 1 - first) * k, k);
       if (j == l) {
         // Moving the end of segment j at fixed end-point data: the end derivatives of dp/dT are
         // -p^(m+1)(T_j), its start derivatives zero.
@@ -125,10 +128,11 @@ void coefficientSensitivities(const MinDerivativeProblem<Dim>& problem,
           end.col(m) -= solution.polynomial.evaluateLocal(j, problem.durations_s[j], m + 1);
         }
       }
+      const int column = l - std::max(0, j - band);
       Eigen::Map<Eigen::Matrix<double, Dim, Eigen::Dynamic>> dc(
-          out.data() + (static_cast<std::size_t>(j) * n + l) * block, Dim, 2 * k);
-      hermiteCoefficients<Dim>(k, problem.durations_s[j], sens.middleCols(static_cast<Eigen::Index>(j) * k, k),
-                               end, dc);
+          out.data() + (static_cast<std::size_t>(j) * stride + column) * block, Dim, 2 * k);
+      hermiteCoefficients<Dim>(k, problem.durations_s[j],
+                               sens.middleCols(static_cast<Eigen::Index>(j - first) * k, k), end, dc);
     }
   }
 }
@@ -261,6 +265,7 @@ AllocationConstraints::AllocationConstraints(const Vehicle& vehicle, const Dynam
                                              const PlanProblem& problem, int grid_per_segment)
     : functions_(vehicle, limits, problem.yaw_mode, problem.follow),
       grid_per_segment_((std::max(grid_per_segment, 1) + kPeakWindows - 1) / kPeakWindows * kPeakWindows) {
+  num_segments_ = problem.numSegments();
   const LimitBounds& b = functions_.bounds();
   for (int j = 0; j < problem.numSegments(); ++j) {
     for (int w = 0; w < kPeakWindows; ++w) {
@@ -299,18 +304,18 @@ double AllocationConstraints::rowViolation(int i, double v) const {
 
 void AllocationConstraints::prepare(TrajectoryBuilder& builder) {
   num_segments_ = builder.numSegments();
+  const int stride = jacobianStride();
   coefficientSensitivities<3>(builder.positionProblem(), builder.positionSolution(),
-                              builder.positionWorkspace(), sens3_, position_dc_);
+                              builder.positionWorkspace(), band_, stride, sens3_, position_dc_);
   if (builder.yawIsSolved()) {
     coefficientSensitivities<1>(builder.yawProblem(), builder.yawSolution(), builder.yawWorkspace(),
-                                sens1_, yaw_dc_);
+                                band_, stride, sens1_, yaw_dc_);
   }
 }
 
-void AllocationConstraints::sampleInputs(const TrajectoryBuilder& builder, const SamplePoint& p,
-                                         LimitInputs& x,
-                                         Eigen::Matrix<double, kLimitInputs, Eigen::Dynamic>* dx_dT) const {
-  const int n = builder.numSegments();
+void AllocationConstraints::sampleInputsBand(const TrajectoryBuilder& builder, const SamplePoint& p,
+                                             LimitInputs& x,
+                                             Eigen::Matrix<double, kLimitInputs, Eigen::Dynamic>* dx_dT) const {
   const int j = p.segment;
   const double T = builder.positionProblem().durations_s[j];
   const double tau = p.fraction * T;
@@ -327,26 +332,45 @@ void AllocationConstraints::sampleInputs(const TrajectoryBuilder& builder, const
     x.segment<3>(12) << builder.problem().yaw_rad, 0.0, 0.0;
   }
   if (dx_dT == nullptr) return;
-  assert(num_segments_ == n);
-  dx_dT->setZero(kLimitInputs, n);
+  assert(num_segments_ == builder.numSegments());
+  const auto [first, count] = jacobianColumns(j);
+  dx_dT->resize(kLimitInputs, count);
   const int kp = builder.positionProblem().order;
   const int ky = builder.yawProblem().order;
-  for (int l = 0; l < n; ++l) {
-    const double* dc = position_dc_.data() + (static_cast<std::size_t>(j) * n + l) * 3 * 2 * kp;
+  const std::size_t stride = static_cast<std::size_t>(jacobianStride());
+  for (int c = 0; c < count; ++c) {
+    const int l = first + c;
+    const double* dc = position_dc_.data() + (static_cast<std::size_t>(j) * stride + c) * 3 * 2 * kp;
     for (int q = 1; q <= 4; ++q) {
       Eigen::Vector3d d = hornerDerivative<3>(dc, 2 * kp, q, tau);
       if (l == j) d += p.fraction * pos.evaluateLocal(j, tau, q + 1);  // the sample moves with T_j
-      dx_dT->block<3, 1>(3 * (q - 1), l) = d;
+      dx_dT->block<3, 1>(3 * (q - 1), c) = d;
     }
     if (yaw_solved) {
-      const double* dy = yaw_dc_.data() + (static_cast<std::size_t>(j) * n + l) * 2 * ky;
+      const double* dy = yaw_dc_.data() + (static_cast<std::size_t>(j) * stride + c) * 2 * ky;
       for (int q = 0; q < 3; ++q) {
         double d = hornerDerivative<1>(dy, 2 * ky, q, tau)[0];
         if (l == j) d += p.fraction * builder.yawSolution().polynomial.evaluateLocal(j, tau, q + 1)[0];
-        (*dx_dT)(12 + q, l) = d;
+        (*dx_dT)(12 + q, c) = d;
       }
+    } else {
+      dx_dT->block<3, 1>(12, c).setZero();
     }
   }
+}
+
+void AllocationConstraints::sampleInputs(const TrajectoryBuilder& builder, const SamplePoint& p,
+                                         LimitInputs& x,
+                                         Eigen::Matrix<double, kLimitInputs, Eigen::Dynamic>* dx_dT) const {
+  if (dx_dT == nullptr) {
+    sampleInputsBand(builder, p, x, nullptr);
+    return;
+  }
+  Eigen::Matrix<double, kLimitInputs, Eigen::Dynamic> band;
+  sampleInputsBand(builder, p, x, &band);
+  const auto [first, count] = jacobianColumns(p.segment);
+  dx_dT->setZero(kLimitInputs, builder.numSegments());
+  dx_dT->middleCols(first, count) = band;
 }
 
 bool AllocationConstraints::evaluatePointLimit(const TrajectoryBuilder& builder, const SamplePoint& p,
@@ -366,21 +390,34 @@ bool AllocationConstraints::evaluatePointLimit(const TrajectoryBuilder& builder,
   return functions_.evaluateOne(x, limit, g) == DomainStatus::kInside;
 }
 
+bool AllocationConstraints::evaluatePointBand(const TrajectoryBuilder& builder, const SamplePoint& p,
+                                              std::array<double, kNumLimits>& g,
+                                              Eigen::Matrix<double, kNumLimits, Eigen::Dynamic>& dg_dT,
+                                              LimitStage stage) const {
+  LimitInputs x;
+  Eigen::Matrix<double, kLimitInputs, Eigen::Dynamic> dx_dT;
+  Eigen::Matrix<double, kNumLimits, kLimitInputs> dg_dx;
+  sampleInputsBand(builder, p, x, &dx_dT);
+  if (functions_.evaluate(x, g, &dg_dx, stage) != DomainStatus::kInside) return false;
+  // Coefficient-wise product: a 13 x 15 times 15 x N product is too small for the blocked GEMM.
+  dg_dT.resize(kNumLimits, dx_dT.cols());
+  dg_dT.noalias() = dg_dx.lazyProduct(dx_dT);
+  return true;
+}
+
 bool AllocationConstraints::evaluatePoint(const TrajectoryBuilder& builder, const SamplePoint& p,
                                           std::array<double, kNumLimits>& g, Eigen::MatrixXd* dg_dT,
                                           LimitStage stage) const {
-  LimitInputs x;
   if (dg_dT == nullptr) {
+    LimitInputs x;
     sampleInputs(builder, p, x, nullptr);
     return functions_.evaluate(x, g, nullptr, stage) == DomainStatus::kInside;
   }
-  Eigen::Matrix<double, kLimitInputs, Eigen::Dynamic> dx_dT(kLimitInputs, builder.numSegments());
-  Eigen::Matrix<double, kNumLimits, kLimitInputs> dg_dx;
-  sampleInputs(builder, p, x, &dx_dT);
-  if (functions_.evaluate(x, g, &dg_dx, stage) != DomainStatus::kInside) return false;
-  // Coefficient-wise product: a 13 x 15 times 15 x N product is too small for the blocked GEMM.
-  dg_dT->resize(kNumLimits, builder.numSegments());
-  dg_dT->noalias() = dg_dx.lazyProduct(dx_dT);
+  Eigen::Matrix<double, kNumLimits, Eigen::Dynamic> band;
+  if (!evaluatePointBand(builder, p, g, band, stage)) return false;
+  const auto [first, count] = jacobianColumns(p.segment);
+  dg_dT->setZero(kNumLimits, builder.numSegments());
+  dg_dT->middleCols(first, count) = band;
   return true;
 }
 
@@ -457,7 +494,7 @@ bool AllocationConstraints::forEachPeakJacobianRow(TrajectoryBuilder& builder, I
                                                    Use use) {
   prepare(builder);
   std::array<double, kNumLimits> gp;
-  Eigen::MatrixXd point_jac;
+  Eigen::Matrix<double, kNumLimits, Eigen::Dynamic> point_jac;
   std::size_t r = 0;
   while (r < rows_.size()) {
     const int j = rows_[r].segment;
@@ -477,7 +514,7 @@ bool AllocationConstraints::forEachPeakJacobianRow(TrajectoryBuilder& builder, I
       for (std::size_t q = a; q < r; ++q) {
         if (shares_peak(q)) stage = std::max(stage, limitStage(rows_[q].limit));
       }
-      if (!evaluatePoint(builder, {j, peak_fraction_[a]}, gp, &point_jac, stage)) return false;
+      if (!evaluatePointBand(builder, {j, peak_fraction_[a]}, gp, point_jac, stage)) return false;
       for (std::size_t q = a; q < r; ++q) {
         if (shares_peak(q)) use(q, point_jac.row(static_cast<int>(rows_[q].limit)));
       }
@@ -491,8 +528,44 @@ bool AllocationConstraints::peakJacobian(TrajectoryBuilder& builder, Eigen::Matr
   return forEachPeakJacobianRow(
       builder, [](std::size_t) { return true; },
       [&](std::size_t q, const auto& jacobian_row) {
-        dg_dT.row(static_cast<Eigen::Index>(q)) = jacobian_row;
+        const auto [first, count] = jacobianColumns(rows_[q].segment);
+        dg_dT.row(static_cast<Eigen::Index>(q)).segment(first, count) = jacobian_row;
       });
+}
+
+int AllocationConstraints::jacobianNonZeros() const {
+  int nnz = 0;
+  for (const PeakRow& r : rows_) nnz += jacobianColumns(r.segment).second;
+  return nnz;
+}
+
+bool AllocationConstraints::peakJacobianBand(TrajectoryBuilder& builder, std::vector<double>& values) {
+  values.resize(static_cast<std::size_t>(jacobianNonZeros()));
+  // Offsets of each row's band in `values` (rows in order, each its segment's columns).
+  std::vector<std::size_t> offset(rows_.size() + 1, 0);
+  for (std::size_t q = 0; q < rows_.size(); ++q) {
+    offset[q + 1] = offset[q] + static_cast<std::size_t>(jacobianColumns(rows_[q].segment).second);
+  }
+  return forEachPeakJacobianRow(
+      builder, [](std::size_t) { return true; },
+      [&](std::size_t q, const auto& jacobian_row) {
+        for (Eigen::Index c = 0; c < jacobian_row.size(); ++c) {
+          values[offset[q] + static_cast<std::size_t>(c)] = jacobian_row[c];
+        }
+      });
+}
+
+std::pair<int, int> AllocationConstraints::jacobianColumns(int segment) const {
+  const int first = std::max(0, segment - band_);
+  const int last = std::min(num_segments_ - 1, segment + band_);
+  return {first, last - first + 1};
+}
+
+int AllocationConstraints::jacobianStride() const { return std::min(num_segments_, 2 * band_ + 1); }
+
+void AllocationConstraints::setJacobianBand(int half_width_segments) {
+  if (half_width_segments < 0) throw std::invalid_argument("Jacobian band half-width must be >= 0");
+  band_ = half_width_segments;
 }
 
 namespace {

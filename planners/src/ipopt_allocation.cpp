@@ -4,6 +4,7 @@
 #include <string>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
@@ -78,7 +79,8 @@ class TimeAllocationNlp : public Ipopt::TNLP {
         constraints_(constraints),
         options_(options),
         x_(std::move(initial)),
-        bfgs_(static_cast<int>(x_.size())) {
+        banded_(2 * constraints.jacobianBand() + 1 < static_cast<int>(x_.size())),
+        bfgs_(banded_ ? 1 : static_cast<int>(x_.size())) {
     upper_.resize(x_.size());
     for (std::size_t i = 0; i < x_.size(); ++i) upper_[i] = kMaxDurationFactor * x_[i];
   }
@@ -87,8 +89,10 @@ class TimeAllocationNlp : public Ipopt::TNLP {
                     IndexStyleEnum& index_style) override {
     n = static_cast<Ipopt::Index>(x_.size());
     m = constraints_.numConstraints();
-    nnz_jac_g = n * m;
-    nnz_h_lag = n * (n + 1) / 2;
+    // Long plans: each row keeps its segment's band of columns, and ipopt approximates the
+    // Hessian itself (limited-memory: a dense N x N block would make each KKT solve O(N^3)).
+    nnz_jac_g = banded_ ? constraints_.jacobianNonZeros() : n * m;
+    nnz_h_lag = banded_ ? 0 : n * (n + 1) / 2;
     index_style = C_STYLE;
     return true;
   }
@@ -144,7 +148,9 @@ class TimeAllocationNlp : public Ipopt::TNLP {
     if (values == nullptr) {
       Ipopt::Index k = 0;
       for (Ipopt::Index r = 0; r < m; ++r) {
-        for (Ipopt::Index c = 0; c < n; ++c, ++k) {
+        const auto [first, count] = banded_ ? constraints_.jacobianColumns(constraints_.row(r).segment)
+                                            : std::pair<int, int>(0, n);
+        for (Ipopt::Index c = first; c < first + count; ++c, ++k) {
           rows[k] = r;
           cols[k] = c;
         }
@@ -152,6 +158,10 @@ class TimeAllocationNlp : public Ipopt::TNLP {
       return true;
     }
     if (!evaluateJacobian(n, x, new_x)) return false;
+    if (banded_) {
+      std::copy(band_values_.begin(), band_values_.end(), values);
+      return true;
+    }
     Ipopt::Index k = 0;
     for (Ipopt::Index r = 0; r < m; ++r) {
       for (Ipopt::Index c = 0; c < n; ++c) values[k++] = dg_dT_(r, c);
@@ -241,7 +251,8 @@ class TimeAllocationNlp : public Ipopt::TNLP {
     if (!evaluateConstraints(n, x, new_x)) return false;
     if (jacobian_evaluated_) return jacobian_ok_;
     jacobian_evaluated_ = true;
-    jacobian_ok_ = constraints_.peakJacobian(builder_, dg_dT_);
+    jacobian_ok_ = banded_ ? constraints_.peakJacobianBand(builder_, band_values_)
+                           : constraints_.peakJacobian(builder_, dg_dT_);
     return jacobian_ok_;
   }
 
@@ -249,6 +260,8 @@ class TimeAllocationNlp : public Ipopt::TNLP {
   AllocationConstraints& constraints_;
   const AllocationOptions& options_;
   std::vector<double> x_, upper_, current_;
+  bool banded_;  ///< the Jacobian as its band (constraints_.jacobianColumns); ipopt's own Hessian
+  std::vector<double> band_values_;
   bool solved_ = false, solve_ok_ = false, evaluated_ = false, evaluate_ok_ = false;
   bool jacobian_evaluated_ = false, jacobian_ok_ = false;
   Eigen::VectorXd g_, dJ_dT_, grad_f_;
@@ -281,13 +294,17 @@ AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehic
                                 const DynamicLimits& limits, const AllocationOptions& options,
                                 std::span<const double> initial_s, IpoptHessian hessian) {
   AllocationConstraints constraints(vehicle, limits, builder.problem(), options.samples_per_segment);
+  constraints.setJacobianBand(options.jacobian_band_segments);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication();
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetNumericValue("tol", kIpoptTol);
   app->Options()->SetNumericValue("constr_viol_tol", kIpoptConstraintTol);
+  const bool banded = 2 * constraints.jacobianBand() + 1 < builder.numSegments();
   app->Options()->SetIntegerValue(
-      "max_iter", options.max_iterations > 0 ? options.max_iterations : kIpoptAutomaticIterations);
+      "max_iter", options.max_iterations > 0 ? options.max_iterations
+                  : banded                   ? kIpoptAutomaticIterationsBanded
+                                             : kIpoptAutomaticIterations);
   app->Options()->SetStringValue("mu_strategy", "adaptive");
   // AMD ordering: cheapest for this arrowhead KKT (few variables, dense constraint columns).
   app->Options()->SetIntegerValue("mumps_pivot_order", kMumpsAmdOrdering);
@@ -303,6 +320,8 @@ AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehic
   Eigen::VectorXd g;
   std::vector<PeakRow> rows;
   std::vector<double> x = summary.durations_s;
+  // Long plans: the banded Jacobian and ipopt's limited-memory Hessian (see TimeAllocationNlp).
+  if (banded) hessian = IpoptHessian::kLimitedMemory;
   builder.solve(x);
   if (!all.evaluate(builder, g, nullptr)) {
     summary.status = AllocationStatus::kSolverFailure;

@@ -358,19 +358,26 @@ struct MinDerivativeKernel {
     }
   }
 
+  /// Sensitivity to T_j at waypoints [first, last] = [j - half_width, j + 1 + half_width] (clamped
+  /// to [0, n]); out is Dim x k(last - first + 1). The right-hand side is non-zero only at
+  /// waypoints j and j+1 and the banded system's inverse decays geometrically away from them, so
+  /// the substitution runs over the window only (exact when it covers every waypoint).
   static void sensitivity(const MinDerivativeProblem<Dim>& problem, const MinDerivativeSolution<Dim>& sol,
-                          MinDerivativeWorkspace& ws, int j,
-                          Eigen::Matrix<double, Dim, Eigen::Dynamic>& out) {
+                          MinDerivativeWorkspace& ws, int j, int half_width,
+                          Eigen::Matrix<double, Dim, Eigen::Dynamic>& out, int& first) {
     const int n = problem.numSegments();
-    assert(ws.num_segments_ == n && ws.order_ == K && j >= 0 && j < n);
-    out.setZero(Dim, static_cast<Eigen::Index>(K) * (n + 1));
+    assert(ws.num_segments_ == n && ws.order_ == K && j >= 0 && j < n && half_width >= 0);
+    first = std::max(0, j - half_width);
+    const int last = std::min(n, j + 1 + half_width);
+    out.setZero(Dim, static_cast<Eigen::Index>(K) * (last - first + 1));
     const double time_scale = ws.time_scale_s_;
     Mat2K Q, dQ;
     physicalQuadratic(problem.durations_s[j], Q, &dQ);
     const Eigen::Matrix<double, Dim, 2 * K> g = segmentData(sol, j) * dQ;  // (dQ X^T)^T
     // Normalised right-hand sides at waypoints j (start side) and j+1 (end side).
     std::vector<double>& y = ws.rhs_;
-    std::fill(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(n + 1) * F * Dim, 0.0);
+    std::fill(y.begin() + static_cast<std::ptrdiff_t>(first) * F * Dim,
+              y.begin() + static_cast<std::ptrdiff_t>(last + 1) * F * Dim, 0.0);
     for (int side = 0; side < 2; ++side) {
       const int i = j + side;
       Eigen::Map<RhsF> r(y.data() + static_cast<std::size_t>(i) * F * Dim);
@@ -379,22 +386,23 @@ struct MinDerivativeKernel {
         r.row(m - 1) = -std::pow(time_scale, 2 * K - 1 - m) * g.col(side * K + m).transpose();
       }
     }
-    substitute(ws, j, n);
-    for (int i = n; i >= 0; --i) {
+    substitute(ws, j, last, first);
+    for (int i = last; i >= first; --i) {
       const Eigen::Map<const RhsF> x(y.data() + static_cast<std::size_t>(i) * F * Dim);
       for (int m = 1; m < K; ++m) {
-        out.col(static_cast<Eigen::Index>(i) * K + m) = x.row(m - 1).transpose() / std::pow(time_scale, m);
+        out.col(static_cast<Eigen::Index>(i - first) * K + m) = x.row(m - 1).transpose() / std::pow(time_scale, m);
       }
     }
   }
 
   /// Solves H x = y in place in ws.rhs_ with the factorisation of the last solve, where y is
-  /// zero at the waypoints before `first` (so the forward sweep starts there).
+  /// zero at the waypoints before `first` (so the forward sweep starts there), over the waypoints
+  /// up to `last` (the whole system when last = n) and back down to `lowest`.
   /// Forward: y_i -= G_{i-1}^T y_{i-1}; z_i = S_i^-1 y_i. Backward: x_i = z_i - G_i x_{i+1}.
-  static void substitute(MinDerivativeWorkspace& ws, int first, int n) {
+  static void substitute(MinDerivativeWorkspace& ws, int first, int last, int lowest) {
     std::vector<double>& y = ws.rhs_;
     RhsF y_prev = RhsF::Zero();
-    for (int i = first; i <= n; ++i) {
+    for (int i = first; i <= last; ++i) {
       Eigen::Map<RhsF> r(y.data() + static_cast<std::size_t>(i) * F * Dim);
       if (i > first) {
         const Eigen::Map<const MatF> G_prev(ws.gain_.data() + static_cast<std::size_t>(i - 1) * F * F);
@@ -405,7 +413,7 @@ struct MinDerivativeKernel {
       L.template triangularView<Eigen::Lower>().solveInPlace(r);
       L.template triangularView<Eigen::Lower>().transpose().solveInPlace(r);
     }
-    for (int i = n - 1; i >= 0; --i) {
+    for (int i = last - 1; i >= lowest; --i) {
       Eigen::Map<RhsF> x(y.data() + static_cast<std::size_t>(i) * F * Dim);
       const Eigen::Map<const MatF> G(ws.gain_.data() + static_cast<std::size_t>(i) * F * F);
       const Eigen::Map<const RhsF> x_next(y.data() + static_cast<std::size_t>(i + 1) * F * Dim);
@@ -434,7 +442,7 @@ struct MinDerivativeKernel {
                                 std::pow(time_scale, m)).eval();
       }
     }
-    substitute(ws, 0, n);
+    substitute(ws, 0, n, 0);
     out.resize(n);
     Mat2K Q, dQ;
     for (int l = 0; l < n; ++l) {
@@ -492,8 +500,20 @@ void minDerivativeDurationSensitivity(const MinDerivativeProblem<Dim>& problem,
                                       const MinDerivativeSolution<Dim>& solution,
                                       MinDerivativeWorkspace& workspace, int segment,
                                       Eigen::Matrix<double, Dim, Eigen::Dynamic>& d_derivatives_dT) {
+  int first = 0;
+  minDerivativeDurationSensitivityWindow(problem, solution, workspace, segment, problem.numSegments(),
+                                         d_derivatives_dT, first);
+}
+
+template <int Dim>
+void minDerivativeDurationSensitivityWindow(const MinDerivativeProblem<Dim>& problem,
+                                            const MinDerivativeSolution<Dim>& solution,
+                                            MinDerivativeWorkspace& workspace, int segment, int half_width,
+                                            Eigen::Matrix<double, Dim, Eigen::Dynamic>& d_derivatives_dT,
+                                            int& first_waypoint) {
   dispatchOrder<Dim, MinDerivativeKernel>(problem.order, [&](auto kernel) {
-    decltype(kernel)::sensitivity(problem, solution, workspace, segment, d_derivatives_dT);
+    decltype(kernel)::sensitivity(problem, solution, workspace, segment, half_width, d_derivatives_dT,
+                                  first_waypoint);
   });
 }
 
@@ -538,6 +558,9 @@ void hermiteCoefficients(int order, double duration_s,
   template void minDerivativeDurationSensitivity<Dim>(                                              \
       const MinDerivativeProblem<Dim>&, const MinDerivativeSolution<Dim>&, MinDerivativeWorkspace&, \
       int, Eigen::Matrix<double, Dim, Eigen::Dynamic>&);                                            \
+  template void minDerivativeDurationSensitivityWindow<Dim>(                                        \
+      const MinDerivativeProblem<Dim>&, const MinDerivativeSolution<Dim>&, MinDerivativeWorkspace&, \
+      int, int, Eigen::Matrix<double, Dim, Eigen::Dynamic>&, int&);                                 \
   template void minDerivativeDurationGradient<Dim>(                                                 \
       const MinDerivativeProblem<Dim>&, const MinDerivativeSolution<Dim>&, MinDerivativeWorkspace&, \
       const Eigen::Matrix<double, Dim, Eigen::Dynamic>&, Eigen::VectorXd&);                         \

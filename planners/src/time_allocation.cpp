@@ -197,6 +197,7 @@ void AllocationOptions::validate() const {
   if (check_factor < 1) fail("time_allocation.check_factor must be >= 1");
   if (!(std::isfinite(penalty_weight) && penalty_weight > 0.0)) fail("penalty_weight must be > 0");
   if (!(std::isfinite(min_duration_s) && min_duration_s > 0.0)) fail("min_duration_s must be > 0");
+  if (jacobian_band_segments < 1) fail("jacobian_band_segments must be >= 1");
 }
 
 void checkBoundaryLimits(const PlanProblem& problem, const Vehicle& vehicle, const DynamicLimits& limits) {

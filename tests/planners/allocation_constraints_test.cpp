@@ -1,10 +1,13 @@
 #include "flemc/planners/allocation_constraints.hpp"
 
 #include <cmath>
+#include <random>
 
 #include <gtest/gtest.h>
 
 #include "flemc/planners/feasibility.hpp"
+#include "flemc/planners/time_allocation.hpp"
+#include "support/random_walk.hpp"
 
 namespace flemc {
 namespace {
@@ -235,6 +238,49 @@ TEST(AllocationConstraints, WeightedJacobianIsTheJacobiansTransposeTimesTheWeigh
           << "mode " << static_cast<int>(mode) << " pass " << pass << "\n"
           << wJ.transpose() << "\n" << expected.transpose();
       for (int r = 0; r < c.numConstraints(); ++r) w[r] = std::sin(1.0 + r);
+    }
+  }
+}
+
+TEST(AllocationConstraints, BandedJacobianIsTheWholeOneWhereItIsAboveTheBandTolerance) {
+  // A 120-segment walk (band 24 << 120) at trapezoidal durations scaled three ways (as they come,
+  // spread 0.3-3x at random, and all equal): each row's banded entries against the whole
+  // Jacobian's (band >= N, every duration's full sensitivity solve), relative to the row's
+  // largest entry. The band's windowed solve drops only what is below kJacobianBandTolerance;
+  // a row whose whole Jacobian is larger outside its band fails here.
+  constexpr int kSegments = 120;
+  const Vehicle v = hummingbird();
+  const DynamicLimits l = DynamicLimits::forVehicle(v, 3.0, 5.0, 0.5, 4.0, 1.5);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> spread(0.3, 3.0);
+  for (YawMode mode : {YawMode::kWaypoints, YawMode::kFollowVelocity}) {
+    for (int scaling = 0; scaling < 3; ++scaling) {
+      TrajectoryBuilder builder(testing::randomWalk(kSegments, 4u, mode));
+      std::vector<double> T = trapezoidalDurations(builder.problem().waypoints_W, l);
+      for (double& t : T) t = scaling == 0 ? 1.5 * t : scaling == 1 ? 1.5 * t * spread(rng) : 2.0;
+      ASSERT_EQ(builder.solve(T), MinDerivativeStatus::kSuccess);
+      AllocationConstraints banded(v, l, builder.problem(), 16), whole(v, l, builder.problem(), 16);
+      whole.setJacobianBand(kSegments);
+      Eigen::VectorXd g, g_whole;
+      Eigen::MatrixXd J;
+      ASSERT_TRUE(whole.evaluate(builder, g_whole, &J));
+      ASSERT_TRUE(banded.peakValues(builder, g));
+      EXPECT_EQ(g, g_whole);  // the values do not depend on the band
+      std::vector<double> values;
+      ASSERT_TRUE(banded.peakJacobianBand(builder, values));
+      ASSERT_EQ(static_cast<int>(values.size()), banded.jacobianNonZeros());
+      std::size_t k = 0;
+      double worst = 0.0;
+      for (int r = 0; r < banded.numConstraints(); ++r) {
+        const auto [first, count] = banded.jacobianColumns(banded.row(r).segment);
+        ASSERT_LE(count, 2 * kJacobianBandSegments + 1);
+        const double scale = J.row(r).cwiseAbs().maxCoeff();
+        Eigen::RowVectorXd difference = J.row(r);
+        for (int c = 0; c < count; ++c) difference[first + c] -= values[k++];
+        worst = std::max(worst, difference.cwiseAbs().maxCoeff() / scale);
+      }
+      EXPECT_LE(worst, kJacobianBandTolerance) << "mode " << static_cast<int>(mode) << " scaling " << scaling;
+      EXPECT_GT(worst, 0.0);  // the band does drop something: the test sees the truncation
     }
   }
 }

@@ -38,6 +38,13 @@ using testing::randomWalk;
 
 constexpr YawMode kEveryYawMode[] = {YawMode::kConstant, YawMode::kWaypoints, YawMode::kFollowVelocity};
 
+#if defined(__SANITIZE_ADDRESS__)
+// Under the sanitizers the banded ipopt code runs on a 60-segment walk; 150 takes minutes there.
+constexpr int kLongestSanitizedIpoptWalk = 60;
+#else
+constexpr int kLongestSanitizedIpoptWalk = std::numeric_limits<int>::max();
+#endif
+
 DynamicLimits limits() {
   DynamicLimits l = DynamicLimits::forVehicle(hummingbird(), 3.0, 5.0, 0.5, 4.0, 1.5);
   l.validate();
@@ -130,6 +137,44 @@ TEST(TimeAllocation, IpoptFallsBackToItsOwnHessianWhenTheDenseOneFails) {
   EXPECT_EQ(s.status, AllocationStatus::kSolverFailure);
   EXPECT_NE(s.message.find("retried with ipopt's limited-memory Hessian"), std::string::npos) << s.message;
   EXPECT_EQ(s.iterations, 2 * o.max_iterations);
+}
+
+TEST(TimeAllocation, IpoptsBandedJacobianReachesTheSameOptimumAsTheWholeOne) {
+  // A 60-segment walk solved both ways: a banded Jacobian (band 20 on each side, narrower than the
+  // default to keep the whole-Jacobian solve short; with ipopt's limited-memory Hessian) and the
+  // whole Jacobian (band >= N, flemc's dense BFGS). Different
+  // paths to the same problem's optimum: equal total times to a few times ipopt's tolerance
+  // (kIpoptTol = 1e-6 on an optimality error of an objective of ~80 s, and the dropped Jacobian
+  // entries below kJacobianBandTolerance).
+  constexpr double kSameOptimumRelTol = 1e-5;
+  constexpr int kSegments = 60, kBand = 20;
+  ASSERT_GT(kSegments, 2 * kBand + 1);
+  double total[2] = {0.0, 0.0};
+  for (int whole = 0; whole < 2; ++whole) {
+    TrajectoryBuilder builder(randomWalk(kSegments, 1u, YawMode::kConstant));
+    AllocationOptions o;
+    o.method = AllocationMethod::kIpopt;
+    o.jacobian_band_segments = whole == 1 ? kSegments : kBand;
+    const AllocationSummary s = allocateTimes(builder, hummingbird(), limits(), o);
+    EXPECT_EQ(s.status, AllocationStatus::kSuccess) << s.message;
+    EXPECT_TRUE(s.feasibility.feasible) << s.feasibility.violations();
+    total[whole] = s.total_time_s;
+  }
+  EXPECT_NEAR(total[0], total[1], kSameOptimumRelTol * total[1]);
+}
+
+TEST(TimeAllocation, IpoptEndsFeasibleOnA100SegmentWalkWithConstantAndWaypointYaw) {
+  // The banded form (100 > 2 * 32 + 1) on a walk it was not tuned on. follow_velocity walks of
+  // this length still end at ipopt's iteration limit (docs/benchmarks.md): not asserted here.
+  if (kLongestSanitizedIpoptWalk < 100) GTEST_SKIP() << "sanitizer build: the 60-segment banded walk covers this code";
+  for (YawMode yaw : {YawMode::kConstant, YawMode::kWaypoints}) {
+    TrajectoryBuilder builder(randomWalk(100, 2u, yaw));
+    AllocationOptions o;
+    o.method = AllocationMethod::kIpopt;
+    const AllocationSummary s = allocateTimes(builder, hummingbird(), limits(), o);
+    EXPECT_EQ(s.status, AllocationStatus::kSuccess) << "yaw " << static_cast<int>(yaw) << ": " << s.message;
+    EXPECT_TRUE(s.feasibility.feasible) << s.feasibility.violations();
+  }
 }
 
 TEST(TimeAllocation, NloptLowersCostPlusTime) {

@@ -2,11 +2,13 @@
 // The limit constraints of time allocation as functions of the segment durations T, with their
 // exact Jacobian: at each sample point (segment j, fraction sigma of T_j) the flat outputs depend
 // on T through the optimal end-point derivatives (sensitivity of the block-tridiagonal solve,
-// one O(N) solve per duration) and through the sample time sigma T_j; the flat map and the
+// one solve per duration, over the band of segments where it is above round-off-like size: see
+// kJacobianBandSegments) and through the sample time sigma T_j; the flat map and the
 // follow_velocity yaw are differentiated with ForwardDual. No finite differences anywhere.
 
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -69,6 +71,19 @@ struct PeakRow {
   bool is_max = true;  ///< max over the window <= upper bound, else min >= lower bound
 };
 
+/// Half-width (in segments) of the band of durations whose Jacobian columns a segment's rows
+/// keep. A segment's dependence on the duration of a segment d segments away decays like ~0.55^d
+/// on minimum-snap plans (the end-point derivatives' sensitivity on random walks with durations
+/// 0.3-3 s, 0.02-20 s and all 1 s: 1e-10 of the largest entry at d = 38); on the peak rows of
+/// 120-segment walks the entries outside a band of 24 reached 2.6e-5 of the row's largest, outside
+/// 32 at most 1e-6. The constraint values stay exact; a Jacobian error of this size only bends
+/// ipopt's path, not its optimum beyond its tolerance (1e-6 on the total time). Each KKT solve
+/// costs ~ band^2 per segment (N = 100 on this machine: 14 / 29 / 31 ms per iteration with bands
+/// 12 / 24 / 32). Plans of up to 2 * 32 + 1 segments keep every column.
+inline constexpr int kJacobianBandSegments = 32;
+/// Bound on the entries outside the band relative to the row's largest (10x the worst measured).
+inline constexpr double kJacobianBandTolerance = 1e-5;
+
 /// Windows per segment: each row constrains the extreme over one window, so that two separate
 /// peaks of one segment are two smooth constraints rather than one max that jumps between them.
 inline constexpr int kPeakWindows = 4;
@@ -116,6 +131,15 @@ class AllocationConstraints {
   /// needs only the violated rows).
   bool peakJacobianTransposeTimes(TrajectoryBuilder& builder, const Eigen::VectorXd& w,
                                   Eigen::VectorXd& wT_dg_dT);
+  /// The Jacobian in its banded sparse form: for each row in order, the entries of the columns
+  /// jacobianColumns(row(i).segment) (jacobianNonZeros() in all). O(N) rows x O(band) entries.
+  bool peakJacobianBand(TrajectoryBuilder& builder, std::vector<double>& values);
+  /// First column and number of columns that rows of this segment keep in the Jacobian.
+  std::pair<int, int> jacobianColumns(int segment) const;
+  int jacobianNonZeros() const;
+  /// Band half-width (kJacobianBandSegments by default; >= N keeps the whole Jacobian).
+  void setJacobianBand(int half_width_segments);
+  int jacobianBand() const { return band_; }
 
   /// All limits at one point (scaled) and optionally d/dT (kNumLimits x N; needs prepare()); only
   /// those up to `stage` (see LimitFunctions::evaluate).
@@ -128,10 +152,20 @@ class AllocationConstraints {
   /// The inputs at one point and their derivatives w.r.t. all N durations (after prepare()).
   void sampleInputs(const TrajectoryBuilder& builder, const SamplePoint& p, LimitInputs& x,
                     Eigen::Matrix<double, kLimitInputs, Eigen::Dynamic>* dx_dT) const;
-  /// Computes the coefficient sensitivities dc/dT of every segment (O(N^2)).
+  /// Computes the coefficient sensitivities dc_j/dT_l for |j - l| <= band (O(N band)).
   void prepare(TrajectoryBuilder& builder);
 
  private:
+  /// sampleInputs with d/dT over jacobianColumns(p.segment) only.
+  void sampleInputsBand(const TrajectoryBuilder& builder, const SamplePoint& p, LimitInputs& x,
+                        Eigen::Matrix<double, kLimitInputs, Eigen::Dynamic>* dx_dT) const;
+  /// evaluatePoint with d/dT over jacobianColumns(p.segment) only.
+  bool evaluatePointBand(const TrajectoryBuilder& builder, const SamplePoint& p,
+                         std::array<double, kNumLimits>& g,
+                         Eigen::Matrix<double, kNumLimits, Eigen::Dynamic>& dg_dT, LimitStage stage) const;
+  /// Sensitivity blocks stored per segment: min(N, 2 band + 1).
+  int jacobianStride() const;
+
   /// Calls use(q, jacobian_row) for every row q with include(q), evaluating the dual flat map
   /// once per distinct peak location of a segment and only as far as those rows need.
   template <class Include, class Use>
@@ -143,7 +177,8 @@ class AllocationConstraints {
   std::vector<PeakRow> rows_;
   std::vector<double> peak_fraction_;
   int num_segments_ = 0;
-  // dc/dT: for segment j and duration l, Dim x 2k coefficients (position, then yaw).
+  int band_ = kJacobianBandSegments;
+  // dc/dT: for segment j and the durations of its band, Dim x 2k coefficients (position, yaw).
   std::vector<double> position_dc_;
   std::vector<double> yaw_dc_;
   Eigen::Matrix3Xd sens3_;

@@ -110,6 +110,18 @@ void minDerivativeDurationSensitivity(const MinDerivativeProblem<Dim>& problem,
                                       MinDerivativeWorkspace& workspace, int segment,
                                       Eigen::Matrix<double, Dim, Eigen::Dynamic>& d_derivatives_dT);
 
+/// The same sensitivity at the waypoints within `half_width` segments of the segment only:
+/// [first_waypoint, segment + 1 + half_width] (clamped to [0, N]), Dim x k(count), in O(half_width).
+/// The system's inverse decays geometrically away from the segment (by ~0.55 per segment on
+/// minimum-snap plans), so outside the window the sensitivity is below round-off once
+/// half_width is a few dozen; with half_width >= N it is the whole minDerivativeDurationSensitivity.
+template <int Dim>
+void minDerivativeDurationSensitivityWindow(const MinDerivativeProblem<Dim>& problem,
+                                            const MinDerivativeSolution<Dim>& solution,
+                                            MinDerivativeWorkspace& workspace, int segment, int half_width,
+                                            Eigen::Matrix<double, Dim, Eigen::Dynamic>& d_derivatives_dT,
+                                            int& first_waypoint);
+
 /// The duration gradient of a linear function of the solution, sum over waypoints i and orders m
 /// of <weights(i k + m), derivative(i, m)> (weights Dim x k(N+1), the solution's layout):
 /// gradient_T[l] = <weights, minDerivativeDurationSensitivity(l)>, for all l by one adjoint solve

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "flemc/model/vehicle.hpp"
+#include "flemc/planners/allocation_constraints.hpp"
 #include "flemc/planners/feasibility.hpp"
 #include "flemc/planners/trajectory_builder.hpp"
 
@@ -46,12 +47,20 @@ struct AllocationOptions {
   int check_factor = 10;          ///< the final check samples this many times more densely
   double penalty_weight = 1e3;    ///< nlopt: penalty weight relative to the initial objective
   double min_duration_s = 1e-2;   ///< lower bound of every duration during optimisation [s]
+  /// ipopt: durations on each side of a segment whose Jacobian columns its limit rows keep
+  /// (kJacobianBandSegments; see there). Plans longer than 2 band + 1 segments get the banded
+  /// Jacobian and ipopt's limited-memory Hessian; shorter ones the whole Jacobian and flemc's
+  /// dense BFGS. Not a config key: tests and benchmarks compare the two forms with it.
+  int jacobian_band_segments = kJacobianBandSegments;
   void validate() const;          ///< throws std::invalid_argument naming the broken rule
 };
 
-/// ipopt's iteration limit when AllocationOptions::max_iterations is 0 (automatic): enough for the
-/// 10-30 segment plans ipopt is for (its dense Jacobian is O(N^2) per iteration).
+/// ipopt's iteration limit per solve when AllocationOptions::max_iterations is 0 (automatic):
+/// 200 with the whole Jacobian and flemc's dense BFGS (plans of up to 2 band + 1 segments: 17-180
+/// iterations on the tests' and benchmarks' plans), 1000 with the banded Jacobian and ipopt's
+/// limited-memory Hessian, which needs more (270-480 on 100-300 segment random walks).
 inline constexpr int kIpoptAutomaticIterations = 200;
+inline constexpr int kIpoptAutomaticIterationsBanded = 1000;
 
 enum class AllocationStatus {
   kSuccess,          ///< solved and the dense check holds every limit
@@ -95,7 +104,9 @@ AllocationSummary allocateNlopt(TrajectoryBuilder& builder, const Vehicle& vehic
 /// How allocateIpopt approximates the Lagrangian's Hessian: kDense hands ipopt a dense N x N
 /// limited-memory BFGS matrix (the same kind of approximation as ipopt's, but without its
 /// low-rank KKT updates: much faster for few durations) and, when a solve fails with it, solves
-/// the allocation again with kLimitedMemory, ipopt's own.
+/// the allocation again with kLimitedMemory, ipopt's own. Plans longer than
+/// 2 AllocationOptions::jacobian_band_segments + 1 always use kLimitedMemory (with the banded
+/// Jacobian a dense N x N Hessian block would make each KKT solve O(N^3)).
 enum class IpoptHessian { kDense, kLimitedMemory };
 
 AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehicle,
