@@ -149,9 +149,11 @@ void BM_AllocationRandomWalk(benchmark::State& state, flemc::AllocationMethod me
 // Iterations(1) for the long ones: each is seconds; the counters, not the spread, are the point.
 BENCHMARK_CAPTURE(BM_AllocationRandomWalk, nlopt, flemc::AllocationMethod::kNlopt)
     ->ArgsProduct({{10, 100, 1000}, {0, 1, 2}})->Iterations(1)->Unit(benchmark::kMillisecond);
-// 100 and 300 segments: the banded Jacobian with ipopt's limited-memory Hessian (N > 65).
+// 100 and more segments: the banded Jacobian with ipopt's limited-memory Hessian (N > 65).
+// 1000 with constant and waypoint yaw only: minutes each.
 BENCHMARK_CAPTURE(BM_AllocationRandomWalk, ipopt, flemc::AllocationMethod::kIpopt)
-    ->ArgsProduct({{10, 30, 100, 300}, {0, 1, 2}})->Iterations(1)->Unit(benchmark::kMillisecond);
+    ->ArgsProduct({{10, 30, 100, 300}, {0, 1, 2}})->Args({1000, 0})->Args({1000, 1})
+    ->Iterations(1)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_CAPTURE(BM_Allocation, ipopt_N10, flemc::AllocationMethod::kIpopt)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Allocation, nlopt_N10, flemc::AllocationMethod::kNlopt)->Unit(benchmark::kMillisecond);
