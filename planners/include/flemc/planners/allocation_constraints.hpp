@@ -74,12 +74,12 @@ struct PeakRow {
 /// Half-width (in segments) of the band of durations whose Jacobian columns a segment's rows
 /// keep. A segment's dependence on the duration of a segment d segments away decays like ~0.55^d
 /// on minimum-snap plans (the end-point derivatives' sensitivity on random walks with durations
-/// 0.3-3 s, 0.02-20 s and all 1 s: 1e-10 of the largest entry at d = 38); on the peak rows of
-/// 120-segment walks the entries outside a band of 24 reached 2.6e-5 of the row's largest, outside
-/// 32 at most 1e-6. The constraint values stay exact; a Jacobian error of this size only bends
-/// ipopt's path, not its optimum beyond its tolerance (1e-6 on the total time). Each KKT solve
-/// costs ~ band^2 per segment (N = 100 on this machine: 14 / 29 / 31 ms per iteration with bands
-/// 12 / 24 / 32). Plans of up to 2 * 32 + 1 segments keep every column.
+/// 0.3-3 s, 0.02-20 s and all 1 s: 1e-10 of the largest entry at d = 38). On the peak rows of
+/// the 120-segment walks of BandedJacobianIsTheWholeOneWhereItIsAboveTheBandTolerance the entries
+/// outside a band of 32 are at most 1e-6 of the row's largest (a band of 24 left 2.6e-5 in the
+/// same test). The constraint values stay exact; a Jacobian error of this size only bends ipopt's
+/// path, not its optimum beyond its tolerance (1e-6 on the total time). Each KKT solve costs
+/// ~ band^2 per segment. Plans of up to 2 * 32 + 1 segments keep every column.
 inline constexpr int kJacobianBandSegments = 32;
 /// Bound on the entries outside the band relative to the row's largest (10x the worst measured).
 inline constexpr double kJacobianBandTolerance = 1e-5;
