@@ -79,7 +79,7 @@ class TimeAllocationNlp : public Ipopt::TNLP {
         constraints_(constraints),
         options_(options),
         x_(std::move(initial)),
-        banded_(2 * constraints.jacobianBand() + 1 < static_cast<int>(x_.size())),
+        banded_(constraints.jacobianIsBanded()),
         bfgs_(banded_ ? 1 : static_cast<int>(x_.size())) {
     upper_.resize(x_.size());
     for (std::size_t i = 0; i < x_.size(); ++i) upper_[i] = kMaxDurationFactor * x_[i];
@@ -300,7 +300,7 @@ AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehic
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetNumericValue("tol", kIpoptTol);
   app->Options()->SetNumericValue("constr_viol_tol", kIpoptConstraintTol);
-  const bool banded = 2 * constraints.jacobianBand() + 1 < builder.numSegments();
+  const bool banded = constraints.jacobianIsBanded();
   app->Options()->SetIntegerValue(
       "max_iter", options.max_iterations > 0 ? options.max_iterations
                   : banded                   ? kIpoptAutomaticIterationsBanded
@@ -354,6 +354,11 @@ AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehic
     if (!violated) break;
   }
   summary.durations_s = x;
+  if (summary.status == AllocationStatus::kSolverFailure && banded) {
+    // Long follow_velocity walks end here (docs/benchmarks.md); nlopt ends feasible on them.
+    summary.message += "; on plans of more than " + std::to_string(2 * constraints.jacobianBand() + 1) +
+                       " segments time_allocation.method: nlopt may succeed where ipopt does not";
+  }
   if (summary.status == AllocationStatus::kSolverFailure && hessian == IpoptHessian::kDense) {
     // ipopt's line search can reset its own limited-memory update, not ours: on the rare plans
     // where a solve fails with the dense one (seen on follow_velocity plans, whose peaks switch

@@ -177,6 +177,18 @@ TEST(TimeAllocation, IpoptEndsFeasibleOnA100SegmentWalkWithConstantAndWaypointYa
   }
 }
 
+TEST(TimeAllocation, IpoptFailingOnALongPlanPointsToNlopt) {
+  // Two iterations cannot solve a 70-segment walk (banded form): the failure says what to try.
+  TrajectoryBuilder builder(randomWalk(70, 1u, YawMode::kFollowVelocity));
+  AllocationOptions o;
+  o.method = AllocationMethod::kIpopt;
+  o.max_iterations = 2;
+  const AllocationSummary s = allocateTimes(builder, hummingbird(), limits(), o);
+  EXPECT_EQ(s.status, AllocationStatus::kSolverFailure);
+  EXPECT_NE(s.message.find("time_allocation.method: nlopt"), std::string::npos) << s.message;
+  EXPECT_EQ(s.message.find("retried"), std::string::npos) << s.message;  // no dense retry there
+}
+
 TEST(TimeAllocation, NloptLowersCostPlusTime) {
   TrajectoryBuilder builder(figure(YawMode::kWaypoints));
   AllocationOptions o;

@@ -140,6 +140,8 @@ class AllocationConstraints {
   /// Band half-width (kJacobianBandSegments by default; >= N keeps the whole Jacobian).
   void setJacobianBand(int half_width_segments);
   int jacobianBand() const { return band_; }
+  /// Whether the band leaves columns out (N > 2 band + 1): ipopt then takes the sparse form.
+  bool jacobianIsBanded() const { return 2 * band_ + 1 < num_segments_; }
 
   /// All limits at one point (scaled) and optionally d/dT (kNumLimits x N; needs prepare()); only
   /// those up to `stage` (see LimitFunctions::evaluate).
