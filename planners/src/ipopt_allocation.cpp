@@ -305,7 +305,10 @@ AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehic
       "max_iter", options.max_iterations > 0 ? options.max_iterations
                   : banded                   ? kIpoptAutomaticIterationsBanded
                                              : kIpoptAutomaticIterations);
-  app->Options()->SetStringValue("mu_strategy", "adaptive");
+  // The barrier update: adaptive on short plans (their tests and benchmarks were settled with
+  // it); monotone (Fiacco-McCormick) on long ones, where with ipopt's limited-memory Hessian
+  // adaptive took 2-4x the iterations (100- and 300-segment walks, docs/benchmarks.md).
+  app->Options()->SetStringValue("mu_strategy", banded ? "monotone" : "adaptive");
   // AMD ordering: cheapest for this arrowhead KKT (few variables, dense constraint columns).
   app->Options()->SetIntegerValue("mumps_pivot_order", kMumpsAmdOrdering);
   app->Options()->SetIntegerValue("mumps_mem_percent", kMumpsMemPercent);

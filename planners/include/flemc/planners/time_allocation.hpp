@@ -58,7 +58,7 @@ struct AllocationOptions {
 /// ipopt's iteration limit per solve when AllocationOptions::max_iterations is 0 (automatic):
 /// 200 with the whole Jacobian and flemc's dense BFGS (plans of up to 2 band + 1 segments: 17-180
 /// iterations on the tests' and benchmarks' plans), 1000 with the banded Jacobian and ipopt's
-/// limited-memory Hessian, which needs more (270-480 on 100-300 segment random walks).
+/// limited-memory Hessian, which needs more (48-520 on the benchmark's 100-1000 segment walks).
 inline constexpr int kIpoptAutomaticIterations = 200;
 inline constexpr int kIpoptAutomaticIterationsBanded = 1000;
 
