@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "flemc/planners/yaw.hpp"
 #include "support/random_walk.hpp"
 
 namespace flemc {
@@ -319,6 +320,32 @@ TEST(TimeAllocation, IpoptSuccessMeansTheDenseCheckHolds) {
       if (s.status == AllocationStatus::kSuccess) {
         EXPECT_TRUE(s.feasibility.feasible) << s.feasibility.violations();
       }
+    }
+  }
+}
+
+TEST(TimeAllocation, IpoptThroughYawWaypointsAcrossPlusMinusPiEndsFeasible) {
+  // Yaw waypoints on both sides of +-pi: the plan unwraps them the short way, so the nose turns
+  // by 0.2-0.4 rad at each waypoint, not by ~2 pi. ipopt once reported success here and then
+  // failed the 10x denser check (yaw rate over its limit); success must mean the check holds,
+  // in each method that optimises.
+  PlanProblem p = figure(YawMode::kWaypoints);
+  p.yaw_waypoints_rad = {3.0, -3.0, 3.1, -3.1, 2.9, -2.95, 3.05, -3.0};
+  for (AllocationMethod method : {AllocationMethod::kIpopt, AllocationMethod::kNlopt}) {
+    TrajectoryBuilder builder(p);
+    AllocationOptions o;
+    o.method = method;
+    const AllocationSummary s = allocateTimes(builder, hummingbird(), limits(), o);
+    EXPECT_EQ(s.status, AllocationStatus::kSuccess) << s.message;
+    EXPECT_TRUE(s.feasibility.feasible) << s.feasibility.violations();
+    // The planned yaw turns the short way between waypoints: each turn is the wrapped difference
+    // of the given headings (0.08-0.43 rad here), to round-off.
+    constexpr double kTurnTolRad = 1e-9;
+    ASSERT_TRUE(builder.yawIsSolved());
+    for (int i = 0; i + 1 < static_cast<int>(p.yaw_waypoints_rad.size()); ++i) {
+      const double turn = builder.yawSolution().derivative(i + 1, 0)[0] - builder.yawSolution().derivative(i, 0)[0];
+      const double short_way = wrapAngle(p.yaw_waypoints_rad[i + 1] - p.yaw_waypoints_rad[i]);
+      EXPECT_NEAR(turn, short_way, kTurnTolRad) << "waypoint " << i;
     }
   }
 }
