@@ -155,6 +155,32 @@ BENCHMARK_CAPTURE(BM_AllocationRandomWalk, ipopt, flemc::AllocationMethod::kIpop
     ->ArgsProduct({{10, 30, 100, 300}, {0, 1, 2}})->Args({1000, 0})->Args({1000, 1})
     ->Iterations(1)->Unit(benchmark::kMillisecond);
 
+/// ipopt on eight random walks of range(0) segments (seeds 1-8), yaw mode range(1): how many
+/// succeed (feasible on the dense check) and the iterations in all; one pass over the seeds.
+void BM_AllocationRandomWalkSeeds(benchmark::State& state) {
+  constexpr flemc::YawMode kModes[] = {flemc::YawMode::kConstant, flemc::YawMode::kWaypoints,
+                                       flemc::YawMode::kFollowVelocity};
+  constexpr unsigned kSeeds = 8;
+  const flemc::Vehicle vehicle = benchVehicle();
+  const flemc::DynamicLimits limits = flemc::DynamicLimits::forVehicle(vehicle, 3.0, 5.0, 0.5, 4.0, 1.5);
+  flemc::AllocationOptions options;
+  options.method = flemc::AllocationMethod::kIpopt;
+  int succeeded = 0, iterations = 0;
+  for (auto _ : state) {
+    for (unsigned seed = 1; seed <= kSeeds; ++seed) {
+      flemc::TrajectoryBuilder builder(flemc::testing::randomWalk(
+          static_cast<int>(state.range(0)), seed, kModes[state.range(1)]));
+      const flemc::AllocationSummary s = flemc::allocateTimes(builder, vehicle, limits, options);
+      succeeded += s.status == flemc::AllocationStatus::kSuccess && s.feasibility.feasible ? 1 : 0;
+      iterations += s.iterations;
+    }
+  }
+  state.counters["seeds"] = kSeeds;
+  state.counters["succeeded"] = succeeded;
+  state.counters["solver_iterations"] = iterations;
+}
+BENCHMARK(BM_AllocationRandomWalkSeeds)->Args({100, 0})->Args({100, 1})->Iterations(1)->Unit(benchmark::kSecond);
+
 BENCHMARK_CAPTURE(BM_Allocation, ipopt_N10, flemc::AllocationMethod::kIpopt)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Allocation, nlopt_N10, flemc::AllocationMethod::kNlopt)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Allocation, heuristic_N10, flemc::AllocationMethod::kHeuristic)->Unit(benchmark::kMillisecond);

@@ -277,7 +277,11 @@ const char* ipoptStatusText(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
     case Ipopt::Solve_Succeeded: return "solve succeeded";
     case Ipopt::Solved_To_Acceptable_Level: return "solved to acceptable level";
-    case Ipopt::Infeasible_Problem_Detected: return "infeasible problem detected (the limits cannot all be met)";
+    // ipopt's local infeasibility: from where it ran it found no point meeting every limit,
+    // which does not prove that none exists (a 100-segment walk whose last iterate held every
+    // limit on the dense check ended here).
+    case Ipopt::Infeasible_Problem_Detected:
+      return "infeasible problem detected (ipopt converged to a point of local infeasibility; the limits may still be achievable from another start)";
     case Ipopt::Search_Direction_Becomes_Too_Small: return "search direction becomes too small";
     case Ipopt::Diverging_Iterates: return "diverging iterates";
     case Ipopt::Maximum_Iterations_Exceeded: return "maximum iterations exceeded";
