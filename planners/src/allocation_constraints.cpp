@@ -306,10 +306,10 @@ void AllocationConstraints::prepare(TrajectoryBuilder& builder) {
   num_segments_ = builder.numSegments();
   const int stride = jacobianStride();
   coefficientSensitivities<3>(builder.positionProblem(), builder.positionSolution(),
-                              builder.positionWorkspace(), band_, stride, sens3_, position_dc_);
+                              builder.positionWorkspace(), effectiveBand(), stride, sens3_, position_dc_);
   if (builder.yawIsSolved()) {
     coefficientSensitivities<1>(builder.yawProblem(), builder.yawSolution(), builder.yawWorkspace(),
-                                band_, stride, sens1_, yaw_dc_);
+                                effectiveBand(), stride, sens1_, yaw_dc_);
   }
 }
 
@@ -556,12 +556,15 @@ bool AllocationConstraints::peakJacobianBand(TrajectoryBuilder& builder, std::ve
 }
 
 std::pair<int, int> AllocationConstraints::jacobianColumns(int segment) const {
-  const int first = std::max(0, segment - band_);
-  const int last = std::min(num_segments_ - 1, segment + band_);
+  const int band = effectiveBand();
+  const int first = std::max(0, segment - band);
+  const int last = std::min(num_segments_ - 1, segment + band);
   return {first, last - first + 1};
 }
 
-int AllocationConstraints::jacobianStride() const { return std::min(num_segments_, 2 * band_ + 1); }
+int AllocationConstraints::jacobianStride() const { return std::min(num_segments_, 2 * effectiveBand() + 1); }
+
+int AllocationConstraints::effectiveBand() const { return jacobianIsBanded() ? band_ : num_segments_; }
 
 void AllocationConstraints::setJacobianBand(int half_width_segments) {
   if (half_width_segments < 0) throw std::invalid_argument("Jacobian band half-width must be >= 0");

@@ -285,6 +285,20 @@ TEST(AllocationConstraints, BandedJacobianIsTheWholeOneWhereItIsAboveTheBandTole
   }
 }
 
+TEST(AllocationConstraints, PlansUpToTwiceTheBandPlusOneKeepEveryColumn) {
+  // 50 segments: more than the band (32) away from some segments, but not longer than
+  // 2 * 32 + 1, so the whole Jacobian is kept (and ipopt gets the dense form).
+  const Vehicle v = hummingbird();
+  const DynamicLimits l = DynamicLimits::forVehicle(v, 3.0, 5.0, 0.5, 4.0, 1.5);
+  for (int segments : {50, 2 * kJacobianBandSegments + 1, 2 * kJacobianBandSegments + 2}) {
+    const PlanProblem p = testing::randomWalk(segments, 4u, YawMode::kWaypoints);
+    const AllocationConstraints c(v, l, p, 16);
+    const bool banded = segments > 2 * kJacobianBandSegments + 1;
+    EXPECT_EQ(c.jacobianIsBanded(), banded) << segments;
+    EXPECT_EQ(c.jacobianColumns(0), std::make_pair(0, banded ? kJacobianBandSegments + 1 : segments)) << segments;
+  }
+}
+
 TEST(Feasibility, TableNamesTheViolatedLimit) {
   const Vehicle v = hummingbird();
   TrajectoryBuilder builder(problem(YawMode::kWaypoints));

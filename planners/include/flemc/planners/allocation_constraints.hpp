@@ -134,7 +134,8 @@ class AllocationConstraints {
   /// The Jacobian in its banded sparse form: for each row in order, the entries of the columns
   /// jacobianColumns(row(i).segment) (jacobianNonZeros() in all). O(N) rows x O(band) entries.
   bool peakJacobianBand(TrajectoryBuilder& builder, std::vector<double>& values);
-  /// First column and number of columns that rows of this segment keep in the Jacobian.
+  /// First column and number of columns that rows of this segment keep in the Jacobian (every
+  /// column unless jacobianIsBanded()).
   std::pair<int, int> jacobianColumns(int segment) const;
   int jacobianNonZeros() const;
   /// Band half-width (kJacobianBandSegments by default; >= N keeps the whole Jacobian).
@@ -167,6 +168,9 @@ class AllocationConstraints {
                          Eigen::Matrix<double, kNumLimits, Eigen::Dynamic>& dg_dT, LimitStage stage) const;
   /// Sensitivity blocks stored per segment: min(N, 2 band + 1).
   int jacobianStride() const;
+  /// The band actually applied: band_ on banded plans, N (every column) on the others, so that
+  /// plans of up to 2 band + 1 segments get their whole Jacobian.
+  int effectiveBand() const;
 
   /// Calls use(q, jacobian_row) for every row q with include(q), evaluating the dual flat map
   /// once per distinct peak location of a segment and only as far as those rows need.
