@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <random>
+#include <iomanip>
+#include <sstream>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -281,6 +284,12 @@ TEST(AllocationConstraints, BandedJacobianIsTheWholeOneWhereItIsAboveTheBandTole
       }
       EXPECT_LE(worst, kJacobianBandTolerance) << "mode " << static_cast<int>(mode) << " scaling " << scaling;
       EXPECT_GT(worst, 0.0);  // the band does drop something: the test sees the truncation
+      // The figure docs cite (--gtest_output=json shows it per case).
+      std::ostringstream worst_text;
+      worst_text << std::scientific << std::setprecision(2) << worst;
+      RecordProperty("worst_relative_outside_band_mode" + std::to_string(static_cast<int>(mode)) + "_scaling" +
+                         std::to_string(scaling),
+                     worst_text.str());
     }
   }
 }

@@ -76,8 +76,8 @@ struct PeakRow {
 /// on minimum-snap plans (the end-point derivatives' sensitivity on random walks with durations
 /// 0.3-3 s, 0.02-20 s and all 1 s: 1e-10 of the largest entry at d = 38). On the peak rows of
 /// the 120-segment walks of BandedJacobianIsTheWholeOneWhereItIsAboveTheBandTolerance the entries
-/// outside a band of 32 are at most 1e-6 of the row's largest (a band of 24 left 2.6e-5 in the
-/// same test). The constraint values stay exact; a Jacobian error of this size only bends ipopt's
+/// outside a band of 32 are at most 1e-6 of the row's largest (the test records each case's
+/// worst; a band of 24 left 2.6e-5 there). The constraint values stay exact; a Jacobian error of this size only bends ipopt's
 /// path, not its optimum beyond its tolerance (1e-6 on the total time). Each KKT solve costs
 /// ~ band^2 per segment. Plans of up to 2 * 32 + 1 segments keep every column.
 inline constexpr int kJacobianBandSegments = 32;
