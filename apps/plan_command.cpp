@@ -144,6 +144,9 @@ void runPlan(const PlanOptions& options) {
   if (!a.feasibility.feasible) {
     std::cerr << "flemc: warning: the trajectory violates limits: " << a.feasibility.violations() << "\n";
   }
+  if (!a.converged) {
+    std::cerr << "flemc: warning: the time allocation did not converge: " << a.message << "\n";
+  }
   figures::plotAndPublish(out, options.plot, figures::writePlanFigures);
 }
 

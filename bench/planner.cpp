@@ -11,6 +11,7 @@
 #include "flemc/planners/min_derivative.hpp"
 #include "flemc/planners/time_allocation.hpp"
 #include "../tests/support/random_walk.hpp"
+#include "peak_memory.hpp"
 
 namespace {
 
@@ -122,7 +123,8 @@ BENCHMARK(BM_PeakConstraints)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 /// Allocation with every limit on a random walk of range(0) segments (seed 1), yaw mode range(1)
 /// (0 constant, 1 waypoints, 2 follow_velocity): time, solver iterations, time per iteration,
-/// total plan time and whether the dense check holds.
+/// total plan time, whether the dense check holds, and the peak resident memory the solve added
+/// (peak_rss_growth_MiB; Linux only, a lower bound: see peak_memory.hpp).
 void BM_AllocationRandomWalk(benchmark::State& state, flemc::AllocationMethod method) {
   constexpr flemc::YawMode kModes[] = {flemc::YawMode::kConstant, flemc::YawMode::kWaypoints,
                                        flemc::YawMode::kFollowVelocity};
@@ -133,6 +135,8 @@ void BM_AllocationRandomWalk(benchmark::State& state, flemc::AllocationMethod me
   flemc::AllocationOptions options;
   options.method = method;
   flemc::AllocationSummary s;
+  flemc::bench::PeakResidentMemory memory;
+  const bool measure_memory = memory.start();
   for (auto _ : state) {
     s = flemc::allocateTimes(builder, vehicle, limits, options);
     // Through a const copy: the read-write form of DoNotOptimize may move a double through an
@@ -145,18 +149,23 @@ void BM_AllocationRandomWalk(benchmark::State& state, flemc::AllocationMethod me
   state.counters["plan_time_s"] = s.total_time_s;
   state.counters["feasible"] = s.feasibility.feasible ? 1 : 0;
   state.counters["success"] = s.status == flemc::AllocationStatus::kSuccess ? 1 : 0;
+  state.counters["converged"] = s.converged ? 1 : 0;
+  if (measure_memory) {
+    if (const auto growth = memory.growthMiB()) state.counters["peak_rss_growth_MiB"] = *growth;
+  }
 }
 // Iterations(1) for the long ones: each is seconds; the counters, not the spread, are the point.
 BENCHMARK_CAPTURE(BM_AllocationRandomWalk, nlopt, flemc::AllocationMethod::kNlopt)
     ->ArgsProduct({{10, 100, 1000}, {0, 1, 2}})->Iterations(1)->Unit(benchmark::kMillisecond);
 // 100 and more segments: the banded Jacobian with ipopt's limited-memory Hessian (N > 65).
-// 1000 with constant and waypoint yaw only: minutes each.
+// 1000: minutes each.
 BENCHMARK_CAPTURE(BM_AllocationRandomWalk, ipopt, flemc::AllocationMethod::kIpopt)
-    ->ArgsProduct({{10, 30, 100, 300}, {0, 1, 2}})->Args({1000, 0})->Args({1000, 1})
+    ->ArgsProduct({{10, 30, 100, 300, 1000}, {0, 1, 2}})
     ->Iterations(1)->Unit(benchmark::kMillisecond);
 
 /// ipopt on eight random walks of range(0) segments (seeds 1-8), yaw mode range(1): how many
-/// succeed (feasible on the dense check) and the iterations in all; one pass over the seeds.
+/// succeed (feasible on the dense check), how many of those converged, and the iterations in
+/// all; one pass over the seeds.
 void BM_AllocationRandomWalkSeeds(benchmark::State& state) {
   constexpr flemc::YawMode kModes[] = {flemc::YawMode::kConstant, flemc::YawMode::kWaypoints,
                                        flemc::YawMode::kFollowVelocity};
@@ -165,18 +174,21 @@ void BM_AllocationRandomWalkSeeds(benchmark::State& state) {
   const flemc::DynamicLimits limits = flemc::DynamicLimits::forVehicle(vehicle, 3.0, 5.0, 0.5, 4.0, 1.5);
   flemc::AllocationOptions options;
   options.method = flemc::AllocationMethod::kIpopt;
-  int succeeded = 0, iterations = 0;
+  int succeeded = 0, converged = 0, iterations = 0;
   for (auto _ : state) {
     for (unsigned seed = 1; seed <= kSeeds; ++seed) {
       flemc::TrajectoryBuilder builder(flemc::testing::randomWalk(
           static_cast<int>(state.range(0)), seed, kModes[state.range(1)]));
       const flemc::AllocationSummary s = flemc::allocateTimes(builder, vehicle, limits, options);
-      succeeded += s.status == flemc::AllocationStatus::kSuccess && s.feasibility.feasible ? 1 : 0;
+      const bool success = s.status == flemc::AllocationStatus::kSuccess && s.feasibility.feasible;
+      succeeded += success ? 1 : 0;
+      converged += success && s.converged ? 1 : 0;
       iterations += s.iterations;
     }
   }
   state.counters["seeds"] = kSeeds;
   state.counters["succeeded"] = succeeded;
+  state.counters["converged"] = converged;  // of the succeeded: the rest are ipopt's best feasible point
   state.counters["solver_iterations"] = iterations;
 }
 BENCHMARK(BM_AllocationRandomWalkSeeds)->Args({100, 0})->Args({100, 1})->Iterations(1)->Unit(benchmark::kSecond);

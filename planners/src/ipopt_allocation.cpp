@@ -4,6 +4,7 @@
 #include <string>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <utility>
 
 #include <IpIpoptApplication.hpp>
@@ -12,6 +13,7 @@
 
 #include "flemc/planners/allocation_constraints.hpp"
 #include "flemc/planners/limited_memory_bfgs.hpp"
+#include "flemc/planners/stall_rule.hpp"
 #include "flemc/planners/time_allocation.hpp"
 
 namespace flemc {
@@ -42,6 +44,10 @@ constexpr int kMumpsAmdOrdering = 0;
 // here is tiny and re-allocating (page faulting) 10x its size every factorisation cost more than
 // the factorisation; Ipopt doubles it and refactorises if MUMPS ever reports it too small.
 constexpr int kMumpsMemPercent = 50;
+// Long plans' stopping rule besides ipopt's own: the best objective among the points that meet
+// ipopt's rows improved by less than kIpoptStallRelTol over kIpoptStallWindow iterations.
+constexpr int kIpoptStallWindow = 100;
+constexpr double kIpoptStallRelTol = 1e-3;
 // Initial barrier parameter of the rounds that restart from a previous optimum.
 constexpr double kWarmMuInit = 1e-4;
 
@@ -73,10 +79,14 @@ std::vector<PeakRow> selectRows(const AllocationConstraints& all, const Eigen::V
 
 class TimeAllocationNlp : public Ipopt::TNLP {
  public:
+  /// `every_row` (all peak rows, of which `constraints` holds the selected ones) judges the
+  /// points kept by bestFeasiblePoint().
   TimeAllocationNlp(TrajectoryBuilder& builder, AllocationConstraints& constraints,
-                    const AllocationOptions& options, std::vector<double> initial)
+                    AllocationConstraints& every_row, const AllocationOptions& options,
+                    std::vector<double> initial)
       : builder_(builder),
         constraints_(constraints),
+        every_row_(every_row),
         options_(options),
         x_(std::move(initial)),
         banded_(constraints.jacobianIsBanded()),
@@ -205,6 +215,17 @@ class TimeAllocationNlp : public Ipopt::TNLP {
     return true;
   }
 
+  /// With stopOnStall(): stops ipopt once the fastest point meeting every row has stalled
+  /// (kIpoptStallWindow, kIpoptStallRelTol). Long follow_velocity walks wander between
+  /// near-equal feasible points up to the iteration limit; allocateIpopt then takes the best.
+  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    return !(stall_ && stall_->stalled(best_feasible_objective_));
+  }
+  void stopOnStall() { stall_.emplace(kIpoptStallWindow, kIpoptStallRelTol); }
+
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*,
                          const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*,
                          Ipopt::Number, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
@@ -212,6 +233,16 @@ class TimeAllocationNlp : public Ipopt::TNLP {
   }
 
   const std::vector<double>& solution() const { return x_; }
+
+  /// The point with the lowest objective among those ipopt evaluated that meet every peak row,
+  /// selected or not (empty if none did): where ipopt stops without converging (long
+  /// follow_velocity plans wander between feasible points up to the iteration limit), this is a
+  /// flyable answer.
+  const std::vector<double>& bestFeasiblePoint() const { return best_feasible_x_; }
+  double bestFeasibleObjective() const { return best_feasible_objective_; }
+  /// The same among the points that meet ipopt's (selected) rows: where none met every row, the
+  /// rows it broke were not selected, and a round re-selected there can see them.
+  const std::vector<double>& bestSelectedFeasiblePoint() const { return best_selected_x_; }
 
  private:
   /// Ipopt says x is a new point (whichever callback it calls first there): nothing cached holds.
@@ -243,7 +274,38 @@ class TimeAllocationNlp : public Ipopt::TNLP {
     if (evaluated_) return evaluate_ok_;
     evaluated_ = true;
     evaluate_ok_ = solveAt(n, x) && constraints_.peakValues(builder_, g_);
+    if (evaluate_ok_) rememberIfBestFeasible();
     return evaluate_ok_;
+  }
+  /// Keeps the current point (solved, selected rows' values in g_) if it has the lowest
+  /// objective so far and meets every row. The unselected rows are evaluated only for such a
+  /// candidate: one pass over the grid, small beside an iteration's Jacobian and KKT solve.
+  void rememberIfBestFeasible() {
+    double total = 0.0;
+    for (double t : current_) total += t;
+    const double objective = options_.objective == AllocationObjective::kTime
+                                 ? total
+                                 : builder_.cost() + options_.rho * total;
+    if (!(objective < best_selected_objective_ || objective < best_feasible_objective_) ||
+        violatesARow(constraints_, g_)) {
+      return;
+    }
+    if (objective < best_selected_objective_) {
+      best_selected_objective_ = objective;
+      best_selected_x_ = current_;
+    }
+    if (!(objective < best_feasible_objective_) || !every_row_.peakValues(builder_, every_row_g_) ||
+        violatesARow(every_row_, every_row_g_)) {
+      return;
+    }
+    best_feasible_objective_ = objective;
+    best_feasible_x_ = current_;
+  }
+  static bool violatesARow(const AllocationConstraints& rows, const Eigen::VectorXd& g) {
+    for (Eigen::Index i = 0; i < g.size(); ++i) {
+      if (rows.rowViolation(static_cast<int>(i), g[i]) > 0.0) return true;
+    }
+    return false;
   }
   /// The Jacobian at x, only at the points where ipopt asks for it (trial points of the line
   /// search that it rejects need only the values).
@@ -258,19 +320,24 @@ class TimeAllocationNlp : public Ipopt::TNLP {
 
   TrajectoryBuilder& builder_;
   AllocationConstraints& constraints_;
+  AllocationConstraints& every_row_;
   const AllocationOptions& options_;
   std::vector<double> x_, upper_, current_;
   bool banded_;  ///< the Jacobian as its band (constraints_.jacobianColumns); ipopt's own Hessian
   std::vector<double> band_values_;
   bool solved_ = false, solve_ok_ = false, evaluated_ = false, evaluate_ok_ = false;
   bool jacobian_evaluated_ = false, jacobian_ok_ = false;
-  Eigen::VectorXd g_, dJ_dT_, grad_f_;
+  Eigen::VectorXd g_, every_row_g_, dJ_dT_, grad_f_;
   Eigen::MatrixXd dg_dT_;
   LimitedMemoryBfgs bfgs_;
   bool has_previous_ = false;
   Eigen::VectorXd previous_x_, previous_grad_f_;
   Eigen::MatrixXd previous_dg_dT_;
   Eigen::Matrix3Xd dJ_dw_;
+  std::vector<double> best_feasible_x_, best_selected_x_;
+  double best_feasible_objective_ = std::numeric_limits<double>::infinity();
+  double best_selected_objective_ = std::numeric_limits<double>::infinity();
+  std::optional<StallRule> stall_;
 };
 
 const char* ipoptStatusText(Ipopt::ApplicationReturnStatus s) {
@@ -290,6 +357,18 @@ const char* ipoptStatusText(Ipopt::ApplicationReturnStatus s) {
     case Ipopt::Invalid_Number_Detected: return "invalid number detected";
     default: return "failure";
   }
+}
+
+/// Whether `durations_s` (non-empty) holds every row of `all` (leaves `builder` solved there).
+bool meetsEveryRow(TrajectoryBuilder& builder, AllocationConstraints& all,
+                   const std::vector<double>& durations_s) {
+  if (durations_s.empty() || builder.solve(durations_s) != MinDerivativeStatus::kSuccess) return false;
+  Eigen::VectorXd g;
+  if (!all.evaluate(builder, g, nullptr)) return false;
+  for (int i = 0; i < all.numConstraints(); ++i) {
+    if (all.rowViolation(i, g[i]) > 0.0) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -335,6 +414,7 @@ AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehic
     summary.message = "ipopt: the initial durations leave the FL domain";
     return summary;
   }
+  bool reselected_after_failure = false;
   for (int round = 0; round < kMaxSelectionRounds; ++round) {
     rows = selectRows(all, g, rows);
     constraints.setRows(rows);
@@ -342,7 +422,8 @@ AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehic
     if (round == 1) app->Options()->SetNumericValue("mu_init", kWarmMuInit);
     app->Options()->SetStringValue("hessian_approximation",
                                    hessian == IpoptHessian::kDense ? "exact" : "limited-memory");
-    Ipopt::SmartPtr<TimeAllocationNlp> nlp = new TimeAllocationNlp(builder, constraints, options, x);
+    Ipopt::SmartPtr<TimeAllocationNlp> nlp = new TimeAllocationNlp(builder, constraints, all, options, x);
+    if (reselected_after_failure && options.max_iterations == 0) nlp->stopOnStall();
     const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
     if (Ipopt::IsValid(app->Statistics())) summary.iterations += app->Statistics()->IterationCount();
     const bool ok = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
@@ -350,6 +431,29 @@ AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehic
                       std::to_string(constraints.numConstraints()) + " of " +
                       std::to_string(all.numConstraints()) + " peak constraints)";
     x = nlp->solution();
+    if (!ok && hessian == IpoptHessian::kLimitedMemory &&
+        meetsEveryRow(builder, all, nlp->bestFeasiblePoint())) {
+      // Not converged, but it passed through points that meet every limit: the fastest of them
+      // is a flyable plan (the check in allocateTimes still decides). Only with ipopt's own
+      // Hessian: a failure with flemc's dense one is first solved again with ipopt's.
+      x = nlp->bestFeasiblePoint();
+      summary.converged = false;
+      summary.message += "; the plan is the fastest point it evaluated that meets every peak "
+                         "constraint (objective " + std::to_string(nlp->bestFeasibleObjective()) +
+                         "), not a proven optimum";
+      break;
+    }
+    if (!ok && hessian == IpoptHessian::kLimitedMemory && round + 1 < kMaxSelectionRounds &&
+        !nlp->bestSelectedFeasiblePoint().empty()) {
+      // Its feasible points broke rows it was not given: select them there and solve again.
+      x = nlp->bestSelectedFeasiblePoint();
+      builder.solve(x);
+      if (all.evaluate(builder, g, nullptr)) {
+        summary.message += "; re-selecting its rows at the fastest point meeting them";
+        reselected_after_failure = true;
+        continue;
+      }
+    }
     if (!ok) {
       summary.status = AllocationStatus::kSolverFailure;
       break;

@@ -151,6 +151,7 @@ AllocationSummary allocateNlopt(TrajectoryBuilder& builder, const Vehicle& vehic
   double f = 0.0;
   try {
     const nlopt::result r = opt.optimize(z, f);
+    summary.converged = r != nlopt::MAXEVAL_REACHED;
     summary.message = "nlopt L-BFGS: " + std::string(r == nlopt::MAXEVAL_REACHED
                                                          ? "evaluation limit (" + std::to_string(budget) +
                                                                ") reached before it converged"

@@ -126,6 +126,7 @@ std::string summaryYaml(const PlanResult& result, const PlanRequest& request) {
   out << YAML::Key << "time_allocation" << YAML::Value << methodName(request.allocation.method);
   out << YAML::Key << "solver_status" << YAML::Value << a.message;
   out << YAML::Key << "iterations" << YAML::Value << a.iterations;
+  out << YAML::Key << "converged" << YAML::Value << a.converged;
   out << YAML::Key << "durations_s" << YAML::Value << YAML::Flow << a.durations_s;
   out << YAML::Key << "feasibility_samples" << YAML::Value << a.feasibility.samples;
   out << YAML::Key << "feasibility" << YAML::Value << YAML::BeginMap;

@@ -123,6 +123,7 @@ py::dict planSummary(const PyTrajectory& traj) {
   s["time_allocation"] = methodName(traj.request.allocation.method);
   s["solver_status"] = a.message;
   s["iterations"] = a.iterations;
+  s["converged"] = a.converged;
   s["durations_s"] = py::array_t<double>(static_cast<py::ssize_t>(a.durations_s.size()),
                                          a.durations_s.data());
   s["feasibility_samples"] = a.feasibility.samples;

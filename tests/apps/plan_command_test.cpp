@@ -11,6 +11,8 @@
 #include <sstream>
 #include <string>
 
+#include <yaml-cpp/yaml.h>
+
 #include "flemc/logs/output_folder.hpp"
 #include "support/command_test_fixture.hpp"
 
@@ -97,8 +99,6 @@ TEST_F(PlanCommand, BadInputIsRejectedWithAClearMessageAndNoOutput) {
   expectRejected(kWaypoints + "  start: {velocity: [5, 0, 0]}\n  limits: {max_velocity: 3}\n",
                  "max_velocity", 2);
   expectRejected(kWaypoints + "  limits: {max_tilt: 1.6}\n", "max_tilt", 2);
-  expectRejected(kWaypoints + "  time_allocation: {method: ipopt, max_iterations: 1}\n",
-                 "ipopt", 1);
   expectRejected(kWaypoints + "  yaw: {mode: waypoints, values: [0, 1]}\n", "one value per waypoint", 2);
   expectRejected(kWaypoints + "  no_such_key: 1\n", "no_such_key", 2);
 }
@@ -116,6 +116,22 @@ TEST_F(PlanCommand, ATrajectoryBreakingALimitFailsUnlessAllowed) {
   EXPECT_NE(r.err.find("warning: the trajectory violates limits: max_speed"), std::string::npos)
       << r.err;
   EXPECT_TRUE(fs::exists(out / "trajectory.csv"));
+}
+
+TEST_F(PlanCommand, IpoptStoppedByItsIterationLimitWritesItsFastestFeasiblePlanWithAWarning) {
+  // One iteration does not converge; the points ipopt evaluated include ones that meet every
+  // limit (its start), so the plan is written (exit 0) with a warning, and summary.yaml says
+  // converged: false beside feasible: true.
+  const fs::path out = dir_ / "out";
+  const RunResult r = run("plan '" +
+                          config(kWaypoints + "  time_allocation: {method: ipopt, max_iterations: 1}\n").string() +
+                          "' -o '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("did not converge"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not a proven optimum"), std::string::npos) << r.err;
+  const YAML::Node summary = YAML::LoadFile((out / "summary.yaml").string());
+  EXPECT_FALSE(summary["converged"].as<bool>());
+  EXPECT_TRUE(summary["feasible"].as<bool>());
 }
 
 const std::string kExcitation =

@@ -129,15 +129,48 @@ TEST(TimeAllocation, IpoptsDenseAndLimitedMemoryHessiansReachTheSameOptimum) {
 
 TEST(TimeAllocation, IpoptFallsBackToItsOwnHessianWhenTheDenseOneFails) {
   // Two iterations cannot solve the problem: the dense attempt fails, the retry with ipopt's own
-  // Hessian runs (and fails the same way), and the summary says so.
+  // Hessian runs (and stops the same way), and the summary says so. The retry evaluated points
+  // that meet every limit (its start does), so its answer is the fastest of them: feasible, not
+  // converged.
   TrajectoryBuilder builder(figure(YawMode::kWaypoints));
   AllocationOptions o;
   o.method = AllocationMethod::kIpopt;
   o.max_iterations = 2;
   const AllocationSummary s = allocateTimes(builder, hummingbird(), limits(), o);
-  EXPECT_EQ(s.status, AllocationStatus::kSolverFailure);
   EXPECT_NE(s.message.find("retried with ipopt's limited-memory Hessian"), std::string::npos) << s.message;
   EXPECT_EQ(s.iterations, 2 * o.max_iterations);
+  EXPECT_EQ(s.status, AllocationStatus::kSuccess) << s.message;
+  EXPECT_FALSE(s.converged);
+  EXPECT_TRUE(s.feasibility.feasible) << s.feasibility.violations();
+  EXPECT_NE(s.message.find("not a proven optimum"), std::string::npos) << s.message;
+}
+
+TEST(TimeAllocation, IpoptStoppedEarlyOnALongPlanReturnsItsFastestFeasiblePoint) {
+  // Three iterations on a 70-segment walk (banded form) do not converge. The answer is the
+  // point of least total time among those ipopt evaluated that meet every peak row: it meets
+  // every limit on the dense check and is no slower than the start, which ipopt evaluates first.
+  // The start is the heuristic's feasible plan slowed by kSlowStart, inside every limit by a
+  // margin that no sampling detail can close (the heuristic's own plan touches a limit).
+  constexpr double kSlowStart = 1.5;
+  TrajectoryBuilder builder(randomWalk(70, 1u, YawMode::kConstant));
+  AllocationOptions o;
+  o.method = AllocationMethod::kHeuristic;
+  std::vector<double> start = allocateTimes(builder, hummingbird(), limits(), o).durations_s;
+  double start_total_s = 0.0;
+  for (double& t : start) start_total_s += (t *= kSlowStart);
+  o.method = AllocationMethod::kIpopt;
+  o.max_iterations = 3;
+  const AllocationSummary s = allocateIpopt(builder, hummingbird(), limits(), o, start);
+  EXPECT_EQ(s.status, AllocationStatus::kSuccess) << s.message;
+  EXPECT_FALSE(s.converged);
+  EXPECT_NE(s.message.find("not a proven optimum"), std::string::npos) << s.message;
+  double total = 0.0;
+  for (double t : s.durations_s) total += t;
+  EXPECT_LE(total, start_total_s);
+  builder.solve(s.durations_s);
+  const FeasibilityReport dense = checkFeasibility(builder.trajectory(), hummingbird(), limits(),
+                                                   o.samples_per_segment * o.check_factor);
+  EXPECT_TRUE(dense.feasible) << dense.violations();
 }
 
 TEST(TimeAllocation, IpoptsBandedJacobianReachesTheSameOptimumAsTheWholeOne) {

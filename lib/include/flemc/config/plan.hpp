@@ -211,8 +211,9 @@ struct PlanTimeAllocationConfig {
     v.field("objective", objective, "ipopt's objective: time = sum T, cost_and_time = J + rho sum T");
     v.field("rho", rho, "weight of the total time in J + rho sum T", NonNegative{});
     v.field("max_iterations", max_iterations,
-            "optimiser iterations (ipopt) / evaluations (nlopt); 0: automatic (ipopt 200, nlopt "
-            "until its progress stalls)",
+            "optimiser iterations (ipopt, per solve) / evaluations (nlopt); 0: automatic (ipopt "
+            "200, 1000 above 65 segments; nlopt until its progress stalls). Stopped by it, ipopt "
+            "returns the fastest point it evaluated that meets every limit (converged: false)",
             AtLeast{0});
     v.field("samples_per_segment", samples_per_segment,
             "limit-search grid per segment for nlopt/ipopt (peaks are refined between)",

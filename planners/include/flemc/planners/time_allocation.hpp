@@ -75,6 +75,10 @@ struct AllocationSummary {
   double total_time_s = 0.0;
   double cost = 0.0;            ///< position J of the final trajectory
   int iterations = 0;
+  /// False where the optimiser stopped before its convergence test held (nlopt at its
+  /// evaluation limit; ipopt at its limit or failing, returning the fastest point it evaluated
+  /// that meets every peak constraint): the plan may be feasible but is not a proven optimum.
+  bool converged = true;
   double solve_time_ms = 0.0;   ///< wall time of the allocation (all solves, the check included)
   FeasibilityReport feasibility;
 };
