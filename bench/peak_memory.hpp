@@ -3,8 +3,12 @@
 // high-water mark (VmHWM in /proc/self/status) is reset by writing 5 to /proc/self/clear_refs
 // (Linux >= 4.0), so the mark read after the work is the peak during it. This counts every
 // allocator (C++, malloc, MUMPS's Fortran arrays) and every page the work touches, which a
-// counting operator new would miss. Heap pages already resident before the reset and reused by
-// the work are not growth, so the growth is a lower bound on what the work allocated.
+// counting operator new would miss. start() first hands the heap's free pages back to the
+// kernel (glibc's malloc_trim), so that pages freed by earlier work in the process, which this
+// work would reuse, are counted as its growth. What is left resident is in use; the growth is
+// then the work's own peak, less whatever it reuses of the allocator's bookkeeping.
+
+#include <malloc.h>
 
 #include <fstream>
 #include <optional>
@@ -16,6 +20,7 @@ class PeakResidentMemory {
  public:
   /// Resets the high-water mark; false where the kernel does not allow it (then no figure).
   bool start() {
+    malloc_trim(0);
     std::ofstream clear("/proc/self/clear_refs");
     clear << "5";
     clear.flush();

@@ -124,7 +124,7 @@ BENCHMARK(BM_PeakConstraints)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 /// Allocation with every limit on a random walk of range(0) segments (seed 1), yaw mode range(1)
 /// (0 constant, 1 waypoints, 2 follow_velocity): time, solver iterations, time per iteration,
 /// total plan time, whether the dense check holds, and the peak resident memory the solve added
-/// (peak_rss_growth_MiB; Linux only, a lower bound: see peak_memory.hpp).
+/// (peak_rss_growth_MiB; Linux and glibc only: see peak_memory.hpp).
 void BM_AllocationRandomWalk(benchmark::State& state, flemc::AllocationMethod method) {
   constexpr flemc::YawMode kModes[] = {flemc::YawMode::kConstant, flemc::YawMode::kWaypoints,
                                        flemc::YawMode::kFollowVelocity};
@@ -156,7 +156,7 @@ void BM_AllocationRandomWalk(benchmark::State& state, flemc::AllocationMethod me
 }
 // Iterations(1) for the long ones: each is seconds; the counters, not the spread, are the point.
 BENCHMARK_CAPTURE(BM_AllocationRandomWalk, nlopt, flemc::AllocationMethod::kNlopt)
-    ->ArgsProduct({{10, 100, 1000}, {0, 1, 2}})->Iterations(1)->Unit(benchmark::kMillisecond);
+    ->ArgsProduct({{10, 100, 500, 1000}, {0, 1, 2}})->Iterations(1)->Unit(benchmark::kMillisecond);
 // 100 and more segments: the banded Jacobian with ipopt's limited-memory Hessian (N > 65).
 // 1000: minutes each.
 BENCHMARK_CAPTURE(BM_AllocationRandomWalk, ipopt, flemc::AllocationMethod::kIpopt)
@@ -191,7 +191,7 @@ void BM_AllocationRandomWalkSeeds(benchmark::State& state) {
   state.counters["converged"] = converged;  // of the succeeded: the rest are ipopt's best feasible point
   state.counters["solver_iterations"] = iterations;
 }
-BENCHMARK(BM_AllocationRandomWalkSeeds)->Args({100, 0})->Args({100, 1})->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_AllocationRandomWalkSeeds)->ArgsProduct({{100}, {0, 1, 2}})->Iterations(1)->Unit(benchmark::kSecond);
 
 BENCHMARK_CAPTURE(BM_Allocation, ipopt_N10, flemc::AllocationMethod::kIpopt)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Allocation, nlopt_N10, flemc::AllocationMethod::kNlopt)->Unit(benchmark::kMillisecond);

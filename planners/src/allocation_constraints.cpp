@@ -17,9 +17,6 @@ namespace {
 
 using Dual = ForwardDual<kLimitInputs>;
 
-// A row's grid peak is refined to the exact peak when its closeness to the bound is at least
-// this (rows farther away cannot be active; their grid peak is good enough).
-constexpr double kPeakRefineCloseness = 0.25;
 // Brent's method stops when the peak is bracketed to this width (fraction of the segment).
 constexpr double kPeakFractionTol = 1e-7;
 constexpr int kPeakMaxIterations = 40;
@@ -456,7 +453,7 @@ bool AllocationConstraints::peakValues(const TrajectoryBuilder& builder, Eigen::
       best += w_lo;
       double value = grid(best, c);
       double where = static_cast<double>(best) / m;
-      if (rowCloseness(static_cast<int>(r), value) >= kPeakRefineCloseness) {
+      if (rowCloseness(static_cast<int>(r), value) >= refine_closeness_) {
         const auto f = [&](double sigma) {
           double gs = 0.0;
           if (!evaluatePointLimit(builder, {j, sigma}, rows_[r].limit, gs)) {
@@ -565,6 +562,13 @@ std::pair<int, int> AllocationConstraints::jacobianColumns(int segment) const {
 int AllocationConstraints::jacobianStride() const { return std::min(num_segments_, 2 * effectiveBand() + 1); }
 
 int AllocationConstraints::effectiveBand() const { return jacobianIsBanded() ? band_ : num_segments_; }
+
+void AllocationConstraints::setPeakRefineCloseness(double closeness) {
+  if (!(closeness >= 0.0 && closeness <= 1.0)) {
+    throw std::invalid_argument("peak refinement closeness must be in [0, 1]");
+  }
+  refine_closeness_ = closeness;
+}
 
 void AllocationConstraints::setJacobianBand(int half_width_segments) {
   if (half_width_segments < 0) throw std::invalid_argument("Jacobian band half-width must be >= 0");

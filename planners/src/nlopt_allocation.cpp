@@ -23,6 +23,14 @@ constexpr double kNloptXtolRel = 1e-8;
 // Objective returned (relative to the initial one) where a sample leaves the FL domain: far above
 // any feasible value, so the line search backs off.
 constexpr double kOutsideDomainObjective = 1e6;
+// The penalty sees a row only where it breaks its bound, so only rows whose grid peak is this
+// close to it (0 at hover, 1 on it) are refined to their exact peak (ipopt's smooth constraints
+// keep kPeakRefineCloseness). With constant and waypoint yaw the result is the same to every
+// digit on random walks of 10 and 100 segments (docs/performance.md). Not with follow_velocity:
+// its body rate has narrow spikes between grid points, so rows far from their bound on the grid
+// can break it; it keeps the default. What the grid still misses, the dense check after the
+// solve finds and stretches like any overshoot.
+constexpr double kNloptPeakRefineCloseness = 0.9;
 // Upper bound of every duration relative to its initial value.
 constexpr double kMaxDurationFactor = 50.0;
 
@@ -122,6 +130,9 @@ AllocationSummary allocateNlopt(TrajectoryBuilder& builder, const Vehicle& vehic
                                 std::span<const double> initial_s) {
   const int n = builder.numSegments();
   AllocationConstraints constraints(vehicle, limits, builder.problem(), options.samples_per_segment);
+  if (builder.problem().yaw_mode != YawMode::kFollowVelocity) {
+    constraints.setPeakRefineCloseness(kNloptPeakRefineCloseness);
+  }
   NloptContext ctx;
   ctx.builder = &builder;
   ctx.constraints = &constraints;

@@ -172,6 +172,41 @@ TEST(AllocationConstraints, PeaksAreTheSegmentExtremesAndTheirGradientIsDanskins
   }
 }
 
+TEST(AllocationConstraints, ThePeakRefinementClosenessSelectsTheRowsRefined) {
+  // Refining every row (closeness 0) against refining from kThreshold: rows whose grid peak is
+  // at least that close keep the same exact value bit for bit; the others keep their grid peak,
+  // which is never beyond the exact one. Both kinds occur on this plan (checked), so neither
+  // half of the test is empty.
+  constexpr double kThreshold = 0.9;
+  for (YawMode mode : {YawMode::kWaypoints, YawMode::kFollowVelocity}) {
+    SolvedTightPlan plan(mode);
+    ASSERT_TRUE(plan.solved);
+    AllocationConstraints& c = plan.constraints;
+    Eigen::VectorXd exact, partial;
+    c.setPeakRefineCloseness(0.0);
+    ASSERT_TRUE(c.peakValues(plan.builder, exact));
+    c.setPeakRefineCloseness(kThreshold);
+    ASSERT_TRUE(c.peakValues(plan.builder, partial));
+    int same = 0, grid_only = 0;
+    for (int r = 0; r < c.numConstraints(); ++r) {
+      if (c.rowCloseness(r, partial[r]) >= kThreshold) {
+        EXPECT_EQ(partial[r], exact[r]) << "row " << r;
+        ++same;
+      } else {
+        const double beyond = c.row(r).is_max ? partial[r] - exact[r] : exact[r] - partial[r];
+        EXPECT_LE(beyond, 0.0) << "row " << r;
+        grid_only += partial[r] != exact[r] ? 1 : 0;
+      }
+    }
+    EXPECT_GT(same, 0) << "mode " << static_cast<int>(mode);
+    EXPECT_GT(grid_only, 0) << "mode " << static_cast<int>(mode);
+  }
+  SolvedTightPlan plan(YawMode::kConstant);
+  for (double bad : {-0.1, 1.1, std::nan("")}) {
+    EXPECT_THROW(plan.constraints.setPeakRefineCloseness(bad), std::invalid_argument) << bad;
+  }
+}
+
 TEST(AllocationConstraints, OneLimitAloneIsTheSameValueAsAllLimits) {
   for (YawMode mode : {YawMode::kConstant, YawMode::kWaypoints, YawMode::kFollowVelocity}) {
     SolvedTightPlan plan(mode);

@@ -84,6 +84,10 @@ inline constexpr int kJacobianBandSegments = 32;
 /// Bound on the entries outside the band relative to the row's largest (10x the worst measured).
 inline constexpr double kJacobianBandTolerance = 1e-5;
 
+/// Default of setPeakRefineCloseness: rows at least this close to their bound (0 at hover, 1 on
+/// it) get their exact peak; rows farther away cannot be active at a solver's next steps.
+inline constexpr double kPeakRefineCloseness = 0.25;
+
 /// Windows per segment: each row constrains the extreme over one window, so that two separate
 /// peaks of one segment are two smooth constraints rather than one max that jumps between them.
 inline constexpr int kPeakWindows = 4;
@@ -138,6 +142,12 @@ class AllocationConstraints {
   /// column unless jacobianIsBanded()).
   std::pair<int, int> jacobianColumns(int segment) const;
   int jacobianNonZeros() const;
+  /// Closeness to its bound (rowCloseness) from which a row's grid peak is refined to the exact
+  /// peak by Brent's method (kPeakRefineCloseness by default, in [0, 1]). Rows below it keep
+  /// their grid peak: a smooth constraint needs every row that can be active refined, a penalty
+  /// only the rows that can break their bound.
+  void setPeakRefineCloseness(double closeness);
+  double peakRefineCloseness() const { return refine_closeness_; }
   /// Band half-width (kJacobianBandSegments by default; >= N keeps the whole Jacobian).
   void setJacobianBand(int half_width_segments);
   int jacobianBand() const { return band_; }
@@ -184,6 +194,7 @@ class AllocationConstraints {
   std::vector<double> peak_fraction_;
   int num_segments_ = 0;
   int band_ = kJacobianBandSegments;
+  double refine_closeness_ = kPeakRefineCloseness;
   // dc/dT: for segment j and the durations of its band, Dim x 2k coefficients (position, yaw).
   std::vector<double> position_dc_;
   std::vector<double> yaw_dc_;
