@@ -59,7 +59,20 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/FlemcLibrary.cmake)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(NLopt REQUIRED)
+# BLAS and LAPACK through libblas.so.3 and liblapack.so.3, whichever implementation the system's
+# alternatives put there (scripts/dev setup installs OpenBLAS: 1.6x per ipopt iteration on
+# 300-segment plans, docs/performance.md). Ceres's SuiteSparse module would otherwise find
+# ATLAS first (a generic, untuned build on Debian), and Debian's Ceres also exports ATLAS's
+# libf77blas.so and libatlas.so by path. Either one, a direct dependency of every program, supplies
+# dgemm_ to MUMPS (ipopt's linear solver) ahead of the libblas.so.3 it asks for.
+# libblas.so and liblapack.so provide every symbol Ceres uses.
+set(BLA_VENDOR Generic)
 find_package(Ceres 2.1 REQUIRED)
+get_target_property(flemc_ceres_links Ceres::ceres INTERFACE_LINK_LIBRARIES)
+if(flemc_ceres_links)
+  list(FILTER flemc_ceres_links EXCLUDE REGEX "/lib(f77blas|atlas)\\.so$")
+  set_target_properties(Ceres::ceres PROPERTIES INTERFACE_LINK_LIBRARIES "${flemc_ceres_links}")
+endif()
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 # MPI (Open MPI from Debian: libopenmpi-dev, openmpi-bin) lets `mpirun -n R flemc tune|campaign`
