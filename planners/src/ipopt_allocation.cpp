@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <span>
 #include <utility>
 
 #include <IpIpoptApplication.hpp>
@@ -12,6 +13,7 @@
 #include <IpTNLP.hpp>
 
 #include "flemc/planners/allocation_constraints.hpp"
+#include "flemc/planners/feasibility.hpp"
 #include "flemc/planners/limited_memory_bfgs.hpp"
 #include "flemc/planners/stall_rule.hpp"
 #include "flemc/planners/time_allocation.hpp"
@@ -77,6 +79,15 @@ std::vector<PeakRow> selectRows(const AllocationConstraints& all, const Eigen::V
   return out;
 }
 
+/// The NLP's objective at `durations_s`: sum T, or J + rho sum T with `solved` solved there (not
+/// read for the time objective).
+double allocationObjective(const AllocationOptions& options, const TrajectoryBuilder& solved,
+                           std::span<const double> durations_s) {
+  double total = 0.0;
+  for (double t : durations_s) total += t;
+  return options.objective == AllocationObjective::kTime ? total : solved.cost() + options.rho * total;
+}
+
 class TimeAllocationNlp : public Ipopt::TNLP {
  public:
   /// `every_row` (all peak rows, of which `constraints` holds the selected ones) judges the
@@ -129,15 +140,10 @@ class TimeAllocationNlp : public Ipopt::TNLP {
   }
 
   bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number& f) override {
-    double total = 0.0;
-    for (Ipopt::Index i = 0; i < n; ++i) total += x[i];
     if (new_x) forgetPoint();
-    if (options_.objective == AllocationObjective::kTime) {
-      f = total;
-      return true;
-    }
-    if (!solveAt(n, x)) return false;
-    f = builder_.cost() + options_.rho * total;
+    // The time objective needs no solve.
+    if (options_.objective != AllocationObjective::kTime && !solveAt(n, x)) return false;
+    f = allocationObjective(options_, builder_, std::span<const double>(x, static_cast<std::size_t>(n)));
     return true;
   }
 
@@ -281,11 +287,7 @@ class TimeAllocationNlp : public Ipopt::TNLP {
   /// objective so far and meets every row. The unselected rows are evaluated only for such a
   /// candidate: one pass over the grid, small beside an iteration's Jacobian and KKT solve.
   void rememberIfBestFeasible() {
-    double total = 0.0;
-    for (double t : current_) total += t;
-    const double objective = options_.objective == AllocationObjective::kTime
-                                 ? total
-                                 : builder_.cost() + options_.rho * total;
+    const double objective = allocationObjective(options_, builder_, current_);
     if (!(objective < best_selected_objective_ || objective < best_feasible_objective_) ||
         violatesARow(constraints_, g_)) {
       return;
@@ -359,16 +361,32 @@ const char* ipoptStatusText(Ipopt::ApplicationReturnStatus s) {
   }
 }
 
-/// Whether `durations_s` (non-empty) holds every row of `all` (leaves `builder` solved there).
-bool meetsEveryRow(TrajectoryBuilder& builder, AllocationConstraints& all,
+/// The NLP's objective at `durations_s` (leaves `builder` solved there).
+double objectiveAt(TrajectoryBuilder& builder, const AllocationOptions& options,
                    const std::vector<double>& durations_s) {
+  if (options.objective != AllocationObjective::kTime &&
+      builder.solve(durations_s) != MinDerivativeStatus::kSuccess) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return allocationObjective(options, builder, durations_s);
+}
+
+/// Whether `durations_s` (non-empty) holds every row of `all` and every limit on the dense
+/// check that allocateTimes makes: a point of an unconverged solve is an answer only then
+/// (follow_velocity plans have body-rate spikes narrow enough to pass between the rows' grid
+/// points). Leaves `builder` solved there.
+bool isFlyable(TrajectoryBuilder& builder, AllocationConstraints& all, const Vehicle& vehicle,
+               const DynamicLimits& limits, const AllocationOptions& options,
+               const std::vector<double>& durations_s) {
   if (durations_s.empty() || builder.solve(durations_s) != MinDerivativeStatus::kSuccess) return false;
   Eigen::VectorXd g;
   if (!all.evaluate(builder, g, nullptr)) return false;
   for (int i = 0; i < all.numConstraints(); ++i) {
     if (all.rowViolation(i, g[i]) > 0.0) return false;
   }
-  return true;
+  return checkFeasibility(builder.trajectory(), vehicle, limits,
+                          options.samples_per_segment * options.check_factor)
+      .feasible;
 }
 
 }  // namespace
@@ -415,6 +433,10 @@ AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehic
     return summary;
   }
   bool reselected_after_failure = false;
+  // The fastest point meeting every row that a failed solve with the dense Hessian evaluated:
+  // its retry's answer is compared with it.
+  std::vector<double> dense_best;
+  double dense_best_objective = std::numeric_limits<double>::infinity();
   for (int round = 0; round < kMaxSelectionRounds; ++round) {
     rows = selectRows(all, g, rows);
     constraints.setRows(rows);
@@ -432,15 +454,15 @@ AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehic
                       std::to_string(all.numConstraints()) + " peak constraints)";
     x = nlp->solution();
     if (!ok && hessian == IpoptHessian::kLimitedMemory &&
-        meetsEveryRow(builder, all, nlp->bestFeasiblePoint())) {
+        isFlyable(builder, all, vehicle, limits, options, nlp->bestFeasiblePoint())) {
       // Not converged, but it passed through points that meet every limit: the fastest of them
-      // is a flyable plan (the check in allocateTimes still decides). Only with ipopt's own
-      // Hessian: a failure with flemc's dense one is first solved again with ipopt's.
+      // is a flyable plan if it passes the dense check too. Only with ipopt's own Hessian: a
+      // failure with flemc's dense one is first solved again with ipopt's.
       x = nlp->bestFeasiblePoint();
       summary.converged = false;
       summary.message += "; the plan is the fastest point it evaluated that meets every peak "
-                         "constraint (objective " + std::to_string(nlp->bestFeasibleObjective()) +
-                         "), not a proven optimum";
+                         "constraint and the dense check (objective " +
+                         std::to_string(nlp->bestFeasibleObjective()) + "), not a proven optimum";
       break;
     }
     if (!ok && hessian == IpoptHessian::kLimitedMemory && round + 1 < kMaxSelectionRounds &&
@@ -456,6 +478,10 @@ AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehic
     }
     if (!ok) {
       summary.status = AllocationStatus::kSolverFailure;
+      if (hessian == IpoptHessian::kDense && nlp->bestFeasibleObjective() < dense_best_objective) {
+        dense_best = nlp->bestFeasiblePoint();
+        dense_best_objective = nlp->bestFeasibleObjective();
+      }
       break;
     }
     builder.solve(x);
@@ -478,6 +504,18 @@ AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehic
                                             IpoptHessian::kLimitedMemory);
     retry.iterations += summary.iterations;
     retry.message += "; retried with ipopt's limited-memory Hessian after: " + summary.message;
+    const bool retry_unanswered = retry.status == AllocationStatus::kSolverFailure || !retry.converged;
+    if (retry_unanswered && isFlyable(builder, all, vehicle, limits, options, dense_best) &&
+        (retry.status == AllocationStatus::kSolverFailure ||
+         dense_best_objective < objectiveAt(builder, options, retry.durations_s))) {
+      // Neither solve converged, and the first one passed through a faster feasible point.
+      retry.status = AllocationStatus::kSuccess;
+      retry.converged = false;
+      retry.durations_s = dense_best;
+      retry.message += "; the plan is the fastest point the first solve evaluated that meets every "
+                       "peak constraint and the dense check (objective " +
+                       std::to_string(dense_best_objective) + "), not a proven optimum";
+    }
     return retry;
   }
   return summary;
