@@ -199,7 +199,7 @@ TEST(TimeAllocation, IpoptsBandedJacobianReachesTheSameOptimumAsTheWholeOne) {
 
 TEST(TimeAllocation, IpoptEndsFeasibleOnA100SegmentWalkWithConstantAndWaypointYaw) {
   // The banded form (100 > 2 * 32 + 1) on a walk it was not tuned on. follow_velocity walks of
-  // this length still end at ipopt's iteration limit (docs/benchmarks.md): not asserted here.
+  // this length seldom converge (docs/benchmarks.md): not asserted here.
   if (kLongestSanitizedIpoptWalk < 100) GTEST_SKIP() << "sanitizer build: the 60-segment banded walk covers this code";
   for (YawMode yaw : {YawMode::kConstant, YawMode::kWaypoints}) {
     TrajectoryBuilder builder(randomWalk(100, 2u, yaw));

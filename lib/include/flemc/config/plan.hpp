@@ -213,7 +213,8 @@ struct PlanTimeAllocationConfig {
     v.field("max_iterations", max_iterations,
             "optimiser iterations (ipopt, per solve) / evaluations (nlopt); 0: automatic (ipopt "
             "200, 1000 above 65 segments; nlopt until its progress stalls). Stopped by it, ipopt "
-            "returns the fastest point it evaluated that meets every limit (converged: false)",
+            "returns the fastest point it evaluated that meets every limit on the dense check "
+            "(converged: false)",
             AtLeast{0});
     v.field("samples_per_segment", samples_per_segment,
             "limit-search grid per segment for nlopt/ipopt (peaks are refined between)",
