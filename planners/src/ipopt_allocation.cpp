@@ -46,8 +46,9 @@ constexpr int kMumpsAmdOrdering = 0;
 // here is tiny and re-allocating (page faulting) 10x its size every factorisation cost more than
 // the factorisation; Ipopt doubles it and refactorises if MUMPS ever reports it too small.
 constexpr int kMumpsMemPercent = 50;
-// Long plans' stopping rule besides ipopt's own: the best objective among the points that meet
-// ipopt's rows improved by less than kIpoptStallRelTol over kIpoptStallWindow iterations.
+// The stopping rule, besides ipopt's own, of a solve that follows a failed one at re-selected rows:
+// the best objective among the points that meet every row (and so could be the answer) improved
+// by less than kIpoptStallRelTol over kIpoptStallWindow iterations.
 constexpr int kIpoptStallWindow = 100;
 constexpr double kIpoptStallRelTol = 1e-3;
 // Initial barrier parameter of the rounds that restart from a previous optimum.
