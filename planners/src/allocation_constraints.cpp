@@ -299,6 +299,13 @@ double AllocationConstraints::rowViolation(int i, double v) const {
   return row(i).is_max ? v - rowBound(i) : rowBound(i) - v;
 }
 
+bool AllocationConstraints::violatesARow(const Eigen::VectorXd& g) const {
+  for (Eigen::Index i = 0; i < g.size(); ++i) {
+    if (rowViolation(static_cast<int>(i), g[i]) > 0.0) return true;
+  }
+  return false;
+}
+
 void AllocationConstraints::prepare(TrajectoryBuilder& builder) {
   num_segments_ = builder.numSegments();
   const int stride = jacobianStride();

@@ -290,7 +290,7 @@ class TimeAllocationNlp : public Ipopt::TNLP {
   void rememberIfBestFeasible() {
     const double objective = allocationObjective(options_, builder_, current_);
     if (!(objective < best_selected_objective_ || objective < best_feasible_objective_) ||
-        violatesARow(constraints_, g_)) {
+        constraints_.violatesARow(g_)) {
       return;
     }
     if (objective < best_selected_objective_) {
@@ -298,17 +298,11 @@ class TimeAllocationNlp : public Ipopt::TNLP {
       best_selected_x_ = current_;
     }
     if (!(objective < best_feasible_objective_) || !every_row_.peakValues(builder_, every_row_g_) ||
-        violatesARow(every_row_, every_row_g_)) {
+        every_row_.violatesARow(every_row_g_)) {
       return;
     }
     best_feasible_objective_ = objective;
     best_feasible_x_ = current_;
-  }
-  static bool violatesARow(const AllocationConstraints& rows, const Eigen::VectorXd& g) {
-    for (Eigen::Index i = 0; i < g.size(); ++i) {
-      if (rows.rowViolation(static_cast<int>(i), g[i]) > 0.0) return true;
-    }
-    return false;
   }
   /// The Jacobian at x, only at the points where ipopt asks for it (trial points of the line
   /// search that it rejects need only the values).
@@ -381,10 +375,7 @@ bool isFlyable(TrajectoryBuilder& builder, AllocationConstraints& all, const Veh
                const std::vector<double>& durations_s) {
   if (durations_s.empty() || builder.solve(durations_s) != MinDerivativeStatus::kSuccess) return false;
   Eigen::VectorXd g;
-  if (!all.evaluate(builder, g, nullptr)) return false;
-  for (int i = 0; i < all.numConstraints(); ++i) {
-    if (all.rowViolation(i, g[i]) > 0.0) return false;
-  }
+  if (!all.evaluate(builder, g, nullptr) || all.violatesARow(g)) return false;
   return checkFeasibility(builder.trajectory(), vehicle, limits,
                           options.samples_per_segment * options.check_factor)
       .feasible;
@@ -487,9 +478,7 @@ AllocationSummary allocateIpopt(TrajectoryBuilder& builder, const Vehicle& vehic
     }
     builder.solve(x);
     if (!all.evaluate(builder, g, nullptr)) break;  // the final check reports it
-    bool violated = false;
-    for (int i = 0; i < all.numConstraints(); ++i) violated = violated || all.rowViolation(i, g[i]) > 0.0;
-    if (!violated) break;
+    if (!all.violatesARow(g)) break;
   }
   summary.durations_s = x;
   if (summary.status == AllocationStatus::kSolverFailure && banded) {

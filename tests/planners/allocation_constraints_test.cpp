@@ -207,6 +207,28 @@ TEST(AllocationConstraints, ThePeakRefinementClosenessSelectsTheRowsRefined) {
   }
 }
 
+TEST(AllocationConstraints, AViolatedRowIsOneBeyondItsBound) {
+  // Every row exactly at its bound breaks nothing; one row moved past it, max rows up and min
+  // rows down, is reported; the tight plan itself breaks some row (checked row by row).
+  SolvedTightPlan plan(YawMode::kWaypoints);
+  ASSERT_TRUE(plan.solved);
+  AllocationConstraints& c = plan.constraints;
+  Eigen::VectorXd g;
+  ASSERT_TRUE(c.peakValues(plan.builder, g));
+  bool any = false;
+  for (int r = 0; r < c.numConstraints(); ++r) any = any || c.rowViolation(r, g[r]) > 0.0;
+  EXPECT_TRUE(any);
+  EXPECT_EQ(c.violatesARow(g), any);
+  Eigen::VectorXd at_bound(c.numConstraints());
+  for (int r = 0; r < c.numConstraints(); ++r) at_bound[r] = c.rowBound(r);
+  EXPECT_FALSE(c.violatesARow(at_bound));
+  for (int r : {0, c.numConstraints() - 1}) {
+    Eigen::VectorXd beyond = at_bound;
+    beyond[r] += c.row(r).is_max ? 1e-9 : -1e-9;
+    EXPECT_TRUE(c.violatesARow(beyond)) << "row " << r;
+  }
+}
+
 TEST(AllocationConstraints, OneLimitAloneIsTheSameValueAsAllLimits) {
   for (YawMode mode : {YawMode::kConstant, YawMode::kWaypoints, YawMode::kFollowVelocity}) {
     SolvedTightPlan plan(mode);

@@ -114,6 +114,8 @@ class AllocationConstraints {
   double rowBound(int i) const;
   /// Scaled violation of row i at value v (<= 0 when satisfied).
   double rowViolation(int i, double v) const;
+  /// Whether any row breaks its bound (rowViolation > 0) at the values g (one per row).
+  bool violatesARow(const Eigen::VectorXd& g) const;
   /// Closeness of row i's value v to its bound: 0 at hover, 1 on the bound.
   double rowCloseness(int i, double v) const;
   const LimitBounds& bounds() const { return functions_.bounds(); }
